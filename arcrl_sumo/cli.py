@@ -1,0 +1,205 @@
+"""The ``arcrl`` command line: a thin face over the platform's packages."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from tqdm import tqdm
+
+
+def _range(text: str):
+    from arcrl_sumo.networks.routes import Range
+
+    try:
+        return Range.parse(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error)) from None
+
+
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a positive integer, got {text}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of every subcommand."""
+    parser = argparse.ArgumentParser(
+        prog="arcrl", description="arcrl_sumo: SUMO co-simulation for risk-constrained RL"
+    )
+    top = parser.add_subparsers(dest="command", required=True)
+
+    networks = top.add_parser("networks", help="the network library: list, check, routes, build")
+    sub = networks.add_subparsers(dest="action", required=True)
+    dirs = argparse.ArgumentParser(add_help=False)
+    dirs.add_argument(
+        "--networks-dir",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="extra folder of networks (repeatable; also $ARCRL_NETWORKS_DIR)",
+    )
+
+    listing = sub.add_parser("list", parents=[dirs], help="every discovered network")
+    listing.add_argument("--json", action="store_true", help="print JSON")
+    listing.add_argument(
+        "--no-validate", action="store_true", help="skip validation (faster; no 'valid' column)"
+    )
+
+    check = sub.add_parser("check", help="validate network files (exit 1 if any fails)")
+    check.add_argument("paths", nargs="+", type=Path, metavar="PATH")
+    check.add_argument("--length", type=_range, help="route length that must exist [km]")
+    check.add_argument("--interactions", type=_range, help="interaction count that must exist")
+    check.add_argument("--json", action="store_true", help="print JSON")
+
+    routes = sub.add_parser("routes", parents=[dirs], help="sample seeded routes on a network")
+    routes.add_argument("name", help="network name (see `list`) or a .net.xml path")
+    routes.add_argument(
+        "--length", type=_range, help="route length [km], e.g. 1.8-7.4 (category default)"
+    )
+    routes.add_argument(
+        "--interactions", type=_range, help="controlled interactions, e.g. 6-31 (category default)"
+    )
+    routes.add_argument("--n", type=_positive_int, default=5, help="number of routes")
+    routes.add_argument("--seed", type=int, default=0, help="sampling seed")
+    routes.add_argument("--json", action="store_true", help="print JSON")
+
+    build = sub.add_parser("build", help="rebuild library networks from their recipes")
+    build.add_argument("names", nargs="*", help="networks to build (default: all)")
+    build.add_argument("--root", type=Path, help="library root to write (default: networks/)")
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the CLI; returns the exit status."""
+    args = build_parser().parse_args(argv)
+    try:
+        if args.command == "networks":
+            return _networks(args)
+    except (KeyError, ValueError) as error:
+        message = error.args[0] if isinstance(error, KeyError) and error.args else error
+        print(f"arcrl: error: {message}", file=sys.stderr)
+        return 2
+    return 0
+
+
+def _networks(args: argparse.Namespace) -> int:
+    from arcrl_sumo.networks import registry, validation
+
+    if args.action == "list":
+        entries = registry.discover(args.networks_dir)
+        cache = registry.JsonCache(registry.cache_dir() / "verdicts.json")
+        rows = []
+        for entry in tqdm(entries, desc="inspecting", unit="net", file=sys.stderr, leave=False):
+            summary = registry.summarise(entry.path)
+            row = {
+                "name": entry.name,
+                "category": entry.category,
+                "category_source": entry.category_source,
+                "path": str(entry.path),
+                "lane_km": round(summary.lane_km, 2),
+                "junctions": summary.junctions,
+                "signalised_junctions": summary.signalised,
+            }
+            if not args.no_validate:
+                verdict = validation.validate_cached(entry.path, entry.category, cache)
+                row["valid"] = verdict.ok
+                row["problems"] = list(verdict.problems)
+            rows.append(row)
+        cache.save()
+        if args.json:
+            print(json.dumps(rows, indent=2))
+        else:
+            _print_table(rows)
+        return 0
+
+    if args.action == "check":
+        verdicts = [
+            validation.validate(path, None, args.length, args.interactions)
+            for path in tqdm(args.paths, desc="checking", unit="net", file=sys.stderr, leave=False)
+        ]
+        if args.json:
+            print(json.dumps([v.as_dict() for v in verdicts], indent=2))
+        else:
+            for verdict in verdicts:
+                print(verdict.line())
+        return 0 if all(v.ok for v in verdicts) else 1
+
+    if args.action == "routes":
+        from arcrl_sumo.networks.routes import (
+            DEFAULT_INTERACTIONS,
+            DEFAULT_LENGTH_KM,
+            NoRouteError,
+            sample_routes,
+        )
+
+        entry = registry.find(args.name, args.networks_dir)
+        length = args.length or DEFAULT_LENGTH_KM[entry.category]
+        interactions = args.interactions or DEFAULT_INTERACTIONS[entry.category]
+        try:
+            routes = sample_routes(entry.path, args.n, args.seed, length, interactions)
+        except NoRouteError as error:
+            print(f"arcrl: {error}", file=sys.stderr)
+            return 1
+        if args.json:
+            print(
+                json.dumps(
+                    {
+                        "network": entry.name,
+                        "seed": args.seed,
+                        "length_km": str(length),
+                        "interactions": str(interactions),
+                        "routes": [r.as_dict() for r in routes],
+                    },
+                    indent=2,
+                )
+            )
+        else:
+            print(f"{entry.name} ({entry.category}), seed {args.seed}:")
+            for k, route in enumerate(routes):
+                kinds = ", ".join(
+                    f"{n} {kind}" for kind, n in sorted(route.interaction_kinds.items())
+                )
+                print(
+                    f"  {k}: {route.length_m / 1000:.2f} km, {route.junctions} junctions, "
+                    f"{route.interactions} interactions ({kinds or 'none'}), "
+                    f"{len(route.edges)} edges: {route.edges[0]} .. {route.edges[-1]}"
+                )
+        return 0
+
+    if args.action == "build":
+        from arcrl_sumo.networks.library import LIBRARY_ROOT, build_library
+
+        root = args.root or LIBRARY_ROOT
+        built = build_library(root, args.names or None)
+        print(f"built {len(built)} networks under {root}")
+        return 0
+    raise AssertionError(args.action)
+
+
+def _print_table(rows: list[dict[str, object]]) -> None:
+    columns = ["name", "category", "lane_km", "junctions", "signalised_junctions"]
+    if rows and "valid" in rows[0]:
+        columns.append("valid")
+    headers = {"lane_km": "lane km", "signalised_junctions": "signals"}
+    cells = [[str(row[c]) for c in columns] for row in rows]
+    widths = [
+        max(len(headers.get(c, c)), *(len(cell[k]) for cell in cells)) if cells else len(c)
+        for k, c in enumerate(columns)
+    ]
+    print("  ".join(headers.get(c, c).ljust(w) for c, w in zip(columns, widths, strict=True)))
+    for cell in cells:
+        print("  ".join(v.ljust(w) for v, w in zip(cell, widths, strict=True)))
+    counts: dict[str, int] = {}
+    for row in rows:
+        counts[str(row["category"])] = counts.get(str(row["category"]), 0) + 1
+    print(", ".join(f"{n} {c}" for c, n in counts.items()))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,2 @@
+category: intersections
+description: T-junction all-way stop

@@ -1,0 +1,2 @@
+category: intersections
+description: T-junction, side road at 45 deg yields

@@ -1,0 +1,2 @@
+category: intersections
+description: T-junction, side road stops (priority-stop)

@@ -1,0 +1,2 @@
+category: intersections
+description: T-junction uncontrolled, right before left

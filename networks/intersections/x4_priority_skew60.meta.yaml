@@ -1,0 +1,2 @@
+category: intersections
+description: 4-leg priority junction, minor road crossing at 60 deg

@@ -1,0 +1,2 @@
+category: intersections
+description: 4-leg junction, minor road stops (priority-stop)

@@ -1,0 +1,2 @@
+category: intersections
+description: 4-leg uncontrolled junction, right before left

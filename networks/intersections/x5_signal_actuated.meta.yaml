@@ -1,0 +1,2 @@
+category: intersections
+description: 5-leg actuated signal

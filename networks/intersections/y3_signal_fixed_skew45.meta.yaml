@@ -1,0 +1,2 @@
+category: intersections
+description: Y-junction, fixed-time signal, side road at 45 deg

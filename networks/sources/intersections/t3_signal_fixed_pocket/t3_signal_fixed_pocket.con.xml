@@ -1,0 +1,7 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<connections>
+    <connection from="C_L0_C_pocket" to="C_C_L2" fromLane="0" toLane="0"/>
+    <connection from="C_L0_C_pocket" to="C_C_L2" fromLane="1" toLane="1"/>
+    <connection from="C_L0_C_pocket" to="C_C_L2" fromLane="2" toLane="1"/>
+    <connection from="C_L0_C_pocket" to="C_C_L1" fromLane="0" toLane="0"/>
+</connections>

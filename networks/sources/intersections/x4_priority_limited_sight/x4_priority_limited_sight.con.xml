@@ -1,0 +1,9 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<connections>
+    <connection from="C_L1_C" to="C_C_L3" fromLane="0" toLane="0" visibility="1.00"/>
+    <connection from="C_L1_C" to="C_C_L2" fromLane="0" toLane="0" visibility="1.00"/>
+    <connection from="C_L1_C" to="C_C_L0" fromLane="0" toLane="0" visibility="1.00"/>
+    <connection from="C_L3_C" to="C_C_L1" fromLane="0" toLane="0" visibility="1.00"/>
+    <connection from="C_L3_C" to="C_C_L0" fromLane="0" toLane="0" visibility="1.00"/>
+    <connection from="C_L3_C" to="C_C_L2" fromLane="0" toLane="0" visibility="1.00"/>
+</connections>

@@ -1,0 +1,15 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<edges>
+    <edge id="C_C_L0" from="C" to="C_L0" numLanes="3" speed="16.67" priority="3"/>
+    <edge id="C_L0_C" from="C_L0" to="C_L0_C_pocket" numLanes="3" speed="16.67" priority="3"/>
+    <edge id="C_L0_C_pocket" from="C_L0_C_pocket" to="C" numLanes="4" speed="16.67" priority="3"/>
+    <edge id="C_C_L1" from="C" to="C_L1" numLanes="2" speed="13.89" priority="1"/>
+    <edge id="C_L1_C" from="C_L1" to="C_L1_C_pocket" numLanes="2" speed="13.89" priority="1"/>
+    <edge id="C_L1_C_pocket" from="C_L1_C_pocket" to="C" numLanes="3" speed="13.89" priority="1"/>
+    <edge id="C_C_L2" from="C" to="C_L2" numLanes="3" speed="16.67" priority="3"/>
+    <edge id="C_L2_C" from="C_L2" to="C_L2_C_pocket" numLanes="3" speed="16.67" priority="3"/>
+    <edge id="C_L2_C_pocket" from="C_L2_C_pocket" to="C" numLanes="4" speed="16.67" priority="3"/>
+    <edge id="C_C_L3" from="C" to="C_L3" numLanes="2" speed="13.89" priority="1"/>
+    <edge id="C_L3_C" from="C_L3" to="C_L3_C_pocket" numLanes="2" speed="13.89" priority="1"/>
+    <edge id="C_L3_C_pocket" from="C_L3_C_pocket" to="C" numLanes="3" speed="13.89" priority="1"/>
+</edges>

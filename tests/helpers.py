@@ -1,0 +1,53 @@
+"""Helpers shared by the tests: real netconvert builds, real CLI runs."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+from arcrl_sumo.networks.library import LIBRARY_ROOT
+from arcrl_sumo.networks.plainxml import netconvert_binary
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def library_net(category: str, name: str) -> Path:
+    return LIBRARY_ROOT / category / f"{name}.net.xml"
+
+
+def netconvert(tmp: Path, nodes: str, edges: str, *options: str) -> Path:
+    """Build a small network from inline plain XML with real netconvert."""
+    (tmp / "n.nod.xml").write_text(f"<nodes>{nodes}</nodes>")
+    (tmp / "e.edg.xml").write_text(f"<edges>{edges}</edges>")
+    out = tmp / "built.net.xml"
+    subprocess.run(
+        [netconvert_binary(), "-n", "n.nod.xml", "-e", "e.edg.xml", "-o", out.name, *options],
+        cwd=tmp,
+        check=True,
+        capture_output=True,
+    )
+    return out
+
+
+def copy_net(src: Path, dest_dir: Path, name: str | None = None) -> Path:
+    dest_dir.mkdir(parents=True, exist_ok=True)
+    dest = dest_dir / (name or src.name)
+    shutil.copyfile(src, dest)
+    return dest
+
+
+def run_cli(*args: str, env: dict[str, str] | None = None) -> subprocess.CompletedProcess:
+    """Run the real ``arcrl`` CLI in a subprocess."""
+    full_env = dict(os.environ)
+    full_env.update(env or {})
+    return subprocess.run(
+        [sys.executable, "-m", "arcrl_sumo.cli", *args],
+        capture_output=True,
+        text=True,
+        env=full_env,
+        check=False,
+        cwd=REPO,
+    )
