@@ -10,6 +10,7 @@ there (signal, stop, yield, merge).
 from __future__ import annotations
 
 import heapq
+import itertools
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -221,7 +222,7 @@ class RoadGraph:
             indices.append(self.index[eid])
         length = self.length_m[indices[0]]
         junctions, kinds = 0, {}
-        for a, b in zip(indices, indices[1:]):
+        for a, b in itertools.pairwise(indices):
             move = self.transition(a, b)
             length += move.internal_length_m + self.length_m[b]
             junctions += move.is_junction

@@ -184,7 +184,7 @@ def _layouts() -> dict[str, Callable[[], NetworkSource]]:
     limited_t = [Leg(0.0, MAJOR_1), Leg(90.0, MINOR_1, visibility_m=SIGHT_M), Leg(180.0, MAJOR_1)]
     limited_rbl = [Leg(a, MINOR_1, visibility_m=SIGHT_M) for a in (0.0, 90.0, 180.0, 270.0)]
 
-    specs: list[tuple[str, str, Callable[[], NetworkSource]]] = [
+    specs: list[tuple[str, str, Callable[[str, str], NetworkSource]]] = [
         # Fixed-time signals.
         (
             "x4_signal_fixed_1x1",

@@ -1,0 +1,17 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<connections>
+    <connection from="west_end_taper_e" to="taper_e_diverge_e" fromLane="0" toLane="1"/>
+    <connection from="west_end_taper_e" to="taper_e_diverge_e" fromLane="1" toLane="2"/>
+    <connection from="west_end_taper_e" to="taper_e_diverge_e" fromLane="2" toLane="3"/>
+    <connection from="taper_e_diverge_e" to="diverge_e_local_s" fromLane="0" toLane="0"/>
+    <connection from="taper_e_diverge_e" to="diverge_e_east_end" fromLane="1" toLane="0"/>
+    <connection from="taper_e_diverge_e" to="diverge_e_east_end" fromLane="2" toLane="1"/>
+    <connection from="taper_e_diverge_e" to="diverge_e_east_end" fromLane="3" toLane="2"/>
+    <connection from="east_end_diverge_w" to="diverge_w_taper_w" fromLane="0" toLane="1"/>
+    <connection from="east_end_diverge_w" to="diverge_w_taper_w" fromLane="1" toLane="2"/>
+    <connection from="east_end_diverge_w" to="diverge_w_taper_w" fromLane="2" toLane="3"/>
+    <connection from="local_n_diverge_w" to="diverge_w_taper_w" fromLane="0" toLane="0"/>
+    <connection from="diverge_w_taper_w" to="taper_w_west_end" fromLane="1" toLane="0"/>
+    <connection from="diverge_w_taper_w" to="taper_w_west_end" fromLane="2" toLane="1"/>
+    <connection from="diverge_w_taper_w" to="taper_w_west_end" fromLane="3" toLane="2"/>
+</connections>

@@ -1,0 +1,54 @@
+"""The arcrl CLI as a user runs it (real subprocesses)."""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+
+from helpers import run_cli
+
+
+def test_list_json_shows_the_whole_library_valid():
+    result = run_cli("networks", "list", "--json")
+    assert result.returncode == 0, result.stderr
+    rows = json.loads(result.stdout)
+    assert Counter(r["category"] for r in rows) == {"towns": 8, "intersections": 42, "highways": 5}
+    assert [r["name"] for r in rows if not r["valid"]] == []
+    town = next(r for r in rows if r["name"] == "grid_regular")
+    assert town["lane_km"] > 100 and town["junctions"] > 100 and town["signalised_junctions"] > 0
+    assert set(town) >= {"name", "category", "path", "lane_km", "junctions", "signalised_junctions"}
+
+
+def test_list_table_ends_with_category_counts():
+    result = run_cli("networks", "list", "--no-validate")
+    assert result.returncode == 0
+    lines = result.stdout.strip().splitlines()
+    assert lines[0].split()[:3] == ["name", "category", "lane"]
+    assert lines[-1] == "8 towns, 42 intersections, 5 highways"
+
+
+def test_routes_json_is_seeded_and_in_range():
+    args = ("networks", "routes", "old_town", "--length", "1.8-7.4", "--n", "5", "--seed", "0")
+    first = run_cli(*args, "--json")
+    second = run_cli(*args, "--json")
+    assert first.returncode == 0, first.stderr
+    assert first.stdout == second.stdout
+    payload = json.loads(first.stdout)
+    assert payload["network"] == "old_town" and len(payload["routes"]) == 5
+    for route in payload["routes"]:
+        assert 1.8 <= route["length_km"] <= 7.4
+        assert 6 <= route["interactions"] <= 31
+        assert route["interactions"] == sum(route["interaction_kinds"].values())
+
+
+def test_routes_text_output_and_errors():
+    text = run_cli("networks", "routes", "t3_signal_fixed", "--n", "2")
+    assert text.returncode == 0 and text.stdout.startswith(
+        "t3_signal_fixed (intersections), seed 0:"
+    )
+    assert "1 signal" in text.stdout
+    unknown = run_cli("networks", "routes", "grid_reg")
+    assert unknown.returncode == 2 and "did you mean" in unknown.stderr
+    impossible = run_cli("networks", "routes", "t3_priority", "--length", "5-6")
+    assert impossible.returncode == 1 and "longest fastest route seen" in impossible.stderr
+    assert "Traceback" not in unknown.stderr + impossible.stderr
