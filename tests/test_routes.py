@@ -162,3 +162,67 @@ def test_range_parsing():
         Range.parse("abc")
     with pytest.raises(ValueError, match="invalid range"):
         Range(5, 2)
+
+
+def test_onramp_vehicles_merge_at_speed_in_sumo():
+    """Ramp traffic must really merge: at motorway-like speed, with no teleports."""
+    net = library_net("highways", "onramp_merge")
+    graph = load_graph(str(net))
+    ramp, after = next(
+        (k, move.to_index)
+        for k, moves in enumerate(graph.transitions)
+        for move in moves
+        if move.interaction == "merge" and graph.speed_mps[k] < 25.0
+    )
+    main = next(
+        k
+        for k, moves in enumerate(graph.transitions)
+        for move in moves
+        if move.to_index == after and k != ramp
+    )
+    ramp_route = graph.shortest_tree(ramp)
+    main_route = graph.shortest_tree(main)
+    end = max(
+        (k for k in range(len(graph.edge_ids)) if ramp_route.parent[k] >= 0),
+        key=lambda k: ramp_route.length_m[k],
+    )
+    ramp_edges = [graph.edge_ids[k] for k in ramp_route.path(end)]
+    main_edges = [graph.edge_ids[k] for k in main_route.path(end)]
+    assert describe(graph, tuple(ramp_edges)).interaction_kinds.get("merge", 0) >= 1
+    libsumo.start(
+        [
+            "sumo",
+            "-n",
+            str(net),
+            "--step-length",
+            "0.5",
+            "--no-step-log",
+            "true",
+            "--no-warnings",
+            "true",
+        ]
+    )
+    try:
+        libsumo.route.add("ramp", ramp_edges)
+        libsumo.route.add("main", main_edges)
+        for k in range(30):
+            libsumo.vehicle.add(
+                f"m{k}", "main", depart=str(2.0 * k), departLane="random", departSpeed="max"
+            )
+            if k % 2 == 0:
+                libsumo.vehicle.add(f"r{k}", "ramp", depart=str(2.0 * k), departSpeed="max")
+        merge_speeds, arrived = [], set()
+        for _ in range(800):
+            libsumo.simulationStep()
+            arrived |= set(libsumo.simulation.getArrivedIDList())
+            for vid in libsumo.vehicle.getIDList():
+                if vid.startswith("r") and libsumo.vehicle.getRoadID(vid) == graph.edge_ids[after]:
+                    merge_speeds.append(libsumo.vehicle.getSpeed(vid))
+            if len(arrived) == 45:
+                break
+        teleports = libsumo.simulation.getStartingTeleportNumber()
+    finally:
+        libsumo.close()
+    assert len(arrived) == 45 and teleports == 0
+    # On the acceleration lane the ramp traffic runs near motorway speed, not ~9 m/s.
+    assert sum(merge_speeds) / len(merge_speeds) > 18.0
