@@ -1,6 +1,7 @@
 """Benchmark runner behind ``make bench``: one JSON file per benchmark, then a summary.
 
-Every benchmark module ``bench_*.py`` in this folder exposes ``run() -> dict`` returning
+Every other module ``<name>.py`` in this folder is a benchmark exposing ``run() -> dict``
+returning
 ``{"name": ..., "rows": [ {...}, ... ], "notes": ...}``. Timings are reported next to a
 baseline measured in the same run (these machines are noisy), so the ratios are what to
 compare across machines.
@@ -22,7 +23,7 @@ RESULTS = HERE / "results"
 
 
 def available() -> list[str]:
-    return sorted(p.stem.removeprefix("bench_") for p in HERE.glob("bench_*.py"))
+    return sorted(p.stem for p in HERE.glob("*.py") if p.stem not in ("run", "__init__"))
 
 
 def main(argv: list[str]) -> int:
@@ -33,7 +34,7 @@ def main(argv: list[str]) -> int:
         return 2
     RESULTS.mkdir(exist_ok=True)
     for name in names:
-        module = importlib.import_module(f"benchmarks.bench_{name}")
+        module = importlib.import_module(f"benchmarks.{name}")
         started = time.time()
         result = module.run()
         result["machine"] = {"python": platform.python_version(), "platform": platform.platform()}

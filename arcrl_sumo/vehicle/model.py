@@ -1,0 +1,373 @@
+"""Single-track (bicycle) ego model, stepped at 20 Hz with fixed substeps.
+
+Combined-slip tyres, powertrain lag, steering compliance, anti-lock braking and a transport
+delay of the command.
+
+States (body frame, SI units): position x, y [m], yaw [rad], longitudinal and lateral
+velocity vx, vy [m/s], yaw rate [rad/s], road-wheel steering angle [rad], delivered drive and
+brake force [N]. Equations of motion (Rajamani 2012, Ch. 2; Pacejka 2012, Ch. 1):
+
+    m (vx' - r vy) = F_xf cos(d) - F_yf sin(d) + F_xr - F_drag - F_roll - m g sin(grade)
+    m (vy' + r vx) = F_xf sin(d) + F_yf cos(d) + F_yr
+    I_z r'         = l_f (F_xf sin(d) + F_yf cos(d)) - l_r F_yr
+
+with slip angles a_f = d_eff - atan((vy + l_f r) / vx), a_r = -atan((vy - l_r r) / vx), the
+effective wheel angle d_eff = d - k_c F_yf (steering compliance) and axle loads with
+longitudinal load transfer F_zf = m g cos(grade) l_r / L - m a_x h / L.
+
+Below a few m/s the slip angles are ill-conditioned (vx in the denominator); there the
+lateral states blend linearly into the kinematic bicycle (r = vx tan(d) / L,
+vy = r l_r), so the model has no singularity at standstill. Speed never goes negative: the
+car has no reverse, and a brake command holds it at rest.
+
+The acceleration command is a demand: the longitudinal controller feeds forward drag,
+rolling resistance and grade, so in the linear range the delivered acceleration settles at
+the command after the actuator lags. Drive force is limited by power at speed.
+
+This module knows nothing of SUMO or of a road: mu and grade are inputs of every step.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from typing import NamedTuple
+
+from arcrl_sumo.vehicle.params import AIR_DENSITY, GRAVITY, VehicleParams
+from arcrl_sumo.vehicle.tyre import axle_forces
+
+
+class VehicleAction(NamedTuple):
+    """A control command.
+
+    Attributes:
+        steer_rate_rps: Road-wheel steering rate command [rad/s].
+        accel_mps2: Longitudinal acceleration command [m/s^2] (negative brakes).
+    """
+
+    steer_rate_rps: float
+    accel_mps2: float
+
+
+@dataclass(frozen=True)
+class VehicleState:
+    """Complete state of the ego vehicle after a step (immutable).
+
+    Attributes:
+        time_s: Simulated time [s].
+        x_m: Position of the centre of gravity, east [m].
+        y_m: Position of the centre of gravity, north [m].
+        yaw_rad: Heading, counter-clockwise from east [rad].
+        vx_mps: Longitudinal velocity in the body frame [m/s] (>= 0).
+        vy_mps: Lateral velocity in the body frame [m/s].
+        yaw_rate_rps: Yaw rate [rad/s].
+        steer_rad: Road-wheel steering angle (before compliance) [rad].
+        drive_force_n: Delivered drive force [N] (>= 0).
+        brake_force_n: Delivered brake force [N] (>= 0).
+        ax_mps2: Longitudinal acceleration in the body frame [m/s^2].
+        ay_mps2: Lateral acceleration in the body frame [m/s^2].
+        front_lateral_force_n: Front axle lateral force [N] (drives compliance).
+        front_slip: Front longitudinal slip ratio [-].
+        rear_slip: Rear longitudinal slip ratio [-].
+        abs_active: ABS held a wheel's slip at the peak during the last step.
+        wheels_locked: A wheel was locked during the last step (ABS off only).
+        traction_limited: Traction control limited the drive force during the last step.
+        energy_j: Net traction energy drawn from the battery since reset [J].
+        distance_m: Distance travelled since reset [m].
+        steer_rate_cmd: Steering-rate command acting on the actuators now [rad/s].
+        accel_cmd: Acceleration command acting on the actuators now [m/s^2].
+        pending: Commands still inside the transport delay: (release time [s], steering
+            rate [rad/s], acceleration [m/s^2]), oldest first.
+    """
+
+    time_s: float = 0.0
+    x_m: float = 0.0
+    y_m: float = 0.0
+    yaw_rad: float = 0.0
+    vx_mps: float = 0.0
+    vy_mps: float = 0.0
+    yaw_rate_rps: float = 0.0
+    steer_rad: float = 0.0
+    drive_force_n: float = 0.0
+    brake_force_n: float = 0.0
+    ax_mps2: float = 0.0
+    ay_mps2: float = 0.0
+    front_lateral_force_n: float = 0.0
+    front_slip: float = 0.0
+    rear_slip: float = 0.0
+    abs_active: bool = False
+    wheels_locked: bool = False
+    traction_limited: bool = False
+    energy_j: float = 0.0
+    distance_m: float = 0.0
+    steer_rate_cmd: float = 0.0
+    accel_cmd: float = 0.0
+    pending: tuple[tuple[float, float, float], ...] = ()
+
+    @property
+    def speed_mps(self) -> float:
+        """Speed over ground [m/s]."""
+        return math.hypot(self.vx_mps, self.vy_mps)
+
+    @property
+    def energy_kwh(self) -> float:
+        """Net traction energy since reset [kWh]."""
+        return self.energy_j / 3.6e6
+
+
+def resistance_force(params: VehicleParams, vx: float, grade_rad: float) -> float:
+    """Drag + rolling resistance + grade force opposing forward motion [N]."""
+    drag = 0.5 * AIR_DENSITY * params.drag_coefficient * params.frontal_area_m2 * vx * vx
+    weight = params.mass_kg * GRAVITY
+    rolling = params.rolling_resistance * weight * math.cos(grade_rad) if vx > 0.01 else 0.0
+    return drag + rolling + weight * math.sin(grade_rad)
+
+
+def advance(
+    params: VehicleParams,
+    state: VehicleState,
+    action: VehicleAction | Sequence[float],
+    dt: float,
+    mu: float,
+    grade_rad: float = 0.0,
+) -> VehicleState:
+    """One control cycle of ``dt`` seconds from ``state`` (pure: nothing is mutated).
+
+    Args:
+        params: Vehicle parameters.
+        state: State at the start of the cycle.
+        action: (steering rate [rad/s], acceleration [m/s^2]); clipped to the limits.
+        dt: Cycle length [s] (0.05 at 20 Hz).
+        mu: Tyre-road friction coefficient [-].
+        grade_rad: Road slope along the heading [rad], positive uphill.
+
+    Returns:
+        The state at the end of the cycle.
+    """
+    if not dt > 0.0:
+        raise ValueError(f"dt must be > 0, got {dt}")
+    if not mu > 0.0:
+        raise ValueError(f"mu must be > 0, got {mu}")
+    steer_rate_in = float(action[0])
+    accel_in = float(action[1])
+    if not (math.isfinite(steer_rate_in) and math.isfinite(accel_in)):
+        raise ValueError(f"action must be finite, got {tuple(action)}")
+    p = params
+    rate_limit = p.max_steer_rate_rad_s
+    steer_rate_in = min(max(steer_rate_in, -rate_limit), rate_limit)
+    accel_in = min(max(accel_in, p.min_accel_mps2), p.max_accel_mps2)
+
+    h = dt / p.substeps
+    t = state.time_s
+    pending = [*state.pending, (t + p.actuation_delay_s, steer_rate_in, accel_in)]
+    rate_cmd, accel_cmd = state.steer_rate_cmd, state.accel_cmd
+
+    m, iz = p.mass_kg, p.yaw_inertia_kgm2
+    lf, lr = p.cg_to_front_m, p.cg_to_rear_m
+    length = lf + lr
+    hcg = p.cg_height_m
+    weight = m * GRAVITY
+    cos_g, sin_g = math.cos(grade_rad), math.sin(grade_rad)
+    drag_k = 0.5 * AIR_DENSITY * p.drag_coefficient * p.frontal_area_m2
+    roll_force = p.rolling_resistance * weight * cos_g
+    decay_drive = math.exp(-h / p.drive_time_constant_s)
+    decay_brake = math.exp(-h / p.brake_time_constant_s)
+    front_tyre, rear_tyre = p.front_tyre, p.rear_tyre
+    fz_front_static, fz_rear_static = p.static_axle_loads()
+    v_kin, v_dyn = p.kinematic_below_mps, p.dynamic_above_mps
+
+    x, y, yaw = state.x_m, state.y_m, state.yaw_rad
+    vx, vy, r = state.vx_mps, state.vy_mps, state.yaw_rate_rps
+    steer = state.steer_rad
+    f_drive, f_brake = state.drive_force_n, state.brake_force_n
+    ax, ay = state.ax_mps2, state.ay_mps2
+    fy_front = state.front_lateral_force_n
+    energy, distance = state.energy_j, state.distance_m
+    abs_active = locked = tcs = False
+    kappa_f = kappa_r = 0.0
+
+    for k in range(p.substeps):
+        now = t + k * h
+        while pending and pending[0][0] <= now + 1e-9:  # transport delay
+            _, rate_cmd, accel_cmd = pending.pop(0)
+
+        # Steering actuator: rate and angle limits.
+        steer = min(max(steer + rate_cmd * h, -p.max_steer_rad), p.max_steer_rad)
+
+        # Powertrain and brakes: feed-forward demand, split, first-order lags.
+        resist = drag_k * vx * vx + (roll_force if vx > 0.01 else 0.0) + weight * sin_g
+        demand = m * accel_cmd + resist
+        if demand >= 0.0:
+            drive_limit = min(p.max_drive_force_n, p.max_power_w / max(vx, 1.0))
+            drive_target, brake_target = min(demand, drive_limit), 0.0
+        else:
+            drive_target, brake_target = 0.0, min(-demand, p.max_brake_force_n)
+        f_drive = drive_target + (f_drive - drive_target) * decay_drive
+        f_brake = brake_target + (f_brake - brake_target) * decay_brake
+
+        # Axle loads with longitudinal load transfer (a_x from the previous substep).
+        transfer = m * ax * hcg / length
+        fz_f = max(weight * cos_g * lr / length - transfer, 0.05 * weight)
+        fz_r = max(weight * cos_g * lf / length + transfer, 0.05 * weight)
+
+        # Slip angles; the speed floor only guards the division (kinematic blend below).
+        u = vx if vx > 0.5 else 0.5
+        steer_eff = steer - p.steer_compliance_rad_per_n * fy_front
+        alpha_f = steer_eff - math.atan2(vy + lf * r, u)
+        alpha_r = -math.atan2(vy - lr * r, u)
+        share_f = p.brake_front_share
+        front = axle_forces(
+            f_drive - share_f * f_brake,
+            alpha_f,
+            fz_f,
+            mu,
+            front_tyre,
+            p.abs_enabled,
+            1.0,
+            fz_front_static,
+        )
+        rear = axle_forces(
+            -(1.0 - share_f) * f_brake,
+            alpha_r,
+            fz_r,
+            mu,
+            rear_tyre,
+            p.abs_enabled,
+            p.rear_abs_slip_fraction,
+            fz_rear_static,
+        )
+        fx_f, fy_f = front.longitudinal_n, front.lateral_n
+        fx_r, fy_r = rear.longitudinal_n, rear.lateral_n
+        fy_front = fy_f
+        kappa_f, kappa_r = front.slip_ratio, rear.slip_ratio
+        braking = f_brake > f_drive
+        abs_active |= braking and p.abs_enabled and (front.limited or rear.limited)
+        locked |= front.locked or rear.locked
+        tcs |= not braking and front.limited
+
+        cos_d, sin_d = math.cos(steer_eff), math.sin(steer_eff)
+        drag = drag_k * vx * vx
+        rolling = roll_force if vx > 0.01 else 0.0
+        force_x = fx_f * cos_d - fy_f * sin_d + fx_r - drag - rolling - weight * sin_g
+        force_y = fx_f * sin_d + fy_f * cos_d + fy_r
+        moment = lf * (fx_f * sin_d + fy_f * cos_d) - lr * fy_r
+
+        ax = force_x / m
+        ay = force_y / m
+        vx_new = vx + (ax + r * vy) * h
+        vy_dyn = vy + (ay - r * vx) * h
+        r_dyn = r + moment / iz * h
+        if vx_new <= 0.0:
+            # At rest: brakes and static friction hold the car; no rolling backwards.
+            vx_new, vy_dyn, r_dyn = 0.0, 0.0, 0.0
+            ax = -vx / h
+        # Kinematic blend at low speed (no slip-angle singularity at standstill).
+        weight_dyn = min(max((vx_new - v_kin) / (v_dyn - v_kin), 0.0), 1.0)
+        if weight_dyn < 1.0:
+            r_kin = vx_new * math.tan(steer_eff) / length
+            vy_kin = r_kin * lr
+            vy_dyn = weight_dyn * vy_dyn + (1.0 - weight_dyn) * vy_kin
+            r_dyn = weight_dyn * r_dyn + (1.0 - weight_dyn) * r_kin
+
+        # Energy: drive power over drivetrain efficiency, minus regenerated brake power.
+        drive_power = f_drive * vx
+        regen_power = min(f_brake * vx, p.max_regen_power_w) * p.regen_efficiency
+        energy += (drive_power / p.drivetrain_efficiency - regen_power) * h
+
+        # Semi-implicit update of the pose with the new velocities.
+        vx, vy, r = vx_new, vy_dyn, r_dyn
+        yaw += r * h
+        cos_y, sin_y = math.cos(yaw), math.sin(yaw)
+        x += (vx * cos_y - vy * sin_y) * h
+        y += (vx * sin_y + vy * cos_y) * h
+        distance += math.hypot(vx, vy) * h
+
+    return VehicleState(
+        time_s=t + dt,
+        x_m=x,
+        y_m=y,
+        yaw_rad=math.remainder(yaw, 2.0 * math.pi),
+        vx_mps=vx,
+        vy_mps=vy,
+        yaw_rate_rps=r,
+        steer_rad=steer,
+        drive_force_n=f_drive,
+        brake_force_n=f_brake,
+        ax_mps2=ax,
+        ay_mps2=ay,
+        front_lateral_force_n=fy_front,
+        front_slip=kappa_f,
+        rear_slip=kappa_r,
+        abs_active=abs_active,
+        wheels_locked=locked,
+        traction_limited=tcs,
+        energy_j=energy,
+        distance_m=distance,
+        steer_rate_cmd=rate_cmd,
+        accel_cmd=accel_cmd,
+        pending=tuple(pending),
+    )
+
+
+class VehicleModel:
+    """The ego vehicle: holds a :class:`VehicleState` and steps it.
+
+    Example:
+        >>> model = VehicleModel(VehicleParams())
+        >>> state = model.reset(VehicleState(vx_mps=10.0))
+        >>> state = model.step(VehicleAction(0.0, 1.0), dt=0.05, mu=1.0, grade=0.0)
+    """
+
+    def __init__(self, params: VehicleParams | None = None) -> None:
+        """Create a model (default: the documented mid-size car)."""
+        self.params = params or VehicleParams()
+        self.state = VehicleState()
+
+    def reset(self, state: VehicleState | None = None, **overrides: float) -> VehicleState:
+        """Start from ``state`` (default: at rest at the origin) with field overrides.
+
+        The actuators start consistent with the given speed: steady driving needs no lag.
+        """
+        base = state or VehicleState()
+        base = replace(base, **overrides) if overrides else base
+        if base.vx_mps < 0.0:
+            raise ValueError(f"vx_mps must be >= 0, got {base.vx_mps}")
+        if abs(base.steer_rad) > self.params.max_steer_rad:
+            raise ValueError(f"|steer_rad| exceeds max_steer_rad {self.params.max_steer_rad}")
+        if base.drive_force_n == 0.0 and base.brake_force_n == 0.0 and base.vx_mps > 0.0:
+            hold = resistance_force(self.params, base.vx_mps, 0.0)
+            base = replace(base, drive_force_n=hold)
+        self.state = base
+        return base
+
+    def step(
+        self,
+        action: VehicleAction | Sequence[float],
+        dt: float = 0.05,
+        mu: float = 1.0,
+        grade: float = 0.0,
+    ) -> VehicleState:
+        """Advance one control cycle and keep the new state (see :func:`advance`)."""
+        self.state = advance(self.params, self.state, action, dt, mu, grade)
+        return self.state
+
+    def predict(
+        self,
+        actions: Sequence[VehicleAction | Sequence[float]],
+        dt: float = 0.05,
+        mu: float = 1.0,
+        grade: float = 0.0,
+        state: VehicleState | None = None,
+    ) -> list[VehicleState]:
+        """States after each of ``actions``, without changing the model.
+
+        Starts from ``state`` (default: the current state); the safety shield uses this to
+        look ahead.
+        """
+        current = self.state if state is None else state
+        out = []
+        for action in actions:
+            current = advance(self.params, current, action, dt, mu, grade)
+            out.append(current)
+        return out
