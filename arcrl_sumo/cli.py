@@ -69,6 +69,16 @@ def build_parser() -> argparse.ArgumentParser:
     routes.add_argument("--seed", type=int, default=0, help="sampling seed")
     routes.add_argument("--json", action="store_true", help="print JSON")
 
+    simulate = top.add_parser("simulate", parents=[dirs], help="run episodes with a controller")
+    simulate.add_argument("--controller", default="expert", help="controller name (see --list)")
+    simulate.add_argument("--family", default="nominal-urban", help="scenario family")
+    simulate.add_argument("--network", help="network name (default: sampled from the family)")
+    simulate.add_argument("--episodes", type=_positive_int, default=5, help="episodes to run")
+    simulate.add_argument("--seed", type=int, default=0, help="first episode index")
+    simulate.add_argument("--split", choices=("train", "eval"), default="eval")
+    simulate.add_argument("--json", action="store_true", help="one JSON row per episode")
+    simulate.add_argument("--gui", action="store_true", help="sumo-gui through traci")
+
     build = sub.add_parser("build", help="rebuild library networks from their recipes")
     build.add_argument("names", nargs="*", help="networks to build (default: all)")
     build.add_argument("--root", type=Path, help="library root to write (default: networks/)")
@@ -81,6 +91,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "networks":
             return _networks(args)
+        if args.command == "simulate":
+            return _simulate(args)
     except (KeyError, ValueError) as error:
         message = error.args[0] if isinstance(error, KeyError) and error.args else error
         print(f"arcrl: error: {message}", file=sys.stderr)
@@ -180,6 +192,54 @@ def _networks(args: argparse.Namespace) -> int:
         print(f"built {len(built)} networks under {root}")
         return 0
     raise AssertionError(args.action)
+
+
+def _simulate(args: argparse.Namespace) -> int:
+    import os
+
+    from arcrl_sumo.control.base import make
+    from arcrl_sumo.env import DriveEnv
+
+    if args.networks_dir:
+        os.environ["ARCRL_NETWORKS_DIR"] = os.pathsep.join(map(str, args.networks_dir))
+    controller = make(args.controller)
+    env = DriveEnv(family=args.family, network=args.network, split=args.split, gui=args.gui)
+    columns = (
+        "completed",
+        "collisions",
+        "road_departures",
+        "signal_violations",
+        "distance_km",
+        "travel_time_s",
+    )
+    try:
+        for index in range(args.seed, args.seed + args.episodes):
+            observation, info = env.reset(seed=index)
+            controller.reset(info["episode"])
+            steps = 0
+            while True:
+                action = controller.act(observation, info)
+                observation, _, terminated, truncated, info = env.step(action)
+                steps += 1
+                if terminated or truncated:
+                    break
+            row = {
+                "episode": index,
+                "controller": args.controller,
+                "steps": steps,
+                **info["metrics"].as_dict(),
+            }
+            if args.json:
+                print(json.dumps(row), flush=True)
+            else:
+                cells = ", ".join(
+                    f"{c} {row[c]:.2f}" if isinstance(row[c], float) else f"{c} {row[c]}"
+                    for c in columns
+                )
+                print(f"episode {index} {row['network']}: {row['outcome']}; {cells}", flush=True)
+    finally:
+        env.close()
+    return 0
 
 
 def _print_table(rows: list[dict[str, object]]) -> None:

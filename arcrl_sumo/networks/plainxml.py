@@ -35,10 +35,14 @@ TLS_TYPES = ("static", "actuated")
 
 # netconvert options every library network is built with. U-turns only at dead ends:
 # a mid-block U-turn is not a manoeuvre the scenarios want, and dead-end turnarounds keep
-# approach-cross-exit networks strongly connected.
+# approach-cross-exit networks strongly connected. Corner radius 8 m (netconvert's default
+# is 4 m): junction-internal lanes must be drivable by a passenger car, whose smallest
+# turning radius is about 5.5 m; urban kerb radii are 6 to 10 m.
 BASE_NETCONVERT_OPTIONS: tuple[str, ...] = (
     "--no-turnarounds.except-deadend",
     "true",
+    "--default.junctions.radius",
+    "8",
     "--junctions.corner-detail",
     "5",
     "--tls.default-type",

@@ -18,6 +18,7 @@
 
     <building_defaults>
         <default.lanewidth value="3.5"/>
+        <default.junctions.radius value="8"/>
     </building_defaults>
 
     <tls_building>
@@ -107,27 +108,27 @@
     <junction id="east_end" type="priority" x="3097.90" y="493.53" z="5.85" incLanes="tangent3_e_east_end_0 tangent3_e_east_end_1" intLanes=":east_end_0_0" shape="3097.90,493.53,5.85 3097.75,500.53,5.85 3098.33,486.54,5.85">
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
-    <junction id="tangent1_e" type="priority" x="931.92" y="135.71" z="6.16" incLanes="west_end_tangent1_e_0 west_end_tangent1_e_1" intLanes=":tangent1_e_0_0 :tangent1_e_0_1" shape="931.92,135.71,6.16 934.43,129.18,6.16 931.92,135.71,6.16">
+    <junction id="tangent1_e" type="priority" x="931.92" y="135.71" z="6.16" incLanes="west_end_tangent1_e_0 west_end_tangent1_e_1" intLanes=":tangent1_e_0_0 :tangent1_e_0_1" shape="931.92,135.71,6.16 934.43,129.18,6.16 931.92,135.71,6.16" radius="1.50">
         <request index="0" response="00" foes="00" cont="0"/>
         <request index="1" response="00" foes="00" cont="0"/>
     </junction>
-    <junction id="tangent1_w" type="priority" x="930.49" y="139.44" z="6.16" incLanes="tangent2_w_tangent1_w_0 tangent2_w_tangent1_w_1" intLanes=":tangent1_w_0_0 :tangent1_w_0_1" shape="928.12,146.03,6.16 930.63,139.49,6.16 930.35,139.39,6.16 927.84,145.92,6.16">
+    <junction id="tangent1_w" type="priority" x="930.49" y="139.44" z="6.16" incLanes="tangent2_w_tangent1_w_0 tangent2_w_tangent1_w_1" intLanes=":tangent1_w_0_0 :tangent1_w_0_1" shape="928.12,146.03,6.16 930.63,139.49,6.16 930.35,139.39,6.16 927.84,145.92,6.16" radius="1.50">
         <request index="0" response="00" foes="00" cont="0"/>
         <request index="1" response="00" foes="00" cont="0"/>
     </junction>
-    <junction id="tangent2_e" type="priority" x="1607.71" y="142.15" z="-10.05" incLanes="tangent1_e_tangent2_e_0 tangent1_e_tangent2_e_1" intLanes=":tangent2_e_0_0 :tangent2_e_0_1" shape="1607.71,142.15,-10.05 1605.33,135.57,-10.05 1607.71,142.15,-10.05">
+    <junction id="tangent2_e" type="priority" x="1607.71" y="142.15" z="-10.05" incLanes="tangent1_e_tangent2_e_0 tangent1_e_tangent2_e_1" intLanes=":tangent2_e_0_0 :tangent2_e_0_1" shape="1607.71,142.15,-10.05 1605.33,135.57,-10.05 1607.71,142.15,-10.05" radius="1.50">
         <request index="0" response="00" foes="00" cont="0"/>
         <request index="1" response="00" foes="00" cont="0"/>
     </junction>
-    <junction id="tangent2_w" type="priority" x="1609.08" y="145.91" z="-10.05" incLanes="tangent3_w_tangent2_w_0 tangent3_w_tangent2_w_1" intLanes=":tangent2_w_0_0 :tangent2_w_0_1" shape="1611.61,152.44,-10.05 1609.22,145.86,-10.05 1608.94,145.96,-10.05 1611.32,152.54,-10.05">
+    <junction id="tangent2_w" type="priority" x="1609.08" y="145.91" z="-10.05" incLanes="tangent3_w_tangent2_w_0 tangent3_w_tangent2_w_1" intLanes=":tangent2_w_0_0 :tangent2_w_0_1" shape="1611.61,152.44,-10.05 1609.22,145.86,-10.05 1608.94,145.96,-10.05 1611.32,152.54,-10.05" radius="1.50">
         <request index="0" response="00" foes="00" cont="0"/>
         <request index="1" response="00" foes="00" cont="0"/>
     </junction>
-    <junction id="tangent3_e" type="priority" x="2210.42" y="234.70" z="-3.01" incLanes="tangent2_e_tangent3_e_0 tangent2_e_tangent3_e_1" intLanes=":tangent3_e_0_0 :tangent3_e_0_1" shape="2210.54,234.79,-3.01 2214.79,229.23,-3.01 2214.55,229.05,-3.01 2210.30,234.61,-3.01">
+    <junction id="tangent3_e" type="priority" x="2210.42" y="234.70" z="-3.01" incLanes="tangent2_e_tangent3_e_0 tangent2_e_tangent3_e_1" intLanes=":tangent3_e_0_0 :tangent3_e_0_1" shape="2210.54,234.79,-3.01 2214.79,229.23,-3.01 2214.55,229.05,-3.01 2210.30,234.61,-3.01" radius="1.50">
         <request index="0" response="00" foes="00" cont="0"/>
         <request index="1" response="00" foes="00" cont="0"/>
     </junction>
-    <junction id="tangent3_w" type="priority" x="2207.99" y="237.88" z="-3.01" incLanes="east_end_tangent3_w_0 east_end_tangent3_w_1" intLanes=":tangent3_w_0_0 :tangent3_w_0_1" shape="2203.86,243.53,-3.01 2208.11,237.97,-3.01 2207.87,237.79,-3.01 2203.62,243.35,-3.01">
+    <junction id="tangent3_w" type="priority" x="2207.99" y="237.88" z="-3.01" incLanes="east_end_tangent3_w_0 east_end_tangent3_w_1" intLanes=":tangent3_w_0_0 :tangent3_w_0_1" shape="2203.86,243.53,-3.01 2208.11,237.97,-3.01 2207.87,237.79,-3.01 2203.62,243.35,-3.01" radius="1.50">
         <request index="0" response="00" foes="00" cont="0"/>
         <request index="1" response="00" foes="00" cont="0"/>
     </junction>

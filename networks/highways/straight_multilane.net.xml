@@ -18,6 +18,7 @@
 
     <building_defaults>
         <default.lanewidth value="3.5"/>
+        <default.junctions.radius value="8"/>
     </building_defaults>
 
     <tls_building>
@@ -101,22 +102,22 @@
     <junction id="east_end" type="priority" x="3600.00" y="2.00" incLanes="km2_4_e_east_end_0 km2_4_e_east_end_1 km2_4_e_east_end_2" intLanes=":east_end_0_0" shape="3600.00,2.00 3600.21,12.50 3600.21,-8.50">
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
-    <junction id="km1_2_e" type="priority" x="1200.00" y="0.00" z="12.99" incLanes="west_end_km1_2_e_0 west_end_km1_2_e_1 west_end_km1_2_e_2" intLanes=":km1_2_e_0_0 :km1_2_e_0_1 :km1_2_e_0_2" shape="1200.00,0.00,12.99 1200.00,-10.50,12.99 1200.00,0.00,12.99">
+    <junction id="km1_2_e" type="priority" x="1200.00" y="0.00" z="12.99" incLanes="west_end_km1_2_e_0 west_end_km1_2_e_1 west_end_km1_2_e_2" intLanes=":km1_2_e_0_0 :km1_2_e_0_1 :km1_2_e_0_2" shape="1200.00,0.00,12.99 1200.00,-10.50,12.99 1200.00,0.00,12.99" radius="1.50">
         <request index="0" response="000" foes="000" cont="0"/>
         <request index="1" response="000" foes="000" cont="0"/>
         <request index="2" response="000" foes="000" cont="0"/>
     </junction>
-    <junction id="km1_2_w" type="priority" x="1200.00" y="4.00" z="12.99" incLanes="km2_4_w_km1_2_w_0 km2_4_w_km1_2_w_1 km2_4_w_km1_2_w_2" intLanes=":km1_2_w_0_0 :km1_2_w_0_1 :km1_2_w_0_2" shape="1200.00,14.50,12.99 1200.00,4.00,12.99 1200.00,14.50,12.99">
+    <junction id="km1_2_w" type="priority" x="1200.00" y="4.00" z="12.99" incLanes="km2_4_w_km1_2_w_0 km2_4_w_km1_2_w_1 km2_4_w_km1_2_w_2" intLanes=":km1_2_w_0_0 :km1_2_w_0_1 :km1_2_w_0_2" shape="1200.00,14.50,12.99 1200.00,4.00,12.99 1200.00,14.50,12.99" radius="1.50">
         <request index="0" response="000" foes="000" cont="0"/>
         <request index="1" response="000" foes="000" cont="0"/>
         <request index="2" response="000" foes="000" cont="0"/>
     </junction>
-    <junction id="km2_4_e" type="priority" x="2400.00" y="0.00" z="-12.99" incLanes="km1_2_e_km2_4_e_0 km1_2_e_km2_4_e_1 km1_2_e_km2_4_e_2" intLanes=":km2_4_e_0_0 :km2_4_e_0_1 :km2_4_e_0_2" shape="2400.00,0.00,-12.99 2400.00,-10.50,-12.99 2400.00,0.00,-12.99">
+    <junction id="km2_4_e" type="priority" x="2400.00" y="0.00" z="-12.99" incLanes="km1_2_e_km2_4_e_0 km1_2_e_km2_4_e_1 km1_2_e_km2_4_e_2" intLanes=":km2_4_e_0_0 :km2_4_e_0_1 :km2_4_e_0_2" shape="2400.00,0.00,-12.99 2400.00,-10.50,-12.99 2400.00,0.00,-12.99" radius="1.50">
         <request index="0" response="000" foes="000" cont="0"/>
         <request index="1" response="000" foes="000" cont="0"/>
         <request index="2" response="000" foes="000" cont="0"/>
     </junction>
-    <junction id="km2_4_w" type="priority" x="2400.00" y="4.00" z="-12.99" incLanes="east_end_km2_4_w_0 east_end_km2_4_w_1 east_end_km2_4_w_2" intLanes=":km2_4_w_0_0 :km2_4_w_0_1 :km2_4_w_0_2" shape="2400.00,14.50,-12.99 2400.00,4.00,-12.99 2400.00,14.50,-12.99">
+    <junction id="km2_4_w" type="priority" x="2400.00" y="4.00" z="-12.99" incLanes="east_end_km2_4_w_0 east_end_km2_4_w_1 east_end_km2_4_w_2" intLanes=":km2_4_w_0_0 :km2_4_w_0_1 :km2_4_w_0_2" shape="2400.00,14.50,-12.99 2400.00,4.00,-12.99 2400.00,14.50,-12.99" radius="1.50">
         <request index="0" response="000" foes="000" cont="0"/>
         <request index="1" response="000" foes="000" cont="0"/>
         <request index="2" response="000" foes="000" cont="0"/>

@@ -12,6 +12,10 @@
         <output-file value="intersections/t3_offset_signal_fixed.net.xml"/>
     </output>
 
+    <building_defaults>
+        <default.junctions.radius value="8"/>
+    </building_defaults>
+
     <tls_building>
         <tls.default-type value="static"/>
     </tls_building>
@@ -33,27 +37,27 @@
     <location netOffset="250.00,220.00" convBoundary="0.00,0.00,500.00,440.00" origBoundary="-250.00,-220.00,250.00,220.00" projParameter="!"/>
 
     <edge id=":E_0" function="internal">
-        <lane id=":E_0_0" index="0" speed="13.89" length="14.40" shape="287.20,224.80 272.80,224.80"/>
-        <lane id=":E_0_1" index="1" speed="13.89" length="14.40" shape="287.20,221.60 272.80,221.60"/>
+        <lane id=":E_0_0" index="0" speed="13.89" length="22.40" shape="291.20,224.80 268.80,224.80"/>
+        <lane id=":E_0_1" index="1" speed="13.89" length="22.40" shape="291.20,221.60 268.80,221.60"/>
     </edge>
     <edge id=":E_2" function="internal">
-        <lane id=":E_2_0" index="0" speed="8.67" length="3.71" shape="287.20,221.60 283.56,220.89"/>
+        <lane id=":E_2_0" index="0" speed="10.11" length="4.06" shape="291.20,221.60 287.20,220.89"/>
     </edge>
     <edge id=":E_8" function="internal">
-        <lane id=":E_8_0" index="0" speed="8.67" length="13.14" shape="283.56,220.89 283.35,220.85 280.60,218.60 278.95,214.85 278.40,209.60"/>
+        <lane id=":E_8_0" index="0" speed="10.11" length="19.22" shape="287.20,220.89 285.60,220.60 281.60,217.60 279.20,212.60 278.40,205.60"/>
     </edge>
     <edge id=":E_3" function="internal">
-        <lane id=":E_3_0" index="0" speed="6.51" length="9.03" shape="281.60,209.60 281.95,212.05 283.00,213.80 284.75,214.85 287.20,215.20"/>
+        <lane id=":E_3_0" index="0" speed="8.33" length="15.48" shape="281.60,205.60 282.20,209.80 284.00,212.80 287.00,214.60 291.20,215.20"/>
     </edge>
     <edge id=":E_4" function="internal">
-        <lane id=":E_4_0" index="0" speed="8.67" length="16.85" shape="281.60,209.60 281.05,214.85 279.40,218.60 276.65,220.85 272.80,221.60"/>
+        <lane id=":E_4_0" index="0" speed="10.11" length="23.28" shape="281.60,205.60 280.80,212.60 278.40,217.60 274.40,220.60 268.80,221.60"/>
     </edge>
     <edge id=":E_5" function="internal">
-        <lane id=":E_5_0" index="0" speed="6.51" length="9.03" shape="272.80,215.20 275.25,214.85 277.00,213.80 278.05,212.05 278.40,209.60"/>
+        <lane id=":E_5_0" index="0" speed="8.33" length="15.48" shape="268.80,215.20 273.00,214.60 276.00,212.80 277.80,209.80 278.40,205.60"/>
     </edge>
     <edge id=":E_6" function="internal">
-        <lane id=":E_6_0" index="0" speed="13.89" length="14.40" shape="272.80,215.20 287.20,215.20"/>
-        <lane id=":E_6_1" index="1" speed="13.89" length="14.40" shape="272.80,218.40 287.20,218.40"/>
+        <lane id=":E_6_0" index="0" speed="13.89" length="22.40" shape="268.80,215.20 291.20,215.20"/>
+        <lane id=":E_6_1" index="1" speed="13.89" length="22.40" shape="268.80,218.40 291.20,218.40"/>
     </edge>
     <edge id=":E_L0_0" function="internal">
         <lane id=":E_L0_0_0" index="0" speed="3.65" length="4.67" shape="500.00,218.40 501.20,219.20 501.60,220.00 501.20,220.80 500.00,221.60"/>
@@ -62,27 +66,27 @@
         <lane id=":E_L1_0_0" index="0" speed="3.65" length="4.67" shape="278.40,0.00 279.20,-1.20 280.00,-1.60 280.80,-1.20 281.60,0.00"/>
     </edge>
     <edge id=":W_0" function="internal">
-        <lane id=":W_0_0" index="0" speed="6.51" length="9.03" shape="218.40,230.40 218.05,227.95 217.00,226.20 215.25,225.15 212.80,224.80"/>
+        <lane id=":W_0_0" index="0" speed="8.33" length="15.48" shape="218.40,234.40 217.80,230.20 216.00,227.20 213.00,225.40 208.80,224.80"/>
     </edge>
     <edge id=":W_1" function="internal">
-        <lane id=":W_1_0" index="0" speed="8.67" length="16.85" shape="218.40,230.40 218.95,225.15 220.60,221.40 223.35,219.15 227.20,218.40"/>
+        <lane id=":W_1_0" index="0" speed="10.11" length="23.28" shape="218.40,234.40 219.20,227.40 221.60,222.40 225.60,219.40 231.20,218.40"/>
     </edge>
     <edge id=":W_2" function="internal">
-        <lane id=":W_2_0" index="0" speed="6.51" length="9.03" shape="227.20,224.80 224.75,225.15 223.00,226.20 221.95,227.95 221.60,230.40"/>
+        <lane id=":W_2_0" index="0" speed="8.33" length="15.48" shape="231.20,224.80 227.00,225.40 224.00,227.20 222.20,230.20 221.60,234.40"/>
     </edge>
     <edge id=":W_3" function="internal">
-        <lane id=":W_3_0" index="0" speed="13.89" length="14.40" shape="227.20,224.80 212.80,224.80"/>
-        <lane id=":W_3_1" index="1" speed="13.89" length="14.40" shape="227.20,221.60 212.80,221.60"/>
+        <lane id=":W_3_0" index="0" speed="13.89" length="22.40" shape="231.20,224.80 208.80,224.80"/>
+        <lane id=":W_3_1" index="1" speed="13.89" length="22.40" shape="231.20,221.60 208.80,221.60"/>
     </edge>
     <edge id=":W_5" function="internal">
-        <lane id=":W_5_0" index="0" speed="13.89" length="14.40" shape="212.80,215.20 227.20,215.20"/>
-        <lane id=":W_5_1" index="1" speed="13.89" length="14.40" shape="212.80,218.40 227.20,218.40"/>
+        <lane id=":W_5_0" index="0" speed="13.89" length="22.40" shape="208.80,215.20 231.20,215.20"/>
+        <lane id=":W_5_1" index="1" speed="13.89" length="22.40" shape="208.80,218.40 231.20,218.40"/>
     </edge>
     <edge id=":W_7" function="internal">
-        <lane id=":W_7_0" index="0" speed="8.67" length="3.71" shape="212.80,218.40 216.44,219.11"/>
+        <lane id=":W_7_0" index="0" speed="10.11" length="4.06" shape="208.80,218.40 212.80,219.11"/>
     </edge>
     <edge id=":W_8" function="internal">
-        <lane id=":W_8_0" index="0" speed="8.67" length="13.14" shape="216.44,219.11 216.65,219.15 219.40,221.40 221.05,225.15 221.60,230.40"/>
+        <lane id=":W_8_0" index="0" speed="10.11" length="19.22" shape="212.80,219.11 214.40,219.40 218.40,222.40 220.80,227.40 221.60,234.40"/>
     </edge>
     <edge id=":W_L0_0" function="internal">
         <lane id=":W_L0_0_0" index="0" speed="3.65" length="4.67" shape="0.00,221.60 -1.20,220.80 -1.60,220.00 -1.20,219.20 0.00,218.40"/>
@@ -92,40 +96,40 @@
     </edge>
 
     <edge id="E_E_L0" from="E" to="E_L0" priority="3">
-        <lane id="E_E_L0_0" index="0" speed="13.89" length="212.80" shape="287.20,215.20 500.00,215.20"/>
-        <lane id="E_E_L0_1" index="1" speed="13.89" length="212.80" shape="287.20,218.40 500.00,218.40"/>
+        <lane id="E_E_L0_0" index="0" speed="13.89" length="208.80" shape="291.20,215.20 500.00,215.20"/>
+        <lane id="E_E_L0_1" index="1" speed="13.89" length="208.80" shape="291.20,218.40 500.00,218.40"/>
     </edge>
     <edge id="E_E_L1" from="E" to="E_L1" priority="1">
-        <lane id="E_E_L1_0" index="0" speed="13.89" length="209.60" shape="278.40,209.60 278.40,0.00"/>
+        <lane id="E_E_L1_0" index="0" speed="13.89" length="205.60" shape="278.40,205.60 278.40,0.00"/>
     </edge>
     <edge id="E_L0_E" from="E_L0" to="E" priority="3">
-        <lane id="E_L0_E_0" index="0" speed="13.89" length="212.80" shape="500.00,224.80 287.20,224.80"/>
-        <lane id="E_L0_E_1" index="1" speed="13.89" length="212.80" shape="500.00,221.60 287.20,221.60"/>
+        <lane id="E_L0_E_0" index="0" speed="13.89" length="208.80" shape="500.00,224.80 291.20,224.80"/>
+        <lane id="E_L0_E_1" index="1" speed="13.89" length="208.80" shape="500.00,221.60 291.20,221.60"/>
     </edge>
     <edge id="E_L1_E" from="E_L1" to="E" priority="1">
-        <lane id="E_L1_E_0" index="0" speed="13.89" length="209.60" shape="281.60,0.00 281.60,209.60"/>
+        <lane id="E_L1_E_0" index="0" speed="13.89" length="205.60" shape="281.60,0.00 281.60,205.60"/>
     </edge>
     <edge id="E_W" from="E" to="W" priority="3">
-        <lane id="E_W_0" index="0" speed="13.89" length="45.60" shape="272.80,224.80 227.20,224.80"/>
-        <lane id="E_W_1" index="1" speed="13.89" length="45.60" shape="272.80,221.60 227.20,221.60"/>
+        <lane id="E_W_0" index="0" speed="13.89" length="37.60" shape="268.80,224.80 231.20,224.80"/>
+        <lane id="E_W_1" index="1" speed="13.89" length="37.60" shape="268.80,221.60 231.20,221.60"/>
     </edge>
     <edge id="W_E" from="W" to="E" priority="3">
-        <lane id="W_E_0" index="0" speed="13.89" length="45.60" shape="227.20,215.20 272.80,215.20"/>
-        <lane id="W_E_1" index="1" speed="13.89" length="45.60" shape="227.20,218.40 272.80,218.40"/>
+        <lane id="W_E_0" index="0" speed="13.89" length="37.60" shape="231.20,215.20 268.80,215.20"/>
+        <lane id="W_E_1" index="1" speed="13.89" length="37.60" shape="231.20,218.40 268.80,218.40"/>
     </edge>
     <edge id="W_L0_W" from="W_L0" to="W" priority="3">
-        <lane id="W_L0_W_0" index="0" speed="13.89" length="212.80" shape="0.00,215.20 212.80,215.20"/>
-        <lane id="W_L0_W_1" index="1" speed="13.89" length="212.80" shape="0.00,218.40 212.80,218.40"/>
+        <lane id="W_L0_W_0" index="0" speed="13.89" length="208.80" shape="0.00,215.20 208.80,215.20"/>
+        <lane id="W_L0_W_1" index="1" speed="13.89" length="208.80" shape="0.00,218.40 208.80,218.40"/>
     </edge>
     <edge id="W_L1_W" from="W_L1" to="W" priority="1">
-        <lane id="W_L1_W_0" index="0" speed="13.89" length="209.60" shape="218.40,440.00 218.40,230.40"/>
+        <lane id="W_L1_W_0" index="0" speed="13.89" length="205.60" shape="218.40,440.00 218.40,234.40"/>
     </edge>
     <edge id="W_W_L0" from="W" to="W_L0" priority="3">
-        <lane id="W_W_L0_0" index="0" speed="13.89" length="212.80" shape="212.80,224.80 0.00,224.80"/>
-        <lane id="W_W_L0_1" index="1" speed="13.89" length="212.80" shape="212.80,221.60 0.00,221.60"/>
+        <lane id="W_W_L0_0" index="0" speed="13.89" length="208.80" shape="208.80,224.80 0.00,224.80"/>
+        <lane id="W_W_L0_1" index="1" speed="13.89" length="208.80" shape="208.80,221.60 0.00,221.60"/>
     </edge>
     <edge id="W_W_L1" from="W" to="W_L1" priority="1">
-        <lane id="W_W_L1_0" index="0" speed="13.89" length="209.60" shape="221.60,230.40 221.60,440.00"/>
+        <lane id="W_W_L1_0" index="0" speed="13.89" length="205.60" shape="221.60,234.40 221.60,440.00"/>
     </edge>
 
     <tlLogic id="E" type="static" programID="0" offset="0">
@@ -141,7 +145,7 @@
         <phase duration="3"  state="yyGrrrrr"/>
     </tlLogic>
 
-    <junction id="E" type="traffic_light" x="280.00" y="220.00" incLanes="E_L0_E_0 E_L0_E_1 E_L1_E_0 W_E_0 W_E_1" intLanes=":E_0_0 :E_0_1 :E_8_0 :E_3_0 :E_4_0 :E_5_0 :E_6_0 :E_6_1" shape="287.20,226.40 287.20,213.60 284.98,213.16 284.20,212.60 283.64,211.82 283.31,210.82 283.20,209.60 276.80,209.60 276.36,211.82 275.80,212.60 275.02,213.16 274.02,213.49 272.80,213.60 272.80,226.40">
+    <junction id="E" type="traffic_light" x="280.00" y="220.00" incLanes="E_L0_E_0 E_L0_E_1 E_L1_E_0 W_E_0 W_E_1" intLanes=":E_0_0 :E_0_1 :E_8_0 :E_3_0 :E_4_0 :E_5_0 :E_6_0 :E_6_1" shape="291.20,226.40 291.20,213.60 288.76,213.38 286.76,212.71 285.20,211.60 284.09,210.04 283.42,208.04 283.20,205.60 276.80,205.60 276.58,208.04 275.91,210.04 274.80,211.60 273.24,212.71 271.24,213.38 268.80,213.60 268.80,226.40" radius="8.00">
         <request index="0" response="00000000" foes="00010000" cont="0"/>
         <request index="1" response="00000000" foes="00010000" cont="0"/>
         <request index="2" response="11100000" foes="11110000" cont="1"/>
@@ -157,7 +161,7 @@
     <junction id="E_L1" type="priority" x="280.00" y="0.00" incLanes="E_E_L1_0" intLanes=":E_L1_0_0" shape="280.00,0.00 276.80,0.00 280.00,0.00">
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
-    <junction id="W" type="traffic_light" x="220.00" y="220.00" incLanes="W_L1_W_0 E_W_0 E_W_1 W_L0_W_0 W_L0_W_1" intLanes=":W_0_0 :W_1_0 :W_2_0 :W_3_0 :W_3_1 :W_5_0 :W_5_1 :W_8_0" shape="216.80,230.40 223.20,230.40 223.64,228.18 224.20,227.40 224.98,226.84 225.98,226.51 227.20,226.40 227.20,213.60 212.80,213.60 212.80,226.40 215.02,226.84 215.80,227.40 216.36,228.18 216.69,229.18">
+    <junction id="W" type="traffic_light" x="220.00" y="220.00" incLanes="W_L1_W_0 E_W_0 E_W_1 W_L0_W_0 W_L0_W_1" intLanes=":W_0_0 :W_1_0 :W_2_0 :W_3_0 :W_3_1 :W_5_0 :W_5_1 :W_8_0" shape="216.80,234.40 223.20,234.40 223.42,231.96 224.09,229.96 225.20,228.40 226.76,227.29 228.76,226.62 231.20,226.40 231.20,213.60 208.80,213.60 208.80,226.40 211.24,226.62 213.24,227.29 214.80,228.40 215.91,229.96 216.58,231.96" radius="8.00">
         <request index="0" response="00011000" foes="00011000" cont="0"/>
         <request index="1" response="11111000" foes="11111000" cont="0"/>
         <request index="2" response="00000000" foes="10000000" cont="0"/>
@@ -174,8 +178,8 @@
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
 
-    <junction id=":E_8_0" type="internal" x="283.56" y="220.89" incLanes=":E_2_0 W_E_0 W_E_1" intLanes=":E_4_0 :E_5_0 :E_6_0 :E_6_1"/>
-    <junction id=":W_8_0" type="internal" x="216.44" y="219.11" incLanes=":W_7_0 E_W_0 E_W_1" intLanes=":W_1_0 :W_2_0 :W_3_0 :W_3_1"/>
+    <junction id=":E_8_0" type="internal" x="287.20" y="220.89" incLanes=":E_2_0 W_E_0 W_E_1" intLanes=":E_4_0 :E_5_0 :E_6_0 :E_6_1"/>
+    <junction id=":W_8_0" type="internal" x="212.80" y="219.11" incLanes=":W_7_0 E_W_0 E_W_1" intLanes=":W_1_0 :W_2_0 :W_3_0 :W_3_1"/>
 
     <connection from="E_E_L0" to="E_L0_E" fromLane="1" toLane="1" via=":E_L0_0_0" dir="t" state="M"/>
     <connection from="E_E_L1" to="E_L1_E" fromLane="0" toLane="0" via=":E_L1_0_0" dir="t" state="M"/>

@@ -12,6 +12,10 @@
         <output-file value="intersections/t3_right_before_left.net.xml"/>
     </output>
 
+    <building_defaults>
+        <default.junctions.radius value="8"/>
+    </building_defaults>
+
     <tls_building>
         <tls.default-type value="static"/>
     </tls_building>
@@ -33,22 +37,22 @@
     <location netOffset="220.00,0.00" convBoundary="0.00,0.00,440.00,220.00" origBoundary="-220.00,0.00,220.00,220.00" projParameter="!"/>
 
     <edge id=":C_0" function="internal">
-        <lane id=":C_0_0" index="0" speed="6.51" length="9.03" shape="218.40,7.20 218.05,4.75 217.00,3.00 215.25,1.95 212.80,1.60"/>
+        <lane id=":C_0_0" index="0" speed="8.33" length="15.48" shape="218.40,11.20 217.80,7.00 216.00,4.00 213.00,2.20 208.80,1.60"/>
     </edge>
     <edge id=":C_1" function="internal">
-        <lane id=":C_1_0" index="0" speed="8.00" length="14.19" shape="218.40,7.20 218.95,3.35 220.60,0.60 223.35,-1.05 227.20,-1.60"/>
+        <lane id=":C_1_0" index="0" speed="9.55" length="20.64" shape="218.40,11.20 219.20,5.60 221.60,1.60 225.60,-0.80 231.20,-1.60"/>
     </edge>
     <edge id=":C_2" function="internal">
-        <lane id=":C_2_0" index="0" speed="6.51" length="9.03" shape="227.20,1.60 224.75,1.95 223.00,3.00 221.95,4.75 221.60,7.20"/>
+        <lane id=":C_2_0" index="0" speed="8.33" length="15.48" shape="231.20,1.60 227.00,2.20 224.00,4.00 222.20,7.00 221.60,11.20"/>
     </edge>
     <edge id=":C_3" function="internal">
-        <lane id=":C_3_0" index="0" speed="13.89" length="14.40" shape="227.20,1.60 212.80,1.60"/>
+        <lane id=":C_3_0" index="0" speed="13.89" length="22.40" shape="231.20,1.60 208.80,1.60"/>
     </edge>
     <edge id=":C_4" function="internal">
-        <lane id=":C_4_0" index="0" speed="13.89" length="14.40" shape="212.80,-1.60 227.20,-1.60"/>
+        <lane id=":C_4_0" index="0" speed="13.89" length="22.40" shape="208.80,-1.60 231.20,-1.60"/>
     </edge>
     <edge id=":C_5" function="internal">
-        <lane id=":C_5_0" index="0" speed="8.00" length="14.19" shape="212.80,-1.60 216.65,-1.05 219.40,0.60 221.05,3.35 221.60,7.20"/>
+        <lane id=":C_5_0" index="0" speed="9.55" length="20.64" shape="208.80,-1.60 214.40,-0.80 218.40,1.60 220.80,5.60 221.60,11.20"/>
     </edge>
     <edge id=":C_L0_0" function="internal">
         <lane id=":C_L0_0_0" index="0" speed="3.65" length="4.67" shape="440.00,-1.60 441.20,-0.80 441.60,0.00 441.20,0.80 440.00,1.60"/>
@@ -61,25 +65,25 @@
     </edge>
 
     <edge id="C_C_L0" from="C" to="C_L0" priority="1">
-        <lane id="C_C_L0_0" index="0" speed="13.89" length="212.80" shape="227.20,-1.60 440.00,-1.60"/>
+        <lane id="C_C_L0_0" index="0" speed="13.89" length="208.80" shape="231.20,-1.60 440.00,-1.60"/>
     </edge>
     <edge id="C_C_L1" from="C" to="C_L1" priority="1">
-        <lane id="C_C_L1_0" index="0" speed="13.89" length="212.80" shape="221.60,7.20 221.60,220.00"/>
+        <lane id="C_C_L1_0" index="0" speed="13.89" length="208.80" shape="221.60,11.20 221.60,220.00"/>
     </edge>
     <edge id="C_C_L2" from="C" to="C_L2" priority="1">
-        <lane id="C_C_L2_0" index="0" speed="13.89" length="212.80" shape="212.80,1.60 0.00,1.60"/>
+        <lane id="C_C_L2_0" index="0" speed="13.89" length="208.80" shape="208.80,1.60 0.00,1.60"/>
     </edge>
     <edge id="C_L0_C" from="C_L0" to="C" priority="1">
-        <lane id="C_L0_C_0" index="0" speed="13.89" length="212.80" shape="440.00,1.60 227.20,1.60"/>
+        <lane id="C_L0_C_0" index="0" speed="13.89" length="208.80" shape="440.00,1.60 231.20,1.60"/>
     </edge>
     <edge id="C_L1_C" from="C_L1" to="C" priority="1">
-        <lane id="C_L1_C_0" index="0" speed="13.89" length="212.80" shape="218.40,220.00 218.40,7.20"/>
+        <lane id="C_L1_C_0" index="0" speed="13.89" length="208.80" shape="218.40,220.00 218.40,11.20"/>
     </edge>
     <edge id="C_L2_C" from="C_L2" to="C" priority="1">
-        <lane id="C_L2_C_0" index="0" speed="13.89" length="212.80" shape="0.00,-1.60 212.80,-1.60"/>
+        <lane id="C_L2_C_0" index="0" speed="13.89" length="208.80" shape="0.00,-1.60 208.80,-1.60"/>
     </edge>
 
-    <junction id="C" type="right_before_left" x="220.00" y="0.00" incLanes="C_L1_C_0 C_L0_C_0 C_L2_C_0" intLanes=":C_0_0 :C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_5_0" shape="216.80,7.20 223.20,7.20 223.64,4.98 224.20,4.20 224.98,3.64 225.98,3.31 227.20,3.20 227.20,-3.20 212.80,-3.20 212.80,3.20 215.02,3.64 215.80,4.20 216.36,4.98 216.69,5.98">
+    <junction id="C" type="right_before_left" x="220.00" y="0.00" incLanes="C_L1_C_0 C_L0_C_0 C_L2_C_0" intLanes=":C_0_0 :C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_5_0" shape="216.80,11.20 223.20,11.20 223.42,8.76 224.09,6.76 225.20,5.20 226.76,4.09 228.76,3.42 231.20,3.20 231.20,-3.20 208.80,-3.20 208.80,3.20 211.24,3.42 213.24,4.09 214.80,5.20 215.91,6.76 216.58,8.76" radius="8.00">
         <request index="0" response="000000" foes="001000" cont="0"/>
         <request index="1" response="110000" foes="111000" cont="0"/>
         <request index="2" response="000000" foes="100000" cont="0"/>

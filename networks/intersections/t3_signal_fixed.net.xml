@@ -12,6 +12,10 @@
         <output-file value="intersections/t3_signal_fixed.net.xml"/>
     </output>
 
+    <building_defaults>
+        <default.junctions.radius value="8"/>
+    </building_defaults>
+
     <tls_building>
         <tls.default-type value="static"/>
     </tls_building>
@@ -33,27 +37,27 @@
     <location netOffset="220.00,0.00" convBoundary="0.00,0.00,440.00,220.00" origBoundary="-220.00,0.00,220.00,220.00" projParameter="!"/>
 
     <edge id=":C_0" function="internal">
-        <lane id=":C_0_0" index="0" speed="6.51" length="9.03" shape="218.40,10.40 218.05,7.95 217.00,6.20 215.25,5.15 212.80,4.80"/>
+        <lane id=":C_0_0" index="0" speed="8.33" length="15.48" shape="218.40,14.40 217.80,10.20 216.00,7.20 213.00,5.40 208.80,4.80"/>
     </edge>
     <edge id=":C_1" function="internal">
-        <lane id=":C_1_0" index="0" speed="8.67" length="16.85" shape="218.40,10.40 218.95,5.15 220.60,1.40 223.35,-0.85 227.20,-1.60"/>
+        <lane id=":C_1_0" index="0" speed="10.11" length="23.28" shape="218.40,14.40 219.20,7.40 221.60,2.40 225.60,-0.60 231.20,-1.60"/>
     </edge>
     <edge id=":C_2" function="internal">
-        <lane id=":C_2_0" index="0" speed="6.51" length="9.03" shape="227.20,4.80 224.75,5.15 223.00,6.20 221.95,7.95 221.60,10.40"/>
+        <lane id=":C_2_0" index="0" speed="8.33" length="15.48" shape="231.20,4.80 227.00,5.40 224.00,7.20 222.20,10.20 221.60,14.40"/>
     </edge>
     <edge id=":C_3" function="internal">
-        <lane id=":C_3_0" index="0" speed="13.89" length="14.40" shape="227.20,4.80 212.80,4.80"/>
-        <lane id=":C_3_1" index="1" speed="13.89" length="14.40" shape="227.20,1.60 212.80,1.60"/>
+        <lane id=":C_3_0" index="0" speed="13.89" length="22.40" shape="231.20,4.80 208.80,4.80"/>
+        <lane id=":C_3_1" index="1" speed="13.89" length="22.40" shape="231.20,1.60 208.80,1.60"/>
     </edge>
     <edge id=":C_5" function="internal">
-        <lane id=":C_5_0" index="0" speed="13.89" length="14.40" shape="212.80,-4.80 227.20,-4.80"/>
-        <lane id=":C_5_1" index="1" speed="13.89" length="14.40" shape="212.80,-1.60 227.20,-1.60"/>
+        <lane id=":C_5_0" index="0" speed="13.89" length="22.40" shape="208.80,-4.80 231.20,-4.80"/>
+        <lane id=":C_5_1" index="1" speed="13.89" length="22.40" shape="208.80,-1.60 231.20,-1.60"/>
     </edge>
     <edge id=":C_7" function="internal">
-        <lane id=":C_7_0" index="0" speed="8.67" length="3.71" shape="212.80,-1.60 216.44,-0.89"/>
+        <lane id=":C_7_0" index="0" speed="10.11" length="4.06" shape="208.80,-1.60 212.80,-0.89"/>
     </edge>
     <edge id=":C_8" function="internal">
-        <lane id=":C_8_0" index="0" speed="8.67" length="13.14" shape="216.44,-0.89 216.65,-0.85 219.40,1.40 221.05,5.15 221.60,10.40"/>
+        <lane id=":C_8_0" index="0" speed="10.11" length="19.22" shape="212.80,-0.89 214.40,-0.60 218.40,2.40 220.80,7.40 221.60,14.40"/>
     </edge>
     <edge id=":C_L0_0" function="internal">
         <lane id=":C_L0_0_0" index="0" speed="3.65" length="4.67" shape="440.00,-1.60 441.20,-0.80 441.60,0.00 441.20,0.80 440.00,1.60"/>
@@ -66,26 +70,26 @@
     </edge>
 
     <edge id="C_C_L0" from="C" to="C_L0" priority="3">
-        <lane id="C_C_L0_0" index="0" speed="13.89" length="212.80" shape="227.20,-4.80 440.00,-4.80"/>
-        <lane id="C_C_L0_1" index="1" speed="13.89" length="212.80" shape="227.20,-1.60 440.00,-1.60"/>
+        <lane id="C_C_L0_0" index="0" speed="13.89" length="208.80" shape="231.20,-4.80 440.00,-4.80"/>
+        <lane id="C_C_L0_1" index="1" speed="13.89" length="208.80" shape="231.20,-1.60 440.00,-1.60"/>
     </edge>
     <edge id="C_C_L1" from="C" to="C_L1" priority="1">
-        <lane id="C_C_L1_0" index="0" speed="13.89" length="209.60" shape="221.60,10.40 221.60,220.00"/>
+        <lane id="C_C_L1_0" index="0" speed="13.89" length="205.60" shape="221.60,14.40 221.60,220.00"/>
     </edge>
     <edge id="C_C_L2" from="C" to="C_L2" priority="3">
-        <lane id="C_C_L2_0" index="0" speed="13.89" length="212.80" shape="212.80,4.80 0.00,4.80"/>
-        <lane id="C_C_L2_1" index="1" speed="13.89" length="212.80" shape="212.80,1.60 0.00,1.60"/>
+        <lane id="C_C_L2_0" index="0" speed="13.89" length="208.80" shape="208.80,4.80 0.00,4.80"/>
+        <lane id="C_C_L2_1" index="1" speed="13.89" length="208.80" shape="208.80,1.60 0.00,1.60"/>
     </edge>
     <edge id="C_L0_C" from="C_L0" to="C" priority="3">
-        <lane id="C_L0_C_0" index="0" speed="13.89" length="212.80" shape="440.00,4.80 227.20,4.80"/>
-        <lane id="C_L0_C_1" index="1" speed="13.89" length="212.80" shape="440.00,1.60 227.20,1.60"/>
+        <lane id="C_L0_C_0" index="0" speed="13.89" length="208.80" shape="440.00,4.80 231.20,4.80"/>
+        <lane id="C_L0_C_1" index="1" speed="13.89" length="208.80" shape="440.00,1.60 231.20,1.60"/>
     </edge>
     <edge id="C_L1_C" from="C_L1" to="C" priority="1">
-        <lane id="C_L1_C_0" index="0" speed="13.89" length="209.60" shape="218.40,220.00 218.40,10.40"/>
+        <lane id="C_L1_C_0" index="0" speed="13.89" length="205.60" shape="218.40,220.00 218.40,14.40"/>
     </edge>
     <edge id="C_L2_C" from="C_L2" to="C" priority="3">
-        <lane id="C_L2_C_0" index="0" speed="13.89" length="212.80" shape="0.00,-4.80 212.80,-4.80"/>
-        <lane id="C_L2_C_1" index="1" speed="13.89" length="212.80" shape="0.00,-1.60 212.80,-1.60"/>
+        <lane id="C_L2_C_0" index="0" speed="13.89" length="208.80" shape="0.00,-4.80 208.80,-4.80"/>
+        <lane id="C_L2_C_1" index="1" speed="13.89" length="208.80" shape="0.00,-1.60 208.80,-1.60"/>
     </edge>
 
     <tlLogic id="C" type="static" programID="0" offset="0">
@@ -95,7 +99,7 @@
         <phase duration="3"  state="yyGrrrrr"/>
     </tlLogic>
 
-    <junction id="C" type="traffic_light" x="220.00" y="0.00" incLanes="C_L1_C_0 C_L0_C_0 C_L0_C_1 C_L2_C_0 C_L2_C_1" intLanes=":C_0_0 :C_1_0 :C_2_0 :C_3_0 :C_3_1 :C_5_0 :C_5_1 :C_8_0" shape="216.80,10.40 223.20,10.40 223.64,8.18 224.20,7.40 224.98,6.84 225.98,6.51 227.20,6.40 227.20,-6.40 212.80,-6.40 212.80,6.40 215.02,6.84 215.80,7.40 216.36,8.18 216.69,9.18">
+    <junction id="C" type="traffic_light" x="220.00" y="0.00" incLanes="C_L1_C_0 C_L0_C_0 C_L0_C_1 C_L2_C_0 C_L2_C_1" intLanes=":C_0_0 :C_1_0 :C_2_0 :C_3_0 :C_3_1 :C_5_0 :C_5_1 :C_8_0" shape="216.80,14.40 223.20,14.40 223.42,11.96 224.09,9.96 225.20,8.40 226.76,7.29 228.76,6.62 231.20,6.40 231.20,-6.40 208.80,-6.40 208.80,6.40 211.24,6.62 213.24,7.29 214.80,8.40 215.91,9.96 216.58,11.96" radius="8.00">
         <request index="0" response="00011000" foes="00011000" cont="0"/>
         <request index="1" response="11111000" foes="11111000" cont="0"/>
         <request index="2" response="00000000" foes="10000000" cont="0"/>
@@ -115,7 +119,7 @@
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
 
-    <junction id=":C_8_0" type="internal" x="216.44" y="-0.89" incLanes=":C_7_0 C_L0_C_0 C_L0_C_1" intLanes=":C_1_0 :C_2_0 :C_3_0 :C_3_1"/>
+    <junction id=":C_8_0" type="internal" x="212.80" y="-0.89" incLanes=":C_7_0 C_L0_C_0 C_L0_C_1" intLanes=":C_1_0 :C_2_0 :C_3_0 :C_3_1"/>
 
     <connection from="C_C_L0" to="C_L0_C" fromLane="1" toLane="1" via=":C_L0_0_0" dir="t" state="M"/>
     <connection from="C_C_L1" to="C_L1_C" fromLane="0" toLane="0" via=":C_L1_0_0" dir="t" state="M"/>

@@ -13,6 +13,10 @@
         <output-file value="intersections/t3_signal_fixed_pocket.net.xml"/>
     </output>
 
+    <building_defaults>
+        <default.junctions.radius value="8"/>
+    </building_defaults>
+
     <tls_building>
         <tls.default-type value="static"/>
     </tls_building>
@@ -34,36 +38,36 @@
     <location netOffset="220.00,0.00" convBoundary="0.00,0.00,440.00,220.00" origBoundary="-220.00,0.00,220.00,220.00" projParameter="!"/>
 
     <edge id=":C_0" function="internal">
-        <lane id=":C_0_0" index="0" speed="7.33" length="11.73" shape="218.40,13.60 218.05,9.75 217.00,7.00 215.25,5.35 212.80,4.80"/>
+        <lane id=":C_0_0" index="0" speed="8.98" length="18.14" shape="218.40,17.60 217.80,12.00 216.00,8.00 213.00,5.60 208.80,4.80"/>
     </edge>
     <edge id=":C_1" function="internal">
-        <lane id=":C_1_0" index="0" speed="9.32" length="19.63" shape="218.40,13.60 218.95,6.95 220.60,2.20 223.35,-0.65 227.20,-1.60"/>
+        <lane id=":C_1_0" index="0" speed="10.66" length="26.01" shape="218.40,17.60 219.20,9.20 221.60,3.20 225.60,-0.40 231.20,-1.60"/>
     </edge>
     <edge id=":C_2" function="internal">
-        <lane id=":C_2_0" index="0" speed="6.51" length="9.03" shape="227.20,8.00 224.75,8.35 223.00,9.40 221.95,11.15 221.60,13.60"/>
+        <lane id=":C_2_0" index="0" speed="8.33" length="15.48" shape="231.20,8.00 227.00,8.60 224.00,10.40 222.20,13.40 221.60,17.60"/>
     </edge>
     <edge id=":C_3" function="internal">
-        <lane id=":C_3_0" index="0" speed="13.89" length="14.71" shape="227.20,8.00 222.88,7.50 220.00,6.40 217.12,5.30 212.80,4.80"/>
-        <lane id=":C_3_1" index="1" speed="13.89" length="14.71" shape="227.20,4.80 222.88,4.30 220.00,3.20 217.12,2.10 212.80,1.60"/>
-        <lane id=":C_3_2" index="2" speed="13.89" length="14.71" shape="227.20,1.60 212.80,1.60"/>
+        <lane id=":C_3_0" index="0" speed="13.89" length="22.60" shape="231.20,8.00 224.33,7.50 219.51,6.40 214.93,5.30 208.80,4.80"/>
+        <lane id=":C_3_1" index="1" speed="13.89" length="22.60" shape="231.20,4.80 224.33,4.30 219.51,3.20 214.93,2.10 208.80,1.60"/>
+        <lane id=":C_3_2" index="2" speed="13.89" length="22.60" shape="231.20,1.60 208.80,1.60"/>
     </edge>
     <edge id=":C_6" function="internal">
-        <lane id=":C_6_0" index="0" speed="13.89" length="14.40" shape="212.80,-4.80 227.20,-4.80"/>
-        <lane id=":C_6_1" index="1" speed="13.89" length="14.40" shape="212.80,-1.60 227.20,-1.60"/>
+        <lane id=":C_6_0" index="0" speed="13.89" length="22.40" shape="208.80,-4.80 231.20,-4.80"/>
+        <lane id=":C_6_1" index="1" speed="13.89" length="22.40" shape="208.80,-1.60 231.20,-1.60"/>
     </edge>
     <edge id=":C_8" function="internal">
-        <lane id=":C_8_0" index="0" speed="9.32" length="3.03" shape="212.80,-1.60 215.74,-0.87"/>
+        <lane id=":C_8_0" index="0" speed="10.66" length="3.44" shape="208.80,-1.60 212.16,-0.88"/>
     </edge>
     <edge id=":C_9" function="internal">
-        <lane id=":C_9_0" index="0" speed="9.32" length="16.60" shape="215.74,-0.87 216.65,-0.65 219.40,2.20 221.05,6.95 221.60,13.60"/>
+        <lane id=":C_9_0" index="0" speed="10.66" length="22.57" shape="212.16,-0.88 214.40,-0.40 218.40,3.20 220.80,9.20 221.60,17.60"/>
     </edge>
     <edge id=":C_L0_0" function="internal">
         <lane id=":C_L0_0_0" index="0" speed="3.65" length="4.67" shape="440.00,-1.60 441.20,-0.80 441.60,0.00 441.20,0.80 440.00,1.60"/>
     </edge>
     <edge id=":C_L0_C_pocket_0" function="internal">
-        <lane id=":C_L0_C_pocket_0_0" index="0" speed="13.89" length="8.27" shape="274.00,4.80 271.54,5.30 270.00,6.40 268.46,7.50 266.00,8.00"/>
-        <lane id=":C_L0_C_pocket_0_1" index="1" speed="13.89" length="8.27" shape="274.00,4.80 266.00,4.80"/>
-        <lane id=":C_L0_C_pocket_0_2" index="2" speed="13.89" length="8.27" shape="274.00,1.60 266.00,1.60"/>
+        <lane id=":C_L0_C_pocket_0_0" index="0" speed="13.89" length="16.14" shape="278.00,4.80 273.21,5.30 270.00,6.40 266.79,7.50 262.00,8.00"/>
+        <lane id=":C_L0_C_pocket_0_1" index="1" speed="13.89" length="16.14" shape="278.00,4.80 262.00,4.80"/>
+        <lane id=":C_L0_C_pocket_0_2" index="2" speed="13.89" length="16.14" shape="278.00,1.60 262.00,1.60"/>
     </edge>
     <edge id=":C_L1_0" function="internal">
         <lane id=":C_L1_0_0" index="0" speed="3.65" length="4.67" shape="221.60,220.00 220.80,221.20 220.00,221.60 219.20,221.20 218.40,220.00"/>
@@ -73,31 +77,31 @@
     </edge>
 
     <edge id="C_C_L0" from="C" to="C_L0" priority="3">
-        <lane id="C_C_L0_0" index="0" speed="13.89" length="212.80" shape="227.20,-4.80 440.00,-4.80"/>
-        <lane id="C_C_L0_1" index="1" speed="13.89" length="212.80" shape="227.20,-1.60 440.00,-1.60"/>
+        <lane id="C_C_L0_0" index="0" speed="13.89" length="208.80" shape="231.20,-4.80 440.00,-4.80"/>
+        <lane id="C_C_L0_1" index="1" speed="13.89" length="208.80" shape="231.20,-1.60 440.00,-1.60"/>
     </edge>
     <edge id="C_C_L1" from="C" to="C_L1" priority="1">
-        <lane id="C_C_L1_0" index="0" speed="13.89" length="206.40" shape="221.60,13.60 221.60,220.00"/>
+        <lane id="C_C_L1_0" index="0" speed="13.89" length="202.40" shape="221.60,17.60 221.60,220.00"/>
     </edge>
     <edge id="C_C_L2" from="C" to="C_L2" priority="3">
-        <lane id="C_C_L2_0" index="0" speed="13.89" length="212.80" shape="212.80,4.80 0.00,4.80"/>
-        <lane id="C_C_L2_1" index="1" speed="13.89" length="212.80" shape="212.80,1.60 0.00,1.60"/>
+        <lane id="C_C_L2_0" index="0" speed="13.89" length="208.80" shape="208.80,4.80 0.00,4.80"/>
+        <lane id="C_C_L2_1" index="1" speed="13.89" length="208.80" shape="208.80,1.60 0.00,1.60"/>
     </edge>
     <edge id="C_L0_C" from="C_L0" to="C_L0_C_pocket" priority="3">
-        <lane id="C_L0_C_0" index="0" speed="13.89" length="166.00" shape="440.00,4.80 274.00,4.80"/>
-        <lane id="C_L0_C_1" index="1" speed="13.89" length="166.00" shape="440.00,1.60 274.00,1.60"/>
+        <lane id="C_L0_C_0" index="0" speed="13.89" length="162.00" shape="440.00,4.80 278.00,4.80"/>
+        <lane id="C_L0_C_1" index="1" speed="13.89" length="162.00" shape="440.00,1.60 278.00,1.60"/>
     </edge>
     <edge id="C_L0_C_pocket" from="C_L0_C_pocket" to="C" priority="3">
-        <lane id="C_L0_C_pocket_0" index="0" speed="13.89" length="38.80" shape="266.00,8.00 227.20,8.00"/>
-        <lane id="C_L0_C_pocket_1" index="1" speed="13.89" length="38.80" shape="266.00,4.80 227.20,4.80"/>
-        <lane id="C_L0_C_pocket_2" index="2" speed="13.89" length="38.80" shape="266.00,1.60 227.20,1.60"/>
+        <lane id="C_L0_C_pocket_0" index="0" speed="13.89" length="30.80" shape="262.00,8.00 231.20,8.00"/>
+        <lane id="C_L0_C_pocket_1" index="1" speed="13.89" length="30.80" shape="262.00,4.80 231.20,4.80"/>
+        <lane id="C_L0_C_pocket_2" index="2" speed="13.89" length="30.80" shape="262.00,1.60 231.20,1.60"/>
     </edge>
     <edge id="C_L1_C" from="C_L1" to="C" priority="1">
-        <lane id="C_L1_C_0" index="0" speed="13.89" length="206.40" shape="218.40,220.00 218.40,13.60"/>
+        <lane id="C_L1_C_0" index="0" speed="13.89" length="202.40" shape="218.40,220.00 218.40,17.60"/>
     </edge>
     <edge id="C_L2_C" from="C_L2" to="C" priority="3">
-        <lane id="C_L2_C_0" index="0" speed="13.89" length="212.80" shape="0.00,-4.80 212.80,-4.80"/>
-        <lane id="C_L2_C_1" index="1" speed="13.89" length="212.80" shape="0.00,-1.60 212.80,-1.60"/>
+        <lane id="C_L2_C_0" index="0" speed="13.89" length="208.80" shape="0.00,-4.80 208.80,-4.80"/>
+        <lane id="C_L2_C_1" index="1" speed="13.89" length="208.80" shape="0.00,-1.60 208.80,-1.60"/>
     </edge>
 
     <tlLogic id="C" type="static" programID="0" offset="0">
@@ -107,7 +111,7 @@
         <phase duration="3"  state="yyGrrrrrr"/>
     </tlLogic>
 
-    <junction id="C" type="traffic_light" x="220.00" y="0.00" incLanes="C_L1_C_0 C_L0_C_pocket_0 C_L0_C_pocket_1 C_L0_C_pocket_2 C_L2_C_0 C_L2_C_1" intLanes=":C_0_0 :C_1_0 :C_2_0 :C_3_0 :C_3_1 :C_3_2 :C_6_0 :C_6_1 :C_9_0" shape="216.80,13.60 223.20,13.60 223.64,11.38 224.20,10.60 224.98,10.04 225.98,9.71 227.20,9.60 227.20,-6.40 212.80,-6.40 212.80,6.40 215.02,7.20 215.80,8.20 216.36,9.60 216.69,11.40">
+    <junction id="C" type="traffic_light" x="220.00" y="0.00" incLanes="C_L1_C_0 C_L0_C_pocket_0 C_L0_C_pocket_1 C_L0_C_pocket_2 C_L2_C_0 C_L2_C_1" intLanes=":C_0_0 :C_1_0 :C_2_0 :C_3_0 :C_3_1 :C_3_2 :C_6_0 :C_6_1 :C_9_0" shape="216.80,17.60 223.20,17.60 223.42,15.16 224.09,13.16 225.20,11.60 226.76,10.49 228.76,9.82 231.20,9.60 231.20,-6.40 208.80,-6.40 208.80,6.40 211.24,6.71 213.24,7.64 214.80,9.20 215.91,11.38 216.58,14.18" radius="8.00">
         <request index="0" response="000111000" foes="000111000" cont="0"/>
         <request index="1" response="111111000" foes="111111000" cont="0"/>
         <request index="2" response="000000000" foes="100000000" cont="0"/>
@@ -121,7 +125,7 @@
     <junction id="C_L0" type="priority" x="440.00" y="0.00" incLanes="C_C_L0_0 C_C_L0_1" intLanes=":C_L0_0_0" shape="440.00,0.00 440.00,-6.40 440.00,0.00">
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
-    <junction id="C_L0_C_pocket" type="priority" x="270.00" y="0.00" incLanes="C_L0_C_0 C_L0_C_1" intLanes=":C_L0_C_pocket_0_0 :C_L0_C_pocket_0_1 :C_L0_C_pocket_0_2" shape="274.00,6.40 274.00,0.00 266.00,0.00 266.00,9.60 269.03,8.77 270.97,7.23 272.21,6.64">
+    <junction id="C_L0_C_pocket" type="priority" x="270.00" y="0.00" incLanes="C_L0_C_0 C_L0_C_1" intLanes=":C_L0_C_pocket_0_0 :C_L0_C_pocket_0_1 :C_L0_C_pocket_0_2" shape="278.00,6.40 278.00,0.00 262.00,0.00 262.00,9.60 265.45,9.36 267.96,8.77 272.04,7.23 274.55,6.64" radius="8.00">
         <request index="0" response="000" foes="000" cont="0"/>
         <request index="1" response="000" foes="000" cont="0"/>
         <request index="2" response="000" foes="000" cont="0"/>
@@ -133,7 +137,7 @@
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
 
-    <junction id=":C_9_0" type="internal" x="215.74" y="-0.87" incLanes=":C_8_0 C_L0_C_pocket_0 C_L0_C_pocket_1 C_L0_C_pocket_2" intLanes=":C_1_0 :C_2_0 :C_3_0 :C_3_1 :C_3_2"/>
+    <junction id=":C_9_0" type="internal" x="212.16" y="-0.88" incLanes=":C_8_0 C_L0_C_pocket_0 C_L0_C_pocket_1 C_L0_C_pocket_2" intLanes=":C_1_0 :C_2_0 :C_3_0 :C_3_1 :C_3_2"/>
 
     <connection from="C_C_L0" to="C_L0_C" fromLane="1" toLane="1" via=":C_L0_0_0" dir="t" state="M"/>
     <connection from="C_C_L1" to="C_L1_C" fromLane="0" toLane="0" via=":C_L1_0_0" dir="t" state="M"/>

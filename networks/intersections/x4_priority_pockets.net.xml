@@ -13,6 +13,10 @@
         <output-file value="intersections/x4_priority_pockets.net.xml"/>
     </output>
 
+    <building_defaults>
+        <default.junctions.radius value="8"/>
+    </building_defaults>
+
     <tls_building>
         <tls.default-type value="static"/>
     </tls_building>
@@ -34,56 +38,56 @@
     <location netOffset="220.00,220.00" convBoundary="0.00,0.00,440.00,440.00" origBoundary="-220.00,-220.00,220.00,220.00" projParameter="!"/>
 
     <edge id=":C_0" function="internal">
-        <lane id=":C_0_0" index="0" speed="7.33" length="11.73" shape="218.40,233.60 218.05,229.75 217.00,227.00 215.25,225.35 212.80,224.80"/>
+        <lane id=":C_0_0" index="0" speed="8.98" length="18.14" shape="218.40,237.60 217.80,232.00 216.00,228.00 213.00,225.60 208.80,224.80"/>
     </edge>
     <edge id=":C_1" function="internal">
-        <lane id=":C_1_0" index="0" speed="13.89" length="27.20" shape="218.40,233.60 218.40,206.40"/>
+        <lane id=":C_1_0" index="0" speed="13.89" length="35.20" shape="218.40,237.60 218.40,202.40"/>
     </edge>
     <edge id=":C_2" function="internal">
-        <lane id=":C_2_0" index="0" speed="9.32" length="19.63" shape="218.40,233.60 218.95,226.95 220.60,222.20 223.35,219.35 227.20,218.40"/>
+        <lane id=":C_2_0" index="0" speed="10.66" length="26.01" shape="218.40,237.60 219.20,229.20 221.60,223.20 225.60,219.60 231.20,218.40"/>
     </edge>
     <edge id=":C_3" function="internal">
-        <lane id=":C_3_0" index="0" speed="6.51" length="9.03" shape="227.20,228.00 224.75,228.35 223.00,229.40 221.95,231.15 221.60,233.60"/>
+        <lane id=":C_3_0" index="0" speed="8.33" length="15.48" shape="231.20,228.00 227.00,228.60 224.00,230.40 222.20,233.40 221.60,237.60"/>
     </edge>
     <edge id=":C_4" function="internal">
-        <lane id=":C_4_0" index="0" speed="13.89" length="14.86" shape="227.20,228.00 222.88,227.50 220.00,226.40 217.12,225.30 212.80,224.80"/>
-        <lane id=":C_4_1" index="1" speed="13.89" length="14.86" shape="227.20,224.80 222.88,224.30 220.00,223.20 217.12,222.10 212.80,221.60"/>
+        <lane id=":C_4_0" index="0" speed="13.89" length="22.69" shape="231.20,228.00 224.33,227.50 219.51,226.40 214.93,225.30 208.80,224.80"/>
+        <lane id=":C_4_1" index="1" speed="13.89" length="22.69" shape="231.20,224.80 224.33,224.30 219.51,223.20 214.93,222.10 208.80,221.60"/>
     </edge>
     <edge id=":C_6" function="internal">
-        <lane id=":C_6_0" index="0" speed="9.32" length="3.97" shape="227.20,221.60 223.35,220.65"/>
+        <lane id=":C_6_0" index="0" speed="10.66" length="5.39" shape="231.20,221.60 225.93,220.47"/>
     </edge>
     <edge id=":C_14" function="internal">
-        <lane id=":C_14_0" index="0" speed="9.32" length="15.66" shape="223.35,220.65 220.60,217.80 218.95,213.05 218.40,206.40"/>
+        <lane id=":C_14_0" index="0" speed="10.66" length="20.62" shape="225.93,220.47 225.60,220.40 221.60,216.80 219.20,210.80 218.40,202.40"/>
     </edge>
     <edge id=":C_7" function="internal">
-        <lane id=":C_7_0" index="0" speed="7.33" length="11.73" shape="221.60,206.40 221.95,210.25 223.00,213.00 224.75,214.65 227.20,215.20"/>
+        <lane id=":C_7_0" index="0" speed="8.98" length="18.14" shape="221.60,202.40 222.20,208.00 224.00,212.00 227.00,214.40 231.20,215.20"/>
     </edge>
     <edge id=":C_8" function="internal">
-        <lane id=":C_8_0" index="0" speed="13.89" length="27.20" shape="221.60,206.40 221.60,233.60"/>
+        <lane id=":C_8_0" index="0" speed="13.89" length="35.20" shape="221.60,202.40 221.60,237.60"/>
     </edge>
     <edge id=":C_9" function="internal">
-        <lane id=":C_9_0" index="0" speed="9.32" length="19.63" shape="221.60,206.40 221.05,213.05 219.40,217.80 216.65,220.65 212.80,221.60"/>
+        <lane id=":C_9_0" index="0" speed="10.66" length="26.01" shape="221.60,202.40 220.80,210.80 218.40,216.80 214.40,220.40 208.80,221.60"/>
     </edge>
     <edge id=":C_10" function="internal">
-        <lane id=":C_10_0" index="0" speed="6.51" length="9.03" shape="212.80,212.00 215.25,211.65 217.00,210.60 218.05,208.85 218.40,206.40"/>
+        <lane id=":C_10_0" index="0" speed="8.33" length="15.48" shape="208.80,212.00 213.00,211.40 216.00,209.60 217.80,206.60 218.40,202.40"/>
     </edge>
     <edge id=":C_11" function="internal">
-        <lane id=":C_11_0" index="0" speed="13.89" length="14.86" shape="212.80,212.00 217.12,212.50 220.00,213.60 222.88,214.70 227.20,215.20"/>
-        <lane id=":C_11_1" index="1" speed="13.89" length="14.86" shape="212.80,215.20 217.12,215.70 220.00,216.80 222.88,217.90 227.20,218.40"/>
+        <lane id=":C_11_0" index="0" speed="13.89" length="22.69" shape="208.80,212.00 215.67,212.50 220.49,213.60 225.07,214.70 231.20,215.20"/>
+        <lane id=":C_11_1" index="1" speed="13.89" length="22.69" shape="208.80,215.20 215.67,215.70 220.49,216.80 225.07,217.90 231.20,218.40"/>
     </edge>
     <edge id=":C_13" function="internal">
-        <lane id=":C_13_0" index="0" speed="9.32" length="3.97" shape="212.80,218.40 216.65,219.35"/>
+        <lane id=":C_13_0" index="0" speed="10.66" length="5.39" shape="208.80,218.40 214.07,219.53"/>
     </edge>
     <edge id=":C_15" function="internal">
-        <lane id=":C_15_0" index="0" speed="9.32" length="15.66" shape="216.65,219.35 219.40,222.20 221.05,226.95 221.60,233.60"/>
+        <lane id=":C_15_0" index="0" speed="10.66" length="20.62" shape="214.07,219.53 214.40,219.60 218.40,223.20 220.80,229.20 221.60,237.60"/>
     </edge>
     <edge id=":C_L0_0" function="internal">
         <lane id=":C_L0_0_0" index="0" speed="3.65" length="4.67" shape="440.00,218.40 441.20,219.20 441.60,220.00 441.20,220.80 440.00,221.60"/>
     </edge>
     <edge id=":C_L0_C_pocket_0" function="internal">
-        <lane id=":C_L0_C_pocket_0_0" index="0" speed="13.89" length="8.54" shape="274.00,224.80 271.54,225.30 270.00,226.40 268.46,227.50 266.00,228.00"/>
-        <lane id=":C_L0_C_pocket_0_1" index="1" speed="13.89" length="8.54" shape="274.00,221.60 271.54,222.10 270.00,223.20 268.46,224.30 266.00,224.80"/>
-        <lane id=":C_L0_C_pocket_0_2" index="2" speed="13.89" length="8.54" shape="274.00,221.60 266.00,221.60"/>
+        <lane id=":C_L0_C_pocket_0_0" index="0" speed="13.89" length="16.28" shape="278.00,224.80 273.21,225.30 270.00,226.40 266.79,227.50 262.00,228.00"/>
+        <lane id=":C_L0_C_pocket_0_1" index="1" speed="13.89" length="16.28" shape="278.00,221.60 273.21,222.10 270.00,223.20 266.79,224.30 262.00,224.80"/>
+        <lane id=":C_L0_C_pocket_0_2" index="2" speed="13.89" length="16.28" shape="278.00,221.60 262.00,221.60"/>
     </edge>
     <edge id=":C_L1_0" function="internal">
         <lane id=":C_L1_0_0" index="0" speed="3.65" length="4.67" shape="221.60,440.00 220.80,441.20 220.00,441.60 219.20,441.20 218.40,440.00"/>
@@ -92,54 +96,54 @@
         <lane id=":C_L2_0_0" index="0" speed="3.65" length="4.67" shape="0.00,221.60 -1.20,220.80 -1.60,220.00 -1.20,219.20 0.00,218.40"/>
     </edge>
     <edge id=":C_L2_C_pocket_0" function="internal">
-        <lane id=":C_L2_C_pocket_0_0" index="0" speed="13.89" length="8.54" shape="166.00,215.20 168.46,214.70 170.00,213.60 171.54,212.50 174.00,212.00"/>
-        <lane id=":C_L2_C_pocket_0_1" index="1" speed="13.89" length="8.54" shape="166.00,218.40 168.46,217.90 170.00,216.80 171.54,215.70 174.00,215.20"/>
-        <lane id=":C_L2_C_pocket_0_2" index="2" speed="13.89" length="8.54" shape="166.00,218.40 174.00,218.40"/>
+        <lane id=":C_L2_C_pocket_0_0" index="0" speed="13.89" length="16.28" shape="162.00,215.20 166.79,214.70 170.00,213.60 173.21,212.50 178.00,212.00"/>
+        <lane id=":C_L2_C_pocket_0_1" index="1" speed="13.89" length="16.28" shape="162.00,218.40 166.79,217.90 170.00,216.80 173.21,215.70 178.00,215.20"/>
+        <lane id=":C_L2_C_pocket_0_2" index="2" speed="13.89" length="16.28" shape="162.00,218.40 178.00,218.40"/>
     </edge>
     <edge id=":C_L3_0" function="internal">
         <lane id=":C_L3_0_0" index="0" speed="3.65" length="4.67" shape="218.40,0.00 219.20,-1.20 220.00,-1.60 220.80,-1.20 221.60,0.00"/>
     </edge>
 
     <edge id="C_C_L0" from="C" to="C_L0" priority="3">
-        <lane id="C_C_L0_0" index="0" speed="13.89" length="212.80" shape="227.20,215.20 440.00,215.20"/>
-        <lane id="C_C_L0_1" index="1" speed="13.89" length="212.80" shape="227.20,218.40 440.00,218.40"/>
+        <lane id="C_C_L0_0" index="0" speed="13.89" length="208.80" shape="231.20,215.20 440.00,215.20"/>
+        <lane id="C_C_L0_1" index="1" speed="13.89" length="208.80" shape="231.20,218.40 440.00,218.40"/>
     </edge>
     <edge id="C_C_L1" from="C" to="C_L1" priority="1">
-        <lane id="C_C_L1_0" index="0" speed="13.89" length="206.40" shape="221.60,233.60 221.60,440.00"/>
+        <lane id="C_C_L1_0" index="0" speed="13.89" length="202.40" shape="221.60,237.60 221.60,440.00"/>
     </edge>
     <edge id="C_C_L2" from="C" to="C_L2" priority="3">
-        <lane id="C_C_L2_0" index="0" speed="13.89" length="212.80" shape="212.80,224.80 0.00,224.80"/>
-        <lane id="C_C_L2_1" index="1" speed="13.89" length="212.80" shape="212.80,221.60 0.00,221.60"/>
+        <lane id="C_C_L2_0" index="0" speed="13.89" length="208.80" shape="208.80,224.80 0.00,224.80"/>
+        <lane id="C_C_L2_1" index="1" speed="13.89" length="208.80" shape="208.80,221.60 0.00,221.60"/>
     </edge>
     <edge id="C_C_L3" from="C" to="C_L3" priority="1">
-        <lane id="C_C_L3_0" index="0" speed="13.89" length="206.40" shape="218.40,206.40 218.40,0.00"/>
+        <lane id="C_C_L3_0" index="0" speed="13.89" length="202.40" shape="218.40,202.40 218.40,0.00"/>
     </edge>
     <edge id="C_L0_C" from="C_L0" to="C_L0_C_pocket" priority="3">
-        <lane id="C_L0_C_0" index="0" speed="13.89" length="166.00" shape="440.00,224.80 274.00,224.80"/>
-        <lane id="C_L0_C_1" index="1" speed="13.89" length="166.00" shape="440.00,221.60 274.00,221.60"/>
+        <lane id="C_L0_C_0" index="0" speed="13.89" length="162.00" shape="440.00,224.80 278.00,224.80"/>
+        <lane id="C_L0_C_1" index="1" speed="13.89" length="162.00" shape="440.00,221.60 278.00,221.60"/>
     </edge>
     <edge id="C_L0_C_pocket" from="C_L0_C_pocket" to="C" priority="3">
-        <lane id="C_L0_C_pocket_0" index="0" speed="13.89" length="38.80" shape="266.00,228.00 227.20,228.00"/>
-        <lane id="C_L0_C_pocket_1" index="1" speed="13.89" length="38.80" shape="266.00,224.80 227.20,224.80"/>
-        <lane id="C_L0_C_pocket_2" index="2" speed="13.89" length="38.80" shape="266.00,221.60 227.20,221.60"/>
+        <lane id="C_L0_C_pocket_0" index="0" speed="13.89" length="30.80" shape="262.00,228.00 231.20,228.00"/>
+        <lane id="C_L0_C_pocket_1" index="1" speed="13.89" length="30.80" shape="262.00,224.80 231.20,224.80"/>
+        <lane id="C_L0_C_pocket_2" index="2" speed="13.89" length="30.80" shape="262.00,221.60 231.20,221.60"/>
     </edge>
     <edge id="C_L1_C" from="C_L1" to="C" priority="1">
-        <lane id="C_L1_C_0" index="0" speed="13.89" length="206.40" shape="218.40,440.00 218.40,233.60"/>
+        <lane id="C_L1_C_0" index="0" speed="13.89" length="202.40" shape="218.40,440.00 218.40,237.60"/>
     </edge>
     <edge id="C_L2_C" from="C_L2" to="C_L2_C_pocket" priority="3">
-        <lane id="C_L2_C_0" index="0" speed="13.89" length="166.00" shape="0.00,215.20 166.00,215.20"/>
-        <lane id="C_L2_C_1" index="1" speed="13.89" length="166.00" shape="0.00,218.40 166.00,218.40"/>
+        <lane id="C_L2_C_0" index="0" speed="13.89" length="162.00" shape="0.00,215.20 162.00,215.20"/>
+        <lane id="C_L2_C_1" index="1" speed="13.89" length="162.00" shape="0.00,218.40 162.00,218.40"/>
     </edge>
     <edge id="C_L2_C_pocket" from="C_L2_C_pocket" to="C" priority="3">
-        <lane id="C_L2_C_pocket_0" index="0" speed="13.89" length="38.80" shape="174.00,212.00 212.80,212.00"/>
-        <lane id="C_L2_C_pocket_1" index="1" speed="13.89" length="38.80" shape="174.00,215.20 212.80,215.20"/>
-        <lane id="C_L2_C_pocket_2" index="2" speed="13.89" length="38.80" shape="174.00,218.40 212.80,218.40"/>
+        <lane id="C_L2_C_pocket_0" index="0" speed="13.89" length="30.80" shape="178.00,212.00 208.80,212.00"/>
+        <lane id="C_L2_C_pocket_1" index="1" speed="13.89" length="30.80" shape="178.00,215.20 208.80,215.20"/>
+        <lane id="C_L2_C_pocket_2" index="2" speed="13.89" length="30.80" shape="178.00,218.40 208.80,218.40"/>
     </edge>
     <edge id="C_L3_C" from="C_L3" to="C" priority="1">
-        <lane id="C_L3_C_0" index="0" speed="13.89" length="206.40" shape="221.60,0.00 221.60,206.40"/>
+        <lane id="C_L3_C_0" index="0" speed="13.89" length="202.40" shape="221.60,0.00 221.60,202.40"/>
     </edge>
 
-    <junction id="C" type="priority" x="220.00" y="220.00" incLanes="C_L1_C_0 C_L0_C_pocket_0 C_L0_C_pocket_1 C_L0_C_pocket_2 C_L3_C_0 C_L2_C_pocket_0 C_L2_C_pocket_1 C_L2_C_pocket_2" intLanes=":C_0_0 :C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_4_1 :C_14_0 :C_7_0 :C_8_0 :C_9_0 :C_10_0 :C_11_0 :C_11_1 :C_15_0" shape="216.80,233.60 223.20,233.60 223.64,231.38 224.20,230.60 224.98,230.04 225.98,229.71 227.20,229.60 227.20,213.60 224.98,212.80 224.20,211.80 223.64,210.40 223.31,208.60 223.20,206.40 216.80,206.40 216.36,208.62 215.80,209.40 215.02,209.96 214.02,210.29 212.80,210.40 212.80,226.40 215.02,227.20 215.80,228.20 216.36,229.60 216.69,231.40">
+    <junction id="C" type="priority" x="220.00" y="220.00" incLanes="C_L1_C_0 C_L0_C_pocket_0 C_L0_C_pocket_1 C_L0_C_pocket_2 C_L3_C_0 C_L2_C_pocket_0 C_L2_C_pocket_1 C_L2_C_pocket_2" intLanes=":C_0_0 :C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_4_1 :C_14_0 :C_7_0 :C_8_0 :C_9_0 :C_10_0 :C_11_0 :C_11_1 :C_15_0" shape="216.80,237.60 223.20,237.60 223.42,235.16 224.09,233.16 225.20,231.60 226.76,230.49 228.76,229.82 231.20,229.60 231.20,213.60 228.76,213.29 226.76,212.36 225.20,210.80 224.09,208.62 223.42,205.82 223.20,202.40 216.80,202.40 216.58,204.84 215.91,206.84 214.80,208.40 213.24,209.51 211.24,210.18 208.80,210.40 208.80,226.40 211.24,226.71 213.24,227.64 214.80,229.20 215.91,231.38 216.58,234.18" radius="8.00">
         <request index="0"  response="00000000110000" foes="00000000110000" cont="0"/>
         <request index="1"  response="11110001110000" foes="11111001110000" cont="0"/>
         <request index="2"  response="11100101110000" foes="11100101110000" cont="0"/>
@@ -158,7 +162,7 @@
     <junction id="C_L0" type="priority" x="440.00" y="220.00" incLanes="C_C_L0_0 C_C_L0_1" intLanes=":C_L0_0_0" shape="440.00,220.00 440.00,213.60 440.00,220.00">
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
-    <junction id="C_L0_C_pocket" type="priority" x="270.00" y="220.00" incLanes="C_L0_C_0 C_L0_C_1" intLanes=":C_L0_C_pocket_0_0 :C_L0_C_pocket_0_1 :C_L0_C_pocket_0_2" shape="274.00,226.40 274.00,220.00 266.00,220.00 266.00,229.60 269.03,228.77 270.97,227.23 272.21,226.64">
+    <junction id="C_L0_C_pocket" type="priority" x="270.00" y="220.00" incLanes="C_L0_C_0 C_L0_C_1" intLanes=":C_L0_C_pocket_0_0 :C_L0_C_pocket_0_1 :C_L0_C_pocket_0_2" shape="278.00,226.40 278.00,220.00 262.00,220.00 262.00,229.60 265.45,229.36 267.96,228.77 272.04,227.23 274.55,226.64" radius="8.00">
         <request index="0" response="000" foes="000" cont="0"/>
         <request index="1" response="000" foes="000" cont="0"/>
         <request index="2" response="000" foes="000" cont="0"/>
@@ -169,7 +173,7 @@
     <junction id="C_L2" type="priority" x="0.00" y="220.00" incLanes="C_C_L2_0 C_C_L2_1" intLanes=":C_L2_0_0" shape="0.00,220.00 0.00,226.40 0.00,220.00">
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
-    <junction id="C_L2_C_pocket" type="priority" x="170.00" y="220.00" incLanes="C_L2_C_0 C_L2_C_1" intLanes=":C_L2_C_pocket_0_0 :C_L2_C_pocket_0_1 :C_L2_C_pocket_0_2" shape="174.00,220.00 174.00,210.40 170.97,211.23 169.03,212.77 167.79,213.36 166.00,213.60 166.00,220.00">
+    <junction id="C_L2_C_pocket" type="priority" x="170.00" y="220.00" incLanes="C_L2_C_0 C_L2_C_1" intLanes=":C_L2_C_pocket_0_0 :C_L2_C_pocket_0_1 :C_L2_C_pocket_0_2" shape="178.00,220.00 178.00,210.40 174.55,210.64 172.04,211.23 167.96,212.77 165.45,213.36 162.00,213.60 162.00,220.00" radius="8.00">
         <request index="0" response="000" foes="000" cont="0"/>
         <request index="1" response="000" foes="000" cont="0"/>
         <request index="2" response="000" foes="000" cont="0"/>
@@ -178,8 +182,8 @@
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
 
-    <junction id=":C_14_0" type="internal" x="223.35" y="220.65" incLanes=":C_6_0 C_L2_C_pocket_0 C_L2_C_pocket_1" intLanes=":C_1_0 :C_2_0 :C_8_0 :C_9_0 :C_10_0 :C_11_0 :C_11_1"/>
-    <junction id=":C_15_0" type="internal" x="216.65" y="219.35" incLanes=":C_13_0 C_L0_C_pocket_0 C_L0_C_pocket_1" intLanes=":C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_4_1 :C_8_0 :C_9_0"/>
+    <junction id=":C_14_0" type="internal" x="225.93" y="220.47" incLanes=":C_6_0 C_L2_C_pocket_0 C_L2_C_pocket_1" intLanes=":C_1_0 :C_2_0 :C_8_0 :C_9_0 :C_10_0 :C_11_0 :C_11_1"/>
+    <junction id=":C_15_0" type="internal" x="214.07" y="219.53" incLanes=":C_13_0 C_L0_C_pocket_0 C_L0_C_pocket_1" intLanes=":C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_4_1 :C_8_0 :C_9_0"/>
 
     <connection from="C_C_L0" to="C_L0_C" fromLane="1" toLane="1" via=":C_L0_0_0" dir="t" state="M"/>
     <connection from="C_C_L1" to="C_L1_C" fromLane="0" toLane="0" via=":C_L1_0_0" dir="t" state="M"/>

@@ -12,6 +12,10 @@
         <output-file value="intersections/x4_priority_stop_skew60.net.xml"/>
     </output>
 
+    <building_defaults>
+        <default.junctions.radius value="8"/>
+    </building_defaults>
+
     <tls_building>
         <tls.default-type value="static"/>
     </tls_building>
@@ -33,48 +37,48 @@
     <location netOffset="220.00,190.53" convBoundary="0.00,0.00,440.00,381.06" origBoundary="-220.00,-190.53,220.00,190.53" projParameter="!"/>
 
     <edge id=":C_0" function="internal">
-        <lane id=":C_0_0" index="0" speed="11.75" length="19.08" shape="225.23,202.79 222.58,199.53 218.92,197.20 214.27,195.80 208.61,195.33"/>
+        <lane id=":C_0_0" index="0" speed="13.74" length="26.34" shape="227.23,206.26 223.45,201.48 218.42,198.06 212.14,196.01 204.61,195.33"/>
     </edge>
     <edge id=":C_1" function="internal">
-        <lane id=":C_1_0" index="0" speed="13.89" length="26.48" shape="225.23,202.79 212.00,179.87"/>
+        <lane id=":C_1_0" index="0" speed="13.89" length="34.48" shape="227.23,206.26 210.00,176.40"/>
     </edge>
     <edge id=":C_2" function="internal">
-        <lane id=":C_2_0" index="0" speed="8.14" length="20.61" shape="225.23,202.79 222.62,196.73 222.77,192.40 225.69,189.80 231.39,188.93"/>
+        <lane id=":C_2_0" index="0" speed="8.82" length="24.46" shape="227.23,206.26 224.77,199.66 225.33,194.14 228.88,190.34 235.39,188.93"/>
     </edge>
     <edge id=":C_3" function="internal">
-        <lane id=":C_3_0" index="0" speed="5.67" length="9.24" shape="231.39,195.33 228.64,195.70 227.16,196.80 226.95,198.63 228.00,201.19"/>
+        <lane id=":C_3_0" index="0" speed="6.97" length="14.70" shape="235.39,195.33 231.01,195.91 228.66,197.66 228.32,200.58 230.00,204.66"/>
     </edge>
     <edge id=":C_4" function="internal">
-        <lane id=":C_4_0" index="0" speed="13.89" length="22.78" shape="231.39,195.33 208.61,195.33"/>
-        <lane id=":C_4_1" index="1" speed="13.89" length="22.78" shape="231.39,192.13 208.61,192.13"/>
+        <lane id=":C_4_0" index="0" speed="13.89" length="30.78" shape="235.39,195.33 204.61,195.33"/>
+        <lane id=":C_4_1" index="1" speed="13.89" length="30.78" shape="235.39,192.13 204.61,192.13"/>
     </edge>
     <edge id=":C_6" function="internal">
-        <lane id=":C_6_0" index="0" speed="13.16" length="5.43" shape="231.39,192.13 226.01,191.42"/>
+        <lane id=":C_6_0" index="0" speed="13.89" length="5.59" shape="235.39,192.13 229.85,191.42"/>
     </edge>
     <edge id=":C_14" function="internal">
-        <lane id=":C_14_0" index="0" speed="13.16" length="18.66" shape="226.01,191.42 225.56,191.36 220.38,189.06 215.86,185.23 212.00,179.87"/>
+        <lane id=":C_14_0" index="0" speed="13.89" length="25.77" shape="229.85,191.42 227.69,191.15 220.88,188.20 214.99,183.28 210.00,176.40"/>
     </edge>
     <edge id=":C_7" function="internal">
-        <lane id=":C_7_0" index="0" speed="11.75" length="19.08" shape="214.77,178.27 217.42,181.53 221.08,183.86 225.73,185.26 231.39,185.73"/>
+        <lane id=":C_7_0" index="0" speed="13.74" length="26.34" shape="212.77,174.80 216.55,179.58 221.58,183.00 227.86,185.05 235.39,185.73"/>
     </edge>
     <edge id=":C_8" function="internal">
-        <lane id=":C_8_0" index="0" speed="13.89" length="26.48" shape="214.77,178.27 228.00,201.19"/>
+        <lane id=":C_8_0" index="0" speed="13.89" length="34.48" shape="212.77,174.80 230.00,204.66"/>
     </edge>
     <edge id=":C_9" function="internal">
-        <lane id=":C_9_0" index="0" speed="8.14" length="20.61" shape="214.77,178.27 217.38,184.33 217.23,188.66 214.31,191.26 208.61,192.13"/>
+        <lane id=":C_9_0" index="0" speed="8.82" length="24.46" shape="212.77,174.80 215.23,181.40 214.67,186.92 211.12,190.72 204.61,192.13"/>
     </edge>
     <edge id=":C_10" function="internal">
-        <lane id=":C_10_0" index="0" speed="5.67" length="9.24" shape="208.61,185.73 211.36,185.36 212.84,184.26 213.05,182.43 212.00,179.87"/>
+        <lane id=":C_10_0" index="0" speed="6.97" length="14.70" shape="204.61,185.73 208.99,185.15 211.34,183.40 211.68,180.48 210.00,176.40"/>
     </edge>
     <edge id=":C_11" function="internal">
-        <lane id=":C_11_0" index="0" speed="13.89" length="22.78" shape="208.61,185.73 231.39,185.73"/>
-        <lane id=":C_11_1" index="1" speed="13.89" length="22.78" shape="208.61,188.93 231.39,188.93"/>
+        <lane id=":C_11_0" index="0" speed="13.89" length="30.78" shape="204.61,185.73 235.39,185.73"/>
+        <lane id=":C_11_1" index="1" speed="13.89" length="30.78" shape="204.61,188.93 235.39,188.93"/>
     </edge>
     <edge id=":C_13" function="internal">
-        <lane id=":C_13_0" index="0" speed="13.16" length="5.43" shape="208.61,188.93 213.99,189.64"/>
+        <lane id=":C_13_0" index="0" speed="13.89" length="5.59" shape="204.61,188.93 210.15,189.64"/>
     </edge>
     <edge id=":C_15" function="internal">
-        <lane id=":C_15_0" index="0" speed="13.16" length="18.66" shape="213.99,189.64 214.44,189.70 219.62,192.00 224.14,195.83 228.00,201.19"/>
+        <lane id=":C_15_0" index="0" speed="13.89" length="25.77" shape="210.15,189.64 212.31,189.91 219.12,192.86 225.01,197.78 230.00,204.66"/>
     </edge>
     <edge id=":C_L0_0" function="internal">
         <lane id=":C_L0_0_0" index="0" speed="3.65" length="4.67" shape="440.00,188.93 441.20,189.73 441.60,190.53 441.20,191.33 440.00,192.13"/>
@@ -90,35 +94,35 @@
     </edge>
 
     <edge id="C_C_L0" from="C" to="C_L0" priority="3">
-        <lane id="C_C_L0_0" index="0" speed="13.89" length="208.61" shape="231.39,185.73 440.00,185.73"/>
-        <lane id="C_C_L0_1" index="1" speed="13.89" length="208.61" shape="231.39,188.93 440.00,188.93"/>
+        <lane id="C_C_L0_0" index="0" speed="13.89" length="204.61" shape="235.39,185.73 440.00,185.73"/>
+        <lane id="C_C_L0_1" index="1" speed="13.89" length="204.61" shape="235.39,188.93 440.00,188.93"/>
     </edge>
     <edge id="C_C_L1" from="C" to="C_L1" priority="1">
-        <lane id="C_C_L1_0" index="0" speed="13.89" length="206.77" shape="228.00,201.19 331.39,380.26"/>
+        <lane id="C_C_L1_0" index="0" speed="13.89" length="202.77" shape="230.00,204.66 331.39,380.26"/>
     </edge>
     <edge id="C_C_L2" from="C" to="C_L2" priority="3">
-        <lane id="C_C_L2_0" index="0" speed="13.89" length="208.61" shape="208.61,195.33 0.00,195.33"/>
-        <lane id="C_C_L2_1" index="1" speed="13.89" length="208.61" shape="208.61,192.13 0.00,192.13"/>
+        <lane id="C_C_L2_0" index="0" speed="13.89" length="204.61" shape="204.61,195.33 0.00,195.33"/>
+        <lane id="C_C_L2_1" index="1" speed="13.89" length="204.61" shape="204.61,192.13 0.00,192.13"/>
     </edge>
     <edge id="C_C_L3" from="C" to="C_L3" priority="1">
-        <lane id="C_C_L3_0" index="0" speed="13.89" length="206.77" shape="212.00,179.87 108.61,0.80"/>
+        <lane id="C_C_L3_0" index="0" speed="13.89" length="202.77" shape="210.00,176.40 108.61,0.80"/>
     </edge>
     <edge id="C_L0_C" from="C_L0" to="C" priority="3">
-        <lane id="C_L0_C_0" index="0" speed="13.89" length="208.61" shape="440.00,195.33 231.39,195.33"/>
-        <lane id="C_L0_C_1" index="1" speed="13.89" length="208.61" shape="440.00,192.13 231.39,192.13"/>
+        <lane id="C_L0_C_0" index="0" speed="13.89" length="204.61" shape="440.00,195.33 235.39,195.33"/>
+        <lane id="C_L0_C_1" index="1" speed="13.89" length="204.61" shape="440.00,192.13 235.39,192.13"/>
     </edge>
     <edge id="C_L1_C" from="C_L1" to="C" priority="1">
-        <lane id="C_L1_C_0" index="0" speed="13.89" length="206.77" shape="328.61,381.86 225.23,202.79"/>
+        <lane id="C_L1_C_0" index="0" speed="13.89" length="202.77" shape="328.61,381.86 227.23,206.26"/>
     </edge>
     <edge id="C_L2_C" from="C_L2" to="C" priority="3">
-        <lane id="C_L2_C_0" index="0" speed="13.89" length="208.61" shape="0.00,185.73 208.61,185.73"/>
-        <lane id="C_L2_C_1" index="1" speed="13.89" length="208.61" shape="0.00,188.93 208.61,188.93"/>
+        <lane id="C_L2_C_0" index="0" speed="13.89" length="204.61" shape="0.00,185.73 204.61,185.73"/>
+        <lane id="C_L2_C_1" index="1" speed="13.89" length="204.61" shape="0.00,188.93 204.61,188.93"/>
     </edge>
     <edge id="C_L3_C" from="C_L3" to="C" priority="1">
-        <lane id="C_L3_C_0" index="0" speed="13.89" length="206.77" shape="111.39,-0.80 214.77,178.27"/>
+        <lane id="C_L3_C_0" index="0" speed="13.89" length="202.77" shape="111.39,-0.80 212.77,174.80"/>
     </edge>
 
-    <junction id="C" type="priority_stop" x="220.00" y="190.53" incLanes="C_L1_C_0 C_L0_C_0 C_L0_C_1 C_L3_C_0 C_L2_C_0 C_L2_C_1" intLanes=":C_0_0 :C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_4_1 :C_14_0 :C_7_0 :C_8_0 :C_9_0 :C_10_0 :C_11_0 :C_11_1 :C_15_0" shape="223.85,203.59 229.39,200.39 228.72,198.47 228.89,197.80 229.39,197.31 230.22,197.03 231.39,196.93 231.39,184.13 227.80,183.94 224.63,183.39 221.89,182.46 219.56,181.17 217.64,179.50 216.15,177.47 210.61,180.67 211.28,182.59 211.11,183.26 210.61,183.75 209.78,184.03 208.61,184.13 208.61,196.93 212.20,197.12 215.37,197.67 218.11,198.60 220.44,199.89 222.36,201.56">
+    <junction id="C" type="priority_stop" x="220.00" y="190.53" incLanes="C_L1_C_0 C_L0_C_0 C_L0_C_1 C_L3_C_0 C_L2_C_0 C_L2_C_1" intLanes=":C_0_0 :C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_4_1 :C_14_0 :C_7_0 :C_8_0 :C_9_0 :C_10_0 :C_11_0 :C_11_1 :C_15_0" shape="225.85,207.06 231.39,203.86 230.39,201.74 230.06,200.01 230.39,198.66 231.39,197.70 233.06,197.12 235.39,196.93 235.39,184.13 230.53,183.85 226.19,183.00 222.39,181.60 219.11,179.63 216.37,177.10 214.15,174.00 208.61,177.20 209.61,179.32 209.94,181.05 209.61,182.40 208.61,183.36 206.94,183.94 204.61,184.13 204.61,196.93 209.47,197.21 213.81,198.06 217.61,199.46 220.89,201.43 223.63,203.96" radius="8.00">
         <request index="0"  response="00000000110000" foes="00000000110000" cont="0"/>
         <request index="1"  response="11110001110000" foes="11111001110000" cont="0"/>
         <request index="2"  response="11100101110000" foes="11100101110000" cont="0"/>
@@ -147,8 +151,8 @@
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
 
-    <junction id=":C_14_0" type="internal" x="226.01" y="191.42" incLanes=":C_6_0 C_L2_C_0 C_L2_C_1" intLanes=":C_1_0 :C_2_0 :C_8_0 :C_9_0 :C_10_0 :C_11_0 :C_11_1"/>
-    <junction id=":C_15_0" type="internal" x="213.99" y="189.64" incLanes=":C_13_0 C_L0_C_0 C_L0_C_1" intLanes=":C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_4_1 :C_8_0 :C_9_0"/>
+    <junction id=":C_14_0" type="internal" x="229.85" y="191.42" incLanes=":C_6_0 C_L2_C_0 C_L2_C_1" intLanes=":C_1_0 :C_2_0 :C_8_0 :C_9_0 :C_10_0 :C_11_0 :C_11_1"/>
+    <junction id=":C_15_0" type="internal" x="210.15" y="189.64" incLanes=":C_13_0 C_L0_C_0 C_L0_C_1" intLanes=":C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_4_1 :C_8_0 :C_9_0"/>
 
     <connection from="C_C_L0" to="C_L0_C" fromLane="1" toLane="1" via=":C_L0_0_0" dir="t" state="M"/>
     <connection from="C_C_L1" to="C_L1_C" fromLane="0" toLane="0" via=":C_L1_0_0" dir="t" state="M"/>

@@ -12,6 +12,10 @@
         <output-file value="intersections/x4_right_before_left.net.xml"/>
     </output>
 
+    <building_defaults>
+        <default.junctions.radius value="8"/>
+    </building_defaults>
+
     <tls_building>
         <tls.default-type value="static"/>
     </tls_building>
@@ -33,40 +37,40 @@
     <location netOffset="220.00,220.00" convBoundary="0.00,0.00,440.00,440.00" origBoundary="-220.00,-220.00,220.00,220.00" projParameter="!"/>
 
     <edge id=":C_0" function="internal">
-        <lane id=":C_0_0" index="0" speed="6.51" length="9.03" shape="218.40,227.20 218.05,224.75 217.00,223.00 215.25,221.95 212.80,221.60"/>
+        <lane id=":C_0_0" index="0" speed="8.33" length="15.48" shape="218.40,231.20 217.80,227.00 216.00,224.00 213.00,222.20 208.80,221.60"/>
     </edge>
     <edge id=":C_1" function="internal">
-        <lane id=":C_1_0" index="0" speed="13.89" length="14.40" shape="218.40,227.20 218.40,212.80"/>
+        <lane id=":C_1_0" index="0" speed="13.89" length="22.40" shape="218.40,231.20 218.40,208.80"/>
     </edge>
     <edge id=":C_2" function="internal">
-        <lane id=":C_2_0" index="0" speed="8.00" length="14.19" shape="218.40,227.20 218.95,223.35 220.60,220.60 223.35,218.95 227.20,218.40"/>
+        <lane id=":C_2_0" index="0" speed="9.55" length="20.64" shape="218.40,231.20 219.20,225.60 221.60,221.60 225.60,219.20 231.20,218.40"/>
     </edge>
     <edge id=":C_3" function="internal">
-        <lane id=":C_3_0" index="0" speed="6.51" length="9.03" shape="227.20,221.60 224.75,221.95 223.00,223.00 221.95,224.75 221.60,227.20"/>
+        <lane id=":C_3_0" index="0" speed="8.33" length="15.48" shape="231.20,221.60 227.00,222.20 224.00,224.00 222.20,227.00 221.60,231.20"/>
     </edge>
     <edge id=":C_4" function="internal">
-        <lane id=":C_4_0" index="0" speed="13.89" length="14.40" shape="227.20,221.60 212.80,221.60"/>
+        <lane id=":C_4_0" index="0" speed="13.89" length="22.40" shape="231.20,221.60 208.80,221.60"/>
     </edge>
     <edge id=":C_5" function="internal">
-        <lane id=":C_5_0" index="0" speed="8.00" length="14.19" shape="227.20,221.60 223.35,221.05 220.60,219.40 218.95,216.65 218.40,212.80"/>
+        <lane id=":C_5_0" index="0" speed="9.55" length="20.64" shape="231.20,221.60 225.60,220.80 221.60,218.40 219.20,214.40 218.40,208.80"/>
     </edge>
     <edge id=":C_6" function="internal">
-        <lane id=":C_6_0" index="0" speed="6.51" length="9.03" shape="221.60,212.80 221.95,215.25 223.00,217.00 224.75,218.05 227.20,218.40"/>
+        <lane id=":C_6_0" index="0" speed="8.33" length="15.48" shape="221.60,208.80 222.20,213.00 224.00,216.00 227.00,217.80 231.20,218.40"/>
     </edge>
     <edge id=":C_7" function="internal">
-        <lane id=":C_7_0" index="0" speed="13.89" length="14.40" shape="221.60,212.80 221.60,227.20"/>
+        <lane id=":C_7_0" index="0" speed="13.89" length="22.40" shape="221.60,208.80 221.60,231.20"/>
     </edge>
     <edge id=":C_8" function="internal">
-        <lane id=":C_8_0" index="0" speed="8.00" length="14.19" shape="221.60,212.80 221.05,216.65 219.40,219.40 216.65,221.05 212.80,221.60"/>
+        <lane id=":C_8_0" index="0" speed="9.55" length="20.64" shape="221.60,208.80 220.80,214.40 218.40,218.40 214.40,220.80 208.80,221.60"/>
     </edge>
     <edge id=":C_9" function="internal">
-        <lane id=":C_9_0" index="0" speed="6.51" length="9.03" shape="212.80,218.40 215.25,218.05 217.00,217.00 218.05,215.25 218.40,212.80"/>
+        <lane id=":C_9_0" index="0" speed="8.33" length="15.48" shape="208.80,218.40 213.00,217.80 216.00,216.00 217.80,213.00 218.40,208.80"/>
     </edge>
     <edge id=":C_10" function="internal">
-        <lane id=":C_10_0" index="0" speed="13.89" length="14.40" shape="212.80,218.40 227.20,218.40"/>
+        <lane id=":C_10_0" index="0" speed="13.89" length="22.40" shape="208.80,218.40 231.20,218.40"/>
     </edge>
     <edge id=":C_11" function="internal">
-        <lane id=":C_11_0" index="0" speed="8.00" length="14.19" shape="212.80,218.40 216.65,218.95 219.40,220.60 221.05,223.35 221.60,227.20"/>
+        <lane id=":C_11_0" index="0" speed="9.55" length="20.64" shape="208.80,218.40 214.40,219.20 218.40,221.60 220.80,225.60 221.60,231.20"/>
     </edge>
     <edge id=":C_L0_0" function="internal">
         <lane id=":C_L0_0_0" index="0" speed="3.65" length="4.67" shape="440.00,218.40 441.20,219.20 441.60,220.00 441.20,220.80 440.00,221.60"/>
@@ -82,43 +86,43 @@
     </edge>
 
     <edge id="C_C_L0" from="C" to="C_L0" priority="1">
-        <lane id="C_C_L0_0" index="0" speed="13.89" length="212.80" shape="227.20,218.40 440.00,218.40"/>
+        <lane id="C_C_L0_0" index="0" speed="13.89" length="208.80" shape="231.20,218.40 440.00,218.40"/>
     </edge>
     <edge id="C_C_L1" from="C" to="C_L1" priority="1">
-        <lane id="C_C_L1_0" index="0" speed="13.89" length="212.80" shape="221.60,227.20 221.60,440.00"/>
+        <lane id="C_C_L1_0" index="0" speed="13.89" length="208.80" shape="221.60,231.20 221.60,440.00"/>
     </edge>
     <edge id="C_C_L2" from="C" to="C_L2" priority="1">
-        <lane id="C_C_L2_0" index="0" speed="13.89" length="212.80" shape="212.80,221.60 0.00,221.60"/>
+        <lane id="C_C_L2_0" index="0" speed="13.89" length="208.80" shape="208.80,221.60 0.00,221.60"/>
     </edge>
     <edge id="C_C_L3" from="C" to="C_L3" priority="1">
-        <lane id="C_C_L3_0" index="0" speed="13.89" length="212.80" shape="218.40,212.80 218.40,0.00"/>
+        <lane id="C_C_L3_0" index="0" speed="13.89" length="208.80" shape="218.40,208.80 218.40,0.00"/>
     </edge>
     <edge id="C_L0_C" from="C_L0" to="C" priority="1">
-        <lane id="C_L0_C_0" index="0" speed="13.89" length="212.80" shape="440.00,221.60 227.20,221.60"/>
+        <lane id="C_L0_C_0" index="0" speed="13.89" length="208.80" shape="440.00,221.60 231.20,221.60"/>
     </edge>
     <edge id="C_L1_C" from="C_L1" to="C" priority="1">
-        <lane id="C_L1_C_0" index="0" speed="13.89" length="212.80" shape="218.40,440.00 218.40,227.20"/>
+        <lane id="C_L1_C_0" index="0" speed="13.89" length="208.80" shape="218.40,440.00 218.40,231.20"/>
     </edge>
     <edge id="C_L2_C" from="C_L2" to="C" priority="1">
-        <lane id="C_L2_C_0" index="0" speed="13.89" length="212.80" shape="0.00,218.40 212.80,218.40"/>
+        <lane id="C_L2_C_0" index="0" speed="13.89" length="208.80" shape="0.00,218.40 208.80,218.40"/>
     </edge>
     <edge id="C_L3_C" from="C_L3" to="C" priority="1">
-        <lane id="C_L3_C_0" index="0" speed="13.89" length="212.80" shape="221.60,0.00 221.60,212.80"/>
+        <lane id="C_L3_C_0" index="0" speed="13.89" length="208.80" shape="221.60,0.00 221.60,208.80"/>
     </edge>
 
-    <junction id="C" type="right_before_left" x="220.00" y="220.00" incLanes="C_L1_C_0 C_L0_C_0 C_L3_C_0 C_L2_C_0" intLanes=":C_0_0 :C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_5_0 :C_6_0 :C_7_0 :C_8_0 :C_9_0 :C_10_0 :C_11_0" shape="216.80,227.20 223.20,227.20 223.64,224.98 224.20,224.20 224.98,223.64 225.98,223.31 227.20,223.20 227.20,216.80 224.98,216.36 224.20,215.80 223.64,215.02 223.31,214.02 223.20,212.80 216.80,212.80 216.36,215.02 215.80,215.80 215.02,216.36 214.02,216.69 212.80,216.80 212.80,223.20 215.02,223.64 215.80,224.20 216.36,224.98 216.69,225.98">
+    <junction id="C" type="right_before_left" x="220.00" y="220.00" incLanes="C_L1_C_0 C_L0_C_0 C_L3_C_0 C_L2_C_0" intLanes=":C_0_0 :C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_5_0 :C_6_0 :C_7_0 :C_8_0 :C_9_0 :C_10_0 :C_11_0" shape="216.80,231.20 223.20,231.20 223.42,228.76 224.09,226.76 225.20,225.20 226.76,224.09 228.76,223.42 231.20,223.20 231.20,216.80 228.76,216.58 226.76,215.91 225.20,214.80 224.09,213.24 223.42,211.24 223.20,208.80 216.80,208.80 216.58,211.24 215.91,213.24 214.80,214.80 213.24,215.91 211.24,216.58 208.80,216.80 208.80,223.20 211.24,223.42 213.24,224.09 214.80,225.20 215.91,226.76 216.58,228.76" radius="8.00">
         <request index="0"  response="000000000000" foes="000100010000" cont="0"/>
         <request index="1"  response="111000000000" foes="111100110000" cont="0"/>
-        <request index="2"  response="110111000000" foes="110111110000" cont="0"/>
+        <request index="2"  response="110011000000" foes="110011110000" cont="0"/>
         <request index="3"  response="000000000000" foes="100010000000" cont="0"/>
         <request index="4"  response="000000000111" foes="100110000111" cont="0"/>
-        <request index="5"  response="111000000110" foes="111110000110" cont="0"/>
+        <request index="5"  response="011000000110" foes="011110000110" cont="0"/>
         <request index="6"  response="000000000000" foes="010000000100" cont="0"/>
         <request index="7"  response="000000111000" foes="110000111100" cont="0"/>
-        <request index="8"  response="000000110011" foes="110000110111" cont="0"/>
+        <request index="8"  response="000000110011" foes="110000110011" cont="0"/>
         <request index="9"  response="000000000000" foes="000000100010" cont="0"/>
         <request index="10" response="000111000000" foes="000111100110" cont="0"/>
-        <request index="11" response="000110011000" foes="000110111110" cont="0"/>
+        <request index="11" response="000110011000" foes="000110011110" cont="0"/>
     </junction>
     <junction id="C_L0" type="priority" x="440.00" y="220.00" incLanes="C_C_L0_0" intLanes=":C_L0_0_0" shape="440.00,220.00 440.00,216.80 440.00,220.00">
         <request index="0" response="0" foes="0" cont="0"/>

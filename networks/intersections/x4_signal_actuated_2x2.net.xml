@@ -12,6 +12,10 @@
         <output-file value="intersections/x4_signal_actuated_2x2.net.xml"/>
     </output>
 
+    <building_defaults>
+        <default.junctions.radius value="8"/>
+    </building_defaults>
+
     <tls_building>
         <tls.default-type value="static"/>
     </tls_building>
@@ -33,56 +37,56 @@
     <location netOffset="220.00,220.00" convBoundary="0.00,0.00,440.00,440.00" origBoundary="-220.00,-220.00,220.00,220.00" projParameter="!"/>
 
     <edge id=":C_0" function="internal">
-        <lane id=":C_0_0" index="0" speed="6.51" length="9.03" shape="215.20,230.40 214.85,227.95 213.80,226.20 212.05,225.15 209.60,224.80"/>
+        <lane id=":C_0_0" index="0" speed="8.33" length="15.48" shape="215.20,234.40 214.60,230.20 212.80,227.20 209.80,225.40 205.60,224.80"/>
     </edge>
     <edge id=":C_1" function="internal">
-        <lane id=":C_1_0" index="0" speed="13.89" length="20.80" shape="215.20,230.40 215.20,209.60"/>
-        <lane id=":C_1_1" index="1" speed="13.89" length="20.80" shape="218.40,230.40 218.40,209.60"/>
+        <lane id=":C_1_0" index="0" speed="13.89" length="28.80" shape="215.20,234.40 215.20,205.60"/>
+        <lane id=":C_1_1" index="1" speed="13.89" length="28.80" shape="218.40,234.40 218.40,205.60"/>
     </edge>
     <edge id=":C_3" function="internal">
-        <lane id=":C_3_0" index="0" speed="9.26" length="5.01" shape="218.40,230.40 219.11,225.44"/>
+        <lane id=":C_3_0" index="0" speed="10.62" length="5.01" shape="218.40,234.40 219.11,229.44"/>
     </edge>
     <edge id=":C_16" function="internal">
-        <lane id=":C_16_0" index="0" speed="9.26" length="14.34" shape="219.11,225.44 219.15,225.15 221.40,221.40 225.15,219.15 230.40,218.40"/>
+        <lane id=":C_16_0" index="0" speed="10.62" length="20.79" shape="219.11,229.44 219.40,227.40 222.40,222.40 227.40,219.40 234.40,218.40"/>
     </edge>
     <edge id=":C_4" function="internal">
-        <lane id=":C_4_0" index="0" speed="6.51" length="9.03" shape="230.40,224.80 227.95,225.15 226.20,226.20 225.15,227.95 224.80,230.40"/>
+        <lane id=":C_4_0" index="0" speed="8.33" length="15.48" shape="234.40,224.80 230.20,225.40 227.20,227.20 225.40,230.20 224.80,234.40"/>
     </edge>
     <edge id=":C_5" function="internal">
-        <lane id=":C_5_0" index="0" speed="13.89" length="20.80" shape="230.40,224.80 209.60,224.80"/>
-        <lane id=":C_5_1" index="1" speed="13.89" length="20.80" shape="230.40,221.60 209.60,221.60"/>
+        <lane id=":C_5_0" index="0" speed="13.89" length="28.80" shape="234.40,224.80 205.60,224.80"/>
+        <lane id=":C_5_1" index="1" speed="13.89" length="28.80" shape="234.40,221.60 205.60,221.60"/>
     </edge>
     <edge id=":C_7" function="internal">
-        <lane id=":C_7_0" index="0" speed="9.26" length="5.01" shape="230.40,221.60 225.44,220.89"/>
+        <lane id=":C_7_0" index="0" speed="10.62" length="5.01" shape="234.40,221.60 229.44,220.89"/>
     </edge>
     <edge id=":C_17" function="internal">
-        <lane id=":C_17_0" index="0" speed="9.26" length="14.34" shape="225.44,220.89 225.15,220.85 221.40,218.60 219.15,214.85 218.40,209.60"/>
+        <lane id=":C_17_0" index="0" speed="10.62" length="20.79" shape="229.44,220.89 227.40,220.60 222.40,217.60 219.40,212.60 218.40,205.60"/>
     </edge>
     <edge id=":C_8" function="internal">
-        <lane id=":C_8_0" index="0" speed="6.51" length="9.03" shape="224.80,209.60 225.15,212.05 226.20,213.80 227.95,214.85 230.40,215.20"/>
+        <lane id=":C_8_0" index="0" speed="8.33" length="15.48" shape="224.80,205.60 225.40,209.80 227.20,212.80 230.20,214.60 234.40,215.20"/>
     </edge>
     <edge id=":C_9" function="internal">
-        <lane id=":C_9_0" index="0" speed="13.89" length="20.80" shape="224.80,209.60 224.80,230.40"/>
-        <lane id=":C_9_1" index="1" speed="13.89" length="20.80" shape="221.60,209.60 221.60,230.40"/>
+        <lane id=":C_9_0" index="0" speed="13.89" length="28.80" shape="224.80,205.60 224.80,234.40"/>
+        <lane id=":C_9_1" index="1" speed="13.89" length="28.80" shape="221.60,205.60 221.60,234.40"/>
     </edge>
     <edge id=":C_11" function="internal">
-        <lane id=":C_11_0" index="0" speed="9.26" length="5.01" shape="221.60,209.60 220.89,214.56"/>
+        <lane id=":C_11_0" index="0" speed="10.62" length="5.01" shape="221.60,205.60 220.89,210.56"/>
     </edge>
     <edge id=":C_18" function="internal">
-        <lane id=":C_18_0" index="0" speed="9.26" length="14.34" shape="220.89,214.56 220.85,214.85 218.60,218.60 214.85,220.85 209.60,221.60"/>
+        <lane id=":C_18_0" index="0" speed="10.62" length="20.79" shape="220.89,210.56 220.60,212.60 217.60,217.60 212.60,220.60 205.60,221.60"/>
     </edge>
     <edge id=":C_12" function="internal">
-        <lane id=":C_12_0" index="0" speed="6.51" length="9.03" shape="209.60,215.20 212.05,214.85 213.80,213.80 214.85,212.05 215.20,209.60"/>
+        <lane id=":C_12_0" index="0" speed="8.33" length="15.48" shape="205.60,215.20 209.80,214.60 212.80,212.80 214.60,209.80 215.20,205.60"/>
     </edge>
     <edge id=":C_13" function="internal">
-        <lane id=":C_13_0" index="0" speed="13.89" length="20.80" shape="209.60,215.20 230.40,215.20"/>
-        <lane id=":C_13_1" index="1" speed="13.89" length="20.80" shape="209.60,218.40 230.40,218.40"/>
+        <lane id=":C_13_0" index="0" speed="13.89" length="28.80" shape="205.60,215.20 234.40,215.20"/>
+        <lane id=":C_13_1" index="1" speed="13.89" length="28.80" shape="205.60,218.40 234.40,218.40"/>
     </edge>
     <edge id=":C_15" function="internal">
-        <lane id=":C_15_0" index="0" speed="9.26" length="5.01" shape="209.60,218.40 214.56,219.11"/>
+        <lane id=":C_15_0" index="0" speed="10.62" length="5.01" shape="205.60,218.40 210.56,219.11"/>
     </edge>
     <edge id=":C_19" function="internal">
-        <lane id=":C_19_0" index="0" speed="9.26" length="14.34" shape="214.56,219.11 214.85,219.15 218.60,221.40 220.85,225.15 221.60,230.40"/>
+        <lane id=":C_19_0" index="0" speed="10.62" length="20.79" shape="210.56,219.11 212.60,219.40 217.60,222.40 220.60,227.40 221.60,234.40"/>
     </edge>
     <edge id=":C_L0_0" function="internal">
         <lane id=":C_L0_0_0" index="0" speed="3.65" length="4.67" shape="440.00,218.40 441.20,219.20 441.60,220.00 441.20,220.80 440.00,221.60"/>
@@ -98,36 +102,36 @@
     </edge>
 
     <edge id="C_C_L0" from="C" to="C_L0" priority="3">
-        <lane id="C_C_L0_0" index="0" speed="13.89" length="209.60" shape="230.40,215.20 440.00,215.20"/>
-        <lane id="C_C_L0_1" index="1" speed="13.89" length="209.60" shape="230.40,218.40 440.00,218.40"/>
+        <lane id="C_C_L0_0" index="0" speed="13.89" length="205.60" shape="234.40,215.20 440.00,215.20"/>
+        <lane id="C_C_L0_1" index="1" speed="13.89" length="205.60" shape="234.40,218.40 440.00,218.40"/>
     </edge>
     <edge id="C_C_L1" from="C" to="C_L1" priority="1">
-        <lane id="C_C_L1_0" index="0" speed="13.89" length="209.60" shape="224.80,230.40 224.80,440.00"/>
-        <lane id="C_C_L1_1" index="1" speed="13.89" length="209.60" shape="221.60,230.40 221.60,440.00"/>
+        <lane id="C_C_L1_0" index="0" speed="13.89" length="205.60" shape="224.80,234.40 224.80,440.00"/>
+        <lane id="C_C_L1_1" index="1" speed="13.89" length="205.60" shape="221.60,234.40 221.60,440.00"/>
     </edge>
     <edge id="C_C_L2" from="C" to="C_L2" priority="3">
-        <lane id="C_C_L2_0" index="0" speed="13.89" length="209.60" shape="209.60,224.80 0.00,224.80"/>
-        <lane id="C_C_L2_1" index="1" speed="13.89" length="209.60" shape="209.60,221.60 0.00,221.60"/>
+        <lane id="C_C_L2_0" index="0" speed="13.89" length="205.60" shape="205.60,224.80 0.00,224.80"/>
+        <lane id="C_C_L2_1" index="1" speed="13.89" length="205.60" shape="205.60,221.60 0.00,221.60"/>
     </edge>
     <edge id="C_C_L3" from="C" to="C_L3" priority="1">
-        <lane id="C_C_L3_0" index="0" speed="13.89" length="209.60" shape="215.20,209.60 215.20,0.00"/>
-        <lane id="C_C_L3_1" index="1" speed="13.89" length="209.60" shape="218.40,209.60 218.40,0.00"/>
+        <lane id="C_C_L3_0" index="0" speed="13.89" length="205.60" shape="215.20,205.60 215.20,0.00"/>
+        <lane id="C_C_L3_1" index="1" speed="13.89" length="205.60" shape="218.40,205.60 218.40,0.00"/>
     </edge>
     <edge id="C_L0_C" from="C_L0" to="C" priority="3">
-        <lane id="C_L0_C_0" index="0" speed="13.89" length="209.60" shape="440.00,224.80 230.40,224.80"/>
-        <lane id="C_L0_C_1" index="1" speed="13.89" length="209.60" shape="440.00,221.60 230.40,221.60"/>
+        <lane id="C_L0_C_0" index="0" speed="13.89" length="205.60" shape="440.00,224.80 234.40,224.80"/>
+        <lane id="C_L0_C_1" index="1" speed="13.89" length="205.60" shape="440.00,221.60 234.40,221.60"/>
     </edge>
     <edge id="C_L1_C" from="C_L1" to="C" priority="1">
-        <lane id="C_L1_C_0" index="0" speed="13.89" length="209.60" shape="215.20,440.00 215.20,230.40"/>
-        <lane id="C_L1_C_1" index="1" speed="13.89" length="209.60" shape="218.40,440.00 218.40,230.40"/>
+        <lane id="C_L1_C_0" index="0" speed="13.89" length="205.60" shape="215.20,440.00 215.20,234.40"/>
+        <lane id="C_L1_C_1" index="1" speed="13.89" length="205.60" shape="218.40,440.00 218.40,234.40"/>
     </edge>
     <edge id="C_L2_C" from="C_L2" to="C" priority="3">
-        <lane id="C_L2_C_0" index="0" speed="13.89" length="209.60" shape="0.00,215.20 209.60,215.20"/>
-        <lane id="C_L2_C_1" index="1" speed="13.89" length="209.60" shape="0.00,218.40 209.60,218.40"/>
+        <lane id="C_L2_C_0" index="0" speed="13.89" length="205.60" shape="0.00,215.20 205.60,215.20"/>
+        <lane id="C_L2_C_1" index="1" speed="13.89" length="205.60" shape="0.00,218.40 205.60,218.40"/>
     </edge>
     <edge id="C_L3_C" from="C_L3" to="C" priority="1">
-        <lane id="C_L3_C_0" index="0" speed="13.89" length="209.60" shape="224.80,0.00 224.80,209.60"/>
-        <lane id="C_L3_C_1" index="1" speed="13.89" length="209.60" shape="221.60,0.00 221.60,209.60"/>
+        <lane id="C_L3_C_0" index="0" speed="13.89" length="205.60" shape="224.80,0.00 224.80,205.60"/>
+        <lane id="C_L3_C_1" index="1" speed="13.89" length="205.60" shape="221.60,0.00 221.60,205.60"/>
     </edge>
 
     <tlLogic id="C" type="actuated" programID="0" offset="0">
@@ -137,7 +141,7 @@
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
     </tlLogic>
 
-    <junction id="C" type="traffic_light" x="220.00" y="220.00" incLanes="C_L1_C_0 C_L1_C_1 C_L0_C_0 C_L0_C_1 C_L3_C_0 C_L3_C_1 C_L2_C_0 C_L2_C_1" intLanes=":C_0_0 :C_1_0 :C_1_1 :C_16_0 :C_4_0 :C_5_0 :C_5_1 :C_17_0 :C_8_0 :C_9_0 :C_9_1 :C_18_0 :C_12_0 :C_13_0 :C_13_1 :C_19_0" shape="213.60,230.40 226.40,230.40 226.84,228.18 227.40,227.40 228.18,226.84 229.18,226.51 230.40,226.40 230.40,213.60 228.18,213.16 227.40,212.60 226.84,211.82 226.51,210.82 226.40,209.60 213.60,209.60 213.16,211.82 212.60,212.60 211.82,213.16 210.82,213.49 209.60,213.60 209.60,226.40 211.82,226.84 212.60,227.40 213.16,228.18 213.49,229.18">
+    <junction id="C" type="traffic_light" x="220.00" y="220.00" incLanes="C_L1_C_0 C_L1_C_1 C_L0_C_0 C_L0_C_1 C_L3_C_0 C_L3_C_1 C_L2_C_0 C_L2_C_1" intLanes=":C_0_0 :C_1_0 :C_1_1 :C_16_0 :C_4_0 :C_5_0 :C_5_1 :C_17_0 :C_8_0 :C_9_0 :C_9_1 :C_18_0 :C_12_0 :C_13_0 :C_13_1 :C_19_0" shape="213.60,234.40 226.40,234.40 226.62,231.96 227.29,229.96 228.40,228.40 229.96,227.29 231.96,226.62 234.40,226.40 234.40,213.60 231.96,213.38 229.96,212.71 228.40,211.60 227.29,210.04 226.62,208.04 226.40,205.60 213.60,205.60 213.38,208.04 212.71,210.04 211.60,211.60 210.04,212.71 208.04,213.38 205.60,213.60 205.60,226.40 208.04,226.62 210.04,227.29 211.60,228.40 212.71,229.96 213.38,231.96" radius="8.00">
         <request index="0"  response="0000000001100000" foes="0000000001100000" cont="0"/>
         <request index="1"  response="1111000011100000" foes="1111100011100000" cont="0"/>
         <request index="2"  response="1111000011100000" foes="1111100011100000" cont="0"/>
@@ -168,10 +172,10 @@
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
 
-    <junction id=":C_16_0" type="internal" x="219.11" y="225.44" incLanes=":C_3_0 C_L3_C_0 C_L3_C_1" intLanes=":C_5_0 :C_5_1 :C_7_0 :C_8_0 :C_9_0 :C_9_1 :C_13_0 :C_13_1 :C_15_0"/>
-    <junction id=":C_17_0" type="internal" x="225.44" y="220.89" incLanes=":C_7_0 C_L2_C_0 C_L2_C_1" intLanes=":C_1_0 :C_1_1 :C_3_0 :C_9_0 :C_9_1 :C_11_0 :C_12_0 :C_13_0 :C_13_1"/>
-    <junction id=":C_18_0" type="internal" x="220.89" y="214.56" incLanes=":C_11_0 C_L1_C_0 C_L1_C_1" intLanes=":C_0_0 :C_1_0 :C_1_1 :C_5_0 :C_5_1 :C_7_0 :C_13_0 :C_13_1 :C_15_0"/>
-    <junction id=":C_19_0" type="internal" x="214.56" y="219.11" incLanes=":C_15_0 C_L0_C_0 C_L0_C_1" intLanes=":C_1_0 :C_1_1 :C_3_0 :C_4_0 :C_5_0 :C_5_1 :C_9_0 :C_9_1 :C_11_0"/>
+    <junction id=":C_16_0" type="internal" x="219.11" y="229.44" incLanes=":C_3_0 C_L3_C_0 C_L3_C_1" intLanes=":C_5_0 :C_5_1 :C_7_0 :C_8_0 :C_9_0 :C_9_1 :C_13_0 :C_13_1 :C_15_0"/>
+    <junction id=":C_17_0" type="internal" x="229.44" y="220.89" incLanes=":C_7_0 C_L2_C_0 C_L2_C_1" intLanes=":C_1_0 :C_1_1 :C_3_0 :C_9_0 :C_9_1 :C_11_0 :C_12_0 :C_13_0 :C_13_1"/>
+    <junction id=":C_18_0" type="internal" x="220.89" y="210.56" incLanes=":C_11_0 C_L1_C_0 C_L1_C_1" intLanes=":C_0_0 :C_1_0 :C_1_1 :C_5_0 :C_5_1 :C_7_0 :C_13_0 :C_13_1 :C_15_0"/>
+    <junction id=":C_19_0" type="internal" x="210.56" y="219.11" incLanes=":C_15_0 C_L0_C_0 C_L0_C_1" intLanes=":C_1_0 :C_1_1 :C_3_0 :C_4_0 :C_5_0 :C_5_1 :C_9_0 :C_9_1 :C_11_0"/>
 
     <connection from="C_C_L0" to="C_L0_C" fromLane="1" toLane="1" via=":C_L0_0_0" dir="t" state="M"/>
     <connection from="C_C_L1" to="C_L1_C" fromLane="1" toLane="1" via=":C_L1_0_0" dir="t" state="M"/>

@@ -12,6 +12,10 @@
         <output-file value="intersections/x4_signal_actuated_skew70.net.xml"/>
     </output>
 
+    <building_defaults>
+        <default.junctions.radius value="8"/>
+    </building_defaults>
+
     <tls_building>
         <tls.default-type value="static"/>
     </tls_building>
@@ -33,54 +37,54 @@
     <location netOffset="220.00,206.73" convBoundary="0.00,0.00,440.00,413.46" origBoundary="-220.00,-206.73,220.00,206.73" projParameter="!"/>
 
     <edge id=":C_0" function="internal">
-        <lane id=":C_0_0" index="0" speed="9.55" length="15.16" shape="222.59,218.53 220.87,215.47 218.24,213.28 214.70,211.97 210.27,211.53"/>
+        <lane id=":C_0_0" index="0" speed="11.47" length="22.18" shape="223.96,222.29 221.39,217.58 217.58,214.22 212.54,212.20 206.27,211.53"/>
     </edge>
     <edge id=":C_1" function="internal">
-        <lane id=":C_1_0" index="0" speed="13.89" length="23.95" shape="222.59,218.53 214.40,196.02"/>
+        <lane id=":C_1_0" index="0" speed="13.89" length="31.95" shape="223.96,222.29 213.03,192.27"/>
     </edge>
     <edge id=":C_2" function="internal">
-        <lane id=":C_2_0" index="0" speed="8.23" length="5.88" shape="222.59,218.53 221.24,212.80"/>
+        <lane id=":C_2_0" index="0" speed="9.32" length="5.79" shape="223.96,222.29 222.66,216.65"/>
     </edge>
     <edge id=":C_14" function="internal">
-        <lane id=":C_14_0" index="0" speed="8.23" length="13.21" shape="221.24,212.80 221.21,212.67 221.94,208.48 224.78,205.97 229.73,205.13"/>
+        <lane id=":C_14_0" index="0" speed="9.32" length="19.09" shape="222.66,216.65 222.23,214.78 223.28,209.42 227.12,206.20 233.73,205.13"/>
     </edge>
     <edge id=":C_3" function="internal">
-        <lane id=":C_3_0" index="0" speed="5.88" length="9.11" shape="229.73,211.53 227.12,211.90 225.56,213.01 225.05,214.85 225.60,217.44"/>
+        <lane id=":C_3_0" index="0" speed="7.34" length="14.91" shape="233.73,211.53 229.45,212.13 226.90,213.95 226.07,216.97 226.97,221.19"/>
     </edge>
     <edge id=":C_4" function="internal">
-        <lane id=":C_4_0" index="0" speed="13.89" length="19.47" shape="229.73,211.53 210.27,211.53"/>
-        <lane id=":C_4_1" index="1" speed="13.89" length="19.47" shape="229.73,208.33 210.27,208.33"/>
+        <lane id=":C_4_0" index="0" speed="13.89" length="27.47" shape="233.73,211.53 206.27,211.53"/>
+        <lane id=":C_4_1" index="1" speed="13.89" length="27.47" shape="233.73,208.33 206.27,208.33"/>
     </edge>
     <edge id=":C_6" function="internal">
-        <lane id=":C_6_0" index="0" speed="11.18" length="4.70" shape="229.73,208.33 225.09,207.62"/>
+        <lane id=":C_6_0" index="0" speed="12.86" length="4.90" shape="233.73,208.33 228.88,207.62"/>
     </edge>
     <edge id=":C_15" function="internal">
-        <lane id=":C_15_0" index="0" speed="11.18" length="16.36" shape="225.09,207.62 224.71,207.56 220.47,205.25 217.04,201.41 214.40,196.02"/>
+        <lane id=":C_15_0" index="0" speed="12.86" length="23.18" shape="228.88,207.62 226.87,207.33 221.13,204.31 216.52,199.29 213.03,192.27"/>
     </edge>
     <edge id=":C_7" function="internal">
-        <lane id=":C_7_0" index="0" speed="9.55" length="15.16" shape="217.41,194.93 219.13,197.99 221.76,200.18 225.30,201.49 229.73,201.93"/>
+        <lane id=":C_7_0" index="0" speed="11.47" length="22.18" shape="216.04,191.17 218.61,195.88 222.42,199.24 227.46,201.26 233.73,201.93"/>
     </edge>
     <edge id=":C_8" function="internal">
-        <lane id=":C_8_0" index="0" speed="13.89" length="23.95" shape="217.41,194.93 225.60,217.44"/>
+        <lane id=":C_8_0" index="0" speed="13.89" length="31.95" shape="216.04,191.17 226.97,221.19"/>
     </edge>
     <edge id=":C_9" function="internal">
-        <lane id=":C_9_0" index="0" speed="8.23" length="5.88" shape="217.41,194.93 218.76,200.66"/>
+        <lane id=":C_9_0" index="0" speed="9.32" length="5.79" shape="216.04,191.17 217.34,196.81"/>
     </edge>
     <edge id=":C_16" function="internal">
-        <lane id=":C_16_0" index="0" speed="8.23" length="13.21" shape="218.76,200.66 218.79,200.79 218.06,204.98 215.22,207.49 210.27,208.33"/>
+        <lane id=":C_16_0" index="0" speed="9.32" length="19.09" shape="217.34,196.81 217.77,198.68 216.72,204.04 212.88,207.26 206.27,208.33"/>
     </edge>
     <edge id=":C_10" function="internal">
-        <lane id=":C_10_0" index="0" speed="5.88" length="9.11" shape="210.27,201.93 212.88,201.56 214.44,200.45 214.95,198.61 214.40,196.02"/>
+        <lane id=":C_10_0" index="0" speed="7.34" length="14.91" shape="206.27,201.93 210.55,201.33 213.10,199.51 213.93,196.49 213.03,192.27"/>
     </edge>
     <edge id=":C_11" function="internal">
-        <lane id=":C_11_0" index="0" speed="13.89" length="19.47" shape="210.27,201.93 229.73,201.93"/>
-        <lane id=":C_11_1" index="1" speed="13.89" length="19.47" shape="210.27,205.13 229.73,205.13"/>
+        <lane id=":C_11_0" index="0" speed="13.89" length="27.47" shape="206.27,201.93 233.73,201.93"/>
+        <lane id=":C_11_1" index="1" speed="13.89" length="27.47" shape="206.27,205.13 233.73,205.13"/>
     </edge>
     <edge id=":C_13" function="internal">
-        <lane id=":C_13_0" index="0" speed="11.18" length="4.70" shape="210.27,205.13 214.91,205.84"/>
+        <lane id=":C_13_0" index="0" speed="12.86" length="4.90" shape="206.27,205.13 211.12,205.84"/>
     </edge>
     <edge id=":C_17" function="internal">
-        <lane id=":C_17_0" index="0" speed="11.18" length="16.36" shape="214.91,205.84 215.29,205.90 219.53,208.21 222.96,212.05 225.60,217.44"/>
+        <lane id=":C_17_0" index="0" speed="12.86" length="23.18" shape="211.12,205.84 213.13,206.13 218.87,209.15 223.48,214.17 226.97,221.19"/>
     </edge>
     <edge id=":C_L0_0" function="internal">
         <lane id=":C_L0_0_0" index="0" speed="3.65" length="4.67" shape="440.00,205.13 441.20,205.93 441.60,206.73 441.20,207.53 440.00,208.33"/>
@@ -96,32 +100,32 @@
     </edge>
 
     <edge id="C_C_L0" from="C" to="C_L0" priority="3">
-        <lane id="C_C_L0_0" index="0" speed="13.89" length="210.27" shape="229.73,201.93 440.00,201.93"/>
-        <lane id="C_C_L0_1" index="1" speed="13.89" length="210.27" shape="229.73,205.13 440.00,205.13"/>
+        <lane id="C_C_L0_0" index="0" speed="13.89" length="206.27" shape="233.73,201.93 440.00,201.93"/>
+        <lane id="C_C_L0_1" index="1" speed="13.89" length="206.27" shape="233.73,205.13 440.00,205.13"/>
     </edge>
     <edge id="C_C_L1" from="C" to="C_L1" priority="1">
-        <lane id="C_C_L1_0" index="0" speed="13.89" length="208.02" shape="225.60,217.44 296.74,412.91"/>
+        <lane id="C_C_L1_0" index="0" speed="13.89" length="204.02" shape="226.97,221.19 296.74,412.91"/>
     </edge>
     <edge id="C_C_L2" from="C" to="C_L2" priority="3">
-        <lane id="C_C_L2_0" index="0" speed="13.89" length="210.27" shape="210.27,211.53 0.00,211.53"/>
-        <lane id="C_C_L2_1" index="1" speed="13.89" length="210.27" shape="210.27,208.33 0.00,208.33"/>
+        <lane id="C_C_L2_0" index="0" speed="13.89" length="206.27" shape="206.27,211.53 0.00,211.53"/>
+        <lane id="C_C_L2_1" index="1" speed="13.89" length="206.27" shape="206.27,208.33 0.00,208.33"/>
     </edge>
     <edge id="C_C_L3" from="C" to="C_L3" priority="1">
-        <lane id="C_C_L3_0" index="0" speed="13.89" length="208.02" shape="214.40,196.02 143.26,0.55"/>
+        <lane id="C_C_L3_0" index="0" speed="13.89" length="204.02" shape="213.03,192.27 143.26,0.55"/>
     </edge>
     <edge id="C_L0_C" from="C_L0" to="C" priority="3">
-        <lane id="C_L0_C_0" index="0" speed="13.89" length="210.27" shape="440.00,211.53 229.73,211.53"/>
-        <lane id="C_L0_C_1" index="1" speed="13.89" length="210.27" shape="440.00,208.33 229.73,208.33"/>
+        <lane id="C_L0_C_0" index="0" speed="13.89" length="206.27" shape="440.00,211.53 233.73,211.53"/>
+        <lane id="C_L0_C_1" index="1" speed="13.89" length="206.27" shape="440.00,208.33 233.73,208.33"/>
     </edge>
     <edge id="C_L1_C" from="C_L1" to="C" priority="1">
-        <lane id="C_L1_C_0" index="0" speed="13.89" length="208.02" shape="293.74,414.01 222.59,218.53"/>
+        <lane id="C_L1_C_0" index="0" speed="13.89" length="204.02" shape="293.74,414.01 223.96,222.29"/>
     </edge>
     <edge id="C_L2_C" from="C_L2" to="C" priority="3">
-        <lane id="C_L2_C_0" index="0" speed="13.89" length="210.27" shape="0.00,201.93 210.27,201.93"/>
-        <lane id="C_L2_C_1" index="1" speed="13.89" length="210.27" shape="0.00,205.13 210.27,205.13"/>
+        <lane id="C_L2_C_0" index="0" speed="13.89" length="206.27" shape="0.00,201.93 206.27,201.93"/>
+        <lane id="C_L2_C_1" index="1" speed="13.89" length="206.27" shape="0.00,205.13 206.27,205.13"/>
     </edge>
     <edge id="C_L3_C" from="C_L3" to="C" priority="1">
-        <lane id="C_L3_C_0" index="0" speed="13.89" length="208.02" shape="146.26,-0.55 217.41,194.93"/>
+        <lane id="C_L3_C_0" index="0" speed="13.89" length="204.02" shape="146.26,-0.55 216.04,191.17"/>
     </edge>
 
     <tlLogic id="C" type="actuated" programID="0" offset="0">
@@ -131,7 +135,7 @@
         <phase duration="3"  state="yyyrrrryyyrrrr"/>
     </tlLogic>
 
-    <junction id="C" type="traffic_light" x="220.00" y="206.73" incLanes="C_L1_C_0 C_L0_C_0 C_L0_C_1 C_L3_C_0 C_L2_C_0 C_L2_C_1" intLanes=":C_0_0 :C_1_0 :C_14_0 :C_3_0 :C_4_0 :C_4_1 :C_15_0 :C_7_0 :C_8_0 :C_16_0 :C_10_0 :C_11_0 :C_11_1 :C_17_0" shape="221.09,219.08 227.10,216.89 226.79,214.80 227.08,214.07 227.66,213.55 228.55,213.23 229.73,213.13 229.73,200.33 227.03,200.16 224.68,199.67 222.70,198.84 221.08,197.69 219.81,196.20 218.91,194.38 212.90,196.57 213.21,198.66 212.92,199.39 212.34,199.91 211.45,200.23 210.27,200.33 210.27,213.13 212.97,213.30 215.32,213.79 217.30,214.62 218.92,215.77 220.19,217.26">
+    <junction id="C" type="traffic_light" x="220.00" y="206.73" incLanes="C_L1_C_0 C_L0_C_0 C_L0_C_1 C_L3_C_0 C_L2_C_0 C_L2_C_1" intLanes=":C_0_0 :C_1_0 :C_14_0 :C_3_0 :C_4_0 :C_4_1 :C_15_0 :C_7_0 :C_8_0 :C_16_0 :C_10_0 :C_11_0 :C_11_1 :C_17_0" shape="222.46,222.84 228.47,220.65 227.86,218.35 227.84,216.47 228.42,215.01 229.59,213.97 231.37,213.34 233.73,213.13 233.73,200.33 229.77,200.06 226.31,199.25 223.36,197.90 220.91,196.02 218.97,193.59 217.54,190.62 211.53,192.81 212.14,195.11 212.16,196.99 211.58,198.45 210.41,199.49 208.63,200.12 206.27,200.33 206.27,213.13 210.23,213.40 213.69,214.21 216.64,215.56 219.09,217.44 221.03,219.87" radius="8.00">
         <request index="0"  response="00000000110000" foes="00000000110000" cont="0"/>
         <request index="1"  response="11110001110000" foes="11111001110000" cont="0"/>
         <request index="2"  response="11100101110000" foes="11100101110000" cont="1"/>
@@ -160,10 +164,10 @@
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
 
-    <junction id=":C_14_0" type="internal" x="221.24" y="212.80" incLanes=":C_2_0 C_L3_C_0" intLanes=":C_4_0 :C_4_1 :C_6_0 :C_7_0 :C_8_0 :C_11_0 :C_11_1 :C_13_0"/>
-    <junction id=":C_15_0" type="internal" x="225.09" y="207.62" incLanes=":C_6_0 C_L2_C_0 C_L2_C_1" intLanes=":C_1_0 :C_2_0 :C_8_0 :C_9_0 :C_10_0 :C_11_0 :C_11_1"/>
-    <junction id=":C_16_0" type="internal" x="218.76" y="200.66" incLanes=":C_9_0 C_L1_C_0" intLanes=":C_0_0 :C_1_0 :C_4_0 :C_4_1 :C_6_0 :C_11_0 :C_11_1 :C_13_0"/>
-    <junction id=":C_17_0" type="internal" x="214.91" y="205.84" incLanes=":C_13_0 C_L0_C_0 C_L0_C_1" intLanes=":C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_4_1 :C_8_0 :C_9_0"/>
+    <junction id=":C_14_0" type="internal" x="222.66" y="216.65" incLanes=":C_2_0 C_L3_C_0" intLanes=":C_4_0 :C_4_1 :C_6_0 :C_7_0 :C_8_0 :C_11_0 :C_11_1 :C_13_0"/>
+    <junction id=":C_15_0" type="internal" x="228.88" y="207.62" incLanes=":C_6_0 C_L2_C_0 C_L2_C_1" intLanes=":C_1_0 :C_2_0 :C_8_0 :C_9_0 :C_10_0 :C_11_0 :C_11_1"/>
+    <junction id=":C_16_0" type="internal" x="217.34" y="196.81" incLanes=":C_9_0 C_L1_C_0" intLanes=":C_0_0 :C_1_0 :C_4_0 :C_4_1 :C_6_0 :C_11_0 :C_11_1 :C_13_0"/>
+    <junction id=":C_17_0" type="internal" x="211.12" y="205.84" incLanes=":C_13_0 C_L0_C_0 C_L0_C_1" intLanes=":C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_4_1 :C_8_0 :C_9_0"/>
 
     <connection from="C_C_L0" to="C_L0_C" fromLane="1" toLane="1" via=":C_L0_0_0" dir="t" state="M"/>
     <connection from="C_C_L1" to="C_L1_C" fromLane="0" toLane="0" via=":C_L1_0_0" dir="t" state="M"/>

@@ -12,6 +12,10 @@
         <output-file value="intersections/x4_signal_fixed_2x1.net.xml"/>
     </output>
 
+    <building_defaults>
+        <default.junctions.radius value="8"/>
+    </building_defaults>
+
     <tls_building>
         <tls.default-type value="static"/>
     </tls_building>
@@ -33,54 +37,54 @@
     <location netOffset="220.00,220.00" convBoundary="0.00,0.00,440.00,440.00" origBoundary="-220.00,-220.00,220.00,220.00" projParameter="!"/>
 
     <edge id=":C_0" function="internal">
-        <lane id=":C_0_0" index="0" speed="6.51" length="9.03" shape="218.40,230.40 218.05,227.95 217.00,226.20 215.25,225.15 212.80,224.80"/>
+        <lane id=":C_0_0" index="0" speed="8.33" length="15.48" shape="218.40,234.40 217.80,230.20 216.00,227.20 213.00,225.40 208.80,224.80"/>
     </edge>
     <edge id=":C_1" function="internal">
-        <lane id=":C_1_0" index="0" speed="13.89" length="20.80" shape="218.40,230.40 218.40,209.60"/>
+        <lane id=":C_1_0" index="0" speed="13.89" length="28.80" shape="218.40,234.40 218.40,205.60"/>
     </edge>
     <edge id=":C_2" function="internal">
-        <lane id=":C_2_0" index="0" speed="8.67" length="5.56" shape="218.40,230.40 218.95,225.15 219.06,224.89"/>
+        <lane id=":C_2_0" index="0" speed="10.11" length="6.22" shape="218.40,234.40 219.11,228.22"/>
     </edge>
     <edge id=":C_14" function="internal">
-        <lane id=":C_14_0" index="0" speed="8.67" length="11.29" shape="219.06,224.89 220.60,221.40 223.35,219.15 227.20,218.40"/>
+        <lane id=":C_14_0" index="0" speed="10.11" length="17.06" shape="219.11,228.22 219.20,227.40 221.60,222.40 225.60,219.40 231.20,218.40"/>
     </edge>
     <edge id=":C_3" function="internal">
-        <lane id=":C_3_0" index="0" speed="6.51" length="9.03" shape="227.20,224.80 224.75,225.15 223.00,226.20 221.95,227.95 221.60,230.40"/>
+        <lane id=":C_3_0" index="0" speed="8.33" length="15.48" shape="231.20,224.80 227.00,225.40 224.00,227.20 222.20,230.20 221.60,234.40"/>
     </edge>
     <edge id=":C_4" function="internal">
-        <lane id=":C_4_0" index="0" speed="13.89" length="14.40" shape="227.20,224.80 212.80,224.80"/>
-        <lane id=":C_4_1" index="1" speed="13.89" length="14.40" shape="227.20,221.60 212.80,221.60"/>
+        <lane id=":C_4_0" index="0" speed="13.89" length="22.40" shape="231.20,224.80 208.80,224.80"/>
+        <lane id=":C_4_1" index="1" speed="13.89" length="22.40" shape="231.20,221.60 208.80,221.60"/>
     </edge>
     <edge id=":C_6" function="internal">
-        <lane id=":C_6_0" index="0" speed="8.67" length="3.71" shape="227.20,221.60 223.56,220.89"/>
+        <lane id=":C_6_0" index="0" speed="10.11" length="4.06" shape="231.20,221.60 227.20,220.89"/>
     </edge>
     <edge id=":C_15" function="internal">
-        <lane id=":C_15_0" index="0" speed="8.67" length="13.14" shape="223.56,220.89 223.35,220.85 220.60,218.60 218.95,214.85 218.40,209.60"/>
+        <lane id=":C_15_0" index="0" speed="10.11" length="19.22" shape="227.20,220.89 225.60,220.60 221.60,217.60 219.20,212.60 218.40,205.60"/>
     </edge>
     <edge id=":C_7" function="internal">
-        <lane id=":C_7_0" index="0" speed="6.51" length="9.03" shape="221.60,209.60 221.95,212.05 223.00,213.80 224.75,214.85 227.20,215.20"/>
+        <lane id=":C_7_0" index="0" speed="8.33" length="15.48" shape="221.60,205.60 222.20,209.80 224.00,212.80 227.00,214.60 231.20,215.20"/>
     </edge>
     <edge id=":C_8" function="internal">
-        <lane id=":C_8_0" index="0" speed="13.89" length="20.80" shape="221.60,209.60 221.60,230.40"/>
+        <lane id=":C_8_0" index="0" speed="13.89" length="28.80" shape="221.60,205.60 221.60,234.40"/>
     </edge>
     <edge id=":C_9" function="internal">
-        <lane id=":C_9_0" index="0" speed="8.67" length="5.56" shape="221.60,209.60 221.05,214.85 220.94,215.11"/>
+        <lane id=":C_9_0" index="0" speed="10.11" length="6.22" shape="221.60,205.60 220.89,211.78"/>
     </edge>
     <edge id=":C_16" function="internal">
-        <lane id=":C_16_0" index="0" speed="8.67" length="11.29" shape="220.94,215.11 219.40,218.60 216.65,220.85 212.80,221.60"/>
+        <lane id=":C_16_0" index="0" speed="10.11" length="17.06" shape="220.89,211.78 220.80,212.60 218.40,217.60 214.40,220.60 208.80,221.60"/>
     </edge>
     <edge id=":C_10" function="internal">
-        <lane id=":C_10_0" index="0" speed="6.51" length="9.03" shape="212.80,215.20 215.25,214.85 217.00,213.80 218.05,212.05 218.40,209.60"/>
+        <lane id=":C_10_0" index="0" speed="8.33" length="15.48" shape="208.80,215.20 213.00,214.60 216.00,212.80 217.80,209.80 218.40,205.60"/>
     </edge>
     <edge id=":C_11" function="internal">
-        <lane id=":C_11_0" index="0" speed="13.89" length="14.40" shape="212.80,215.20 227.20,215.20"/>
-        <lane id=":C_11_1" index="1" speed="13.89" length="14.40" shape="212.80,218.40 227.20,218.40"/>
+        <lane id=":C_11_0" index="0" speed="13.89" length="22.40" shape="208.80,215.20 231.20,215.20"/>
+        <lane id=":C_11_1" index="1" speed="13.89" length="22.40" shape="208.80,218.40 231.20,218.40"/>
     </edge>
     <edge id=":C_13" function="internal">
-        <lane id=":C_13_0" index="0" speed="8.67" length="3.71" shape="212.80,218.40 216.44,219.11"/>
+        <lane id=":C_13_0" index="0" speed="10.11" length="4.06" shape="208.80,218.40 212.80,219.11"/>
     </edge>
     <edge id=":C_17" function="internal">
-        <lane id=":C_17_0" index="0" speed="8.67" length="13.14" shape="216.44,219.11 216.65,219.15 219.40,221.40 221.05,225.15 221.60,230.40"/>
+        <lane id=":C_17_0" index="0" speed="10.11" length="19.22" shape="212.80,219.11 214.40,219.40 218.40,222.40 220.80,227.40 221.60,234.40"/>
     </edge>
     <edge id=":C_L0_0" function="internal">
         <lane id=":C_L0_0_0" index="0" speed="3.65" length="4.67" shape="440.00,218.40 441.20,219.20 441.60,220.00 441.20,220.80 440.00,221.60"/>
@@ -96,32 +100,32 @@
     </edge>
 
     <edge id="C_C_L0" from="C" to="C_L0" priority="3">
-        <lane id="C_C_L0_0" index="0" speed="13.89" length="212.80" shape="227.20,215.20 440.00,215.20"/>
-        <lane id="C_C_L0_1" index="1" speed="13.89" length="212.80" shape="227.20,218.40 440.00,218.40"/>
+        <lane id="C_C_L0_0" index="0" speed="13.89" length="208.80" shape="231.20,215.20 440.00,215.20"/>
+        <lane id="C_C_L0_1" index="1" speed="13.89" length="208.80" shape="231.20,218.40 440.00,218.40"/>
     </edge>
     <edge id="C_C_L1" from="C" to="C_L1" priority="1">
-        <lane id="C_C_L1_0" index="0" speed="13.89" length="209.60" shape="221.60,230.40 221.60,440.00"/>
+        <lane id="C_C_L1_0" index="0" speed="13.89" length="205.60" shape="221.60,234.40 221.60,440.00"/>
     </edge>
     <edge id="C_C_L2" from="C" to="C_L2" priority="3">
-        <lane id="C_C_L2_0" index="0" speed="13.89" length="212.80" shape="212.80,224.80 0.00,224.80"/>
-        <lane id="C_C_L2_1" index="1" speed="13.89" length="212.80" shape="212.80,221.60 0.00,221.60"/>
+        <lane id="C_C_L2_0" index="0" speed="13.89" length="208.80" shape="208.80,224.80 0.00,224.80"/>
+        <lane id="C_C_L2_1" index="1" speed="13.89" length="208.80" shape="208.80,221.60 0.00,221.60"/>
     </edge>
     <edge id="C_C_L3" from="C" to="C_L3" priority="1">
-        <lane id="C_C_L3_0" index="0" speed="13.89" length="209.60" shape="218.40,209.60 218.40,0.00"/>
+        <lane id="C_C_L3_0" index="0" speed="13.89" length="205.60" shape="218.40,205.60 218.40,0.00"/>
     </edge>
     <edge id="C_L0_C" from="C_L0" to="C" priority="3">
-        <lane id="C_L0_C_0" index="0" speed="13.89" length="212.80" shape="440.00,224.80 227.20,224.80"/>
-        <lane id="C_L0_C_1" index="1" speed="13.89" length="212.80" shape="440.00,221.60 227.20,221.60"/>
+        <lane id="C_L0_C_0" index="0" speed="13.89" length="208.80" shape="440.00,224.80 231.20,224.80"/>
+        <lane id="C_L0_C_1" index="1" speed="13.89" length="208.80" shape="440.00,221.60 231.20,221.60"/>
     </edge>
     <edge id="C_L1_C" from="C_L1" to="C" priority="1">
-        <lane id="C_L1_C_0" index="0" speed="13.89" length="209.60" shape="218.40,440.00 218.40,230.40"/>
+        <lane id="C_L1_C_0" index="0" speed="13.89" length="205.60" shape="218.40,440.00 218.40,234.40"/>
     </edge>
     <edge id="C_L2_C" from="C_L2" to="C" priority="3">
-        <lane id="C_L2_C_0" index="0" speed="13.89" length="212.80" shape="0.00,215.20 212.80,215.20"/>
-        <lane id="C_L2_C_1" index="1" speed="13.89" length="212.80" shape="0.00,218.40 212.80,218.40"/>
+        <lane id="C_L2_C_0" index="0" speed="13.89" length="208.80" shape="0.00,215.20 208.80,215.20"/>
+        <lane id="C_L2_C_1" index="1" speed="13.89" length="208.80" shape="0.00,218.40 208.80,218.40"/>
     </edge>
     <edge id="C_L3_C" from="C_L3" to="C" priority="1">
-        <lane id="C_L3_C_0" index="0" speed="13.89" length="209.60" shape="221.60,0.00 221.60,209.60"/>
+        <lane id="C_L3_C_0" index="0" speed="13.89" length="205.60" shape="221.60,0.00 221.60,205.60"/>
     </edge>
 
     <tlLogic id="C" type="static" programID="0" offset="0">
@@ -131,7 +135,7 @@
         <phase duration="3"  state="yyyrrrryyyrrrr"/>
     </tlLogic>
 
-    <junction id="C" type="traffic_light" x="220.00" y="220.00" incLanes="C_L1_C_0 C_L0_C_0 C_L0_C_1 C_L3_C_0 C_L2_C_0 C_L2_C_1" intLanes=":C_0_0 :C_1_0 :C_14_0 :C_3_0 :C_4_0 :C_4_1 :C_15_0 :C_7_0 :C_8_0 :C_16_0 :C_10_0 :C_11_0 :C_11_1 :C_17_0" shape="216.80,230.40 223.20,230.40 223.64,228.18 224.20,227.40 224.98,226.84 225.98,226.51 227.20,226.40 227.20,213.60 224.98,213.16 224.20,212.60 223.64,211.82 223.31,210.82 223.20,209.60 216.80,209.60 216.36,211.82 215.80,212.60 215.02,213.16 214.02,213.49 212.80,213.60 212.80,226.40 215.02,226.84 215.80,227.40 216.36,228.18 216.69,229.18">
+    <junction id="C" type="traffic_light" x="220.00" y="220.00" incLanes="C_L1_C_0 C_L0_C_0 C_L0_C_1 C_L3_C_0 C_L2_C_0 C_L2_C_1" intLanes=":C_0_0 :C_1_0 :C_14_0 :C_3_0 :C_4_0 :C_4_1 :C_15_0 :C_7_0 :C_8_0 :C_16_0 :C_10_0 :C_11_0 :C_11_1 :C_17_0" shape="216.80,234.40 223.20,234.40 223.42,231.96 224.09,229.96 225.20,228.40 226.76,227.29 228.76,226.62 231.20,226.40 231.20,213.60 228.76,213.38 226.76,212.71 225.20,211.60 224.09,210.04 223.42,208.04 223.20,205.60 216.80,205.60 216.58,208.04 215.91,210.04 214.80,211.60 213.24,212.71 211.24,213.38 208.80,213.60 208.80,226.40 211.24,226.62 213.24,227.29 214.80,228.40 215.91,229.96 216.58,231.96" radius="8.00">
         <request index="0"  response="00000000110000" foes="00000000110000" cont="0"/>
         <request index="1"  response="11110001110000" foes="11111001110000" cont="0"/>
         <request index="2"  response="11100101110000" foes="11100101110000" cont="1"/>
@@ -160,10 +164,10 @@
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
 
-    <junction id=":C_14_0" type="internal" x="219.06" y="224.89" incLanes=":C_2_0 C_L3_C_0" intLanes=":C_4_0 :C_4_1 :C_6_0 :C_7_0 :C_8_0 :C_11_0 :C_11_1 :C_13_0"/>
-    <junction id=":C_15_0" type="internal" x="223.56" y="220.89" incLanes=":C_6_0 C_L2_C_0 C_L2_C_1" intLanes=":C_1_0 :C_2_0 :C_8_0 :C_9_0 :C_10_0 :C_11_0 :C_11_1"/>
-    <junction id=":C_16_0" type="internal" x="220.94" y="215.11" incLanes=":C_9_0 C_L1_C_0" intLanes=":C_0_0 :C_1_0 :C_4_0 :C_4_1 :C_6_0 :C_11_0 :C_11_1 :C_13_0"/>
-    <junction id=":C_17_0" type="internal" x="216.44" y="219.11" incLanes=":C_13_0 C_L0_C_0 C_L0_C_1" intLanes=":C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_4_1 :C_8_0 :C_9_0"/>
+    <junction id=":C_14_0" type="internal" x="219.11" y="228.22" incLanes=":C_2_0 C_L3_C_0" intLanes=":C_4_0 :C_4_1 :C_6_0 :C_7_0 :C_8_0 :C_11_0 :C_11_1 :C_13_0"/>
+    <junction id=":C_15_0" type="internal" x="227.20" y="220.89" incLanes=":C_6_0 C_L2_C_0 C_L2_C_1" intLanes=":C_1_0 :C_2_0 :C_8_0 :C_9_0 :C_10_0 :C_11_0 :C_11_1"/>
+    <junction id=":C_16_0" type="internal" x="220.89" y="211.78" incLanes=":C_9_0 C_L1_C_0" intLanes=":C_0_0 :C_1_0 :C_4_0 :C_4_1 :C_6_0 :C_11_0 :C_11_1 :C_13_0"/>
+    <junction id=":C_17_0" type="internal" x="212.80" y="219.11" incLanes=":C_13_0 C_L0_C_0 C_L0_C_1" intLanes=":C_1_0 :C_2_0 :C_3_0 :C_4_0 :C_4_1 :C_8_0 :C_9_0"/>
 
     <connection from="C_C_L0" to="C_L0_C" fromLane="1" toLane="1" via=":C_L0_0_0" dir="t" state="M"/>
     <connection from="C_C_L1" to="C_L1_C" fromLane="0" toLane="0" via=":C_L1_0_0" dir="t" state="M"/>

@@ -13,6 +13,10 @@
         <output-file value="intersections/x4_signal_fixed_3x2_pockets.net.xml"/>
     </output>
 
+    <building_defaults>
+        <default.junctions.radius value="8"/>
+    </building_defaults>
+
     <tls_building>
         <tls.default-type value="static"/>
     </tls_building>
@@ -34,151 +38,151 @@
     <location netOffset="220.00,220.00" convBoundary="0.00,0.00,440.00,440.00" origBoundary="-220.00,-220.00,220.00,220.00" projParameter="!"/>
 
     <edge id=":C_0" function="internal">
-        <lane id=":C_0_0" index="0" speed="7.33" length="11.73" shape="212.00,236.80 211.65,232.95 210.60,230.20 208.85,228.55 206.40,228.00"/>
+        <lane id=":C_0_0" index="0" speed="8.98" length="18.14" shape="212.00,240.80 211.40,235.20 209.60,231.20 206.60,228.80 202.40,228.00"/>
     </edge>
     <edge id=":C_1" function="internal">
-        <lane id=":C_1_0" index="0" speed="13.89" length="33.78" shape="212.00,236.80 212.50,226.63 213.60,218.13 214.70,210.56 215.20,203.20"/>
-        <lane id=":C_1_1" index="1" speed="13.89" length="33.78" shape="215.20,236.80 215.70,226.63 216.80,218.13 217.90,210.56 218.40,203.20"/>
+        <lane id=":C_1_0" index="0" speed="13.89" length="41.72" shape="212.00,240.80 215.20,199.20"/>
+        <lane id=":C_1_1" index="1" speed="13.89" length="41.72" shape="215.20,240.80 218.40,199.20"/>
     </edge>
     <edge id=":C_3" function="internal">
-        <lane id=":C_3_0" index="0" speed="10.88" length="8.97" shape="218.40,236.80 219.35,228.75 219.73,227.98"/>
+        <lane id=":C_3_0" index="0" speed="12.06" length="10.37" shape="218.40,240.80 219.60,231.00 219.83,230.56"/>
     </edge>
     <edge id=":C_18" function="internal">
-        <lane id=":C_18_0" index="0" speed="10.88" length="18.17" shape="219.73,227.98 222.20,223.00 226.95,219.55 233.60,218.40"/>
+        <lane id=":C_18_0" index="0" speed="12.06" length="23.22" shape="219.83,230.56 223.20,224.00 229.20,219.80 237.60,218.40"/>
     </edge>
     <edge id=":C_4" function="internal">
-        <lane id=":C_4_0" index="0" speed="7.33" length="11.73" shape="233.60,231.20 229.75,231.55 227.00,232.60 225.35,234.35 224.80,236.80"/>
+        <lane id=":C_4_0" index="0" speed="8.98" length="18.14" shape="237.60,231.20 232.00,231.80 228.00,233.60 225.60,236.60 224.80,240.80"/>
     </edge>
     <edge id=":C_5" function="internal">
-        <lane id=":C_5_0" index="0" speed="16.67" length="27.45" shape="233.60,231.20 225.50,230.70 220.00,229.60 214.50,228.50 206.40,228.00"/>
-        <lane id=":C_5_1" index="1" speed="16.67" length="27.45" shape="233.60,228.00 225.50,227.50 220.00,226.40 214.50,225.30 206.40,224.80"/>
-        <lane id=":C_5_2" index="2" speed="16.67" length="27.45" shape="233.60,224.80 225.50,224.30 220.00,223.20 214.50,222.10 206.40,221.60"/>
+        <lane id=":C_5_0" index="0" speed="16.67" length="35.39" shape="237.60,231.20 226.75,230.70 219.00,229.60 211.74,228.50 202.40,228.00"/>
+        <lane id=":C_5_1" index="1" speed="16.67" length="35.39" shape="237.60,228.00 226.75,227.50 219.00,226.40 211.74,225.30 202.40,224.80"/>
+        <lane id=":C_5_2" index="2" speed="16.67" length="35.39" shape="237.60,224.80 226.75,224.30 219.00,223.20 211.74,222.10 202.40,221.60"/>
     </edge>
     <edge id=":C_8" function="internal">
-        <lane id=":C_8_0" index="0" speed="10.88" length="6.39" shape="233.60,221.60 227.30,220.51"/>
+        <lane id=":C_8_0" index="0" speed="12.06" length="6.29" shape="237.60,221.60 231.40,220.57"/>
     </edge>
     <edge id=":C_19" function="internal">
-        <lane id=":C_19_0" index="0" speed="10.88" length="20.75" shape="227.30,220.51 226.95,220.45 222.20,217.00 219.35,211.25 218.40,203.20"/>
+        <lane id=":C_19_0" index="0" speed="12.06" length="27.29" shape="231.40,220.57 229.20,220.20 223.20,216.00 219.60,209.00 218.40,199.20"/>
     </edge>
     <edge id=":C_9" function="internal">
-        <lane id=":C_9_0" index="0" speed="7.33" length="11.73" shape="228.00,203.20 228.35,207.05 229.40,209.80 231.15,211.45 233.60,212.00"/>
+        <lane id=":C_9_0" index="0" speed="8.98" length="18.14" shape="228.00,199.20 228.60,204.80 230.40,208.80 233.40,211.20 237.60,212.00"/>
     </edge>
     <edge id=":C_10" function="internal">
-        <lane id=":C_10_0" index="0" speed="13.89" length="33.78" shape="228.00,203.20 227.50,213.37 226.40,221.88 225.30,229.44 224.80,236.80"/>
-        <lane id=":C_10_1" index="1" speed="13.89" length="33.78" shape="224.80,203.20 224.30,213.37 223.20,221.88 222.10,229.44 221.60,236.80"/>
+        <lane id=":C_10_0" index="0" speed="13.89" length="41.72" shape="228.00,199.20 224.80,240.80"/>
+        <lane id=":C_10_1" index="1" speed="13.89" length="41.72" shape="224.80,199.20 221.60,240.80"/>
     </edge>
     <edge id=":C_12" function="internal">
-        <lane id=":C_12_0" index="0" speed="10.88" length="8.97" shape="221.60,203.20 220.65,211.25 220.27,212.02"/>
+        <lane id=":C_12_0" index="0" speed="12.06" length="10.37" shape="221.60,199.20 220.40,209.00 220.17,209.44"/>
     </edge>
     <edge id=":C_20" function="internal">
-        <lane id=":C_20_0" index="0" speed="10.88" length="18.17" shape="220.27,212.02 217.80,217.00 213.05,220.45 206.40,221.60"/>
+        <lane id=":C_20_0" index="0" speed="12.06" length="23.22" shape="220.17,209.44 216.80,216.00 210.80,220.20 202.40,221.60"/>
     </edge>
     <edge id=":C_13" function="internal">
-        <lane id=":C_13_0" index="0" speed="7.33" length="11.73" shape="206.40,208.80 210.25,208.45 213.00,207.40 214.65,205.65 215.20,203.20"/>
+        <lane id=":C_13_0" index="0" speed="8.98" length="18.14" shape="202.40,208.80 208.00,208.20 212.00,206.40 214.40,203.40 215.20,199.20"/>
     </edge>
     <edge id=":C_14" function="internal">
-        <lane id=":C_14_0" index="0" speed="16.67" length="27.45" shape="206.40,208.80 214.50,209.30 220.00,210.40 225.50,211.50 233.60,212.00"/>
-        <lane id=":C_14_1" index="1" speed="16.67" length="27.45" shape="206.40,212.00 214.50,212.50 220.00,213.60 225.50,214.70 233.60,215.20"/>
-        <lane id=":C_14_2" index="2" speed="16.67" length="27.45" shape="206.40,215.20 214.50,215.70 220.00,216.80 225.50,217.90 233.60,218.40"/>
+        <lane id=":C_14_0" index="0" speed="16.67" length="35.39" shape="202.40,208.80 213.25,209.30 221.00,210.40 228.26,211.50 237.60,212.00"/>
+        <lane id=":C_14_1" index="1" speed="16.67" length="35.39" shape="202.40,212.00 213.25,212.50 221.00,213.60 228.26,214.70 237.60,215.20"/>
+        <lane id=":C_14_2" index="2" speed="16.67" length="35.39" shape="202.40,215.20 213.25,215.70 221.00,216.80 228.26,217.90 237.60,218.40"/>
     </edge>
     <edge id=":C_17" function="internal">
-        <lane id=":C_17_0" index="0" speed="10.88" length="6.39" shape="206.40,218.40 212.70,219.49"/>
+        <lane id=":C_17_0" index="0" speed="12.06" length="6.29" shape="202.40,218.40 208.60,219.43"/>
     </edge>
     <edge id=":C_21" function="internal">
-        <lane id=":C_21_0" index="0" speed="10.88" length="20.75" shape="212.70,219.49 213.05,219.55 217.80,223.00 220.65,228.75 221.60,236.80"/>
+        <lane id=":C_21_0" index="0" speed="12.06" length="27.29" shape="208.60,219.43 210.80,219.80 216.80,224.00 220.40,231.00 221.60,240.80"/>
     </edge>
     <edge id=":C_L0_0" function="internal">
         <lane id=":C_L0_0_0" index="0" speed="3.65" length="4.67" shape="440.00,218.40 441.20,219.20 441.60,220.00 441.20,220.80 440.00,221.60"/>
     </edge>
     <edge id=":C_L0_C_pocket_0" function="internal">
-        <lane id=":C_L0_C_pocket_0_0" index="0" speed="16.67" length="8.60" shape="274.00,228.00 271.54,228.50 270.00,229.60 268.46,230.70 266.00,231.20"/>
-        <lane id=":C_L0_C_pocket_0_1" index="1" speed="16.67" length="8.60" shape="274.00,224.80 271.54,225.30 270.00,226.40 268.46,227.50 266.00,228.00"/>
-        <lane id=":C_L0_C_pocket_0_2" index="2" speed="16.67" length="8.60" shape="274.00,221.60 271.54,222.10 270.00,223.20 268.46,224.30 266.00,224.80"/>
-        <lane id=":C_L0_C_pocket_0_3" index="3" speed="16.67" length="8.60" shape="274.00,221.60 266.00,221.60"/>
+        <lane id=":C_L0_C_pocket_0_0" index="0" speed="16.67" length="16.31" shape="278.00,228.00 273.21,228.50 270.00,229.60 266.79,230.70 262.00,231.20"/>
+        <lane id=":C_L0_C_pocket_0_1" index="1" speed="16.67" length="16.31" shape="278.00,224.80 273.21,225.30 270.00,226.40 266.79,227.50 262.00,228.00"/>
+        <lane id=":C_L0_C_pocket_0_2" index="2" speed="16.67" length="16.31" shape="278.00,221.60 273.21,222.10 270.00,223.20 266.79,224.30 262.00,224.80"/>
+        <lane id=":C_L0_C_pocket_0_3" index="3" speed="16.67" length="16.31" shape="278.00,221.60 262.00,221.60"/>
     </edge>
     <edge id=":C_L1_0" function="internal">
         <lane id=":C_L1_0_0" index="0" speed="3.65" length="4.67" shape="221.60,440.00 220.80,441.20 220.00,441.60 219.20,441.20 218.40,440.00"/>
     </edge>
     <edge id=":C_L1_C_pocket_0" function="internal">
-        <lane id=":C_L1_C_pocket_0_0" index="0" speed="13.89" length="8.54" shape="215.20,274.00 214.70,271.54 213.60,270.00 212.50,268.46 212.00,266.00"/>
-        <lane id=":C_L1_C_pocket_0_1" index="1" speed="13.89" length="8.54" shape="218.40,274.00 217.90,271.54 216.80,270.00 215.70,268.46 215.20,266.00"/>
-        <lane id=":C_L1_C_pocket_0_2" index="2" speed="13.89" length="8.54" shape="218.40,274.00 218.40,266.00"/>
+        <lane id=":C_L1_C_pocket_0_0" index="0" speed="13.89" length="16.28" shape="215.20,278.00 214.70,273.21 213.60,270.00 212.50,266.79 212.00,262.00"/>
+        <lane id=":C_L1_C_pocket_0_1" index="1" speed="13.89" length="16.28" shape="218.40,278.00 217.90,273.21 216.80,270.00 215.70,266.79 215.20,262.00"/>
+        <lane id=":C_L1_C_pocket_0_2" index="2" speed="13.89" length="16.28" shape="218.40,278.00 218.40,262.00"/>
     </edge>
     <edge id=":C_L2_0" function="internal">
         <lane id=":C_L2_0_0" index="0" speed="3.65" length="4.67" shape="0.00,221.60 -1.20,220.80 -1.60,220.00 -1.20,219.20 0.00,218.40"/>
     </edge>
     <edge id=":C_L2_C_pocket_0" function="internal">
-        <lane id=":C_L2_C_pocket_0_0" index="0" speed="16.67" length="8.60" shape="166.00,212.00 168.46,211.50 170.00,210.40 171.54,209.30 174.00,208.80"/>
-        <lane id=":C_L2_C_pocket_0_1" index="1" speed="16.67" length="8.60" shape="166.00,215.20 168.46,214.70 170.00,213.60 171.54,212.50 174.00,212.00"/>
-        <lane id=":C_L2_C_pocket_0_2" index="2" speed="16.67" length="8.60" shape="166.00,218.40 168.46,217.90 170.00,216.80 171.54,215.70 174.00,215.20"/>
-        <lane id=":C_L2_C_pocket_0_3" index="3" speed="16.67" length="8.60" shape="166.00,218.40 174.00,218.40"/>
+        <lane id=":C_L2_C_pocket_0_0" index="0" speed="16.67" length="16.31" shape="162.00,212.00 166.79,211.50 170.00,210.40 173.21,209.30 178.00,208.80"/>
+        <lane id=":C_L2_C_pocket_0_1" index="1" speed="16.67" length="16.31" shape="162.00,215.20 166.79,214.70 170.00,213.60 173.21,212.50 178.00,212.00"/>
+        <lane id=":C_L2_C_pocket_0_2" index="2" speed="16.67" length="16.31" shape="162.00,218.40 166.79,217.90 170.00,216.80 173.21,215.70 178.00,215.20"/>
+        <lane id=":C_L2_C_pocket_0_3" index="3" speed="16.67" length="16.31" shape="162.00,218.40 178.00,218.40"/>
     </edge>
     <edge id=":C_L3_0" function="internal">
         <lane id=":C_L3_0_0" index="0" speed="3.65" length="4.67" shape="218.40,0.00 219.20,-1.20 220.00,-1.60 220.80,-1.20 221.60,0.00"/>
     </edge>
     <edge id=":C_L3_C_pocket_0" function="internal">
-        <lane id=":C_L3_C_pocket_0_0" index="0" speed="13.89" length="8.54" shape="224.80,166.00 225.30,168.46 226.40,170.00 227.50,171.54 228.00,174.00"/>
-        <lane id=":C_L3_C_pocket_0_1" index="1" speed="13.89" length="8.54" shape="221.60,166.00 222.10,168.46 223.20,170.00 224.30,171.54 224.80,174.00"/>
-        <lane id=":C_L3_C_pocket_0_2" index="2" speed="13.89" length="8.54" shape="221.60,166.00 221.60,174.00"/>
+        <lane id=":C_L3_C_pocket_0_0" index="0" speed="13.89" length="16.28" shape="224.80,162.00 225.30,166.79 226.40,170.00 227.50,173.21 228.00,178.00"/>
+        <lane id=":C_L3_C_pocket_0_1" index="1" speed="13.89" length="16.28" shape="221.60,162.00 222.10,166.79 223.20,170.00 224.30,173.21 224.80,178.00"/>
+        <lane id=":C_L3_C_pocket_0_2" index="2" speed="13.89" length="16.28" shape="221.60,162.00 221.60,178.00"/>
     </edge>
 
     <edge id="C_C_L0" from="C" to="C_L0" priority="3">
-        <lane id="C_C_L0_0" index="0" speed="16.67" length="206.40" shape="233.60,212.00 440.00,212.00"/>
-        <lane id="C_C_L0_1" index="1" speed="16.67" length="206.40" shape="233.60,215.20 440.00,215.20"/>
-        <lane id="C_C_L0_2" index="2" speed="16.67" length="206.40" shape="233.60,218.40 440.00,218.40"/>
+        <lane id="C_C_L0_0" index="0" speed="16.67" length="202.40" shape="237.60,212.00 440.00,212.00"/>
+        <lane id="C_C_L0_1" index="1" speed="16.67" length="202.40" shape="237.60,215.20 440.00,215.20"/>
+        <lane id="C_C_L0_2" index="2" speed="16.67" length="202.40" shape="237.60,218.40 440.00,218.40"/>
     </edge>
     <edge id="C_C_L1" from="C" to="C_L1" priority="1">
-        <lane id="C_C_L1_0" index="0" speed="13.89" length="203.20" shape="224.80,236.80 224.80,440.00"/>
-        <lane id="C_C_L1_1" index="1" speed="13.89" length="203.20" shape="221.60,236.80 221.60,440.00"/>
+        <lane id="C_C_L1_0" index="0" speed="13.89" length="199.20" shape="224.80,240.80 224.80,440.00"/>
+        <lane id="C_C_L1_1" index="1" speed="13.89" length="199.20" shape="221.60,240.80 221.60,440.00"/>
     </edge>
     <edge id="C_C_L2" from="C" to="C_L2" priority="3">
-        <lane id="C_C_L2_0" index="0" speed="16.67" length="206.40" shape="206.40,228.00 0.00,228.00"/>
-        <lane id="C_C_L2_1" index="1" speed="16.67" length="206.40" shape="206.40,224.80 0.00,224.80"/>
-        <lane id="C_C_L2_2" index="2" speed="16.67" length="206.40" shape="206.40,221.60 0.00,221.60"/>
+        <lane id="C_C_L2_0" index="0" speed="16.67" length="202.40" shape="202.40,228.00 0.00,228.00"/>
+        <lane id="C_C_L2_1" index="1" speed="16.67" length="202.40" shape="202.40,224.80 0.00,224.80"/>
+        <lane id="C_C_L2_2" index="2" speed="16.67" length="202.40" shape="202.40,221.60 0.00,221.60"/>
     </edge>
     <edge id="C_C_L3" from="C" to="C_L3" priority="1">
-        <lane id="C_C_L3_0" index="0" speed="13.89" length="203.20" shape="215.20,203.20 215.20,0.00"/>
-        <lane id="C_C_L3_1" index="1" speed="13.89" length="203.20" shape="218.40,203.20 218.40,0.00"/>
+        <lane id="C_C_L3_0" index="0" speed="13.89" length="199.20" shape="215.20,199.20 215.20,0.00"/>
+        <lane id="C_C_L3_1" index="1" speed="13.89" length="199.20" shape="218.40,199.20 218.40,0.00"/>
     </edge>
     <edge id="C_L0_C" from="C_L0" to="C_L0_C_pocket" priority="3">
-        <lane id="C_L0_C_0" index="0" speed="16.67" length="166.00" shape="440.00,228.00 274.00,228.00"/>
-        <lane id="C_L0_C_1" index="1" speed="16.67" length="166.00" shape="440.00,224.80 274.00,224.80"/>
-        <lane id="C_L0_C_2" index="2" speed="16.67" length="166.00" shape="440.00,221.60 274.00,221.60"/>
+        <lane id="C_L0_C_0" index="0" speed="16.67" length="162.00" shape="440.00,228.00 278.00,228.00"/>
+        <lane id="C_L0_C_1" index="1" speed="16.67" length="162.00" shape="440.00,224.80 278.00,224.80"/>
+        <lane id="C_L0_C_2" index="2" speed="16.67" length="162.00" shape="440.00,221.60 278.00,221.60"/>
     </edge>
     <edge id="C_L0_C_pocket" from="C_L0_C_pocket" to="C" priority="3">
-        <lane id="C_L0_C_pocket_0" index="0" speed="16.67" length="32.40" shape="266.00,231.20 233.60,231.20"/>
-        <lane id="C_L0_C_pocket_1" index="1" speed="16.67" length="32.40" shape="266.00,228.00 233.60,228.00"/>
-        <lane id="C_L0_C_pocket_2" index="2" speed="16.67" length="32.40" shape="266.00,224.80 233.60,224.80"/>
-        <lane id="C_L0_C_pocket_3" index="3" speed="16.67" length="32.40" shape="266.00,221.60 233.60,221.60"/>
+        <lane id="C_L0_C_pocket_0" index="0" speed="16.67" length="24.40" shape="262.00,231.20 237.60,231.20"/>
+        <lane id="C_L0_C_pocket_1" index="1" speed="16.67" length="24.40" shape="262.00,228.00 237.60,228.00"/>
+        <lane id="C_L0_C_pocket_2" index="2" speed="16.67" length="24.40" shape="262.00,224.80 237.60,224.80"/>
+        <lane id="C_L0_C_pocket_3" index="3" speed="16.67" length="24.40" shape="262.00,221.60 237.60,221.60"/>
     </edge>
     <edge id="C_L1_C" from="C_L1" to="C_L1_C_pocket" priority="1">
-        <lane id="C_L1_C_0" index="0" speed="13.89" length="166.00" shape="215.20,440.00 215.20,274.00"/>
-        <lane id="C_L1_C_1" index="1" speed="13.89" length="166.00" shape="218.40,440.00 218.40,274.00"/>
+        <lane id="C_L1_C_0" index="0" speed="13.89" length="162.00" shape="215.20,440.00 215.20,278.00"/>
+        <lane id="C_L1_C_1" index="1" speed="13.89" length="162.00" shape="218.40,440.00 218.40,278.00"/>
     </edge>
     <edge id="C_L1_C_pocket" from="C_L1_C_pocket" to="C" priority="1">
-        <lane id="C_L1_C_pocket_0" index="0" speed="13.89" length="29.20" shape="212.00,266.00 212.00,236.80"/>
-        <lane id="C_L1_C_pocket_1" index="1" speed="13.89" length="29.20" shape="215.20,266.00 215.20,236.80"/>
-        <lane id="C_L1_C_pocket_2" index="2" speed="13.89" length="29.20" shape="218.40,266.00 218.40,236.80"/>
+        <lane id="C_L1_C_pocket_0" index="0" speed="13.89" length="21.20" shape="212.00,262.00 212.00,240.80"/>
+        <lane id="C_L1_C_pocket_1" index="1" speed="13.89" length="21.20" shape="215.20,262.00 215.20,240.80"/>
+        <lane id="C_L1_C_pocket_2" index="2" speed="13.89" length="21.20" shape="218.40,262.00 218.40,240.80"/>
     </edge>
     <edge id="C_L2_C" from="C_L2" to="C_L2_C_pocket" priority="3">
-        <lane id="C_L2_C_0" index="0" speed="16.67" length="166.00" shape="0.00,212.00 166.00,212.00"/>
-        <lane id="C_L2_C_1" index="1" speed="16.67" length="166.00" shape="0.00,215.20 166.00,215.20"/>
-        <lane id="C_L2_C_2" index="2" speed="16.67" length="166.00" shape="0.00,218.40 166.00,218.40"/>
+        <lane id="C_L2_C_0" index="0" speed="16.67" length="162.00" shape="0.00,212.00 162.00,212.00"/>
+        <lane id="C_L2_C_1" index="1" speed="16.67" length="162.00" shape="0.00,215.20 162.00,215.20"/>
+        <lane id="C_L2_C_2" index="2" speed="16.67" length="162.00" shape="0.00,218.40 162.00,218.40"/>
     </edge>
     <edge id="C_L2_C_pocket" from="C_L2_C_pocket" to="C" priority="3">
-        <lane id="C_L2_C_pocket_0" index="0" speed="16.67" length="32.40" shape="174.00,208.80 206.40,208.80"/>
-        <lane id="C_L2_C_pocket_1" index="1" speed="16.67" length="32.40" shape="174.00,212.00 206.40,212.00"/>
-        <lane id="C_L2_C_pocket_2" index="2" speed="16.67" length="32.40" shape="174.00,215.20 206.40,215.20"/>
-        <lane id="C_L2_C_pocket_3" index="3" speed="16.67" length="32.40" shape="174.00,218.40 206.40,218.40"/>
+        <lane id="C_L2_C_pocket_0" index="0" speed="16.67" length="24.40" shape="178.00,208.80 202.40,208.80"/>
+        <lane id="C_L2_C_pocket_1" index="1" speed="16.67" length="24.40" shape="178.00,212.00 202.40,212.00"/>
+        <lane id="C_L2_C_pocket_2" index="2" speed="16.67" length="24.40" shape="178.00,215.20 202.40,215.20"/>
+        <lane id="C_L2_C_pocket_3" index="3" speed="16.67" length="24.40" shape="178.00,218.40 202.40,218.40"/>
     </edge>
     <edge id="C_L3_C" from="C_L3" to="C_L3_C_pocket" priority="1">
-        <lane id="C_L3_C_0" index="0" speed="13.89" length="166.00" shape="224.80,0.00 224.80,166.00"/>
-        <lane id="C_L3_C_1" index="1" speed="13.89" length="166.00" shape="221.60,0.00 221.60,166.00"/>
+        <lane id="C_L3_C_0" index="0" speed="13.89" length="162.00" shape="224.80,0.00 224.80,162.00"/>
+        <lane id="C_L3_C_1" index="1" speed="13.89" length="162.00" shape="221.60,0.00 221.60,162.00"/>
     </edge>
     <edge id="C_L3_C_pocket" from="C_L3_C_pocket" to="C" priority="1">
-        <lane id="C_L3_C_pocket_0" index="0" speed="13.89" length="29.20" shape="228.00,174.00 228.00,203.20"/>
-        <lane id="C_L3_C_pocket_1" index="1" speed="13.89" length="29.20" shape="224.80,174.00 224.80,203.20"/>
-        <lane id="C_L3_C_pocket_2" index="2" speed="13.89" length="29.20" shape="221.60,174.00 221.60,203.20"/>
+        <lane id="C_L3_C_pocket_0" index="0" speed="13.89" length="21.20" shape="228.00,178.00 228.00,199.20"/>
+        <lane id="C_L3_C_pocket_1" index="1" speed="13.89" length="21.20" shape="224.80,178.00 224.80,199.20"/>
+        <lane id="C_L3_C_pocket_2" index="2" speed="13.89" length="21.20" shape="221.60,178.00 221.60,199.20"/>
     </edge>
 
     <tlLogic id="C" type="static" programID="0" offset="0">
@@ -192,7 +196,7 @@
         <phase duration="4"  state="rrryrrrrrrrryrrrrr"/>
     </tlLogic>
 
-    <junction id="C" type="traffic_light" x="220.00" y="220.00" incLanes="C_L1_C_pocket_0 C_L1_C_pocket_1 C_L1_C_pocket_2 C_L0_C_pocket_0 C_L0_C_pocket_1 C_L0_C_pocket_2 C_L0_C_pocket_3 C_L3_C_pocket_0 C_L3_C_pocket_1 C_L3_C_pocket_2 C_L2_C_pocket_0 C_L2_C_pocket_1 C_L2_C_pocket_2 C_L2_C_pocket_3" intLanes=":C_0_0 :C_1_0 :C_1_1 :C_18_0 :C_4_0 :C_5_0 :C_5_1 :C_5_2 :C_19_0 :C_9_0 :C_10_0 :C_10_1 :C_20_0 :C_13_0 :C_14_0 :C_14_1 :C_14_2 :C_21_0" shape="210.40,236.80 226.40,236.80 227.20,234.58 228.20,233.80 229.60,233.24 231.40,232.91 233.60,232.80 233.60,210.40 231.38,209.60 230.60,208.60 230.04,207.20 229.71,205.40 229.60,203.20 213.60,203.20 212.80,205.42 211.80,206.20 210.40,206.76 208.60,207.09 206.40,207.20 206.40,229.60 208.62,230.40 209.40,231.40 209.96,232.80 210.29,234.60">
+    <junction id="C" type="traffic_light" x="220.00" y="220.00" incLanes="C_L1_C_pocket_0 C_L1_C_pocket_1 C_L1_C_pocket_2 C_L0_C_pocket_0 C_L0_C_pocket_1 C_L0_C_pocket_2 C_L0_C_pocket_3 C_L3_C_pocket_0 C_L3_C_pocket_1 C_L3_C_pocket_2 C_L2_C_pocket_0 C_L2_C_pocket_1 C_L2_C_pocket_2 C_L2_C_pocket_3" intLanes=":C_0_0 :C_1_0 :C_1_1 :C_18_0 :C_4_0 :C_5_0 :C_5_1 :C_5_2 :C_19_0 :C_9_0 :C_10_0 :C_10_1 :C_20_0 :C_13_0 :C_14_0 :C_14_1 :C_14_2 :C_21_0" shape="210.40,240.80 226.40,240.80 226.71,238.36 227.64,236.36 229.20,234.80 231.38,233.69 234.18,233.02 237.60,232.80 237.60,210.40 235.16,210.09 233.16,209.16 231.60,207.60 230.49,205.42 229.82,202.62 229.60,199.20 213.60,199.20 213.29,201.64 212.36,203.64 210.80,205.20 208.62,206.31 205.82,206.98 202.40,207.20 202.40,229.60 204.84,229.91 206.84,230.84 208.40,232.40 209.51,234.58 210.18,237.38" radius="8.00">
         <request index="0"  response="000000000011100000" foes="000000000011100000" cont="0"/>
         <request index="1"  response="111110000111100000" foes="111111000111100000" cont="0"/>
         <request index="2"  response="111110000111100000" foes="111111000111100000" cont="0"/>
@@ -215,7 +219,7 @@
     <junction id="C_L0" type="priority" x="440.00" y="220.00" incLanes="C_C_L0_0 C_C_L0_1 C_C_L0_2" intLanes=":C_L0_0_0" shape="440.00,220.00 440.00,210.40 440.00,220.00">
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
-    <junction id="C_L0_C_pocket" type="priority" x="270.00" y="220.00" incLanes="C_L0_C_0 C_L0_C_1 C_L0_C_2" intLanes=":C_L0_C_pocket_0_0 :C_L0_C_pocket_0_1 :C_L0_C_pocket_0_2 :C_L0_C_pocket_0_3" shape="274.00,229.60 274.00,220.00 266.00,220.00 266.00,232.80 269.03,231.97 270.97,230.43 272.21,229.84">
+    <junction id="C_L0_C_pocket" type="priority" x="270.00" y="220.00" incLanes="C_L0_C_0 C_L0_C_1 C_L0_C_2" intLanes=":C_L0_C_pocket_0_0 :C_L0_C_pocket_0_1 :C_L0_C_pocket_0_2 :C_L0_C_pocket_0_3" shape="278.00,229.60 278.00,220.00 262.00,220.00 262.00,232.80 265.45,232.56 267.96,231.97 272.04,230.43 274.55,229.84" radius="8.00">
         <request index="0" response="0000" foes="0000" cont="0"/>
         <request index="1" response="0000" foes="0000" cont="0"/>
         <request index="2" response="0000" foes="0000" cont="0"/>
@@ -224,7 +228,7 @@
     <junction id="C_L1" type="priority" x="220.00" y="440.00" incLanes="C_C_L1_0 C_C_L1_1" intLanes=":C_L1_0_0" shape="220.00,440.00 226.40,440.00 220.00,440.00">
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
-    <junction id="C_L1_C_pocket" type="priority" x="220.00" y="270.00" incLanes="C_L1_C_0 C_L1_C_1" intLanes=":C_L1_C_pocket_0_0 :C_L1_C_pocket_0_1 :C_L1_C_pocket_0_2" shape="213.60,274.00 220.00,274.00 220.00,266.00 210.40,266.00 211.23,269.03 212.77,270.97 213.36,272.21">
+    <junction id="C_L1_C_pocket" type="priority" x="220.00" y="270.00" incLanes="C_L1_C_0 C_L1_C_1" intLanes=":C_L1_C_pocket_0_0 :C_L1_C_pocket_0_1 :C_L1_C_pocket_0_2" shape="213.60,278.00 220.00,278.00 220.00,262.00 210.40,262.00 210.64,265.45 211.23,267.96 212.77,272.04 213.36,274.55" radius="8.00">
         <request index="0" response="000" foes="000" cont="0"/>
         <request index="1" response="000" foes="000" cont="0"/>
         <request index="2" response="000" foes="000" cont="0"/>
@@ -232,7 +236,7 @@
     <junction id="C_L2" type="priority" x="0.00" y="220.00" incLanes="C_C_L2_0 C_C_L2_1 C_C_L2_2" intLanes=":C_L2_0_0" shape="0.00,220.00 0.00,229.60 0.00,220.00">
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
-    <junction id="C_L2_C_pocket" type="priority" x="170.00" y="220.00" incLanes="C_L2_C_0 C_L2_C_1 C_L2_C_2" intLanes=":C_L2_C_pocket_0_0 :C_L2_C_pocket_0_1 :C_L2_C_pocket_0_2 :C_L2_C_pocket_0_3" shape="174.00,220.00 174.00,207.20 170.97,208.03 169.03,209.57 167.79,210.16 166.00,210.40 166.00,220.00">
+    <junction id="C_L2_C_pocket" type="priority" x="170.00" y="220.00" incLanes="C_L2_C_0 C_L2_C_1 C_L2_C_2" intLanes=":C_L2_C_pocket_0_0 :C_L2_C_pocket_0_1 :C_L2_C_pocket_0_2 :C_L2_C_pocket_0_3" shape="178.00,220.00 178.00,207.20 174.55,207.44 172.04,208.03 167.96,209.57 165.45,210.16 162.00,210.40 162.00,220.00" radius="8.00">
         <request index="0" response="0000" foes="0000" cont="0"/>
         <request index="1" response="0000" foes="0000" cont="0"/>
         <request index="2" response="0000" foes="0000" cont="0"/>
@@ -241,16 +245,16 @@
     <junction id="C_L3" type="priority" x="220.00" y="0.00" incLanes="C_C_L3_0 C_C_L3_1" intLanes=":C_L3_0_0" shape="220.00,0.00 213.60,0.00 220.00,0.00">
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
-    <junction id="C_L3_C_pocket" type="priority" x="220.00" y="170.00" incLanes="C_L3_C_0 C_L3_C_1" intLanes=":C_L3_C_pocket_0_0 :C_L3_C_pocket_0_1 :C_L3_C_pocket_0_2" shape="220.00,174.00 229.60,174.00 228.77,170.97 227.23,169.03 226.64,167.79 226.40,166.00 220.00,166.00">
+    <junction id="C_L3_C_pocket" type="priority" x="220.00" y="170.00" incLanes="C_L3_C_0 C_L3_C_1" intLanes=":C_L3_C_pocket_0_0 :C_L3_C_pocket_0_1 :C_L3_C_pocket_0_2" shape="220.00,178.00 229.60,178.00 229.36,174.55 228.77,172.04 227.23,167.96 226.64,165.45 226.40,162.00 220.00,162.00" radius="8.00">
         <request index="0" response="000" foes="000" cont="0"/>
         <request index="1" response="000" foes="000" cont="0"/>
         <request index="2" response="000" foes="000" cont="0"/>
     </junction>
 
-    <junction id=":C_18_0" type="internal" x="219.73" y="227.98" incLanes=":C_3_0 C_L3_C_pocket_0 C_L3_C_pocket_1" intLanes=":C_5_0 :C_5_1 :C_5_2 :C_8_0 :C_9_0 :C_10_0 :C_10_1 :C_14_0 :C_14_1 :C_14_2 :C_17_0"/>
-    <junction id=":C_19_0" type="internal" x="227.30" y="220.51" incLanes=":C_8_0 C_L2_C_pocket_0 C_L2_C_pocket_1 C_L2_C_pocket_2" intLanes=":C_1_0 :C_1_1 :C_3_0 :C_10_0 :C_10_1 :C_12_0 :C_13_0 :C_14_0 :C_14_1 :C_14_2"/>
-    <junction id=":C_20_0" type="internal" x="220.27" y="212.02" incLanes=":C_12_0 C_L1_C_pocket_0 C_L1_C_pocket_1" intLanes=":C_0_0 :C_1_0 :C_1_1 :C_5_0 :C_5_1 :C_5_2 :C_8_0 :C_14_0 :C_14_1 :C_14_2 :C_17_0"/>
-    <junction id=":C_21_0" type="internal" x="212.70" y="219.49" incLanes=":C_17_0 C_L0_C_pocket_0 C_L0_C_pocket_1 C_L0_C_pocket_2" intLanes=":C_1_0 :C_1_1 :C_3_0 :C_4_0 :C_5_0 :C_5_1 :C_5_2 :C_10_0 :C_10_1 :C_12_0"/>
+    <junction id=":C_18_0" type="internal" x="219.83" y="230.56" incLanes=":C_3_0 C_L3_C_pocket_0 C_L3_C_pocket_1" intLanes=":C_5_0 :C_5_1 :C_5_2 :C_8_0 :C_9_0 :C_10_0 :C_10_1 :C_14_0 :C_14_1 :C_14_2 :C_17_0"/>
+    <junction id=":C_19_0" type="internal" x="231.40" y="220.57" incLanes=":C_8_0 C_L2_C_pocket_0 C_L2_C_pocket_1 C_L2_C_pocket_2" intLanes=":C_1_0 :C_1_1 :C_3_0 :C_10_0 :C_10_1 :C_12_0 :C_13_0 :C_14_0 :C_14_1 :C_14_2"/>
+    <junction id=":C_20_0" type="internal" x="220.17" y="209.44" incLanes=":C_12_0 C_L1_C_pocket_0 C_L1_C_pocket_1" intLanes=":C_0_0 :C_1_0 :C_1_1 :C_5_0 :C_5_1 :C_5_2 :C_8_0 :C_14_0 :C_14_1 :C_14_2 :C_17_0"/>
+    <junction id=":C_21_0" type="internal" x="208.60" y="219.43" incLanes=":C_17_0 C_L0_C_pocket_0 C_L0_C_pocket_1 C_L0_C_pocket_2" intLanes=":C_1_0 :C_1_1 :C_3_0 :C_4_0 :C_5_0 :C_5_1 :C_5_2 :C_10_0 :C_10_1 :C_12_0"/>
 
     <connection from="C_C_L0" to="C_L0_C" fromLane="2" toLane="2" via=":C_L0_0_0" dir="t" state="M"/>
     <connection from="C_C_L1" to="C_L1_C" fromLane="1" toLane="1" via=":C_L1_0_0" dir="t" state="M"/>

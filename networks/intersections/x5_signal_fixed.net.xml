@@ -12,6 +12,10 @@
         <output-file value="intersections/x5_signal_fixed.net.xml"/>
     </output>
 
+    <building_defaults>
+        <default.junctions.radius value="8"/>
+    </building_defaults>
+
     <tls_building>
         <tls.default-type value="static"/>
     </tls_building>
@@ -33,84 +37,84 @@
     <location netOffset="177.98,209.23" convBoundary="0.00,0.00,397.98,418.46" origBoundary="-177.98,-209.23,220.00,209.23" projParameter="!"/>
 
     <edge id=":C_0" function="internal">
-        <lane id=":C_0_0" index="0" speed="7.21" length="14.03" shape="180.09,220.92 178.32,217.29 175.94,215.50 172.97,215.55 169.40,217.44"/>
+        <lane id=":C_0_0" index="0" speed="8.47" length="19.89" shape="181.33,224.72 178.81,219.58 175.44,217.04 171.23,217.11 166.16,219.79"/>
     </edge>
     <edge id=":C_1" function="internal">
-        <lane id=":C_1_0" index="0" speed="13.89" length="18.64" shape="180.09,220.92 178.52,217.58 176.01,214.48 172.40,211.25 167.52,207.56"/>
+        <lane id=":C_1_0" index="0" speed="13.89" length="26.17" shape="181.33,224.72 179.15,220.49 175.26,215.39 170.14,210.07 164.28,205.21"/>
     </edge>
     <edge id=":C_2" function="internal">
-        <lane id=":C_2_0" index="0" speed="13.89" length="11.01" shape="180.09,220.92 179.23,215.93 178.97,209.99"/>
+        <lane id=":C_2_0" index="0" speed="13.89" length="18.78" shape="181.33,224.72 180.46,218.54 180.17,209.23 180.27,206.01"/>
     </edge>
     <edge id=":C_3" function="internal">
-        <lane id=":C_3_0" index="0" speed="8.26" length="9.06" shape="180.09,220.92 178.93,215.10 179.55,212.04"/>
+        <lane id=":C_3_0" index="0" speed="9.38" length="11.74" shape="181.33,224.72 179.88,217.24 180.78,213.22"/>
     </edge>
     <edge id=":C_22" function="internal">
-        <lane id=":C_22_0" index="0" speed="13.89" length="12.53" shape="178.97,209.99 178.94,209.23 179.23,202.53 180.10,197.54"/>
+        <lane id=":C_22_0" index="0" speed="13.89" length="12.34" shape="180.27,206.01 180.46,199.92 181.33,193.74"/>
     </edge>
     <edge id=":C_23" function="internal">
-        <lane id=":C_23_0" index="0" speed="8.26" length="9.77" shape="179.55,212.04 179.77,210.95 182.60,208.46 187.42,207.63"/>
+        <lane id=":C_23_0" index="0" speed="9.38" length="12.94" shape="180.78,213.22 181.08,211.90 184.93,208.70 191.42,207.63"/>
     </edge>
     <edge id=":C_4" function="internal">
-        <lane id=":C_4_0" index="0" speed="5.93" length="9.09" shape="187.42,214.03 184.83,214.40 183.25,215.50 182.69,217.35 183.14,219.93"/>
+        <lane id=":C_4_0" index="0" speed="7.42" length="14.96" shape="191.42,214.03 187.16,214.64 184.56,216.46 183.63,219.49 184.37,223.73"/>
     </edge>
     <edge id=":C_5" function="internal">
-        <lane id=":C_5_0" index="0" speed="13.89" length="18.64" shape="187.42,214.03 181.31,214.15 176.49,214.63 172.63,215.67 169.40,217.44"/>
+        <lane id=":C_5_0" index="0" speed="13.89" length="26.17" shape="191.42,214.03 183.83,214.52 176.56,215.81 170.41,217.65 166.16,219.79"/>
     </edge>
     <edge id=":C_6" function="internal">
-        <lane id=":C_6_0" index="0" speed="13.89" length="20.51" shape="187.42,214.03 181.23,213.85 176.75,213.00 172.64,211.05 167.52,207.56"/>
-        <lane id=":C_6_1" index="1" speed="13.89" length="20.51" shape="187.42,210.83 181.69,210.70 177.73,209.99 174.12,208.24 169.40,204.97"/>
+        <lane id=":C_6_0" index="0" speed="13.89" length="28.03" shape="191.42,214.03 184.10,213.48 177.14,211.82 170.53,209.07 164.28,205.21"/>
+        <lane id=":C_6_1" index="1" speed="13.89" length="28.03" shape="191.42,210.83 184.40,210.37 178.08,208.93 172.12,206.38 166.16,202.62"/>
     </edge>
     <edge id=":C_8" function="internal">
-        <lane id=":C_8_0" index="0" speed="8.26" length="4.68" shape="187.42,210.83 182.81,210.04"/>
+        <lane id=":C_8_0" index="0" speed="9.38" length="6.35" shape="191.42,210.83 185.15,209.80"/>
     </edge>
     <edge id=":C_24" function="internal">
-        <lane id=":C_24_0" index="0" speed="8.26" length="14.15" shape="182.81,210.04 182.60,210.00 179.77,207.51 178.93,203.36 180.10,197.54"/>
+        <lane id=":C_24_0" index="0" speed="9.38" length="18.33" shape="185.15,209.80 184.93,209.76 181.08,206.56 179.88,201.22 181.33,193.74"/>
     </edge>
     <edge id=":C_9" function="internal">
-        <lane id=":C_9_0" index="0" speed="5.93" length="9.09" shape="183.14,198.53 182.69,201.11 183.25,202.96 184.83,204.06 187.42,204.43"/>
+        <lane id=":C_9_0" index="0" speed="7.42" length="14.96" shape="184.37,194.73 183.63,198.97 184.56,202.00 187.16,203.82 191.42,204.43"/>
     </edge>
     <edge id=":C_10" function="internal">
-        <lane id=":C_10_0" index="0" speed="13.89" length="21.57" shape="183.14,198.53 182.27,203.21 181.98,209.23 182.27,215.25 183.14,219.93"/>
+        <lane id=":C_10_0" index="0" speed="13.89" length="29.14" shape="184.37,194.73 183.51,200.60 183.22,209.23 183.51,217.86 184.37,223.73"/>
     </edge>
     <edge id=":C_11" function="internal">
-        <lane id=":C_11_0" index="0" speed="13.89" length="23.54" shape="183.14,198.53 180.91,203.08 177.21,208.67 173.04,213.92 169.40,217.44"/>
+        <lane id=":C_11_0" index="0" speed="13.89" length="31.11" shape="184.37,194.73 181.45,200.24 176.21,207.94 170.50,215.31 166.16,219.79"/>
     </edge>
     <edge id=":C_12" function="internal">
-        <lane id=":C_12_0" index="0" speed="8.26" length="2.73" shape="183.14,198.53 182.00,201.01"/>
+        <lane id=":C_12_0" index="0" speed="9.38" length="2.36" shape="184.37,194.73 183.38,196.87"/>
     </edge>
     <edge id=":C_25" function="internal">
-        <lane id=":C_25_0" index="0" speed="8.26" length="16.10" shape="182.00,201.01 180.66,203.92 177.54,206.79 173.79,207.14 169.40,204.97"/>
+        <lane id=":C_25_0" index="0" speed="9.38" length="22.32" shape="183.38,196.87 181.15,201.63 177.04,205.25 172.05,205.58 166.16,202.62"/>
     </edge>
     <edge id=":C_13" function="internal">
-        <lane id=":C_13_0" index="0" speed="5.93" length="9.09" shape="173.16,199.80 175.48,201.02 177.40,201.06 178.94,199.90 180.10,197.54"/>
+        <lane id=":C_13_0" index="0" speed="7.42" length="14.96" shape="169.92,197.44 173.73,199.46 176.90,199.52 179.44,197.61 181.33,193.74"/>
     </edge>
     <edge id=":C_14" function="internal">
-        <lane id=":C_14_0" index="0" speed="13.89" length="16.46" shape="173.16,199.80 176.89,202.38 179.76,203.77 182.89,204.33 187.42,204.43"/>
-        <lane id=":C_14_1" index="1" speed="13.89" length="16.46" shape="171.28,202.38 175.51,205.31 178.74,206.88 182.29,207.51 187.42,207.63"/>
+        <lane id=":C_14_0" index="0" speed="13.89" length="24.12" shape="169.92,197.44 175.29,201.02 179.96,203.14 184.98,204.17 191.42,204.43"/>
+        <lane id=":C_14_1" index="1" speed="13.89" length="24.12" shape="168.04,200.03 173.70,203.70 179.02,206.04 184.69,207.27 191.42,207.63"/>
     </edge>
     <edge id=":C_16" function="internal">
-        <lane id=":C_16_0" index="0" speed="13.89" length="5.52" shape="171.28,202.38 175.38,206.08"/>
+        <lane id=":C_16_0" index="0" speed="13.89" length="3.56" shape="168.04,200.03 170.61,202.50"/>
     </edge>
     <edge id=":C_17" function="internal">
-        <lane id=":C_17_0" index="0" speed="8.26" length="3.72" shape="171.28,202.38 173.88,205.05"/>
+        <lane id=":C_17_0" index="0" speed="9.38" length="3.17" shape="168.04,200.03 170.28,202.29"/>
     </edge>
     <edge id=":C_26" function="internal">
-        <lane id=":C_26_0" index="0" speed="13.89" length="16.05" shape="175.38,206.08 176.33,206.94 179.66,211.58 181.77,216.01 183.14,219.93"/>
+        <lane id=":C_26_0" index="0" speed="13.89" length="25.53" shape="170.61,202.50 173.79,205.55 178.66,212.30 182.31,218.85 184.37,223.73"/>
     </edge>
     <edge id=":C_27" function="internal">
-        <lane id=":C_27_0" index="0" speed="8.26" length="15.11" shape="173.88,205.05 174.70,205.89 175.52,209.57 173.76,213.42 169.40,217.44"/>
+        <lane id=":C_27_0" index="0" speed="9.38" length="21.51" shape="170.28,202.29 172.67,204.72 173.90,209.57 171.73,214.60 166.16,219.79"/>
     </edge>
     <edge id=":C_18" function="internal">
-        <lane id=":C_18_0" index="0" speed="5.93" length="9.09" shape="167.52,214.85 169.40,213.03 170.03,211.21 169.40,209.38 167.52,207.56"/>
+        <lane id=":C_18_0" index="0" speed="7.42" length="14.96" shape="164.28,217.20 167.38,214.21 168.41,211.21 167.38,208.21 164.28,205.21"/>
     </edge>
     <edge id=":C_19" function="internal">
-        <lane id=":C_19_0" index="0" speed="13.89" length="21.57" shape="167.52,214.85 170.97,211.58 174.74,206.88 178.05,201.84 180.10,197.54"/>
+        <lane id=":C_19_0" index="0" speed="13.89" length="29.14" shape="164.28,217.20 168.44,212.97 173.74,206.15 178.58,199.00 181.33,193.74"/>
     </edge>
     <edge id=":C_20" function="internal">
-        <lane id=":C_20_0" index="0" speed="13.89" length="21.57" shape="167.52,214.85 170.93,212.48 175.24,210.14 180.66,208.35 187.42,207.63"/>
+        <lane id=":C_20_0" index="0" speed="13.89" length="29.09" shape="164.28,217.20 168.82,214.47 175.62,211.32 183.53,208.71 191.42,207.63"/>
     </edge>
     <edge id=":C_21" function="internal">
-        <lane id=":C_21_0" index="0" speed="8.59" length="20.49" shape="167.52,214.85 172.73,212.09 177.07,212.02 180.54,214.63 183.14,219.93"/>
+        <lane id=":C_21_0" index="0" speed="9.68" length="26.35" shape="164.28,217.20 170.99,213.65 176.57,213.55 181.04,216.92 184.37,223.73"/>
     </edge>
     <edge id=":C_L0_0" function="internal">
         <lane id=":C_L0_0_0" index="0" speed="3.65" length="4.67" shape="397.98,207.63 399.18,208.43 399.58,209.23 399.18,210.03 397.98,210.83"/>
@@ -129,38 +133,38 @@
     </edge>
 
     <edge id="C_C_L0" from="C" to="C_L0" priority="3">
-        <lane id="C_C_L0_0" index="0" speed="13.89" length="210.56" shape="187.42,204.43 397.98,204.43"/>
-        <lane id="C_C_L0_1" index="1" speed="13.89" length="210.56" shape="187.42,207.63 397.98,207.63"/>
+        <lane id="C_C_L0_0" index="0" speed="13.89" length="206.56" shape="191.42,204.43 397.98,204.43"/>
+        <lane id="C_C_L0_1" index="1" speed="13.89" length="206.56" shape="191.42,207.63 397.98,207.63"/>
     </edge>
     <edge id="C_C_L1" from="C" to="C_L1" priority="1">
-        <lane id="C_C_L1_0" index="0" speed="13.89" length="208.23" shape="183.14,219.93 247.48,417.97"/>
+        <lane id="C_C_L1_0" index="0" speed="13.89" length="204.23" shape="184.37,223.73 247.48,417.97"/>
     </edge>
     <edge id="C_C_L2" from="C" to="C_L2" priority="1">
-        <lane id="C_C_L2_0" index="0" speed="13.89" length="208.23" shape="169.40,217.44 0.94,339.83"/>
+        <lane id="C_C_L2_0" index="0" speed="13.89" length="204.23" shape="166.16,219.79 0.94,339.83"/>
     </edge>
     <edge id="C_C_L3" from="C" to="C_L3" priority="3">
-        <lane id="C_C_L3_0" index="0" speed="13.89" length="210.55" shape="167.52,207.56 -2.82,83.80"/>
-        <lane id="C_C_L3_1" index="1" speed="13.89" length="210.55" shape="169.40,204.97 -0.94,81.21"/>
+        <lane id="C_C_L3_0" index="0" speed="13.89" length="206.55" shape="164.28,205.21 -2.82,83.80"/>
+        <lane id="C_C_L3_1" index="1" speed="13.89" length="206.55" shape="166.16,202.62 -0.94,81.21"/>
     </edge>
     <edge id="C_C_L4" from="C" to="C_L4" priority="1">
-        <lane id="C_C_L4_0" index="0" speed="13.89" length="208.23" shape="180.10,197.54 244.44,-0.49"/>
+        <lane id="C_C_L4_0" index="0" speed="13.89" length="204.23" shape="181.33,193.74 244.44,-0.49"/>
     </edge>
     <edge id="C_L0_C" from="C_L0" to="C" priority="3">
-        <lane id="C_L0_C_0" index="0" speed="13.89" length="210.56" shape="397.98,214.03 187.42,214.03"/>
-        <lane id="C_L0_C_1" index="1" speed="13.89" length="210.56" shape="397.98,210.83 187.42,210.83"/>
+        <lane id="C_L0_C_0" index="0" speed="13.89" length="206.56" shape="397.98,214.03 191.42,214.03"/>
+        <lane id="C_L0_C_1" index="1" speed="13.89" length="206.56" shape="397.98,210.83 191.42,210.83"/>
     </edge>
     <edge id="C_L1_C" from="C_L1" to="C" priority="1">
-        <lane id="C_L1_C_0" index="0" speed="13.89" length="208.23" shape="244.44,418.95 180.09,220.92"/>
+        <lane id="C_L1_C_0" index="0" speed="13.89" length="204.23" shape="244.44,418.95 181.33,224.72"/>
     </edge>
     <edge id="C_L2_C" from="C_L2" to="C" priority="1">
-        <lane id="C_L2_C_0" index="0" speed="13.89" length="208.23" shape="-0.94,337.25 167.52,214.85"/>
+        <lane id="C_L2_C_0" index="0" speed="13.89" length="204.23" shape="-0.94,337.25 164.28,217.20"/>
     </edge>
     <edge id="C_L3_C" from="C_L3" to="C" priority="3">
-        <lane id="C_L3_C_0" index="0" speed="13.89" length="210.55" shape="2.82,76.04 173.16,199.80"/>
-        <lane id="C_L3_C_1" index="1" speed="13.89" length="210.55" shape="0.94,78.63 171.28,202.38"/>
+        <lane id="C_L3_C_0" index="0" speed="13.89" length="206.55" shape="2.82,76.04 169.92,197.44"/>
+        <lane id="C_L3_C_1" index="1" speed="13.89" length="206.55" shape="0.94,78.63 168.04,200.03"/>
     </edge>
     <edge id="C_L4_C" from="C_L4" to="C" priority="1">
-        <lane id="C_L4_C_0" index="0" speed="13.89" length="208.23" shape="247.48,0.49 183.14,198.53"/>
+        <lane id="C_L4_C_0" index="0" speed="13.89" length="204.23" shape="247.48,0.49 184.37,194.73"/>
     </edge>
 
     <tlLogic id="C" type="static" programID="0" offset="0">
@@ -174,7 +178,7 @@
         <phase duration="3"  state="yrrrrrrrrrrrrrrrrryyyy"/>
     </tlLogic>
 
-    <junction id="C" type="traffic_light" x="177.98" y="209.23" incLanes="C_L1_C_0 C_L0_C_0 C_L0_C_1 C_L4_C_0 C_L3_C_0 C_L3_C_1 C_L2_C_0" intLanes=":C_0_0 :C_1_0 :C_22_0 :C_23_0 :C_4_0 :C_5_0 :C_6_0 :C_6_1 :C_24_0 :C_9_0 :C_10_0 :C_11_0 :C_25_0 :C_13_0 :C_14_0 :C_14_1 :C_26_0 :C_27_0 :C_18_0 :C_19_0 :C_20_0 :C_21_0" shape="178.57,221.41 184.66,219.43 184.42,217.32 184.73,216.58 185.34,216.05 186.24,215.74 187.42,215.63 187.42,202.83 185.34,202.41 184.73,201.88 184.42,201.14 184.39,200.19 184.66,199.03 178.57,197.05 177.53,198.90 176.84,199.31 176.04,199.38 175.12,199.11 174.10,198.50 166.58,208.86 168.02,210.42 168.20,211.21 168.02,211.99 167.48,212.78 166.58,213.56 170.34,218.74 172.22,217.61 173.90,217.11 175.38,217.24 176.65,218.00 177.71,219.39">
+    <junction id="C" type="traffic_light" x="177.98" y="209.23" incLanes="C_L1_C_0 C_L0_C_0 C_L0_C_1 C_L4_C_0 C_L3_C_0 C_L3_C_1 C_L2_C_0" intLanes=":C_0_0 :C_1_0 :C_22_0 :C_23_0 :C_4_0 :C_5_0 :C_6_0 :C_6_1 :C_24_0 :C_9_0 :C_10_0 :C_11_0 :C_25_0 :C_13_0 :C_14_0 :C_14_1 :C_26_0 :C_27_0 :C_18_0 :C_19_0 :C_20_0 :C_21_0" shape="179.81,225.22 185.90,223.24 185.36,220.91 185.41,219.01 186.04,217.53 187.25,216.48 189.05,215.84 191.42,215.63 191.42,202.83 189.05,202.62 187.25,201.98 186.04,200.93 185.41,199.45 185.36,197.55 185.90,195.22 179.81,193.24 178.87,195.44 177.72,196.95 176.34,197.77 174.74,197.92 172.91,197.38 170.87,196.15 163.34,206.51 165.14,208.07 166.22,209.64 166.58,211.21 166.22,212.78 165.14,214.34 163.34,215.91 167.10,221.09 170.01,219.35 172.60,218.58 174.88,218.78 176.84,219.95 178.48,222.10" radius="8.00">
         <request index="0"  response="0000100000100000100000" foes="0000100000100000100000" cont="0"/>
         <request index="1"  response="0100100000000011100000" foes="1111100000100011100000" cont="0"/>
         <request index="2"  response="1110011110100111100000" foes="1110011111100111100000" cont="1"/>
@@ -183,7 +187,7 @@
         <request index="5"  response="0000000000000000001100" foes="1000110000110000001111" cont="0"/>
         <request index="6"  response="0000000000000000001100" foes="0111110001110000001110" cont="0"/>
         <request index="7"  response="0000000001000000001100" foes="0111110001110000001110" cont="0"/>
-        <request index="8"  response="0000011111000000001100" foes="0110011111110000001100" cont="1"/>
+        <request index="8"  response="0000001111000000001100" foes="0110001111110000001100" cont="1"/>
         <request index="9"  response="0000001100000000000000" foes="0000001100000000000000" cont="0"/>
         <request index="10" response="0100011100000111110000" foes="1100011100000111111000" cont="0"/>
         <request index="11" response="0000111100000111100010" foes="1100111100000111100111" cont="0"/>
@@ -191,7 +195,7 @@
         <request index="13" response="0000000000000000000100" foes="0010000000000100000100" cont="0"/>
         <request index="14" response="0000000001000000000100" foes="0110000001111100001100" cont="0"/>
         <request index="15" response="0000000001000000001100" foes="0110000001111100001100" cont="0"/>
-        <request index="16" response="0000000001000011111100" foes="1110000001110111111100" cont="1"/>
+        <request index="16" response="0000000001000011111100" foes="1110000001110011111100" cont="1"/>
         <request index="17" response="0000000001000011100000" foes="1110000001100011100011" cont="1"/>
         <request index="18" response="0000000000000011000010" foes="0000000000000011000010" cont="0"/>
         <request index="19" response="0000111111000111000110" foes="0000111111000111000110" cont="0"/>
@@ -214,12 +218,12 @@
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
 
-    <junction id=":C_22_0" type="internal" x="178.97" y="209.99" incLanes=":C_2_0 C_L4_C_0" intLanes=":C_5_0 :C_6_0 :C_6_1 :C_8_0 :C_11_0 :C_12_0 :C_13_0 :C_14_0 :C_14_1 :C_16_0 :C_19_0 :C_20_0 :C_21_0"/>
-    <junction id=":C_23_0" type="internal" x="179.55" y="212.04" incLanes=":C_3_0 C_L4_C_0" intLanes=":C_5_0 :C_6_0 :C_6_1 :C_8_0 :C_9_0 :C_10_0 :C_14_0 :C_14_1 :C_16_0 :C_20_0 :C_21_0"/>
-    <junction id=":C_24_0" type="internal" x="182.81" y="210.04" incLanes=":C_8_0 C_L3_C_0 C_L3_C_1" intLanes=":C_2_0 :C_3_0 :C_10_0 :C_11_0 :C_12_0 :C_13_0 :C_14_0 :C_14_1 :C_19_0 :C_20_0"/>
-    <junction id=":C_25_0" type="internal" x="182.00" y="201.01" incLanes=":C_12_0 C_L1_C_0" intLanes=":C_1_0 :C_2_0 :C_6_0 :C_6_1 :C_8_0 :C_14_0 :C_14_1 :C_16_0 :C_17_0 :C_18_0 :C_19_0"/>
-    <junction id=":C_26_0" type="internal" x="175.38" y="206.08" incLanes=":C_16_0 C_L0_C_0 C_L0_C_1" intLanes=":C_2_0 :C_3_0 :C_4_0 :C_5_0 :C_6_0 :C_6_1 :C_10_0 :C_11_0 :C_12_0 :C_19_0 :C_20_0 :C_21_0"/>
-    <junction id=":C_27_0" type="internal" x="173.88" y="205.05" incLanes=":C_17_0 C_L0_C_0 C_L0_C_1" intLanes=":C_0_0 :C_1_0 :C_5_0 :C_6_0 :C_6_1 :C_11_0 :C_12_0 :C_19_0 :C_20_0 :C_21_0"/>
+    <junction id=":C_22_0" type="internal" x="180.27" y="206.01" incLanes=":C_2_0 C_L4_C_0" intLanes=":C_5_0 :C_6_0 :C_6_1 :C_8_0 :C_11_0 :C_12_0 :C_13_0 :C_14_0 :C_14_1 :C_16_0 :C_19_0 :C_20_0 :C_21_0"/>
+    <junction id=":C_23_0" type="internal" x="180.78" y="213.22" incLanes=":C_3_0 C_L4_C_0" intLanes=":C_5_0 :C_6_0 :C_6_1 :C_8_0 :C_9_0 :C_10_0 :C_14_0 :C_14_1 :C_16_0 :C_20_0 :C_21_0"/>
+    <junction id=":C_24_0" type="internal" x="185.15" y="209.80" incLanes=":C_8_0 C_L3_C_0 C_L3_C_1" intLanes=":C_2_0 :C_3_0 :C_10_0 :C_11_0 :C_12_0 :C_13_0 :C_14_0 :C_14_1 :C_19_0 :C_20_0"/>
+    <junction id=":C_25_0" type="internal" x="183.38" y="196.87" incLanes=":C_12_0 C_L1_C_0" intLanes=":C_1_0 :C_2_0 :C_6_0 :C_6_1 :C_8_0 :C_14_0 :C_14_1 :C_16_0 :C_17_0 :C_18_0 :C_19_0"/>
+    <junction id=":C_26_0" type="internal" x="170.61" y="202.50" incLanes=":C_16_0 C_L0_C_0 C_L0_C_1" intLanes=":C_2_0 :C_3_0 :C_4_0 :C_5_0 :C_6_0 :C_6_1 :C_10_0 :C_11_0 :C_12_0 :C_19_0 :C_20_0 :C_21_0"/>
+    <junction id=":C_27_0" type="internal" x="170.28" y="202.29" incLanes=":C_17_0 C_L0_C_0 C_L0_C_1" intLanes=":C_0_0 :C_1_0 :C_5_0 :C_6_0 :C_6_1 :C_11_0 :C_12_0 :C_19_0 :C_20_0 :C_21_0"/>
 
     <connection from="C_C_L0" to="C_L0_C" fromLane="1" toLane="1" via=":C_L0_0_0" dir="t" state="M"/>
     <connection from="C_C_L1" to="C_L1_C" fromLane="0" toLane="0" via=":C_L1_0_0" dir="t" state="M"/>

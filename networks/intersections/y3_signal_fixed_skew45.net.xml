@@ -12,6 +12,10 @@
         <output-file value="intersections/y3_signal_fixed_skew45.net.xml"/>
     </output>
 
+    <building_defaults>
+        <default.junctions.radius value="8"/>
+    </building_defaults>
+
     <tls_building>
         <tls.default-type value="static"/>
     </tls_building>
@@ -33,27 +37,27 @@
     <location netOffset="220.00,0.00" convBoundary="0.00,0.00,440.00,155.56" origBoundary="-220.00,0.00,220.00,155.56" projParameter="!"/>
 
     <edge id=":C_0" function="internal">
-        <lane id=":C_0_0" index="0" speed="12.73" length="15.02" shape="230.36,12.62 226.65,9.20 223.33,6.76 220.40,5.29 217.87,4.80"/>
+        <lane id=":C_0_0" index="0" speed="13.89" length="22.57" shape="233.19,15.45 227.99,10.79 223.03,7.46 218.33,5.47 213.87,4.80"/>
     </edge>
     <edge id=":C_1" function="internal">
-        <lane id=":C_1_0" index="0" speed="7.50" length="19.73" shape="230.36,12.62 227.43,7.92 227.33,3.31 229.89,-0.20 234.93,-1.60"/>
+        <lane id=":C_1_0" index="0" speed="8.17" length="23.76" shape="233.19,15.45 229.70,9.81 229.66,4.28 232.82,0.07 238.93,-1.60"/>
     </edge>
     <edge id=":C_2" function="internal">
-        <lane id=":C_2_0" index="0" speed="5.47" length="9.74" shape="234.93,4.80 231.83,5.15 230.42,6.19 230.68,7.93 232.62,10.36"/>
+        <lane id=":C_2_0" index="0" speed="6.56" length="14.69" shape="238.93,4.80 234.26,5.32 232.13,6.90 232.52,9.52 235.45,13.19"/>
     </edge>
     <edge id=":C_3" function="internal">
-        <lane id=":C_3_0" index="0" speed="13.89" length="17.05" shape="234.93,4.80 217.87,4.80"/>
-        <lane id=":C_3_1" index="1" speed="13.89" length="17.05" shape="234.93,1.60 217.87,1.60"/>
+        <lane id=":C_3_0" index="0" speed="13.89" length="25.05" shape="238.93,4.80 213.87,4.80"/>
+        <lane id=":C_3_1" index="1" speed="13.89" length="25.05" shape="238.93,1.60 213.87,1.60"/>
     </edge>
     <edge id=":C_5" function="internal">
-        <lane id=":C_5_0" index="0" speed="13.89" length="17.05" shape="217.87,-4.80 234.93,-4.80"/>
-        <lane id=":C_5_1" index="1" speed="13.89" length="17.05" shape="217.87,-1.60 234.93,-1.60"/>
+        <lane id=":C_5_0" index="0" speed="13.89" length="25.05" shape="213.87,-4.80 238.93,-4.80"/>
+        <lane id=":C_5_1" index="1" speed="13.89" length="25.05" shape="213.87,-1.60 238.93,-1.60"/>
     </edge>
     <edge id=":C_7" function="internal">
-        <lane id=":C_7_0" index="0" speed="13.89" length="2.10" shape="217.87,-1.60 219.84,-0.85"/>
+        <lane id=":C_7_0" index="0" speed="13.89" length="3.14" shape="213.87,-1.60 216.93,-0.88"/>
     </edge>
     <edge id=":C_8" function="internal">
-        <lane id=":C_8_0" index="0" speed="13.89" length="17.03" shape="219.84,-0.85 222.96,1.39 227.22,5.13 232.62,10.36"/>
+        <lane id=":C_8_0" index="0" speed="13.89" length="23.44" shape="216.93,-0.88 217.77,-0.68 222.66,2.10 228.56,6.72 235.45,13.19"/>
     </edge>
     <edge id=":C_L0_0" function="internal">
         <lane id=":C_L0_0_0" index="0" speed="3.65" length="4.67" shape="440.00,-1.60 441.20,-0.80 441.60,0.00 441.20,0.80 440.00,1.60"/>
@@ -66,26 +70,26 @@
     </edge>
 
     <edge id="C_C_L0" from="C" to="C_L0" priority="3">
-        <lane id="C_C_L0_0" index="0" speed="13.89" length="205.07" shape="234.93,-4.80 440.00,-4.80"/>
-        <lane id="C_C_L0_1" index="1" speed="13.89" length="205.07" shape="234.93,-1.60 440.00,-1.60"/>
+        <lane id="C_C_L0_0" index="0" speed="13.89" length="201.07" shape="238.93,-4.80 440.00,-4.80"/>
+        <lane id="C_C_L0_1" index="1" speed="13.89" length="201.07" shape="238.93,-1.60 440.00,-1.60"/>
     </edge>
     <edge id="C_C_L1" from="C" to="C_L1" priority="1">
-        <lane id="C_C_L1_0" index="0" speed="13.89" length="203.74" shape="232.62,10.36 376.69,154.43"/>
+        <lane id="C_C_L1_0" index="0" speed="13.89" length="199.74" shape="235.45,13.19 376.69,154.43"/>
     </edge>
     <edge id="C_C_L2" from="C" to="C_L2" priority="3">
-        <lane id="C_C_L2_0" index="0" speed="13.89" length="217.87" shape="217.87,4.80 0.00,4.80"/>
-        <lane id="C_C_L2_1" index="1" speed="13.89" length="217.87" shape="217.87,1.60 0.00,1.60"/>
+        <lane id="C_C_L2_0" index="0" speed="13.89" length="213.87" shape="213.87,4.80 0.00,4.80"/>
+        <lane id="C_C_L2_1" index="1" speed="13.89" length="213.87" shape="213.87,1.60 0.00,1.60"/>
     </edge>
     <edge id="C_L0_C" from="C_L0" to="C" priority="3">
-        <lane id="C_L0_C_0" index="0" speed="13.89" length="205.07" shape="440.00,4.80 234.93,4.80"/>
-        <lane id="C_L0_C_1" index="1" speed="13.89" length="205.07" shape="440.00,1.60 234.93,1.60"/>
+        <lane id="C_L0_C_0" index="0" speed="13.89" length="201.07" shape="440.00,4.80 238.93,4.80"/>
+        <lane id="C_L0_C_1" index="1" speed="13.89" length="201.07" shape="440.00,1.60 238.93,1.60"/>
     </edge>
     <edge id="C_L1_C" from="C_L1" to="C" priority="1">
-        <lane id="C_L1_C_0" index="0" speed="13.89" length="203.74" shape="374.43,156.69 230.36,12.62"/>
+        <lane id="C_L1_C_0" index="0" speed="13.89" length="199.74" shape="374.43,156.69 233.19,15.45"/>
     </edge>
     <edge id="C_L2_C" from="C_L2" to="C" priority="3">
-        <lane id="C_L2_C_0" index="0" speed="13.89" length="217.87" shape="0.00,-4.80 217.87,-4.80"/>
-        <lane id="C_L2_C_1" index="1" speed="13.89" length="217.87" shape="0.00,-1.60 217.87,-1.60"/>
+        <lane id="C_L2_C_0" index="0" speed="13.89" length="213.87" shape="0.00,-4.80 213.87,-4.80"/>
+        <lane id="C_L2_C_1" index="1" speed="13.89" length="213.87" shape="0.00,-1.60 213.87,-1.60"/>
     </edge>
 
     <tlLogic id="C" type="static" programID="0" offset="0">
@@ -95,7 +99,7 @@
         <phase duration="3"  state="yyGrrrrr"/>
     </tlLogic>
 
-    <junction id="C" type="traffic_light" x="220.00" y="0.00" incLanes="C_L1_C_0 C_L0_C_0 C_L0_C_1 C_L2_C_0 C_L2_C_1" intLanes=":C_0_0 :C_1_0 :C_2_0 :C_3_0 :C_3_1 :C_5_0 :C_5_1 :C_8_0" shape="229.23,13.75 233.75,9.23 232.63,7.66 232.63,7.11 233.02,6.71 233.78,6.48 234.93,6.40 234.93,-6.40 217.87,-6.40 217.87,6.40 220.91,7.22 222.71,8.24 224.70,9.67 226.87,11.51">
+    <junction id="C" type="traffic_light" x="220.00" y="0.00" incLanes="C_L1_C_0 C_L0_C_0 C_L0_C_1 C_L2_C_0 C_L2_C_1" intLanes=":C_0_0 :C_1_0 :C_2_0 :C_3_0 :C_3_1 :C_5_0 :C_5_1 :C_8_0" shape="232.06,16.58 236.58,12.06 235.08,10.33 234.33,8.91 234.34,7.81 235.11,7.03 236.64,6.56 238.93,6.40 238.93,-6.40 213.87,-6.40 213.87,6.40 216.60,6.68 219.45,7.53 222.42,8.95 225.51,10.93 228.72,13.47" radius="8.00">
         <request index="0" response="00011000" foes="00011000" cont="0"/>
         <request index="1" response="11111000" foes="11111000" cont="0"/>
         <request index="2" response="00000000" foes="10000000" cont="0"/>
@@ -115,7 +119,7 @@
         <request index="0" response="0" foes="0" cont="0"/>
     </junction>
 
-    <junction id=":C_8_0" type="internal" x="219.84" y="-0.85" incLanes=":C_7_0 C_L0_C_0 C_L0_C_1" intLanes=":C_1_0 :C_2_0 :C_3_0 :C_3_1"/>
+    <junction id=":C_8_0" type="internal" x="216.93" y="-0.88" incLanes=":C_7_0 C_L0_C_0 C_L0_C_1" intLanes=":C_1_0 :C_2_0 :C_3_0 :C_3_1"/>
 
     <connection from="C_C_L0" to="C_L0_C" fromLane="1" toLane="1" via=":C_L0_0_0" dir="t" state="M"/>
     <connection from="C_C_L1" to="C_L1_C" fromLane="0" toLane="0" via=":C_L1_0_0" dir="t" state="M"/>

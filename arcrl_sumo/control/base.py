@@ -1,0 +1,80 @@
+"""The controller plugin interface and its registry.
+
+A controller turns an observation into an action each 50 ms cycle. Every method of the
+platform (the expert, baselines, ARCRL) is a controller, run by the same simulate and
+evaluation pipeline. Third-party controllers register through the entry-point group
+``arcrl_sumo.controllers`` (``name = "package.module:ControllerClass"``) and are then found
+by name like the built-in ones.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Callable
+from importlib.metadata import entry_points
+
+import numpy as np
+
+ENTRY_POINT_GROUP = "arcrl_sumo.controllers"
+
+_REGISTRY: dict[str, Callable[..., Controller]] = {}
+
+
+class Controller(ABC):
+    """Per-step controller: ``reset(episode)``, ``act(obs, info) -> action``, ``diagnostics()``."""
+
+    name = "controller"
+
+    def reset(self, episode) -> None:  # noqa: B027 - optional hook
+        """Called at the start of every episode with its :class:`~arcrl_sumo.env.EpisodeInfo`."""
+
+    @abstractmethod
+    def act(self, observation: np.ndarray, info: dict) -> np.ndarray:
+        """The action (steering rate [rad/s], acceleration [m/s^2]) for this cycle."""
+
+    def diagnostics(self) -> dict[str, float]:
+        """Per-step quantities worth logging (empty by default)."""
+        return {}
+
+
+def register(name: str) -> Callable[[type[Controller]], type[Controller]]:
+    """Class decorator: make a controller available by ``name``."""
+
+    def decorate(cls: type[Controller]) -> type[Controller]:
+        if name in _REGISTRY:
+            raise ValueError(f"controller {name!r} is already registered")
+        cls.name = name
+        _REGISTRY[name] = cls
+        return cls
+
+    return decorate
+
+
+def available() -> list[str]:
+    """Names of every built-in and entry-point controller."""
+    _load_builtins()
+    names = set(_REGISTRY)
+    names |= {ep.name for ep in entry_points(group=ENTRY_POINT_GROUP)}
+    return sorted(names)
+
+
+def make(name: str, **kwargs) -> Controller:
+    """Instantiate a controller by name.
+
+    Raises:
+        KeyError: naming the available controllers when ``name`` is unknown.
+    """
+    _load_builtins()
+    factory = _REGISTRY.get(name)
+    if factory is None:
+        for ep in entry_points(group=ENTRY_POINT_GROUP):
+            if ep.name == name:
+                factory = ep.load()
+                break
+    if factory is None:
+        raise KeyError(f"unknown controller {name!r}; available: {', '.join(available())}")
+    return factory(**kwargs)
+
+
+def _load_builtins() -> None:
+    from arcrl_sumo.control import builtin, expert  # noqa: F401 - registration side effect

@@ -1,0 +1,432 @@
+"""The gymnasium environment: observation, reward terms, cost channels, episode metrics.
+
+One step is one 50 ms control cycle of :class:`~arcrl_sumo.sim.cosim.CoSimulation`. The
+observation is a flat Box with a named layout (:data:`OBSERVATION_LAYOUT`); reward terms and
+cost channels are named dicts in ``info`` (``info["reward_terms"]``, ``info["costs"]``),
+never folded together: the reward is the sum of its terms, each cost has its own budget.
+
+``terminated`` on a critical violation (collision, road departure, red-light running) or
+route completion; ``truncated`` on the time limit, on standing still too long (stuck) or on
+a SUMO error (``info["error"]``), after which the next ``reset`` works.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+
+import gymnasium as gym
+import numpy as np
+
+from arcrl_sumo.sim.cosim import EGO_LENGTH_M, EGO_WIDTH_M, CoSimulation, EpisodeSetup, World
+from arcrl_sumo.sim.session import STEP_LENGTH_S
+from arcrl_sumo.vehicle import VehicleParams
+
+MAX_AGENTS = 12
+"""Agent slots in the observation (nearest first, padded with a zero mask)."""
+
+PREVIEW_M = (0.0, 2.5, 5.0, 7.5, 10.0, 15.0, 20.0, 30.0, 40.0, 60.0, 80.0, 100.0)
+"""Distances ahead of the front bumper of the reference-path preview points [m]."""
+
+STOP_HORIZON_M = 150.0
+"""Stop-line distances are clipped here [m]."""
+
+TTC_RISK_S = 2.0
+"""A time to collision below this is collision risk (cost) [s]."""
+
+TTC_EXPOSURE_S = 1.5
+"""Time spent below this TTC is TTC exposure (metric) [s]."""
+
+JERK_LIMIT_MPS3 = 8.0
+"""Jerk above this (longitudinal or lateral) is excessive (cost) [m/s^3]."""
+
+AGENT_FIELDS = ("s_m", "d_m", "v_s_mps", "v_d_mps", "heading_rad", "length_m", "width_m", "mask")
+
+
+def _layout() -> dict[str, slice]:
+    names = [
+        ("ego", ("vx_mps", "vy_mps", "yaw_rate_rps", "ax_mps2", "ay_mps2", "steer_rad",
+                 "speed_limit_mps", "grade_rad")),
+        ("path", ("lateral_m", "heading_error_rad",
+                  *[f"{axis}{int(d)}_m" for d in PREVIEW_M for axis in ("x", "y")])),
+        ("lane", ("left_boundary_m", "right_boundary_m", "lane_confidence")),
+        ("stop", ("distance_m", "is_signal", "p_red", "p_amber", "p_green", "must_yield",
+                  "stop_sign", "junction_length_m")),
+        ("route", ("remaining_km", "time_fraction")),
+        ("agents", tuple(f"{k}.{f}" for k in range(MAX_AGENTS) for f in AGENT_FIELDS)),
+    ]  # fmt: skip
+    layout, start = {}, 0
+    for group, fields in names:
+        layout[group] = slice(start, start + len(fields))
+        start += len(fields)
+    layout["_size"] = slice(0, start)
+    layout["_names"] = [f"{g}.{f}" for g, fs in names for f in fs]  # type: ignore[assignment]
+    return layout
+
+
+OBSERVATION_LAYOUT = _layout()
+"""Slices of the observation vector by group; ``_names`` lists every entry's name."""
+OBSERVATION_SIZE = OBSERVATION_LAYOUT["_size"].stop
+
+
+def decode(observation: np.ndarray) -> dict[str, np.ndarray]:
+    """Split an observation into its named groups (agents as a (MAX_AGENTS, 8) array)."""
+    out = {g: observation[s] for g, s in OBSERVATION_LAYOUT.items() if not g.startswith("_")}
+    out["agents"] = out["agents"].reshape(MAX_AGENTS, len(AGENT_FIELDS))
+    return out
+
+
+@dataclass
+class EpisodeMetrics:
+    """Per-episode endpoints (filled during the episode, final at its end).
+
+    Attributes:
+        completed: Route completed without a critical violation.
+        distance_km: Distance driven [km].
+        travel_time_s: Time from start to the end of the episode [s].
+        collisions: Collision events (vehicles newly in contact).
+        road_departures: Steps that started a road departure.
+        signal_violations: Red lights run.
+        energy_kwh_per_km: Net traction energy per distance [kWh/km].
+        lateral_jerk_p95: 95th percentile of |lateral jerk| [m/s^3].
+        longitudinal_jerk_p95: 95th percentile of |longitudinal jerk| [m/s^3].
+        min_ttc_s: Smallest time to collision with the leader [s].
+        ttc_exposure_s: Time spent with TTC below TTC_EXPOSURE_S [s].
+        outcome: completed, collision, road_departure, red_light, time_limit, stuck or error.
+        error: SUMO error message, if any.
+        network: Network name.
+        family: Scenario family.
+        seed: Episode seed.
+    """
+
+    completed: bool = False
+    distance_km: float = 0.0
+    travel_time_s: float = 0.0
+    collisions: int = 0
+    road_departures: int = 0
+    signal_violations: int = 0
+    energy_kwh_per_km: float = 0.0
+    lateral_jerk_p95: float = 0.0
+    longitudinal_jerk_p95: float = 0.0
+    min_ttc_s: float = math.inf
+    ttc_exposure_s: float = 0.0
+    outcome: str = ""
+    error: str = ""
+    network: str = ""
+    family: str = ""
+    seed: int = 0
+    _lat_jerk: list[float] = field(default_factory=list, repr=False)
+    _lon_jerk: list[float] = field(default_factory=list, repr=False)
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready form (private accumulators dropped, infinities as None)."""
+        row = {k: v for k, v in asdict(self).items() if not k.startswith("_")}
+        return {k: (None if isinstance(v, float) and math.isinf(v) else v) for k, v in row.items()}
+
+
+@dataclass(frozen=True)
+class EpisodeInfo:
+    """What a controller and the metrics know about the episode being run.
+
+    Attributes:
+        setup: The co-simulation setup.
+        network: Network name.
+        family: Scenario family.
+        split: train or eval.
+        seed: Episode seed.
+        spec: The scenario's full episode spec (None for hand-made setups).
+    """
+
+    setup: EpisodeSetup
+    network: str
+    family: str
+    split: str
+    seed: int
+    spec: object | None = None
+
+
+EpisodeSource = Callable[[str, int], EpisodeInfo]
+"""(split, episode index) -> the episode to run."""
+
+
+class DriveEnv(gym.Env):
+    """Drive a sampled route through SUMO traffic (gymnasium API)."""
+
+    metadata = {"render_modes": []}  # noqa: RUF012 - gymnasium's convention
+
+    def __init__(
+        self,
+        family: str = "nominal-urban",
+        network: str | None = None,
+        split: str = "train",
+        episode_source: EpisodeSource | None = None,
+        vehicle_params: VehicleParams | None = None,
+        gui: bool = False,
+    ) -> None:
+        """Create the environment.
+
+        Args:
+            family: Scenario family (``scenarios/<family>.yaml``).
+            network: Network name; None samples networks of the family.
+            split: ``train`` or ``eval`` (disjoint seed ranges).
+            episode_source: Overrides the scenario sampler (tests, custom setups).
+            vehicle_params: Ego parameters (default: the documented mid-size car).
+            gui: Run sumo-gui through traci (same code path).
+        """
+        if split not in ("train", "eval"):
+            raise ValueError(f"split must be 'train' or 'eval', got {split!r}")
+        self.family, self.network, self.split = family, network, split
+        self.source = episode_source or _scenario_source(family, network)
+        self.params = vehicle_params or VehicleParams()
+        self.sim = CoSimulation(self.params, gui=gui)
+        p = self.params
+        self.action_space = gym.spaces.Box(
+            low=np.array([-p.max_steer_rate_rad_s, p.min_accel_mps2], dtype=np.float32),
+            high=np.array([p.max_steer_rate_rad_s, p.max_accel_mps2], dtype=np.float32),
+            dtype=np.float32,
+        )
+        self.observation_space = gym.spaces.Box(
+            -np.inf, np.inf, shape=(OBSERVATION_SIZE,), dtype=np.float32
+        )
+        self._index = 0
+        self.episode: EpisodeInfo | None = None
+        self.world: World | None = None
+
+    # -- gymnasium ---------------------------------------------------------------------
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Start an episode: ``seed`` (or ``options["index"]``) picks the episode index."""
+        super().reset(seed=seed)
+        if options and "index" in options:
+            self._index = int(options["index"])
+        elif seed is not None:
+            self._index = int(seed)
+        self.episode = self.source(self.split, self._index)
+        self._index += 1
+        self.metrics = EpisodeMetrics(
+            network=self.episode.network, family=self.episode.family, seed=self.episode.seed
+        )
+        self._contacts: set[str] = set()
+        self._departed = False
+        self._prev_accel = (0.0, 0.0)
+        self._energy0 = 0.0
+        self.world = self.sim.reset(self.episode.setup)
+        self._energy0 = self.world.ego.energy_j
+        self._start_s = self.world.front_s_m
+        self._prev_s = self.world.front_s_m
+        return self._observation(self.world), self._info(self.world, {}, {})
+
+    def step(self, action):
+        """One 50 ms control cycle."""
+        action = np.clip(
+            np.asarray(action, dtype=np.float64), self.action_space.low, self.action_space.high
+        )
+        world = self.sim.step((float(action[0]), float(action[1])))
+        self.world = world
+        ev = world.events
+        costs, ttc = self._costs(world)
+        rewards = self._rewards(world)
+        self._update_metrics(world, ttc)
+        critical = bool(ev.collision_with) or ev.road_departure or ev.red_light
+        terminated = critical or ev.completed
+        truncated = not terminated and (
+            bool(ev.error) or ev.stuck or world.time_s >= self.episode.setup.time_limit_s
+        )
+        if terminated or truncated:
+            self._finish(world, critical)
+        reward = float(sum(rewards.values()))
+        return (
+            self._observation(world),
+            reward,
+            terminated,
+            truncated,
+            self._info(world, rewards, costs),
+        )
+
+    def close(self) -> None:
+        """Stop SUMO."""
+        self.sim.close()
+
+    # -- observation -------------------------------------------------------------------
+
+    def _observation(self, world: World) -> np.ndarray:
+        obs = np.zeros(OBSERVATION_SIZE, dtype=np.float32)
+        ego, proj, path = world.ego, world.projection, self.sim.path
+        lay = OBSERVATION_LAYOUT
+        obs[lay["ego"]] = (
+            ego.vx_mps,
+            ego.vy_mps,
+            ego.yaw_rate_rps,
+            ego.ax_mps2,
+            ego.ay_mps2,
+            ego.steer_rad,
+            world.speed_limit_mps,
+            world.grade_rad,
+        )
+        cos_y, sin_y = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
+        preview = [proj.lateral_m, proj.heading_error_rad]
+        for distance in PREVIEW_M:
+            x, y, _ = path.point_at(world.front_s_m + distance)
+            dx, dy = x - ego.x_m, y - ego.y_m
+            preview += [cos_y * dx + sin_y * dy, -sin_y * dx + cos_y * dy]
+        obs[lay["path"]] = preview
+        half = 0.5 * path.width_at(proj.segment)
+        obs[lay["lane"]] = (half - proj.lateral_m, half + proj.lateral_m, 1.0)
+        signal = world.signal
+        stop = signal.stop
+        state = signal.state
+        obs[lay["stop"]] = (
+            min(signal.distance_m, STOP_HORIZON_M),
+            1.0 if stop is not None and stop.tls_id else 0.0,
+            1.0 if state in ("r", "u", "s") else 0.0,
+            1.0 if state in ("y", "Y") else 0.0,
+            1.0 if state in ("G", "g") else 0.0,
+            1.0
+            if stop is not None and ((stop.must_yield and not stop.tls_id) or state == "g")
+            else 0.0,
+            1.0 if stop is not None and stop.stop_sign else 0.0,
+            (stop.junction_s_m - stop.s_m) if stop is not None else 0.0,
+        )
+        remaining = max(path.length_m - world.front_s_m, 0.0)
+        limit = self.episode.setup.time_limit_s
+        obs[lay["route"]] = (remaining / 1000.0, world.time_s / limit)
+        obs[lay["agents"]] = self._agent_block(world)
+        return obs
+
+    def _frenet(self, world: World):
+        """(s, d, v_s, v_d, heading, length, width) of each agent relative to the ego."""
+        path, proj, ego = self.sim.path, world.projection, world.ego
+        rows = []
+        for agent in world.agents:
+            p = path.project(agent.x, agent.y, agent.yaw, proj.segment, window=8)
+            heading = path.heading[p.segment]
+            rel = math.remainder(agent.yaw - heading, 2.0 * math.pi)
+            rows.append(
+                (
+                    p.s_m - world.front_s_m + 0.5 * EGO_LENGTH_M,
+                    p.lateral_m - proj.lateral_m,
+                    agent.speed * math.cos(rel),
+                    agent.speed * math.sin(rel),
+                    math.remainder(agent.yaw - ego.yaw_rad, 2.0 * math.pi),
+                    agent.length,
+                    agent.width,
+                )
+            )
+        rows.sort(key=lambda r: r[0] * r[0] + r[1] * r[1])
+        return rows
+
+    def _agent_block(self, world: World) -> np.ndarray:
+        block = np.zeros((MAX_AGENTS, len(AGENT_FIELDS)), dtype=np.float32)
+        self._agents_frenet = self._frenet(world)
+        for k, row in enumerate(self._agents_frenet[:MAX_AGENTS]):
+            block[k, :7] = row
+            block[k, 7] = 1.0
+        return block.ravel()
+
+    # -- reward, costs, metrics ----------------------------------------------------------
+
+    def _leader_ttc(self, world: World) -> float:
+        ego_v = world.ego.vx_mps
+        best = math.inf
+        for s, d, v_s, _, _, length, width in getattr(self, "_agents_frenet", ()):
+            if s <= 0.0 or abs(d) > 0.5 * (EGO_WIDTH_M + width):
+                continue
+            gap = s - 0.5 * (EGO_LENGTH_M + length)
+            closing = ego_v - v_s
+            if closing > 1e-6:
+                best = min(best, max(gap, 0.0) / closing)
+        return best
+
+    def _jerks(self, world: World) -> tuple[float, float]:
+        ax, ay = world.ego.ax_mps2, world.ego.ay_mps2
+        jerk = (
+            (ax - self._prev_accel[0]) / STEP_LENGTH_S,
+            (ay - self._prev_accel[1]) / STEP_LENGTH_S,
+        )
+        self._prev_accel = (ax, ay)
+        return jerk
+
+    def _costs(self, world: World) -> tuple[dict[str, float], float]:
+        ev = world.events
+        ttc = self._leader_ttc(world)
+        self._jerk = self._jerks(world)
+        risk = max(0.0, (TTC_RISK_S - ttc) / TTC_RISK_S) if math.isfinite(ttc) else 0.0
+        costs = {
+            "collision": 1.0 if ev.collision_with else 0.5 * risk,
+            "road_departure": 1.0 if ev.road_departure else 0.0,
+            "red_light": 1.0 if ev.red_light else 0.0,
+            "jerk": 1.0 if max(abs(self._jerk[0]), abs(self._jerk[1])) > JERK_LIMIT_MPS3 else 0.0,
+        }
+        return costs, ttc
+
+    def _rewards(self, world: World) -> dict[str, float]:
+        progress = world.front_s_m - self._prev_s
+        self._prev_s = world.front_s_m
+        limit = max(world.speed_limit_mps, 1.0)
+        speed = world.ego.vx_mps
+        return {
+            "progress": progress / 10.0,
+            "speed": -0.02 * abs(speed - limit) / limit if speed > limit else 0.0,
+            "lawful": -0.05 if speed > 1.1 * limit else 0.0,
+            "comfort": -0.001 * (self._jerk[0] ** 2 + self._jerk[1] ** 2) / 100.0,
+            "completion": 10.0 if world.events.completed else 0.0,
+        }
+
+    def _update_metrics(self, world: World, ttc: float) -> None:
+        m, ev = self.metrics, world.events
+        new = set(ev.collision_with) - self._contacts
+        m.collisions += len(new)
+        self._contacts |= set(ev.collision_with)
+        if ev.road_departure and not self._departed:
+            m.road_departures += 1
+        self._departed = ev.road_departure
+        m.signal_violations += int(ev.red_light)
+        m.min_ttc_s = min(m.min_ttc_s, ttc)
+        if ttc < TTC_EXPOSURE_S:
+            m.ttc_exposure_s += STEP_LENGTH_S
+        m._lon_jerk.append(abs(self._jerk[0]))
+        m._lat_jerk.append(abs(self._jerk[1]))
+
+    def _finish(self, world: World, critical: bool) -> None:
+        m, ev = self.metrics, world.events
+        m.distance_km = world.ego.distance_m / 1000.0
+        m.travel_time_s = world.time_s
+        if m.distance_km > 0.0:
+            m.energy_kwh_per_km = (world.ego.energy_j - self._energy0) / 3.6e6 / m.distance_km
+        if m._lon_jerk:
+            m.longitudinal_jerk_p95 = float(np.percentile(m._lon_jerk, 95))
+            m.lateral_jerk_p95 = float(np.percentile(m._lat_jerk, 95))
+        m.completed = ev.completed and not critical
+        if ev.collision_with:
+            m.outcome = "collision"
+        elif ev.road_departure:
+            m.outcome = "road_departure"
+        elif ev.red_light:
+            m.outcome = "red_light"
+        elif ev.completed:
+            m.outcome = "completed"
+        elif ev.error:
+            m.outcome, m.error = "error", ev.error
+        elif ev.stuck:
+            m.outcome = "stuck"
+        else:
+            m.outcome = "time_limit"
+
+    def _info(self, world: World, rewards: dict, costs: dict) -> dict:
+        return {
+            "reward_terms": rewards,
+            "costs": costs,
+            "events": world.events,
+            "world": world,
+            "path": self.sim.path,
+            "episode": self.episode,
+            "metrics": self.metrics,
+            "error": world.events.error,
+        }
+
+
+def _scenario_source(family: str, network: str | None) -> EpisodeSource:
+    from arcrl_sumo.sim.episode import episode_source
+
+    return episode_source(family, network)

@@ -1,0 +1,423 @@
+"""The co-simulation loop: SUMO traffic around an ego driven by our vehicle model.
+
+Each control cycle (50 ms): the ego model steps under the final action, its pose is pushed
+into SUMO (``moveToXY`` with ``keepRoute=3``: keep the route, exact pose; SUMO's x, y is the
+front bumper and its angle is degrees clockwise from north; ``setPreviousSpeed`` so SUMO
+reports the right speed), background demand is inserted, SUMO steps, and the world is read
+back: nearby vehicles, the signal ahead, and this step's events.
+"""
+
+from __future__ import annotations
+
+import math
+import tempfile
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from traci import constants as tc
+
+from arcrl_sumo.networks.graph import load_graph
+from arcrl_sumo.sim.events import Box, boxes_overlap, sumo_pose_to_centre
+from arcrl_sumo.sim.roadmap import PathProjection, ReferencePath, StopPoint, drivable_area, load_net
+from arcrl_sumo.sim.session import STEP_LENGTH_S, SumoError, SumoSession
+from arcrl_sumo.sim.traffic import EGO_TYPE, TrafficManager, TrafficPlan, VTypeSampler, write_vtypes
+from arcrl_sumo.vehicle import VehicleModel, VehicleParams, VehicleState
+
+EGO_ID = "ego"
+EGO_LENGTH_M = 4.8
+EGO_WIDTH_M = 1.85
+FRONT_OVERHANG_M = 0.95
+"""Front axle to front bumper [m]."""
+
+CONTEXT_RADIUS_M = 70.0
+"""Radius of the agents the ego tracks [m]."""
+CONTEXT_MARGIN_M = 15.0
+"""SUMO measures the context radius between front bumpers: one long vehicle of margin [m]."""
+
+DEPARTURE_TOLERANCE_M = 0.5
+"""How far a corner may stick out beyond the road edge before it is a departure [m]."""
+
+STUCK_AFTER_S = 75.0
+"""Standing still this long truncates the episode as stuck [s] (no red phase is as long)."""
+
+_VARIABLES = (tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_TYPE)
+
+
+@dataclass(frozen=True)
+class EpisodeSetup:
+    """Everything the co-simulation needs to run one episode.
+
+    Attributes:
+        network_path: The ``.net.xml``.
+        route_edges: The ego's route.
+        traffic: Background traffic plan.
+        vtype_sampler: Draws SUMO vType attributes for (class, profile).
+        friction: Tyre-road friction coefficient of the ego [-].
+        sumo_seed: SUMO's --seed.
+        warmup_s: Background traffic simulated before the ego enters [s].
+        time_limit_s: Episode time limit after the ego enters [s].
+        start_offset_m: Ego front bumper position on its first edge at the start [m].
+        start_speed_mps: Ego speed at the start [m/s]; None for half the speed limit.
+    """
+
+    network_path: str
+    route_edges: tuple[str, ...]
+    traffic: TrafficPlan
+    vtype_sampler: VTypeSampler
+    friction: float = 1.0
+    sumo_seed: int = 0
+    warmup_s: float = 30.0
+    time_limit_s: float = 900.0
+    start_offset_m: float = 15.0
+    start_speed_mps: float | None = None
+
+
+@dataclass(frozen=True)
+class Agent:
+    """A background vehicle near the ego (ground truth).
+
+    Attributes:
+        vehicle_id: SUMO id.
+        x: Centre easting [m].
+        y: Centre northing [m].
+        yaw: Heading [rad].
+        speed: Speed [m/s].
+        length: Length [m].
+        width: Width [m].
+        vehicle_type: SUMO vType id.
+    """
+
+    vehicle_id: str
+    x: float
+    y: float
+    yaw: float
+    speed: float
+    length: float
+    width: float
+    vehicle_type: str
+
+
+@dataclass(frozen=True)
+class StepEvents:
+    """What happened in one step.
+
+    Attributes:
+        collision_with: Ids of vehicles in contact with the ego (SUMO or box overlap).
+        road_departure_m: How far the ego's worst corner is beyond the road edge [m].
+        road_departure: The ego left the drivable road.
+        red_light: The ego's front crossed a stop line on red.
+        completed: The ego reached the end of its route.
+        stuck: The ego stood still for too long (not at a red light).
+        error: A SUMO error message that ended the episode, or "".
+    """
+
+    collision_with: tuple[str, ...] = ()
+    road_departure_m: float = 0.0
+    road_departure: bool = False
+    red_light: bool = False
+    completed: bool = False
+    stuck: bool = False
+    error: str = ""
+
+
+@dataclass(frozen=True)
+class SignalAhead:
+    """The next stop line on the route and its control.
+
+    Attributes:
+        distance_m: From the ego's front bumper to the stop line [m].
+        state: Current link state at a signal (SUMO char: r, y, G, g, ...), "" if none.
+        stop: The stop point, or None past the last junction.
+    """
+
+    distance_m: float
+    state: str
+    stop: StopPoint | None
+
+
+@dataclass(frozen=True)
+class World:
+    """Ground truth after a step, for observation, reward, costs and metrics.
+
+    Attributes:
+        time_s: Time since the ego entered [s].
+        ego: The ego vehicle state.
+        projection: Ego pose relative to the reference path.
+        front_s_m: Arc length of the ego's front bumper along the path [m].
+        speed_limit_mps: Speed limit of the ego's lane [m/s].
+        grade_rad: Road slope under the ego [rad].
+        agents: Vehicles within the context radius.
+        signal: The next stop line ahead.
+        events: This step's events.
+    """
+
+    time_s: float
+    ego: VehicleState
+    projection: PathProjection
+    front_s_m: float
+    speed_limit_mps: float
+    grade_rad: float
+    agents: tuple[Agent, ...]
+    signal: SignalAhead
+    events: StepEvents = field(default_factory=StepEvents)
+
+
+class CoSimulation:
+    """One episode at a time of SUMO + ego; one instance per process."""
+
+    def __init__(self, vehicle_params: VehicleParams | None = None, gui: bool = False) -> None:
+        """Create the co-simulation (SUMO starts at :meth:`reset`)."""
+        self.session = SumoSession(gui=gui)
+        self.params = vehicle_params or VehicleParams()
+        self.model = VehicleModel(self.params)
+        self.api = None
+        self._tmp = tempfile.TemporaryDirectory(prefix="arcrl_sumo_")
+        self._type_dims: dict[str, tuple[float, float]] = {}
+        self.setup: EpisodeSetup | None = None
+        self.path: ReferencePath | None = None
+
+    # -- episode ---------------------------------------------------------------------
+
+    def reset(self, setup: EpisodeSetup) -> World:
+        """Start SUMO for an episode, warm the traffic up, insert the ego.
+
+        Raises:
+            SumoError: if SUMO fails or the ego cannot be inserted.
+        """
+        self.setup = setup
+        net = load_net(setup.network_path)
+        self.net = net
+        self.graph = load_graph(setup.network_path)
+        self.path = ReferencePath(net, setup.route_edges)
+        self.area = drivable_area(setup.network_path)
+        vtypes = Path(self._tmp.name) / "vtypes.add.xml"
+        variants = write_vtypes(vtypes, setup.traffic, setup.vtype_sampler, _ego_vtype())
+        self.api = api = self.session.start(setup.network_path, setup.sumo_seed, [vtypes])
+        self.traffic = TrafficManager(
+            api, net, self.graph, self.path, setup.traffic, variants, STEP_LENGTH_S
+        )
+        self._type_dims = {}
+        self.traffic.populate_highway()
+        for _ in range(round(setup.warmup_s / STEP_LENGTH_S)):
+            self.traffic.step(None)
+            self.session.step()
+        self._insert_ego()
+        self._t0 = api.simulation.getTime()
+        self._segment = 0
+        return self._observe(self.model.state, StepEvents(), first=True)
+
+    def _insert_ego(self) -> None:
+        setup, api, path = self.setup, self.api, self.path
+        first = setup.route_edges[0]
+        lane_id = path.lane_ids[0]
+        lane_index = int(lane_id.rsplit("_", 1)[1])
+        edge_length = self.graph.length_m[self.graph.index[first]]
+        front = min(setup.start_offset_m, max(edge_length - 1.0, EGO_LENGTH_M))
+        limit = path.speed_limit_at(0)
+        speed = 0.5 * limit if setup.start_speed_mps is None else setup.start_speed_mps
+        api.route.add("ego_route", list(setup.route_edges))
+        for attempt in range(20):
+            # Clear the start: insertion must not wait for a gap.
+            for vid in api.edge.getLastStepVehicleIDs(first):
+                position = api.vehicle.getLanePosition(vid)
+                if abs(position - front) < 25.0 + 2.0 * speed:
+                    api.vehicle.remove(vid)
+            if attempt == 0:
+                api.vehicle.add(
+                    EGO_ID,
+                    "ego_route",
+                    typeID=EGO_TYPE,
+                    depart="now",
+                    departLane=str(lane_index),
+                    departPos=f"{front:.2f}",
+                    departSpeed=f"{speed:.2f}",
+                )
+            self.session.step()
+            if EGO_ID in api.vehicle.getIDList():
+                break
+        else:
+            raise SumoError("the ego could not be inserted at the route start")
+        api.vehicle.setSpeedMode(EGO_ID, 0)
+        api.vehicle.setLaneChangeMode(EGO_ID, 0)
+        api.vehicle.subscribeContext(
+            EGO_ID, tc.CMD_GET_VEHICLE_VARIABLE, CONTEXT_RADIUS_M + CONTEXT_MARGIN_M, _VARIABLES
+        )
+        cg_s = max(front - FRONT_OVERHANG_M - self.params.cg_to_front_m, 0.0)
+        x, y, yaw = path.point_at(cg_s)
+        self.model.reset(VehicleState(x_m=x, y_m=y, yaw_rad=yaw, vx_mps=speed))
+
+    def step(self, action: Sequence[float]) -> World:
+        """One control cycle under ``action`` (steering rate [rad/s], acceleration [m/s^2])."""
+        setup, api = self.setup, self.api
+        previous_front = self._front_s
+        grade = self.path.grade_at(self._segment)
+        state = self.model.step(action, STEP_LENGTH_S, setup.friction, grade)
+        try:
+            self._push_ego(state)
+            self.traffic.step(previous_front)
+            self.session.step()
+            sumo_hits = self._sumo_collisions()
+            if EGO_ID in api.simulation.getStartingTeleportIDList():
+                raise SumoError("SUMO teleported the ego")
+        except SumoError as error:
+            return self._observe(state, StepEvents(error=str(error)))
+        except Exception as error:  # libsumo raises its own TraCIException types
+            return self._observe(state, StepEvents(error=f"SUMO error: {error}"))
+        return self._observe(state, None, previous_front=previous_front, sumo_hits=sumo_hits)
+
+    def close(self) -> None:
+        """Stop SUMO."""
+        self.session.close()
+
+    # -- ego <-> SUMO ------------------------------------------------------------------
+
+    def _front_xy(self, state: VehicleState) -> tuple[float, float]:
+        reach = self.params.cg_to_front_m + FRONT_OVERHANG_M
+        return (
+            state.x_m + reach * math.cos(state.yaw_rad),
+            state.y_m + reach * math.sin(state.yaw_rad),
+        )
+
+    def _push_ego(self, state: VehicleState) -> None:
+        api = self.api
+        x, y = self._front_xy(state)
+        projection = self.path.project(x, y, state.yaw_rad, self._segment)
+        lane_id = projection.lane_id
+        edge_id, lane_index = lane_id.rsplit("_", 1)
+        angle = (90.0 - math.degrees(state.yaw_rad)) % 360.0
+        api.vehicle.moveToXY(EGO_ID, edge_id, int(lane_index), x, y, angle, keepRoute=3)
+        api.vehicle.setPreviousSpeed(EGO_ID, state.speed_mps)
+
+    def _sumo_collisions(self) -> set[str]:
+        hits = set()
+        for collision in self.api.simulation.getCollisions():
+            if collision.collider == EGO_ID:
+                hits.add(collision.victim)
+            elif collision.victim == EGO_ID:
+                hits.add(collision.collider)
+        return hits
+
+    def _dims(self, type_id: str) -> tuple[float, float]:
+        dims = self._type_dims.get(type_id)
+        if dims is None:
+            dims = self._type_dims[type_id] = (
+                self.api.vehicletype.getLength(type_id),
+                self.api.vehicletype.getWidth(type_id),
+            )
+        return dims
+
+    def _agents(self, ego_x: float, ego_y: float) -> tuple[Agent, ...]:
+        results = self.api.vehicle.getContextSubscriptionResults(EGO_ID) or {}
+        agents = []
+        limit = CONTEXT_RADIUS_M * CONTEXT_RADIUS_M
+        for vid in sorted(results):
+            if vid == EGO_ID:
+                continue
+            values = results[vid]
+            type_id = values[tc.VAR_TYPE]
+            length, width = self._dims(type_id)
+            fx, fy = values[tc.VAR_POSITION]
+            x, y, yaw = sumo_pose_to_centre(fx, fy, values[tc.VAR_ANGLE], length)
+            if (x - ego_x) ** 2 + (y - ego_y) ** 2 > limit:
+                continue
+            agents.append(Agent(vid, x, y, yaw, values[tc.VAR_SPEED], length, width, type_id))
+        return tuple(agents)
+
+    # -- world -------------------------------------------------------------------------
+
+    def _observe(
+        self,
+        state: VehicleState,
+        events: StepEvents | None,
+        first: bool = False,
+        previous_front: float = 0.0,
+        sumo_hits: set[str] | None = None,
+    ) -> World:
+        path = self.path
+        fx, fy = self._front_xy(state)
+        projection = path.project(fx, fy, state.yaw_rad, self._segment)
+        self._segment = projection.segment
+        self._front_s = projection.s_m
+        time_s = self.api.simulation.getTime() - self._t0 if not first else 0.0
+        agents = self._agents(state.x_m, state.y_m) if events is None or not events.error else ()
+        stop = path.next_stop(projection.s_m)
+        signal_state = ""
+        if stop is not None and stop.tls_id:
+            try:
+                signal_state = self.api.trafficlight.getRedYellowGreenState(stop.tls_id)[
+                    stop.link_index
+                ]
+            except Exception:
+                signal_state = ""
+        signal = SignalAhead(
+            (stop.s_m - projection.s_m) if stop is not None else math.inf, signal_state, stop
+        )
+        if events is None:
+            events = self._events(state, projection, agents, previous_front, sumo_hits or set())
+        return World(
+            time_s=time_s,
+            ego=state,
+            projection=projection,
+            front_s_m=projection.s_m,
+            speed_limit_mps=path.speed_limit_at(projection.segment),
+            grade_rad=path.grade_at(projection.segment),
+            agents=agents,
+            signal=signal,
+            events=events,
+        )
+
+    def _events(self, state, projection, agents, previous_front, sumo_hits) -> StepEvents:
+        ego_box = Box(
+            state.x_m + _cg_to_centre(self.params) * math.cos(state.yaw_rad),
+            state.y_m + _cg_to_centre(self.params) * math.sin(state.yaw_rad),
+            state.yaw_rad,
+            EGO_LENGTH_M,
+            EGO_WIDTH_M,
+        )
+        contacts = set(sumo_hits)
+        for agent in agents:
+            if boxes_overlap(ego_box, Box(agent.x, agent.y, agent.yaw, agent.length, agent.width)):
+                contacts.add(agent.vehicle_id)
+        worst = max(self.area.outside_m(x, y) for x, y in ego_box.corners())
+        centre_out = self.area.outside_m(ego_box.x, ego_box.y)
+        departure = centre_out > 0.0 or worst > DEPARTURE_TOLERANCE_M
+        red = False
+        for stop in self.path.stops:
+            if previous_front < stop.s_m <= projection.s_m and stop.tls_id:
+                state_char = self.api.trafficlight.getRedYellowGreenState(stop.tls_id)[
+                    stop.link_index
+                ]
+                red |= state_char in ("r", "u")
+        # SUMO's own waiting clock (time below 0.1 m/s) decides "stuck", so the episode is
+        # truncated before SUMO's teleport threshold could ever apply to the ego.
+        waiting = self.api.vehicle.getWaitingTime(EGO_ID)
+        completed = projection.s_m >= self.path.length_m - 2.0 and abs(projection.lateral_m) < 3.0
+        return StepEvents(
+            collision_with=tuple(sorted(contacts)),
+            road_departure_m=worst,
+            road_departure=departure,
+            red_light=red,
+            completed=completed,
+            stuck=waiting >= STUCK_AFTER_S,
+        )
+
+
+def _cg_to_centre(params: VehicleParams) -> float:
+    """Distance from the centre of gravity forward to the box centre [m]."""
+    front = params.cg_to_front_m + FRONT_OVERHANG_M
+    return front - 0.5 * EGO_LENGTH_M
+
+
+def _ego_vtype() -> Mapping[str, str]:
+    return {
+        "vClass": "passenger",
+        "length": f"{EGO_LENGTH_M}",
+        "width": f"{EGO_WIDTH_M}",
+        "minGap": "2.5",
+        "color": "1,0,0",
+        "speedFactor": "1",
+    }
+
+
+ActionFn = Callable[[World], Sequence[float]]

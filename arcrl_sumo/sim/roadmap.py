@@ -1,0 +1,447 @@
+"""Map geometry the platform owns: the ego's reference path and the drivable area.
+
+SUMO cannot be asked about an ego that has left every lane (it returns invalid positions and
+stale signal data), so road departure, stop-line crossing and progress are computed here
+from the network geometry, independently of SUMO's own view of the ego.
+"""
+
+from __future__ import annotations
+
+import bisect
+import itertools
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+
+import sumolib
+
+CELL_M = 40.0
+"""Grid cell size of the drivable-area index [m]."""
+
+HEADING_BLEND_M = 1.5
+"""Distance on each side of a path vertex over which its turn is blended [m]."""
+
+
+@dataclass(frozen=True)
+class StopPoint:
+    """A point along the reference path where the route enters a junction.
+
+    Attributes:
+        s_m: Arc length of the stop line along the path [m].
+        junction_id: The junction entered.
+        tls_id: Controlling traffic light, or "" if unsignalised.
+        link_index: Link index of the connection at that traffic light (-1 if none).
+        must_yield: The connection does not have right of way (minor, stop, all-way,
+            right-before-left, or a permissive signal movement).
+        stop_sign: The connection has a stop sign or all-way stop.
+        junction_s_m: Arc length where the path leaves the junction [m].
+    """
+
+    s_m: float
+    junction_id: str
+    tls_id: str
+    link_index: int
+    must_yield: bool
+    stop_sign: bool
+    junction_s_m: float
+
+
+@dataclass(frozen=True)
+class PathProjection:
+    """The ego pose relative to the reference path.
+
+    Attributes:
+        s_m: Arc length of the closest path point [m].
+        lateral_m: Signed lateral offset, positive to the left of the path [m].
+        heading_error_rad: Ego heading minus the path heading (interpolated between vertex
+            headings, so continuous along the path), wrapped to (-pi, pi] [rad].
+        segment: Index of the path segment (from point ``segment`` to ``segment + 1``).
+        lane_id: SUMO lane (or internal lane) containing that segment.
+    """
+
+    s_m: float
+    lateral_m: float
+    heading_error_rad: float
+    segment: int
+    lane_id: str
+
+
+class ReferencePath:
+    """Lane-centre polyline of a route, junction-internal lanes included.
+
+    The lane on each edge is chosen by dynamic programming over the connections so that the
+    path changes lanes as rarely as possible; where a change is unavoidable it is blended
+    smoothly along the edge.
+    """
+
+    def __init__(self, net: sumolib.net.Net, edges: Sequence[str]) -> None:
+        """Build the path of ``edges`` (consecutive edges must be connected)."""
+        self.edges = tuple(edges)
+        lanes = _choose_lanes(net, self.edges)
+        xs: list[float] = []
+        ys: list[float] = []
+        zs: list[float] = []
+        lane_ids: list[str] = []
+        speed: list[float] = []
+        widths: list[float] = []
+        stops: list[tuple[int, str, str, int, bool, bool]] = []
+        for k, edge_id in enumerate(self.edges):
+            lane, entry_lane = lanes[k]
+            edge = net.getEdge(edge_id)
+            shape = _edge_lane_shape(edge, entry_lane, lane)
+            _append(
+                xs,
+                ys,
+                zs,
+                lane_ids,
+                speed,
+                widths,
+                shape,
+                lane.getID(),
+                lane.getSpeed(),
+                lane.getWidth(),
+            )
+            if k + 1 == len(self.edges):
+                break
+            connection = _connection(lane, net.getEdge(self.edges[k + 1]), lanes[k + 1][1])
+            stops.append(
+                (
+                    len(xs) - 1,
+                    edge.getToNode().getID(),
+                    connection.getTLSID(),
+                    connection.getTLLinkIndex() if connection.getTLSID() else -1,
+                    (connection.getTLSID() != "" and connection.getState() == "o")
+                    or connection.getState() in ("m", "=", "s", "w"),
+                    connection.getState() in ("s", "w"),
+                )
+            )
+            via = connection.getViaLaneID()
+            while via:
+                internal = net.getLane(via)
+                _append(
+                    xs,
+                    ys,
+                    zs,
+                    lane_ids,
+                    speed,
+                    widths,
+                    _shape3(internal),
+                    via,
+                    internal.getSpeed(),
+                    internal.getWidth(),
+                )
+                outgoing = internal.getOutgoing()
+                via = outgoing[0].getViaLaneID() if outgoing else ""
+        self.x = xs
+        self.y = ys
+        self.z = zs
+        self.lane_ids = lane_ids
+        self.speed_limit = speed
+        self.width = widths
+        self.s = [0.0]
+        for k in range(1, len(xs)):
+            self.s.append(self.s[-1] + math.hypot(xs[k] - xs[k - 1], ys[k] - ys[k - 1]))
+        self.length_m = self.s[-1]
+        self.heading = [
+            math.atan2(ys[k + 1] - ys[k], xs[k + 1] - xs[k]) for k in range(len(xs) - 1)
+        ] or [0.0]
+        # Turn at each vertex (between segment k-1 and k): the heading is blended over
+        # HEADING_BLEND_M on both sides of a vertex, so it is continuous along the polyline
+        # (junction arcs have only a few vertices) and exact along straight segments.
+        count = len(self.heading)
+        self.vertex_turn = (
+            [0.0]
+            + [
+                math.remainder(self.heading[k] - self.heading[k - 1], 2.0 * math.pi)
+                for k in range(1, count)
+            ]
+            + [0.0]
+        )
+        self.stops: list[StopPoint] = []
+        for index, junction, tls, link, must_yield, stop in stops:
+            # Points are labelled by the lane whose shape added them; the junction ends at
+            # the last point added by an internal lane.
+            last = index
+            while last + 1 < len(lane_ids) and lane_ids[last + 1].startswith(":"):
+                last += 1
+            self.stops.append(
+                StopPoint(self.s[index], junction, tls, link, must_yield, stop, self.s[last])
+            )
+        self._stop_s = [p.s_m for p in self.stops]
+
+    def __eq__(self, other: object) -> bool:
+        """Paths are equal when they follow the same points (same route on the same net)."""
+        if not isinstance(other, ReferencePath):
+            return NotImplemented
+        return self.edges == other.edges and self.x == other.x and self.y == other.y
+
+    __hash__ = None  # mutable-free but list-backed: not hashable
+
+    # -- queries -----------------------------------------------------------------------
+
+    def project(
+        self, x: float, y: float, yaw: float, hint: int = 0, window: int = 40
+    ) -> PathProjection:
+        """Closest point of the path to (x, y), searched near segment ``hint`` first.
+
+        Args:
+            x: Easting [m].
+            y: Northing [m].
+            yaw: Heading [rad].
+            hint: Segment index to search around (the previous projection's).
+            window: Segments searched on each side of the hint before a full search.
+        """
+        count = len(self.x) - 1
+        best = self._search(x, y, max(0, hint - 2), min(count, hint + window))
+        if best[0] > 25.0:  # lost the path: search everywhere
+            best = self._search(x, y, 0, count)
+        _, segment, t = best
+        x0, y0 = self.x[segment], self.y[segment]
+        heading = self.heading[segment]
+        dx, dy = x - x0, y - y0
+        lateral = -math.sin(heading) * dx + math.cos(heading) * dy
+        s = self.s[segment] + t * (self.s[segment + 1] - self.s[segment])
+        error = math.remainder(yaw - self._smooth_heading(segment, t), 2.0 * math.pi)
+        return PathProjection(s, lateral, error, segment, self.lane_ids[segment + 1])
+
+    def _smooth_heading(self, segment: int, t: float) -> float:
+        length = self.s[segment + 1] - self.s[segment]
+        blend = min(HEADING_BLEND_M, 0.5 * length)
+        heading = self.heading[segment]
+        if blend <= 0.0:
+            return heading
+        from_start, to_end = t * length, (1.0 - t) * length
+        if from_start < blend:  # half of the turn at the start vertex still to come
+            heading -= 0.5 * self.vertex_turn[segment] * (1.0 - from_start / blend)
+        if to_end < blend:  # half of the turn at the end vertex already begun
+            heading += 0.5 * self.vertex_turn[segment + 1] * (1.0 - to_end / blend)
+        return heading
+
+    def _search(self, x: float, y: float, start: int, stop: int) -> tuple[float, int, float]:
+        best = (math.inf, start, 0.0)
+        xs, ys = self.x, self.y
+        for k in range(start, stop):
+            x0, y0, x1, y1 = xs[k], ys[k], xs[k + 1], ys[k + 1]
+            dx, dy = x1 - x0, y1 - y0
+            norm = dx * dx + dy * dy
+            t = 0.0 if norm == 0.0 else min(max(((x - x0) * dx + (y - y0) * dy) / norm, 0.0), 1.0)
+            px, py = x0 + t * dx - x, y0 + t * dy - y
+            distance = math.sqrt(px * px + py * py)
+            if distance < best[0]:
+                best = (distance, k, t)
+        return best
+
+    def point_at(self, s: float) -> tuple[float, float, float]:
+        """Position (x, y) [m] and heading [rad] at arc length ``s`` (clamped to the path)."""
+        s = min(max(s, 0.0), self.length_m)
+        k = min(max(bisect.bisect_right(self.s, s) - 1, 0), len(self.x) - 2)
+        span = self.s[k + 1] - self.s[k]
+        t = 0.0 if span == 0.0 else (s - self.s[k]) / span
+        return (
+            self.x[k] + t * (self.x[k + 1] - self.x[k]),
+            self.y[k] + t * (self.y[k + 1] - self.y[k]),
+            self.heading[k],
+        )
+
+    def grade_at(self, segment: int) -> float:
+        """Road slope of a segment [rad], positive uphill along the path."""
+        run = self.s[segment + 1] - self.s[segment] if segment + 1 < len(self.s) else 0.0
+        if run <= 0.0:
+            return 0.0
+        return math.atan2(self.z[segment + 1] - self.z[segment], run)
+
+    def speed_limit_at(self, segment: int) -> float:
+        """Speed limit of the lane of a segment [m/s]."""
+        return self.speed_limit[min(segment + 1, len(self.speed_limit) - 1)]
+
+    def width_at(self, segment: int) -> float:
+        """Width of the lane of a segment [m]."""
+        return self.width[min(segment + 1, len(self.width) - 1)]
+
+    def next_stop(self, s: float) -> StopPoint | None:
+        """The first stop point at or after arc length ``s``."""
+        k = bisect.bisect_left(self._stop_s, s)
+        return self.stops[k] if k < len(self.stops) else None
+
+
+def _shape3(lane) -> list[tuple[float, float, float]]:
+    return [(p[0], p[1], p[2] if len(p) > 2 else 0.0) for p in lane.getShape3D()]
+
+
+def _append(xs, ys, zs, lane_ids, speed, widths, shape, lane_id, lane_speed, width) -> None:
+    for x, y, z in shape:
+        if xs and math.hypot(x - xs[-1], y - ys[-1]) < 0.05:
+            continue
+        xs.append(x)
+        ys.append(y)
+        zs.append(z)
+        lane_ids.append(lane_id)
+        speed.append(lane_speed)
+        widths.append(width)
+
+
+def _connection(lane, to_edge, to_lane_index: int):
+    candidates = [c for c in lane.getOutgoing() if c.getTo() == to_edge]
+    if not candidates:
+        raise KeyError(f"lane {lane.getID()} has no connection to {to_edge.getID()}")
+    for c in candidates:
+        if c.getToLane().getIndex() == to_lane_index:
+            return c
+    return candidates[0]
+
+
+def _choose_lanes(net, edges: Sequence[str]):
+    """(lane driven, lane entered) per edge, minimising lane changes (Viterbi over lanes)."""
+    edge_objs = [net.getEdge(e) for e in edges]
+    lane_sets = [[lane for lane in e.getLanes() if lane.allows("passenger")] for e in edge_objs]
+    inf = math.inf
+    cost = [{lane.getIndex(): 0.0 for lane in lane_sets[0]}]
+    back: list[dict[int, tuple[int, int]]] = [{}]
+    for k in range(1, len(edge_objs)):
+        here: dict[int, float] = {}
+        arrows: dict[int, tuple[int, int]] = {}
+        for lane in lane_sets[k]:
+            best, arrow = inf, None
+            for prev in lane_sets[k - 1]:
+                base = cost[-1].get(prev.getIndex(), inf)
+                for c in prev.getOutgoing():
+                    if c.getTo() != edge_objs[k]:
+                        continue
+                    entry = c.getToLane().getIndex()
+                    change = abs(entry - lane.getIndex())
+                    total = base + change + 0.01 * lane.getIndex()  # prefer right lanes
+                    if total < best:
+                        best, arrow = total, (prev.getIndex(), entry)
+            if arrow is not None:
+                here[lane.getIndex()] = best
+                arrows[lane.getIndex()] = arrow
+        if not here:
+            raise KeyError(f"route not drivable between {edges[k - 1]} and {edges[k]}")
+        cost.append(here)
+        back.append(arrows)
+    final = min(cost[-1], key=lambda idx: (cost[-1][idx], idx))
+    driven = [0] * len(edges)
+    entered = [0] * len(edges)
+    driven[-1] = final
+    for k in range(len(edges) - 1, 0, -1):
+        prev, entry = back[k][driven[k]]
+        entered[k] = entry
+        driven[k - 1] = prev
+    entered[0] = driven[0]
+    return [
+        (edge_objs[k].getLane(driven[k]), edge_objs[k].getLane(entered[k]))
+        for k in range(len(edges))
+    ]
+
+
+def _edge_lane_shape(edge, entry_lane, lane) -> list[tuple[float, float, float]]:
+    """Shape along an edge, blending from the entry lane to the driven lane if they differ."""
+    target = _shape3(lane)
+    if entry_lane.getIndex() == lane.getIndex():
+        return target
+    source = _shape3(entry_lane)
+    count = max(len(target), 12)
+    a, b = _resample(source, count), _resample(target, count)
+    out = []
+    for k in range(count):
+        w = min(max((k / (count - 1) - 0.2) / 0.6, 0.0), 1.0)
+        w = w * w * (3.0 - 2.0 * w)  # smoothstep lane change between 20% and 80%
+        out.append(tuple(a[k][i] + w * (b[k][i] - a[k][i]) for i in range(3)))
+    return out
+
+
+def _resample(points: list[tuple[float, ...]], count: int) -> list[tuple[float, ...]]:
+    cumulative = [0.0]
+    for a, b in itertools.pairwise(points):
+        cumulative.append(cumulative[-1] + math.hypot(b[0] - a[0], b[1] - a[1]))
+    total = cumulative[-1]
+    out = []
+    for k in range(count):
+        target = total * k / (count - 1)
+        j = min(max(bisect.bisect_right(cumulative, target) - 1, 0), len(points) - 2)
+        span = cumulative[j + 1] - cumulative[j]
+        t = 0.0 if span == 0.0 else (target - cumulative[j]) / span
+        out.append(tuple(a + t * (b - a) for a, b in zip(points[j], points[j + 1], strict=True)))
+    return out
+
+
+class DrivableArea:
+    """Union of lane rectangles and junction polygons, indexed on a grid.
+
+    A point is on the road when it lies within half a lane width of a lane's centre line
+    or inside a junction's polygon.
+    """
+
+    def __init__(self, net: sumolib.net.Net) -> None:
+        """Index every passenger lane (normal and internal) and junction of ``net``."""
+        self._segments: dict[tuple[int, int], list[tuple[float, float, float, float, float]]] = {}
+        self._polygons: dict[tuple[int, int], list[list[tuple[float, float]]]] = {}
+        for edge in net.getEdges(withInternal=True):
+            for lane in edge.getLanes():
+                if not lane.allows("passenger"):
+                    continue
+                half = 0.5 * lane.getWidth()
+                shape = lane.getShape()
+                for (x0, y0, *_), (x1, y1, *_) in itertools.pairwise(shape):
+                    segment = (x0, y0, x1, y1, half)
+                    for cell in _cells_of_box(
+                        min(x0, x1) - half,
+                        min(y0, y1) - half,
+                        max(x0, x1) + half,
+                        max(y0, y1) + half,
+                    ):
+                        self._segments.setdefault(cell, []).append(segment)
+        for node in net.getNodes():
+            polygon = [(p[0], p[1]) for p in node.getShape()]
+            if len(polygon) < 3:
+                continue
+            xs, ys = [p[0] for p in polygon], [p[1] for p in polygon]
+            for cell in _cells_of_box(min(xs), min(ys), max(xs), max(ys)):
+                self._polygons.setdefault(cell, []).append(polygon)
+
+    def outside_m(self, x: float, y: float) -> float:
+        """How far (x, y) lies beyond the drivable area [m]; 0 on the road."""
+        cell = (math.floor(x / CELL_M), math.floor(y / CELL_M))
+        for polygon in self._polygons.get(cell, ()):
+            if _inside(polygon, x, y):
+                return 0.0
+        worst = math.inf
+        for x0, y0, x1, y1, half in self._segments.get(cell, ()):
+            dx, dy = x1 - x0, y1 - y0
+            norm = dx * dx + dy * dy
+            t = 0.0 if norm == 0.0 else min(max(((x - x0) * dx + (y - y0) * dy) / norm, 0.0), 1.0)
+            beyond = math.hypot(x0 + t * dx - x, y0 + t * dy - y) - half
+            if beyond <= 0.0:
+                return 0.0
+            worst = min(worst, beyond)
+        return worst if worst < math.inf else CELL_M
+
+
+def _cells_of_box(x0: float, y0: float, x1: float, y1: float):
+    for i in range(math.floor(x0 / CELL_M), math.floor(x1 / CELL_M) + 1):
+        for j in range(math.floor(y0 / CELL_M), math.floor(y1 / CELL_M) + 1):
+            yield (i, j)
+
+
+def _inside(polygon: list[tuple[float, float]], x: float, y: float) -> bool:
+    inside = False
+    n = len(polygon)
+    for k in range(n):
+        x0, y0 = polygon[k]
+        x1, y1 = polygon[(k + 1) % n]
+        if (y0 > y) != (y1 > y) and x < x0 + (y - y0) * (x1 - x0) / (y1 - y0):
+            inside = not inside
+    return inside
+
+
+@lru_cache(maxsize=4)
+def load_net(path: str) -> sumolib.net.Net:
+    """A sumolib network with internal lanes and signal programs (cached per process)."""
+    return sumolib.net.readNet(path, withInternal=True, withPrograms=True)
+
+
+@lru_cache(maxsize=4)
+def drivable_area(path: str) -> DrivableArea:
+    """The drivable area of a network file (cached per process)."""
+    return DrivableArea(load_net(path))

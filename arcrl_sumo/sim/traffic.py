@@ -1,0 +1,274 @@
+"""Background traffic: vehicle types from behaviour profiles, and demand around the ego.
+
+Urban demand is generated where the ego will interact: on every approach of the route's
+junctions from about 600 m before the ego reaches them until it has passed, at the
+episode's rate per approach (420 to 1,180 veh/h), so a town of 5 x 5 km costs no more than
+its busy corridor. Highway demand places vehicles along every motorway lane at the
+episode's density before the start, and feeds the entries at the matching flow.
+
+Behaviour: SUMO's junction-model parameters (accepted gaps, driving after red) cannot be
+set per vehicle at runtime, so each (vehicle class, profile) gets a few predefined vType
+variants drawn from the profile's distributions, and each vehicle takes one at random.
+"""
+
+from __future__ import annotations
+
+import random
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+import sumolib
+
+from arcrl_sumo.networks.graph import RoadGraph
+from arcrl_sumo.sim.roadmap import ReferencePath
+
+VARIANTS_PER_PROFILE = 4
+"""vType variants drawn per (vehicle class, behaviour profile)."""
+
+LOOKAHEAD_M = 600.0
+"""Distance ahead of the ego at which a junction's approaches start receiving traffic [m]."""
+
+LOOKBEHIND_M = 60.0
+"""Distance past a junction after which its approaches stop receiving traffic [m]."""
+
+UNSIGNALISED_SHARE = 0.3
+"""Share of the demand that an approach of an unsignalised junction receives [-].
+
+An uncontrolled junction (right-before-left, all-way stop, priority) saturates far below a
+signalised one: at the full 420 to 1,180 veh/h on all its approaches, SUMO's queues grow
+without bound and the corridor gridlocks within minutes (measured on grid_regular; half
+the demand still deadlocked right-before-left junctions).
+"""
+
+QUEUE_SHARE_MAX = 0.5
+"""No new vehicle enters an approach whose halting queue fills this share of it [-]."""
+
+VEHICLE_SPACE_M = 7.5
+"""Road length a queued vehicle occupies [m]."""
+
+MOTORWAY_MIN_SPEED_MPS = 25.0
+"""Edges this fast or faster are motorway lanes for density placement [m/s]."""
+
+EGO_TYPE = "ego"
+
+VTypeSampler = Callable[[str, str, random.Random], dict[str, str]]
+"""(vehicle class, profile, rng) -> SUMO vType attributes."""
+
+
+@dataclass(frozen=True)
+class TrafficPlan:
+    """What the background traffic of one episode must look like.
+
+    Attributes:
+        urban_rate_veh_h: Demand per junction approach [veh/h] (towns, intersections).
+        highway_density_veh_km_lane: Motorway density [veh/km/lane] (highways).
+        vehicle_mix: Share of each vehicle class (car, van, truck, bus).
+        profile_shares: Probability that a vehicle uses each behaviour profile (aggressive
+            drivers included).
+        seed: Seed of the traffic's random draws.
+    """
+
+    urban_rate_veh_h: float | None
+    highway_density_veh_km_lane: float | None
+    vehicle_mix: Mapping[str, float]
+    profile_shares: Mapping[str, float]
+    seed: int
+
+
+def write_vtypes(
+    path: Path,
+    plan: TrafficPlan,
+    sampler: VTypeSampler,
+    ego_attrs: Mapping[str, str],
+) -> list[tuple[str, str, str]]:
+    """Write the episode's vType file; returns (vType id, class, profile) of each variant."""
+    rng = random.Random(plan.seed * 7919 + 17)
+    profiles = {name for name, share in plan.profile_shares.items() if share > 0.0}
+    rows, variants = [], []
+    attrs = " ".join(f"{k}={quoteattr(str(v))}" for k, v in ego_attrs.items())
+    rows.append(f'    <vType id="{EGO_TYPE}" {attrs}/>')
+    for vclass in sorted(plan.vehicle_mix):
+        for profile in sorted(profiles):
+            for k in range(VARIANTS_PER_PROFILE):
+                type_id = f"{vclass}__{profile}__{k}"
+                values = sampler(vclass, profile, rng)
+                attrs = " ".join(f"{key}={quoteattr(str(v))}" for key, v in sorted(values.items()))
+                rows.append(f'    <vType id="{type_id}" {attrs}/>')
+                variants.append((type_id, vclass, profile))
+    path.write_text("<additional>\n" + "\n".join(rows) + "\n</additional>\n", encoding="utf-8")
+    return variants
+
+
+class TrafficManager:
+    """Spawns background vehicles each step, seeded, reacting only to the ego's progress."""
+
+    def __init__(
+        self,
+        api,
+        net: sumolib.net.Net,
+        graph: RoadGraph,
+        path: ReferencePath,
+        plan: TrafficPlan,
+        variants: Sequence[tuple[str, str, str]],
+        step_s: float,
+    ) -> None:
+        """Prepare the demand of one episode (nothing is inserted until :meth:`step`)."""
+        self.api = api
+        self.graph = graph
+        self.plan = plan
+        self.rng = random.Random(plan.seed)
+        self.step_s = step_s
+        self.count = 0
+        self._routes: dict[tuple[str, ...], str] = {}
+        self._by_class_profile: dict[tuple[str, str], list[str]] = {}
+        for type_id, vclass, profile in variants:
+            self._by_class_profile.setdefault((vclass, profile), []).append(type_id)
+        self._classes = sorted(plan.vehicle_mix)
+        self._class_weights = [plan.vehicle_mix[c] for c in self._classes]
+        self._profiles = sorted(p for p, share in plan.profile_shares.items() if share > 0.0)
+        self._profile_weights = [plan.profile_shares[p] for p in self._profiles]
+        # Junction approaches along the route: (s of the stop line, approach edge ids).
+        # (s of the stop line, share of the demand, approach edges with their queue room)
+        self._approaches: list[tuple[float, float, list[tuple[str, float]]]] = []
+        if plan.urban_rate_veh_h:
+            for stop in path.stops:
+                node = net.getNode(stop.junction_id)
+                incoming = [
+                    (e.getID(), e.getLength() * e.getLaneNumber() / VEHICLE_SPACE_M)
+                    for e in node.getIncoming()
+                    if e.getFunction() == "" and e.getID() in graph.index
+                ]
+                signalised = node.getType().startswith("traffic_light")
+                if len(incoming) >= 2 or signalised:
+                    share = 1.0 if signalised else UNSIGNALISED_SHARE
+                    self._approaches.append((stop.s_m, share, incoming))
+        self._entries: list[tuple[str, float]] = []  # highway entry edge, flow [veh/h]
+        if plan.highway_density_veh_km_lane:
+            self._plan_highway()
+
+    # -- vehicles --------------------------------------------------------------------
+
+    def _vtype(self) -> str:
+        vclass = self.rng.choices(self._classes, self._class_weights)[0]
+        profile = self.rng.choices(self._profiles, self._profile_weights)[0]
+        return self.rng.choice(self._by_class_profile[vclass, profile])
+
+    def _route_id(self, edges: tuple[str, ...]) -> str:
+        route_id = self._routes.get(edges)
+        if route_id is None:
+            route_id = f"bg_r{len(self._routes)}"
+            self.api.route.add(route_id, list(edges))
+            self._routes[edges] = route_id
+        return route_id
+
+    def _add(self, edges: tuple[str, ...], **depart: str) -> None:
+        vehicle_id = f"bg{self.count}"
+        self.count += 1
+        self.api.vehicle.add(
+            vehicle_id, self._route_id(edges), typeID=self._vtype(), depart="now", **depart
+        )
+
+    def _onward(self, start: str, hops: int) -> tuple[str, ...]:
+        """A random route from ``start`` through its junction and ``hops`` edges on."""
+        edges = [start]
+        here = self.graph.index[start]
+        for _ in range(hops):
+            moves = [m for m in self.graph.transitions[here] if m.direction not in ("t", "T")]
+            if not moves:
+                break
+            straight = [m for m in moves if m.direction == "s"]
+            pool = straight if straight and self.rng.random() < 0.6 else moves
+            move = self.rng.choice(pool)
+            here = move.to_index
+            edges.append(self.graph.edge_ids[here])
+        return tuple(edges)
+
+    # -- urban -----------------------------------------------------------------------
+
+    def step(self, ego_s: float | None) -> None:
+        """Insert this step's arrivals (Poisson per active approach).
+
+        Args:
+            ego_s: The ego's progress along its route [m], or None before it enters (the
+                first junctions are active then, so the warm-up fills their approaches).
+        """
+        position = 0.0 if ego_s is None else ego_s
+        if self._approaches:
+            probability = self.plan.urban_rate_veh_h / 3600.0 * self.step_s
+            for stop_s, share, incoming in self._approaches:
+                if stop_s - position > LOOKAHEAD_M:
+                    break
+                if position - stop_s > LOOKBEHIND_M:
+                    continue
+                for edge, room in incoming:
+                    if self.rng.random() >= probability * share:
+                        continue
+                    if self.api.edge.getLastStepHaltingNumber(edge) > QUEUE_SHARE_MAX * room:
+                        continue  # upstream metering: the approach is full
+                    # Through this junction and one edge on: the traffic of each junction
+                    # stays local, so one junction's queue does not jam the next.
+                    self._add(self._onward(edge, 1), departLane="best", departSpeed="desired")
+        for edge, flow in self._entries:
+            if self.rng.random() < flow / 3600.0 * self.step_s:
+                self._add(self._downstream(edge), departLane="best", departSpeed="desired")
+
+    # -- highway ---------------------------------------------------------------------
+
+    def _downstream(self, edge: str) -> tuple[str, ...]:
+        tree = self.graph.shortest_tree(self.graph.index[edge])
+        reach = [k for k in range(len(self.graph.edge_ids)) if tree.parent[k] >= 0]
+        if not reach:
+            return (edge,)
+        end = max(reach, key=lambda k: (tree.length_m[k], -k))
+        return tuple(self.graph.edge_ids[k] for k in tree.path(end))
+
+    def _plan_highway(self) -> None:
+        graph = self.graph
+        predecessors: dict[int, list[int]] = {}
+        for k, moves in enumerate(graph.transitions):
+            for move in moves:
+                if move.direction not in ("t", "T"):
+                    predecessors.setdefault(move.to_index, []).append(k)
+        for k, edge_id in enumerate(graph.edge_ids):
+            if k in predecessors:
+                continue  # not an entry
+            lanes = graph.lanes[k]
+            if graph.speed_mps[k] >= MOTORWAY_MIN_SPEED_MPS:
+                per_lane = min(
+                    self.plan.highway_density_veh_km_lane * graph.speed_mps[k] * 3.6, 1800.0
+                )
+                self._entries.append((edge_id, per_lane * lanes))
+            else:
+                self._entries.append((edge_id, 300.0))  # local roads feeding the ramps
+
+    def populate_highway(self) -> int:
+        """Place vehicles along every motorway lane at the planned density (before start)."""
+        if not self.plan.highway_density_veh_km_lane:
+            return 0
+        graph = self.graph
+        spacing = 1000.0 / self.plan.highway_density_veh_km_lane
+        placed = 0
+        for k, edge_id in enumerate(graph.edge_ids):
+            if graph.speed_mps[k] < MOTORWAY_MIN_SPEED_MPS:
+                continue
+            route = self._downstream(edge_id)
+            length = graph.length_m[k]
+            for lane in range(graph.lanes[k]):
+                position = self.rng.uniform(0.0, spacing)
+                while position < length - 10.0:
+                    self._add(
+                        route,
+                        departLane=str(lane),
+                        departPos=f"{position:.1f}",
+                        departSpeed="desired",
+                    )
+                    placed += 1
+                    position += max(8.0, self.rng.expovariate(1.0 / spacing))
+        return placed
+
+
+def arrivals_expected(rate_veh_h: float, seconds: float) -> float:
+    """Expected Poisson arrivals in ``seconds`` at ``rate_veh_h`` (for tests and docs)."""
+    return rate_veh_h / 3600.0 * seconds

@@ -1,0 +1,71 @@
+"""Full environment step (SUMO + ego + observation + reward) against a raw SUMO step.
+
+The baseline is measured in the same run and the same simulation: after timing
+``DriveEnv.step`` (with the expert choosing actions, its time excluded), the same SUMO keeps
+running with ``simulationStep`` alone (the ego standing where it was, the demand still
+flowing, untimed), so both see similar traffic. Targets: a full step
+costs at most 2x the raw SUMO step, and >= 1,000 control steps/s on one core.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+from arcrl_sumo.control.base import make
+from arcrl_sumo.env import DriveEnv
+
+CASES = [("grid_regular", 2), ("old_town", 0), ("x4_signal_fixed_2x2", 0)]
+STEPS = 1500
+WARM_STEPS = 200
+
+
+def _case(network: str, index: int) -> dict:
+    env = DriveEnv(family="nominal-urban", network=network, split="eval")
+    expert = make("expert")
+    obs, info = env.reset(seed=index)
+    expert.reset(info["episode"])
+    env_times, vehicles = [], []
+    steps = 0
+    while steps < STEPS + WARM_STEPS:
+        action = expert.act(obs, info)
+        start = time.perf_counter()
+        obs, _, terminated, truncated, info = env.step(action)
+        elapsed = time.perf_counter() - start
+        steps += 1
+        if steps > WARM_STEPS:
+            env_times.append(elapsed)
+            vehicles.append(env.sim.api.vehicle.getIDCount())
+        if terminated or truncated:
+            obs, info = env.reset(seed=index)
+            expert.reset(info["episode"])
+    api = env.sim.api
+    raw_times, raw_vehicles = [], []
+    ego_s = env.world.front_s_m
+    for _ in range(STEPS):
+        env.sim.traffic.step(ego_s)  # keep the same demand flowing (not timed)
+        start = time.perf_counter()
+        api.simulationStep()
+        raw_times.append(time.perf_counter() - start)
+        raw_vehicles.append(api.vehicle.getIDCount())
+    env.close()
+    env_mean, raw_mean = statistics.fmean(env_times), statistics.fmean(raw_times)
+    return {
+        "network": network,
+        "vehicles_mean": round(statistics.fmean(vehicles), 1),
+        "raw_vehicles_mean": round(statistics.fmean(raw_vehicles), 1),
+        "env_step_us": round(1e6 * env_mean, 1),
+        "raw_sumo_step_us": round(1e6 * raw_mean, 1),
+        "env_over_raw": round(env_mean / raw_mean, 2),
+        "env_steps_per_s": round(1.0 / env_mean),
+        "raw_steps_per_s": round(1.0 / raw_mean),
+    }
+
+
+def run() -> dict:
+    return {
+        "name": "sim",
+        "notes": f"mean over {STEPS} steps after {WARM_STEPS} warm-up steps; nominal-urban eval "
+        "episodes; expert controller time excluded",
+        "rows": [_case(network, index) for network, index in CASES],
+    }

@@ -1,0 +1,105 @@
+"""Controller plugins: registry, entry points, built-in controllers."""
+
+from __future__ import annotations
+
+import importlib.metadata
+import textwrap
+
+import numpy as np
+import pytest
+from helpers import run_cli
+
+from arcrl_sumo.control.base import Controller, available, make
+from arcrl_sumo.env import EpisodeInfo
+from arcrl_sumo.vehicle import VehicleParams
+
+
+def test_builtin_controllers_are_registered():
+    assert {"constant", "random", "expert"} <= set(available())
+    with pytest.raises(KeyError, match=r"available: .*constant"):
+        make("no-such-controller")
+
+
+def test_third_party_controller_is_found_through_its_entry_point(tmp_path, monkeypatch):
+    (tmp_path / "my_ctrl.py").write_text(
+        textwrap.dedent(
+            """
+            import numpy as np
+            from arcrl_sumo.control.base import Controller
+
+            class Creep(Controller):
+                def act(self, observation, info):
+                    return np.array([0.0, 0.5], dtype=np.float32)
+            """
+        )
+    )
+    dist = tmp_path / "my_ctrl-0.1.dist-info"
+    dist.mkdir()
+    (dist / "METADATA").write_text("Metadata-Version: 2.1\nName: my-ctrl\nVersion: 0.1\n")
+    (dist / "entry_points.txt").write_text("[arcrl_sumo.controllers]\ncreep = my_ctrl:Creep\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    importlib.invalidate_caches()
+    assert "creep" in available()
+    controller = make("creep")
+    assert isinstance(controller, Controller)
+    assert controller.act(np.zeros(3), {}).tolist() == [0.0, 0.5]
+
+
+def _episode(seed: int) -> EpisodeInfo:
+    return EpisodeInfo(setup=None, network="n", family="f", split="eval", seed=seed)
+
+
+def test_random_controller_is_seeded_smooth_and_in_range():
+    params = VehicleParams()
+    first, second, other = make("random", seed=3), make("random", seed=3), make("random", seed=3)
+    first.reset(_episode(7))
+    second.reset(_episode(7))
+    other.reset(_episode(8))
+    a = np.array([first.act(None, {}) for _ in range(2000)])
+    b = np.array([second.act(None, {}) for _ in range(2000)])
+    c = np.array([other.act(None, {}) for _ in range(2000)])
+    assert np.array_equal(a, b) and not np.array_equal(a, c)
+    assert np.all(a[:, 0] >= -params.max_steer_rate_rad_s) and np.all(
+        a[:, 0] <= params.max_steer_rate_rad_s
+    )
+    assert np.all(a[:, 1] >= params.min_accel_mps2) and np.all(a[:, 1] <= params.max_accel_mps2)
+    # temporally smoothed: consecutive actions are strongly correlated, yet the range is used
+    lag1 = np.corrcoef(a[:-1, 1], a[1:, 1])[0, 1]
+    assert lag1 > 0.9
+    assert a[:, 1].max() - a[:, 1].min() > 0.5 * (params.max_accel_mps2 - params.min_accel_mps2)
+
+
+def test_constant_controller():
+    assert make("constant", steer_rate_rps=0.1, accel_mps2=-1.0).act(
+        None, {}
+    ).tolist() == pytest.approx([0.1, -1.0])
+
+
+def test_simulate_cli_prints_one_json_row_per_episode():
+    result = run_cli(
+        "simulate",
+        "--controller",
+        "expert",
+        "--network",
+        "x4_signal_fixed_1x1",
+        "--episodes",
+        "2",
+        "--seed",
+        "0",
+        "--json",
+    )
+    assert result.returncode == 0, result.stderr
+    import json
+
+    rows = [json.loads(line) for line in result.stdout.splitlines()]
+    assert [r["episode"] for r in rows] == [0, 1]
+    for row in rows:
+        assert {
+            "completed",
+            "collisions",
+            "road_departures",
+            "signal_violations",
+            "distance_km",
+            "travel_time_s",
+        } <= set(row)
+        assert row["network"] == "x4_signal_fixed_1x1"

@@ -1,0 +1,288 @@
+"""Co-simulation in real SUMO: the expert drives, SUMO traffic reacts, events are caught."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from helpers import library_net
+
+import arcrl_sumo
+from arcrl_sumo.control.base import make
+from arcrl_sumo.env import OBSERVATION_LAYOUT, OBSERVATION_SIZE, DriveEnv, EpisodeInfo, decode
+from arcrl_sumo.networks.graph import load_graph
+from arcrl_sumo.sim.cosim import EGO_ID, EpisodeSetup
+from arcrl_sumo.sim.traffic import TrafficPlan
+
+
+def _quiet_setup(net, edges, **kw) -> EpisodeSetup:
+    plan = TrafficPlan(None, None, {"car": 1.0}, {"nominal": 1.0}, 0)
+    car = {"vClass": "passenger", "length": "4.5", "width": "1.8", "decel": "4.5", "tau": "1.0"}
+    defaults = {"warmup_s": 0.0, "time_limit_s": 120.0}
+    defaults.update(kw)
+    return EpisodeSetup(str(net), tuple(edges), plan, lambda c, p, r: dict(car), **defaults)
+
+
+def _source(setup: EpisodeSetup):
+    def source(split: str, index: int) -> EpisodeInfo:
+        return EpisodeInfo(setup, "test", "test", split, index)
+
+    return source
+
+
+def _run(env: DriveEnv, controller, seed: int = 0):
+    obs, info = env.reset(seed=seed)
+    controller.reset(info["episode"])
+    observations = [obs]
+    while True:
+        obs, _, terminated, truncated, info = env.step(controller.act(obs, info))
+        observations.append(obs)
+        if terminated or truncated:
+            return info, observations
+
+
+@pytest.fixture
+def expert():
+    return make("expert")
+
+
+def test_expert_completes_a_signalised_intersection_in_traffic(expert):
+    env = DriveEnv(family="nominal-urban", network="x4_signal_fixed_2x2", split="eval")
+    try:
+        info, _ = _run(env, expert, seed=0)
+    finally:
+        env.close()
+    metrics = info["metrics"]
+    assert metrics.outcome == "completed" and metrics.completed
+    assert metrics.collisions == metrics.signal_violations == metrics.road_departures == 0
+    assert metrics.distance_km * 1000 == pytest.approx(
+        info["episode"].spec.route_length_m, rel=0.08
+    )
+    assert env.sim.traffic.count > 10  # real background traffic was there
+
+
+def test_expert_completes_a_town_route_in_traffic(expert):
+    env = DriveEnv(family="nominal-urban", network="mixed_control", split="train")
+    try:
+        info, _ = _run(env, expert, seed=4)
+    finally:
+        env.close()
+    assert info["metrics"].outcome == "completed", info["metrics"].as_dict()
+    assert info["episode"].spec.category == "towns"
+
+
+def test_expert_merges_from_an_onramp_in_dense_traffic(expert):
+    net = library_net("highways", "onramp_merge")
+    graph = load_graph(str(net))
+    ramp = next(
+        k
+        for k, moves in enumerate(graph.transitions)
+        for move in moves
+        if move.interaction == "merge" and graph.speed_mps[k] < 25.0
+    )
+    tree = graph.shortest_tree(ramp)
+    end = max(
+        (k for k in range(len(graph.edge_ids)) if tree.parent[k] >= 0),
+        key=lambda k: tree.length_m[k],
+    )
+    edges = [graph.edge_ids[k] for k in tree.path(end)]
+    plan = TrafficPlan(None, 25.0, {"car": 1.0}, {"nominal": 1.0}, 3)
+    car = {"vClass": "passenger", "length": "4.5", "width": "1.8", "tau": "1.2", "speedFactor": "1"}
+    setup = EpisodeSetup(
+        str(net), tuple(edges), plan, lambda c, p, r: dict(car), warmup_s=10.0, time_limit_s=300.0
+    )
+    env = DriveEnv(episode_source=_source(setup))
+    try:
+        info, _ = _run(env, expert)
+        assert env.sim.traffic.count > 50
+    finally:
+        env.close()
+    assert info["metrics"].outcome == "completed", info["metrics"].as_dict()
+
+
+def _straight_route():
+    net = library_net("intersections", "x4_priority_2x1")
+    return net, ("C_L2_C", "C_C_L0")  # west to east along the major road
+
+
+def test_sumo_follower_slows_behind_the_braking_ego():
+    net, edges = _straight_route()
+    env = DriveEnv(
+        episode_source=_source(_quiet_setup(net, edges, start_offset_m=60.0, start_speed_mps=10.0))
+    )
+    try:
+        env.reset(seed=0)
+        api = env.sim.api
+        api.vehicle.add(
+            "follower",
+            "ego_route",
+            typeID="car__nominal__0",
+            depart="now",
+            departLane="0",
+            departPos="30",
+            departSpeed="10",
+        )
+        api.vehicle.setLaneChangeMode("follower", 0)  # it must follow, not overtake
+        for _ in range(20):
+            env.step((0.0, 0.0))
+        before = api.vehicle.getSpeed("follower")
+        assert before > 8.0
+        for _ in range(40):
+            _, _, terminated, _, info = env.step((0.0, -6.0))
+            assert not terminated
+        after = api.vehicle.getSpeed("follower")
+        behind = api.vehicle.getLanePosition("follower") < api.vehicle.getLanePosition(EGO_ID)
+        assert behind and api.vehicle.getLaneID("follower") == api.vehicle.getLaneID(EGO_ID)
+    finally:
+        env.close()
+    assert after < before - 3.0  # it braked for the ego (which it does not overtake)
+    assert info["metrics"].collisions == 0
+
+
+def test_forced_collision_is_detected():
+    net, edges = _straight_route()
+    env = DriveEnv(
+        episode_source=_source(_quiet_setup(net, edges, start_offset_m=20.0, start_speed_mps=8.0))
+    )
+    try:
+        env.reset(seed=0)
+        api = env.sim.api
+        api.vehicle.add(
+            "parked",
+            "ego_route",
+            typeID="car__nominal__0",
+            depart="now",
+            departLane="0",
+            departPos="90",
+            departSpeed="0",
+        )
+        api.vehicle.setSpeed("parked", 0.0)
+        outcome = None
+        for _ in range(400):
+            _, _, terminated, truncated, info = env.step((0.0, 1.0))
+            if terminated or truncated:
+                outcome = info
+                break
+    finally:
+        env.close()
+    assert outcome is not None
+    assert outcome["events"].collision_with == ("parked",)
+    assert outcome["costs"]["collision"] == 1.0
+    assert outcome["metrics"].outcome == "collision" and outcome["metrics"].collisions == 1
+
+
+def test_forced_red_light_run_is_detected():
+    net = library_net("intersections", "x4_signal_fixed_1x1")
+    env = DriveEnv(
+        episode_source=_source(
+            _quiet_setup(net, ("C_L2_C", "C_C_L0"), start_offset_m=120.0, start_speed_mps=10.0)
+        )
+    )
+    try:
+        env.reset(seed=0)
+        api = env.sim.api
+        tls = api.trafficlight.getIDList()[0]
+        size = len(api.trafficlight.getRedYellowGreenState(tls))
+        result = None
+        for _ in range(400):
+            api.trafficlight.setRedYellowGreenState(tls, "r" * size)
+            _, _, terminated, truncated, info = env.step((0.0, 0.0))
+            if terminated or truncated:
+                result = info
+                break
+    finally:
+        env.close()
+    assert result is not None and result["events"].red_light
+    assert result["costs"]["red_light"] == 1.0
+    assert result["metrics"].outcome == "red_light" and result["metrics"].signal_violations == 1
+
+
+def test_road_departure_is_detected_and_terminates():
+    net, edges = _straight_route()
+    env = DriveEnv(
+        episode_source=_source(_quiet_setup(net, edges, start_offset_m=40.0, start_speed_mps=8.0))
+    )
+    try:
+        env.reset(seed=0)
+        for _ in range(200):
+            _, _, terminated, _, info = env.step((0.3, 0.0))  # keep steering left
+            if terminated:
+                break
+    finally:
+        env.close()
+    assert info["events"].road_departure and info["metrics"].outcome == "road_departure"
+    assert info["costs"]["road_departure"] == 1.0
+
+
+def test_sumo_error_ends_the_episode_and_the_next_reset_works():
+    net, edges = _straight_route()
+    env = DriveEnv(episode_source=_source(_quiet_setup(net, edges)))
+    try:
+        env.reset(seed=0)
+        env.sim.api.vehicle.remove(EGO_ID)  # SUMO loses the ego: the next push fails
+        _, _, terminated, truncated, info = env.step((0.0, 0.0))
+        assert truncated and not terminated
+        assert info["error"] and info["metrics"].outcome == "error"
+        _obs, _ = env.reset(seed=1)
+        _, _, terminated, truncated, info = env.step((0.0, 0.0))
+        assert not (terminated or truncated) and info["error"] == ""
+    finally:
+        env.close()
+
+
+def test_same_seed_same_episode(expert):
+    runs = []
+    for _ in range(2):
+        env = DriveEnv(family="nominal-urban", network="x4_right_before_left", split="eval")
+        try:
+            info, observations = _run(env, make("expert"), seed=4)
+        finally:
+            env.close()
+        runs.append((info["metrics"].as_dict(), np.stack(observations)))
+    assert runs[0][0] == runs[1][0]
+    assert np.array_equal(runs[0][1], runs[1][1])
+
+
+def test_environment_passes_the_gymnasium_checker():
+    env = gym.make(arcrl_sumo.ENV_ID, family="nominal-urban", network="t3_priority").unwrapped
+    try:
+        check_env(env, skip_render_check=True)
+    finally:
+        env.close()
+
+
+def test_observation_layout_is_named_and_consistent():
+    names = OBSERVATION_LAYOUT["_names"]
+    assert len(names) == OBSERVATION_SIZE == len(set(names))
+    net, edges = _straight_route()
+    env = DriveEnv(
+        episode_source=_source(_quiet_setup(net, edges, start_offset_m=30.0, start_speed_mps=7.0))
+    )
+    try:
+        obs, _ = env.reset(seed=0)
+        parts = decode(obs)
+        assert parts["agents"].shape == (12, 8)
+        assert parts["ego"][0] == pytest.approx(7.0, abs=0.05)
+        # the path runs straight ahead: preview points lie on the ego's x axis
+        preview = parts["path"][2:].reshape(-1, 2)
+        assert np.all(np.abs(preview[:, 1]) < 0.2)
+        assert np.all(np.diff(preview[:, 0]) > 0)
+        # the only junction ahead: its stop line lies between the ego and the route end
+        assert 0.0 < parts["stop"][0] < 200.0 and parts["stop"][1] == 0.0
+    finally:
+        env.close()
+
+
+def test_reward_terms_and_costs_are_named_dicts():
+    net, edges = _straight_route()
+    env = DriveEnv(episode_source=_source(_quiet_setup(net, edges)))
+    try:
+        env.reset(seed=0)
+        _, reward, _, _, info = env.step((0.0, 1.0))
+    finally:
+        env.close()
+    assert set(info["reward_terms"]) == {"progress", "speed", "lawful", "comfort", "completion"}
+    assert set(info["costs"]) == {"collision", "road_departure", "red_light", "jerk"}
+    assert reward == pytest.approx(sum(info["reward_terms"].values()))
+    assert info["reward_terms"]["progress"] > 0.0
