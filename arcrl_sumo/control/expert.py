@@ -146,9 +146,7 @@ class ExpertController(Controller):
         # Waiting at the line for a permissive turn, the first second of amber means the
         # oncoming traffic stops: clear the junction then, as drivers do (later, stay).
         self._amber_s = self._amber_s + 0.05 if p_amber > 0.5 else 0.0
-        clearing = (
-            self._waited_s > 5.0 and 0.0 < self._amber_s <= 1.0 and stop_distance < 2.0
-        )
+        clearing = self._waited_s > 5.0 and 0.0 < self._amber_s <= 1.0 and stop_distance < 2.0
         if stop[1] > 0.5 and not clearing:
             stopping_decel = v * v / max(2.0 * (stop_distance - 1.0), 0.1)
             hold = p_red > 0.5 or (p_amber > 0.5 and stopping_decel < 4.0)
