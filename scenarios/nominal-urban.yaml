@@ -46,5 +46,5 @@ shift:
   at_step: null                                          # nothing changes mid-episode
 
 episode:
-  time_limit_s: 1200.0      # 7.4 km at a 6.2 m/s urban average, with margin
+  time_limit_s: 1800.0      # 7.4 km at a 4.1 m/s congested-urban average (15 km/h)
   warmup_s: 60.0            # background traffic fills the network before the ego enters

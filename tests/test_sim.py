@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -286,3 +288,21 @@ def test_reward_terms_and_costs_are_named_dicts():
     assert set(info["costs"]) == {"collision", "road_departure", "red_light", "jerk"}
     assert reward == pytest.approx(sum(info["reward_terms"].values()))
     assert info["reward_terms"]["progress"] > 0.0
+
+
+def test_reference_paths_follow_the_lanes_without_jumps():
+    from arcrl_sumo.networks.routes import Range, sample_routes
+    from arcrl_sumo.sim.roadmap import ReferencePath, load_net
+
+    for category, name in [("towns", "multilane_arterials"), ("towns", "suburban_roundabouts")]:
+        path_file = str(library_net(category, name))
+        net = load_net(path_file)
+        for route in sample_routes(path_file, 6, 2, Range(1.8, 7.4), Range(0, 99)):
+            path = ReferencePath(net, route.edges)
+            assert path.length_m == pytest.approx(route.length_m, rel=0.01)
+            for k in range(1, len(path.heading) - 1):
+                short = path.s[k + 1] - path.s[k] < 5.0
+                turn_in = abs(math.remainder(path.heading[k] - path.heading[k - 1], 2 * math.pi))
+                turn_out = abs(math.remainder(path.heading[k + 1] - path.heading[k], 2 * math.pi))
+                # a short sideways segment between two turns would be a jump between lanes
+                assert not (short and turn_in > 1.0 and turn_out > 1.0), (name, route.edges)

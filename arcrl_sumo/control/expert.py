@@ -146,7 +146,14 @@ class ExpertController(Controller):
         # Waiting at the line for a permissive turn, the first second of amber means the
         # oncoming traffic stops: clear the junction then, as drivers do (later, stay).
         self._amber_s = self._amber_s + 0.05 if p_amber > 0.5 else 0.0
-        clearing = self._waited_s > 5.0 and 0.0 < self._amber_s <= 1.0 and stop_distance < 2.0
+        world = info.get("world") if info else None
+        clearing = (
+            self._waited_s > 5.0
+            and 0.0 < self._amber_s <= 1.0
+            and stop_distance < 2.0
+            and world is not None
+            and not self._occupied(world, float(stop[7]))
+        )
         if stop[1] > 0.5 and not clearing:
             stopping_decel = v * v / max(2.0 * (stop_distance - 1.0), 0.1)
             hold = p_red > 0.5 or (p_amber > 0.5 and stopping_decel < 4.0)
@@ -155,10 +162,9 @@ class ExpertController(Controller):
                 self._stopped_at_sign = True
             else:
                 hold = True
-        if (must_yield or stop_sign) and not hold and not clearing and stop_distance < 40.0:
-            world = info.get("world") if info else None
-            if world is not None and self._conflict(world, stop_distance, float(stop[7]), v):
-                hold = True
+        yielding = (must_yield or stop_sign) and not hold and not clearing
+        if yielding and stop_distance < 40.0 and world is not None:
+            hold = self._conflict(world, stop_distance, float(stop[7]), v)
         # Do not block the box: enter a junction only with room for the ego beyond it.
         junction_length = float(stop[7])
         if not hold and stop_distance < 30.0 and math.isfinite(gap):
@@ -217,6 +223,15 @@ class ExpertController(Controller):
             if arrival < clear_s + self.accepted_gap_s - 2.0:
                 return True
         return False
+
+    def _occupied(self, world, junction_length: float) -> bool:
+        """Whether any vehicle stands or moves inside the junction ahead."""
+        stop = world.signal.stop
+        if stop is None:
+            return False
+        cx, cy = self._junction_centre(world, stop)
+        reach = 0.5 * junction_length + 2.0
+        return any(math.hypot(a.x - cx, a.y - cy) < reach for a in world.agents)
 
     def _junction_centre(self, world, stop) -> tuple[float, float]:
         cached = self._centres.get(stop.junction_id)

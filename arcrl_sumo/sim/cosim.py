@@ -38,8 +38,12 @@ CONTEXT_MARGIN_M = 15.0
 DEPARTURE_TOLERANCE_M = 0.5
 """How far a corner may stick out beyond the road edge before it is a departure [m]."""
 
-STUCK_AFTER_S = 75.0
-"""Standing still this long truncates the episode as stuck [s] (no red phase is as long)."""
+STUCK_AFTER_S = 120.0
+"""No progress (1 m along the route) for this long truncates the episode as stuck [s]."""
+
+STUCK_WAITING_S = 140.0
+"""SUMO's waiting clock of the ego (time below 0.1 m/s) that also counts as stuck [s]; below
+SUMO's teleport threshold (session.py), so SUMO never teleports the ego."""
 
 _VARIABLES = (tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_TYPE)
 
@@ -204,6 +208,7 @@ class CoSimulation:
             self.session.step()
         self._insert_ego()
         self._t0 = api.simulation.getTime()
+        self._progress_t, self._progress_s = self._t0, -math.inf
         self._segment = 0
         return self._observe(self.model.state, StepEvents(), first=True)
 
@@ -389,8 +394,11 @@ class CoSimulation:
                     stop.link_index
                 ]
                 red |= state_char in ("r", "u")
-        # SUMO's own waiting clock (time below 0.1 m/s) decides "stuck", so the episode is
-        # truncated before SUMO's teleport threshold could ever apply to the ego.
+        # Stuck: no progress for a long time (queues at an overloaded signal move a little
+        # every cycle), or SUMO's waiting clock close to its teleport threshold.
+        if projection.s_m > self._progress_s + 1.0:
+            self._progress_s, self._progress_t = projection.s_m, self.api.simulation.getTime()
+        stalled = self.api.simulation.getTime() - self._progress_t
         waiting = self.api.vehicle.getWaitingTime(EGO_ID)
         completed = projection.s_m >= self.path.length_m - 2.0 and abs(projection.lateral_m) < 3.0
         return StepEvents(
@@ -399,7 +407,7 @@ class CoSimulation:
             road_departure=departure,
             red_light=red,
             completed=completed,
-            stuck=waiting >= STUCK_AFTER_S,
+            stuck=stalled >= STUCK_AFTER_S or waiting >= STUCK_WAITING_S,
         )
 
 

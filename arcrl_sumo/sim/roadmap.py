@@ -104,7 +104,9 @@ class ReferencePath:
             )
             if k + 1 == len(self.edges):
                 break
-            connection = _connection(lane, net.getEdge(self.edges[k + 1]), lanes[k + 1][1])
+            connection = _connection(
+                lane, net.getEdge(self.edges[k + 1]), lanes[k + 1][1].getIndex()
+            )
             stops.append(
                 (
                     len(xs) - 1,

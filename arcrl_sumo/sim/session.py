@@ -19,14 +19,14 @@ STEP_LENGTH_S = 0.05
 # remote-controlled ego (teleport/none detect nothing for it); junction collisions on; the
 # min-gap factor 0 flags contact, not 2.5 m before it. Jams among background vehicles are
 # resolved the SUMO way: junction blockers are ignored after 20 s, impatience grows within
-# 30 s, and vehicles jammed for 80 s are teleported. The ego is declared stuck after 75 s
-# (see cosim.STUCK_AFTER_S), before SUMO would ever teleport it; an ego teleport is an error.
+# 30 s, and vehicles jammed for 150 s are teleported. The ego is declared stuck before that
+# (see cosim.STUCK_WAITING_S), so SUMO never teleports it; an ego teleport is an error.
 BASE_OPTIONS: tuple[str, ...] = (
     "--step-length", str(STEP_LENGTH_S),
     "--collision.action", "warn",
     "--collision.check-junctions", "true",
     "--collision.mingap-factor", "0",
-    "--time-to-teleport", "80",
+    "--time-to-teleport", "150",
     "--ignore-junction-blocker", "20",
     "--time-to-impatience", "30",
     "--no-step-log", "true",
