@@ -103,6 +103,19 @@ def test_expert_merges_from_an_onramp_in_dense_traffic(expert):
     assert info["metrics"].outcome == "completed", info["metrics"].as_dict()
 
 
+def _add_on_ego_route(api, vehicle_id: str, position_m: float, speed_mps: float) -> None:
+    """A background car on the ego's route and lane, ``position_m`` along its first edge."""
+    api.vehicle.add(
+        vehicle_id,
+        "ego_route",
+        typeID="car__nominal__0",
+        depart="now",
+        departLane="0",
+        departPos=str(position_m),
+        departSpeed=str(speed_mps),
+    )
+
+
 def _straight_route():
     net = library_net("intersections", "x4_priority_2x1")
     return net, ("C_L2_C", "C_C_L0")  # west to east along the major road
@@ -116,15 +129,7 @@ def test_sumo_follower_slows_behind_the_braking_ego():
     try:
         env.reset(seed=0)
         api = env.sim.api
-        api.vehicle.add(
-            "follower",
-            "ego_route",
-            typeID="car__nominal__0",
-            depart="now",
-            departLane="0",
-            departPos="30",
-            departSpeed="10",
-        )
+        _add_on_ego_route(api, "follower", 30.0, 10.0)
         api.vehicle.setLaneChangeMode("follower", 0)  # it must follow, not overtake
         for _ in range(20):
             env.step((0.0, 0.0))
@@ -150,15 +155,7 @@ def test_forced_collision_is_detected():
     try:
         env.reset(seed=0)
         api = env.sim.api
-        api.vehicle.add(
-            "parked",
-            "ego_route",
-            typeID="car__nominal__0",
-            depart="now",
-            departLane="0",
-            departPos="90",
-            departSpeed="0",
-        )
+        _add_on_ego_route(api, "parked", 90.0, 0.0)
         api.vehicle.setSpeed("parked", 0.0)
         outcome = None
         for _ in range(400):

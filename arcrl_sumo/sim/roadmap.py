@@ -86,22 +86,24 @@ class ReferencePath:
         speed: list[float] = []
         widths: list[float] = []
         stops: list[tuple[int, str, str, int, bool, bool]] = []
+
+        def add(shape, lane_id: str, lane) -> None:
+            # Points closer than 5 cm to the last one (a lane's start is the previous
+            # lane's end) are skipped; each point is labelled by the lane that added it.
+            for x, y, z in shape:
+                if xs and math.hypot(x - xs[-1], y - ys[-1]) < 0.05:
+                    continue
+                xs.append(x)
+                ys.append(y)
+                zs.append(z)
+                lane_ids.append(lane_id)
+                speed.append(lane.getSpeed())
+                widths.append(lane.getWidth())
+
         for k, edge_id in enumerate(self.edges):
             lane, entry_lane = lanes[k]
             edge = net.getEdge(edge_id)
-            shape = _edge_lane_shape(edge, entry_lane, lane)
-            _append(
-                xs,
-                ys,
-                zs,
-                lane_ids,
-                speed,
-                widths,
-                shape,
-                lane.getID(),
-                lane.getSpeed(),
-                lane.getWidth(),
-            )
+            add(_edge_lane_shape(edge, entry_lane, lane), lane.getID(), lane)
             if k + 1 == len(self.edges):
                 break
             connection = _connection(
@@ -121,18 +123,7 @@ class ReferencePath:
             via = connection.getViaLaneID()
             while via:
                 internal = net.getLane(via)
-                _append(
-                    xs,
-                    ys,
-                    zs,
-                    lane_ids,
-                    speed,
-                    widths,
-                    _shape3(internal),
-                    via,
-                    internal.getSpeed(),
-                    internal.getWidth(),
-                )
+                add(_shape3(internal), via, internal)
                 outgoing = internal.getOutgoing()
                 via = outgoing[0].getViaLaneID() if outgoing else ""
         self.x = xs
@@ -269,18 +260,6 @@ class ReferencePath:
 
 def _shape3(lane) -> list[tuple[float, float, float]]:
     return [(p[0], p[1], p[2] if len(p) > 2 else 0.0) for p in lane.getShape3D()]
-
-
-def _append(xs, ys, zs, lane_ids, speed, widths, shape, lane_id, lane_speed, width) -> None:
-    for x, y, z in shape:
-        if xs and math.hypot(x - xs[-1], y - ys[-1]) < 0.05:
-            continue
-        xs.append(x)
-        ys.append(y)
-        zs.append(z)
-        lane_ids.append(lane_id)
-        speed.append(lane_speed)
-        widths.append(width)
 
 
 def _connection(lane, to_edge, to_lane_index: int):
