@@ -299,7 +299,7 @@ class DriveEnv(gym.Env):
         path, proj, ego = self.sim.path, world.projection, world.ego
         rows = []
         for agent in world.agents:
-            p = path.project(agent.x, agent.y, agent.yaw, proj.segment, window=8)
+            p = path.project(agent.x, agent.y, agent.yaw, proj.segment, 8, search_all=False)
             heading = path.heading[p.segment]
             rel = math.remainder(agent.yaw - heading, 2.0 * math.pi)
             rows.append(

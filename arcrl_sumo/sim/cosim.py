@@ -178,6 +178,7 @@ class CoSimulation:
         self.api = None
         self._tmp = tempfile.TemporaryDirectory(prefix="arcrl_sumo_")
         self._type_dims: dict[str, tuple[float, float]] = {}
+        self._projected: tuple[VehicleState, PathProjection] | None = None
         self.setup: EpisodeSetup | None = None
         self.path: ReferencePath | None = None
 
@@ -284,10 +285,20 @@ class CoSimulation:
             state.y_m + reach * math.sin(state.yaw_rad),
         )
 
+    def _project_front(self, state: VehicleState) -> PathProjection:
+        """Projection of the ego's front bumper (computed once per state)."""
+        if self._projected is not None and self._projected[0] is state:
+            return self._projected[1]
+        x, y = self._front_xy(state)
+        # The front moves under 2 m per cycle: a short window ahead suffices.
+        projection = self.path.project(x, y, state.yaw_rad, self._segment, window=12)
+        self._projected = (state, projection)
+        return projection
+
     def _push_ego(self, state: VehicleState) -> None:
         api = self.api
         x, y = self._front_xy(state)
-        projection = self.path.project(x, y, state.yaw_rad, self._segment)
+        projection = self._project_front(state)
         lane_id = projection.lane_id
         edge_id, lane_index = lane_id.rsplit("_", 1)
         angle = (90.0 - math.degrees(state.yaw_rad)) % 360.0
@@ -340,8 +351,7 @@ class CoSimulation:
         sumo_hits: set[str] | None = None,
     ) -> World:
         path = self.path
-        fx, fy = self._front_xy(state)
-        projection = path.project(fx, fy, state.yaw_rad, self._segment)
+        projection = self._project_front(state)
         self._segment = projection.segment
         self._front_s = projection.s_m
         time_s = self.api.simulation.getTime() - self._t0 if not first else 0.0

@@ -169,12 +169,18 @@ class ReferencePath:
             return NotImplemented
         return self.edges == other.edges and self.x == other.x and self.y == other.y
 
-    __hash__ = None  # mutable-free but list-backed: not hashable
+    __hash__ = None  # list-backed: compared by value, not hashable
 
     # -- queries -----------------------------------------------------------------------
 
     def project(
-        self, x: float, y: float, yaw: float, hint: int = 0, window: int = 40
+        self,
+        x: float,
+        y: float,
+        yaw: float,
+        hint: int = 0,
+        window: int = 40,
+        search_all: bool = True,
     ) -> PathProjection:
         """Closest point of the path to (x, y), searched near segment ``hint`` first.
 
@@ -184,10 +190,12 @@ class ReferencePath:
             yaw: Heading [rad].
             hint: Segment index to search around (the previous projection's).
             window: Segments searched on each side of the hint before a full search.
+            search_all: Search the whole path when the window finds nothing within 25 m
+                (the ego after a jump); off for other vehicles, which may be far from it.
         """
         count = len(self.x) - 1
         best = self._search(x, y, max(0, hint - 2), min(count, hint + window))
-        if best[0] > 25.0:  # lost the path: search everywhere
+        if search_all and best[0] > 25.0:  # lost the path: search everywhere
             best = self._search(x, y, 0, count)
         _, segment, t = best
         x0, y0 = self.x[segment], self.y[segment]
@@ -212,18 +220,22 @@ class ReferencePath:
         return heading
 
     def _search(self, x: float, y: float, start: int, stop: int) -> tuple[float, int, float]:
-        best = (math.inf, start, 0.0)
+        best_d2, best_k, best_t = math.inf, start, 0.0
         xs, ys = self.x, self.y
-        for k in range(start, stop):
-            x0, y0, x1, y1 = xs[k], ys[k], xs[k + 1], ys[k + 1]
-            dx, dy = x1 - x0, y1 - y0
+        for k in range(start, stop):  # hot loop: plain arithmetic, no min/max calls
+            x0, y0 = xs[k], ys[k]
+            dx, dy = xs[k + 1] - x0, ys[k + 1] - y0
             norm = dx * dx + dy * dy
-            t = 0.0 if norm == 0.0 else min(max(((x - x0) * dx + (y - y0) * dy) / norm, 0.0), 1.0)
+            t = ((x - x0) * dx + (y - y0) * dy) / norm if norm > 0.0 else 0.0
+            if t < 0.0:
+                t = 0.0
+            elif t > 1.0:
+                t = 1.0
             px, py = x0 + t * dx - x, y0 + t * dy - y
-            distance = math.sqrt(px * px + py * py)
-            if distance < best[0]:
-                best = (distance, k, t)
-        return best
+            d2 = px * px + py * py
+            if d2 < best_d2:
+                best_d2, best_k, best_t = d2, k, t
+        return math.sqrt(best_d2), best_k, best_t
 
     def point_at(self, s: float) -> tuple[float, float, float]:
         """Position (x, y) [m] and heading [rad] at arc length ``s`` (clamped to the path)."""
