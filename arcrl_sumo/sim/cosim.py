@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import tempfile
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -436,6 +436,3 @@ def _ego_vtype() -> Mapping[str, str]:
         "color": "1,0,0",
         "speedFactor": "1",
     }
-
-
-ActionFn = Callable[[World], Sequence[float]]

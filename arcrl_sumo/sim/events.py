@@ -54,10 +54,3 @@ def sumo_pose_to_centre(
     """SUMO's front-bumper position and angle (deg clockwise from north) to centre and yaw."""
     yaw = math.radians(90.0 - angle_deg)
     return x_front - 0.5 * length * math.cos(yaw), y_front - 0.5 * length * math.sin(yaw), yaw
-
-
-def time_to_collision(gap_m: float, closing_mps: float) -> float:
-    """Gap over closing speed [s]; infinite when not closing."""
-    if closing_mps <= 1e-6:
-        return math.inf
-    return max(gap_m, 0.0) / closing_mps

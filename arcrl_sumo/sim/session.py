@@ -8,7 +8,6 @@ traci with the same calls.
 from __future__ import annotations
 
 import contextlib
-import os
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -108,12 +107,3 @@ class SumoSession:
             self.running = False
         if SumoSession._active is self:
             SumoSession._active = None
-
-
-def sumo_home() -> str:
-    """SUMO_HOME of the eclipse-sumo wheel (or the environment's)."""
-    if os.environ.get("SUMO_HOME"):
-        return os.environ["SUMO_HOME"]
-    import sumo
-
-    return sumo.SUMO_HOME

@@ -267,8 +267,3 @@ class TrafficManager:
                     placed += 1
                     position += max(8.0, self.rng.expovariate(1.0 / spacing))
         return placed
-
-
-def arrivals_expected(rate_veh_h: float, seconds: float) -> float:
-    """Expected Poisson arrivals in ``seconds`` at ``rate_veh_h`` (for tests and docs)."""
-    return rate_veh_h / 3600.0 * seconds

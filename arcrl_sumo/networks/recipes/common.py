@@ -235,11 +235,6 @@ def add_roundabout(
     return ring_nodes
 
 
-def polyline(points: Sequence[tuple[float, float]], elevation: Elevation) -> tuple[Point, ...]:
-    """Lift 2-D shape points to 3-D with an elevation function."""
-    return tuple((x, y, elevation(x, y)) for x, y in points)
-
-
 @dataclass(frozen=True)
 class Pose:
     """A point on a road alignment.
