@@ -34,7 +34,8 @@ class ExpertController(Controller):
         max_accel_mps2: IDM maximum acceleration [m/s^2].
         comfort_decel_mps2: IDM comfortable deceleration [m/s^2].
         lateral_accel_mps2: Speed in curves keeps lateral acceleration below this [m/s^2].
-        accepted_gap_s: Time gap to a conflicting vehicle accepted at a yield point [s].
+        accepted_gap_s: Margin between the ego clearing a junction and a conflicting vehicle
+            reaching it [s].
         lead_s: Steering feed-forward looks this far ahead in time [s].
         window_m: Path length over which the feed-forward curvature is measured [m].
         lateral_gain: Stanley gain on the lateral error [-].
@@ -47,7 +48,7 @@ class ExpertController(Controller):
         max_accel_mps2: float = 1.5,
         comfort_decel_mps2: float = 2.5,
         lateral_accel_mps2: float = 1.6,
-        accepted_gap_s: float = 4.5,
+        accepted_gap_s: float = 1.5,
         lead_s: float = 0.0,
         window_m: float = 1.5,
         lateral_gain: float = 1.5,
@@ -197,7 +198,10 @@ class ExpertController(Controller):
             return False
         cx, cy = self._junction_centre(world, stop)
         ego = world.ego
-        clear_s = (stop_distance + junction_length + 5.0) / max(v, 3.0) + 1.0
+        # Time to clear the junction from here, accelerating at the IDM maximum.
+        crossing = stop_distance + junction_length + 5.0
+        a = self.max_accel_mps2
+        clear_s = (-v + math.sqrt(v * v + 2.0 * a * crossing)) / a
         for agent in world.agents:
             dx, dy = cx - agent.x, cy - agent.y
             distance = math.hypot(dx, dy)
@@ -220,7 +224,7 @@ class ExpertController(Controller):
             if closing < 1.0:
                 continue  # moving away or standing
             arrival = max(distance - 0.5 * junction_length, 0.0) / closing
-            if arrival < clear_s + self.accepted_gap_s - 2.0:
+            if arrival < clear_s + self.accepted_gap_s:
                 return True
         return False
 
