@@ -212,6 +212,7 @@ class DriveEnv(gym.Env):
         self._prev_accel = (0.0, 0.0)
         self._energy0 = 0.0
         self.world = self.sim.reset(self.episode.setup)
+        self._agents_frenet = self._frenet(self.world)
         self._energy0 = self.world.ego.energy_j
         self._start_s = self.world.front_s_m
         self._prev_s = self.world.front_s_m
@@ -224,6 +225,7 @@ class DriveEnv(gym.Env):
         )
         world = self.sim.step((float(action[0]), float(action[1])))
         self.world = world
+        self._agents_frenet = self._frenet(world)  # this step's agents, for TTC and obs
         ev = world.events
         costs, ttc = self._costs(world)
         rewards = self._rewards(world)
@@ -291,7 +293,7 @@ class DriveEnv(gym.Env):
         remaining = max(path.length_m - world.front_s_m, 0.0)
         limit = self.episode.setup.time_limit_s
         obs[lay["route"]] = (remaining / 1000.0, world.time_s / limit)
-        obs[lay["agents"]] = self._agent_block(world)
+        obs[lay["agents"]] = self._agent_block()
         return obs
 
     def _frenet(self, world: World):
@@ -316,9 +318,8 @@ class DriveEnv(gym.Env):
         rows.sort(key=lambda r: r[0] * r[0] + r[1] * r[1])
         return rows
 
-    def _agent_block(self, world: World) -> np.ndarray:
+    def _agent_block(self) -> np.ndarray:
         block = np.zeros((MAX_AGENTS, len(AGENT_FIELDS)), dtype=np.float32)
-        self._agents_frenet = self._frenet(world)
         for k, row in enumerate(self._agents_frenet[:MAX_AGENTS]):
             block[k, :7] = row
             block[k, 7] = 1.0
@@ -329,7 +330,7 @@ class DriveEnv(gym.Env):
     def _leader_ttc(self, world: World) -> float:
         ego_v = world.ego.vx_mps
         best = math.inf
-        for s, d, v_s, _, _, length, width in getattr(self, "_agents_frenet", ()):
+        for s, d, v_s, _, _, length, width in self._agents_frenet:
             if s <= 0.0 or abs(d) > 0.5 * (EGO_WIDTH_M + width):
                 continue
             gap = s - 0.5 * (EGO_LENGTH_M + length)

@@ -157,15 +157,22 @@ def test_forced_collision_is_detected():
         api = env.sim.api
         _add_on_ego_route(api, "parked", 90.0, 0.0)
         api.vehicle.setSpeed("parked", 0.0)
-        outcome = None
+        outcome, risks = None, []
         for _ in range(400):
-            _, _, terminated, truncated, info = env.step((0.0, 1.0))
+            obs, _, terminated, truncated, info = env.step((0.0, 1.0))
             if terminated or truncated:
                 outcome = info
                 break
+            # The collision-risk cost is this step's TTC to the parked car in the observation.
+            row = next(r for r in decode(obs)["agents"] if r[7] > 0.5)
+            gap = row[0] - 0.5 * (4.8 + row[5])
+            ttc = gap / (info["world"].ego.vx_mps - row[2])
+            risks.append((info["costs"]["collision"], 0.5 * max(0.0, (2.0 - ttc) / 2.0)))
     finally:
         env.close()
     assert outcome is not None
+    assert any(expected > 0.0 for _, expected in risks)
+    assert [cost for cost, _ in risks] == pytest.approx([e for _, e in risks], abs=1e-4)
     assert outcome["events"].collision_with == ("parked",)
     assert outcome["costs"]["collision"] == 1.0
     assert outcome["metrics"].outcome == "collision" and outcome["metrics"].collisions == 1
