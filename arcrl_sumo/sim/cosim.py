@@ -357,14 +357,7 @@ class CoSimulation:
         time_s = self.api.simulation.getTime() - self._t0 if not first else 0.0
         agents = self._agents(state.x_m, state.y_m) if events is None or not events.error else ()
         stop = path.next_stop(projection.s_m)
-        signal_state = ""
-        if stop is not None and stop.tls_id:
-            try:
-                signal_state = self.api.trafficlight.getRedYellowGreenState(stop.tls_id)[
-                    stop.link_index
-                ]
-            except Exception:
-                signal_state = ""
+        signal_state = self._link_state(stop) if stop is not None else ""
         signal = SignalAhead(
             (stop.s_m - projection.s_m) if stop is not None else math.inf, signal_state, stop
         )
@@ -382,10 +375,20 @@ class CoSimulation:
             events=events,
         )
 
+    def _link_state(self, stop: StopPoint) -> str:
+        """Current signal state of the route's link at a stop ("" if unsignalised or gone)."""
+        if not stop.tls_id:
+            return ""
+        try:
+            return self.api.trafficlight.getRedYellowGreenState(stop.tls_id)[stop.link_index]
+        except Exception:  # SUMO gone after an error: no signal information
+            return ""
+
     def _events(self, state, projection, agents, previous_front, sumo_hits) -> StepEvents:
+        reach = _cg_to_centre(self.params)
         ego_box = Box(
-            state.x_m + _cg_to_centre(self.params) * math.cos(state.yaw_rad),
-            state.y_m + _cg_to_centre(self.params) * math.sin(state.yaw_rad),
+            state.x_m + reach * math.cos(state.yaw_rad),
+            state.y_m + reach * math.sin(state.yaw_rad),
             state.yaw_rad,
             EGO_LENGTH_M,
             EGO_WIDTH_M,
@@ -397,13 +400,12 @@ class CoSimulation:
         worst = max(self.area.outside_m(x, y) for x, y in ego_box.corners())
         centre_out = self.area.outside_m(ego_box.x, ego_box.y)
         departure = centre_out > 0.0 or worst > DEPARTURE_TOLERANCE_M
+        # Stop lines the front crossed this step (the stops are sorted along the path).
         red = False
-        for stop in self.path.stops:
-            if previous_front < stop.s_m <= projection.s_m and stop.tls_id:
-                state_char = self.api.trafficlight.getRedYellowGreenState(stop.tls_id)[
-                    stop.link_index
-                ]
-                red |= state_char in ("r", "u")
+        crossed = self.path.next_stop(previous_front + 1e-9)
+        while crossed is not None and crossed.s_m <= projection.s_m:
+            red |= self._link_state(crossed) in ("r", "u")
+            crossed = self.path.next_stop(crossed.s_m + 1e-9)
         # Stuck: no progress for a long time (queues at an overloaded signal move a little
         # every cycle), or SUMO's waiting clock close to its teleport threshold.
         if projection.s_m > self._progress_s + 1.0:

@@ -122,6 +122,7 @@ class TrafficManager:
         self.step_s = step_s
         self.count = 0
         self._routes: dict[tuple[str, ...], str] = {}
+        self._downstream_cache: dict[str, tuple[str, ...]] = {}
         self._by_class_profile: dict[tuple[str, str], list[str]] = {}
         for type_id, vclass, profile in variants:
             self._by_class_profile.setdefault((vclass, profile), []).append(type_id)
@@ -217,6 +218,13 @@ class TrafficManager:
     # -- highway ---------------------------------------------------------------------
 
     def _downstream(self, edge: str) -> tuple[str, ...]:
+        """The longest fastest route from ``edge`` (to the end of its carriageway), cached."""
+        route = self._downstream_cache.get(edge)
+        if route is None:
+            route = self._downstream_cache[edge] = self._longest_from(edge)
+        return route
+
+    def _longest_from(self, edge: str) -> tuple[str, ...]:
         tree = self.graph.shortest_tree(self.graph.index[edge])
         reach = [k for k in range(len(self.graph.edge_ids)) if tree.parent[k] >= 0]
         if not reach:
