@@ -14,6 +14,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
 
+import numpy as np
 import sumolib
 
 CELL_M = 40.0
@@ -136,6 +137,8 @@ class ReferencePath:
         for k in range(1, len(xs)):
             self.s.append(self.s[-1] + math.hypot(xs[k] - xs[k - 1], ys[k] - ys[k - 1]))
         self.length_m = self.s[-1]
+        # Array copies for vectorised lookups (the preview in the observation).
+        self.s_array, self.x_array, self.y_array = np.array(self.s), np.array(xs), np.array(ys)
         self.heading = [
             math.atan2(ys[k + 1] - ys[k], xs[k + 1] - xs[k]) for k in range(len(xs) - 1)
         ] or [0.0]
@@ -205,6 +208,19 @@ class ReferencePath:
         s = self.s[segment] + t * (self.s[segment + 1] - self.s[segment])
         error = math.remainder(yaw - self._smooth_heading(segment, t), 2.0 * math.pi)
         return PathProjection(s, lateral, error, segment, self.lane_ids[segment + 1])
+
+    def locate(self, x: float, y: float, hint: int, window: int) -> tuple[float, float, int]:
+        """(arc length [m], lateral offset [m], segment) of the closest point near ``hint``.
+
+        The light form of :meth:`project` for other vehicles: no full-path search, no
+        heading error.
+        """
+        _, segment, t = self._search(x, y, max(0, hint - 2), min(len(self.x) - 1, hint + window))
+        heading = self.heading[segment]
+        lateral = -math.sin(heading) * (x - self.x[segment]) + math.cos(heading) * (
+            y - self.y[segment]
+        )
+        return self.s[segment] + t * (self.s[segment + 1] - self.s[segment]), lateral, segment
 
     def _smooth_heading(self, segment: int, t: float) -> float:
         length = self.s[segment + 1] - self.s[segment]
@@ -370,6 +386,7 @@ class DrivableArea:
         """Index every passenger lane (normal and internal) and junction of ``net``."""
         self._segments: dict[tuple[int, int], list[tuple[float, float, float, float, float]]] = {}
         self._polygons: dict[tuple[int, int], list[list[tuple[float, float]]]] = {}
+        self._last_hit: tuple[float, float, float, float, float] | None = None
         for edge in net.getEdges(withInternal=True):
             for lane in edge.getLanes():
                 if not lane.allows("passenger"):
@@ -395,20 +412,36 @@ class DrivableArea:
 
     def outside_m(self, x: float, y: float) -> float:
         """How far (x, y) lies beyond the drivable area [m]; 0 on the road."""
+        # Successive queries (the corners of one box, the next step's box) mostly fall on
+        # the lane rectangle that held the last point: test it first.
+        last = self._last_hit
+        if last is not None and _beyond(last, x, y) <= 0.0:
+            return 0.0
         cell = (math.floor(x / CELL_M), math.floor(y / CELL_M))
+        worst = math.inf
+        for segment in self._segments.get(cell, ()):
+            beyond = _beyond(segment, x, y)
+            if beyond <= 0.0:
+                self._last_hit = segment
+                return 0.0
+            worst = min(worst, beyond)
         for polygon in self._polygons.get(cell, ()):
             if _inside(polygon, x, y):
                 return 0.0
-        worst = math.inf
-        for x0, y0, x1, y1, half in self._segments.get(cell, ()):
-            dx, dy = x1 - x0, y1 - y0
-            norm = dx * dx + dy * dy
-            t = 0.0 if norm == 0.0 else min(max(((x - x0) * dx + (y - y0) * dy) / norm, 0.0), 1.0)
-            beyond = math.hypot(x0 + t * dx - x, y0 + t * dy - y) - half
-            if beyond <= 0.0:
-                return 0.0
-            worst = min(worst, beyond)
         return worst if worst < math.inf else CELL_M
+
+
+def _beyond(segment: tuple[float, float, float, float, float], x: float, y: float) -> float:
+    """Distance of (x, y) beyond a lane rectangle (negative inside) [m]."""
+    x0, y0, x1, y1, half = segment
+    dx, dy = x1 - x0, y1 - y0
+    norm = dx * dx + dy * dy
+    t = ((x - x0) * dx + (y - y0) * dy) / norm if norm > 0.0 else 0.0
+    if t < 0.0:
+        t = 0.0
+    elif t > 1.0:
+        t = 1.0
+    return math.hypot(x0 + t * dx - x, y0 + t * dy - y) - half
 
 
 def _cells_of_box(x0: float, y0: float, x1: float, y1: float):
