@@ -1,0 +1,118 @@
+"""What the onboard fusion stack reports: the only view of the world a policy gets.
+
+These types are the contract between perception (which produces them), the environment
+(which turns them into the observation) and the safety shield (which builds reachable tubes
+from the tracks). Everything is in the world frame (east, north; yaw counter-clockwise from
+east); the environment converts to the ego-centred Frenet frame.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+TRACK_STATE = ("x_m", "y_m", "vx_mps", "vy_mps")
+"""Order of the track state and of its covariance rows and columns."""
+
+
+@dataclass(frozen=True)
+class Track:
+    """A fused object track.
+
+    Attributes:
+        track_id: Stable id while the track lives (the SUMO id of the object it follows;
+            spurious tracks get ids starting with ``"ghost"``).
+        x_m: Estimated centre easting [m].
+        y_m: Estimated centre northing [m].
+        vx_mps: Estimated velocity, east [m/s].
+        vy_mps: Estimated velocity, north [m/s].
+        yaw_rad: Estimated heading [rad].
+        length_m: Estimated length [m].
+        width_m: Estimated width [m].
+        covariance: 4x4 covariance of (x, y, vx, vy) [m^2, m^2/s, m^2/s^2].
+        existence: Probability that the object exists [0, 1].
+        missed_frames: Consecutive frames without a detection (0: detected this frame;
+            > 0: coasting on the motion model).
+    """
+
+    track_id: str
+    x_m: float
+    y_m: float
+    vx_mps: float
+    vy_mps: float
+    yaw_rad: float
+    length_m: float
+    width_m: float
+    covariance: np.ndarray = field(default_factory=lambda: np.eye(4), compare=False)
+    existence: float = 1.0
+    missed_frames: int = 0
+
+    @property
+    def speed_mps(self) -> float:
+        """Estimated speed [m/s]."""
+        return float(np.hypot(self.vx_mps, self.vy_mps))
+
+    @property
+    def position_std_m(self) -> float:
+        """Largest standard deviation of the position estimate [m]."""
+        return float(np.sqrt(np.linalg.eigvalsh(self.covariance[:2, :2])[-1]))
+
+
+@dataclass(frozen=True)
+class LaneEstimate:
+    """Camera lane-boundary estimate around the ego.
+
+    Attributes:
+        left_m: Distance from the ego front bumper to the left boundary, positive [m].
+        right_m: Distance from the ego front bumper to the right boundary, positive [m].
+        confidence: Confidence of the estimate [0, 1].
+        std_m: Standard deviation of each boundary offset [m].
+    """
+
+    left_m: float
+    right_m: float
+    confidence: float
+    std_m: float
+
+
+@dataclass(frozen=True)
+class SignalEstimate:
+    """Traffic-light state estimate of the next signal on the route.
+
+    Attributes:
+        p_red: Probability of red [0, 1].
+        p_amber: Probability of amber [0, 1].
+        p_green: Probability of green [0, 1] (the three sum to 1).
+        confidence: Largest of the three, or 1.0 where there is no signal.
+        observed: A camera frame contributed this cycle (False: held or prior).
+    """
+
+    p_red: float
+    p_amber: float
+    p_green: float
+    confidence: float
+    observed: bool
+
+
+NO_SIGNAL = SignalEstimate(0.0, 0.0, 0.0, 1.0, False)
+"""What perception reports where the route has no signal ahead."""
+
+
+@dataclass(frozen=True)
+class Perception:
+    """Everything the fusion stack reports in one cycle.
+
+    Attributes:
+        tracks: Fused object tracks within range, nearest first.
+        lane: Lane-boundary estimate.
+        signal: Traffic-light estimate of the next signal.
+        detection_range_m: Effective detection range this cycle (visibility-limited) [m].
+        camera_frame_lost: The camera frame was lost this cycle.
+    """
+
+    tracks: tuple[Track, ...]
+    lane: LaneEstimate
+    signal: SignalEstimate
+    detection_range_m: float
+    camera_frame_lost: bool = False
