@@ -78,6 +78,15 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("--split", choices=("train", "eval"), default="eval")
     simulate.add_argument("--json", action="store_true", help="one JSON row per episode")
     simulate.add_argument("--gui", action="store_true", help="sumo-gui through traci")
+    simulate.add_argument(
+        "--perception",
+        choices=("fused", "truth"),
+        default="fused",
+        help="observation from the onboard fusion stack (default) or ground truth",
+    )
+    simulate.add_argument(
+        "--step-log", type=Path, metavar="FILE", help="write one JSON row per step to FILE"
+    )
 
     build = sub.add_parser("build", help="rebuild library networks from their recipes")
     build.add_argument("names", nargs="*", help="networks to build (default: all)")
@@ -203,7 +212,14 @@ def _simulate(args: argparse.Namespace) -> int:
     if args.networks_dir:
         os.environ["ARCRL_NETWORKS_DIR"] = os.pathsep.join(map(str, args.networks_dir))
     controller = make(args.controller)
-    env = DriveEnv(family=args.family, network=args.network, split=args.split, gui=args.gui)
+    env = DriveEnv(
+        family=args.family,
+        network=args.network,
+        split=args.split,
+        gui=args.gui,
+        perception=args.perception,
+    )
+    log = args.step_log.open("w", encoding="utf-8") if args.step_log else None
     columns = (
         "completed",
         "collisions",
@@ -221,6 +237,8 @@ def _simulate(args: argparse.Namespace) -> int:
                 action = controller.act(observation, info)
                 observation, _, terminated, truncated, info = env.step(action)
                 steps += 1
+                if log is not None:
+                    log.write(json.dumps({"episode": index, **env.step_log()}) + "\n")
                 if terminated or truncated:
                     break
             row = {
@@ -239,6 +257,8 @@ def _simulate(args: argparse.Namespace) -> int:
                 print(f"episode {index} {row['network']}: {row['outcome']}; {cells}", flush=True)
     finally:
         env.close()
+        if log is not None:
+            log.close()
     return 0
 
 

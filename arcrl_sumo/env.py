@@ -19,7 +19,24 @@ from dataclasses import asdict, dataclass, field
 import gymnasium as gym
 import numpy as np
 
-from arcrl_sumo.sim.cosim import EGO_LENGTH_M, EGO_WIDTH_M, CoSimulation, EpisodeSetup, World
+from arcrl_sumo.perception import (
+    NO_SIGNAL,
+    NOMINAL,
+    FusionStack,
+    LaneEstimate,
+    Perception,
+    SensorSettings,
+    SignalEstimate,
+    Track,
+)
+from arcrl_sumo.sim.cosim import (
+    CONTEXT_RADIUS_M,
+    EGO_LENGTH_M,
+    EGO_WIDTH_M,
+    CoSimulation,
+    EpisodeSetup,
+    World,
+)
 from arcrl_sumo.sim.session import STEP_LENGTH_S
 from arcrl_sumo.vehicle import VehicleParams
 
@@ -41,7 +58,16 @@ TTC_EXPOSURE_S = 1.5
 JERK_LIMIT_MPS3 = 8.0
 """Jerk above this (longitudinal or lateral) is excessive (cost) [m/s^3]."""
 
-AGENT_FIELDS = ("s_m", "d_m", "v_s_mps", "v_d_mps", "heading_rad", "length_m", "width_m", "mask")
+AGENT_FIELDS = (
+    "s_m", "d_m", "v_s_mps", "v_d_mps", "heading_rad", "length_m", "width_m",
+    "position_std_m", "existence", "mask",
+)  # fmt: skip
+"""Per-agent observation fields: a fused track in the ego-centred Frenet frame, its position
+uncertainty (largest standard deviation) and existence probability, and the slot mask."""
+
+PERCEPTION_MODES = ("fused", "truth")
+"""``fused``: the onboard fusion stack (corruption applies); ``truth``: ground truth through
+the same :class:`~arcrl_sumo.perception.Perception` interface (no noise, confidences 1)."""
 
 
 def _layout() -> dict[str, slice]:
@@ -50,10 +76,12 @@ def _layout() -> dict[str, slice]:
                  "speed_limit_mps", "grade_rad")),
         ("path", ("lateral_m", "heading_error_rad",
                   *[f"{axis}{int(d)}_m" for d in PREVIEW_M for axis in ("x", "y")])),
-        ("lane", ("left_boundary_m", "right_boundary_m", "lane_confidence")),
+        ("lane", ("left_boundary_m", "right_boundary_m", "lane_confidence", "lane_std_m")),
         ("stop", ("distance_m", "is_signal", "p_red", "p_amber", "p_green", "must_yield",
                   "stop_sign", "junction_length_m")),
         ("route", ("remaining_km", "time_fraction")),
+        ("perception", ("detection_range_m", "camera_frame_lost", "signal_confidence",
+                        "tracks")),
         ("agents", tuple(f"{k}.{f}" for k in range(MAX_AGENTS) for f in AGENT_FIELDS)),
     ]  # fmt: skip
     layout, start = {}, 0
@@ -71,7 +99,7 @@ OBSERVATION_SIZE = OBSERVATION_LAYOUT["_size"].stop
 
 
 def decode(observation: np.ndarray) -> dict[str, np.ndarray]:
-    """Split an observation into its named groups (agents as a (MAX_AGENTS, 8) array)."""
+    """Split an observation into its named groups (agents as a (MAX_AGENTS, 10) array)."""
     out = {g: observation[s] for g, s in OBSERVATION_LAYOUT.items() if not g.startswith("_")}
     out["agents"] = out["agents"].reshape(MAX_AGENTS, len(AGENT_FIELDS))
     return out
@@ -163,6 +191,7 @@ class DriveEnv(gym.Env):
         episode_source: EpisodeSource | None = None,
         vehicle_params: VehicleParams | None = None,
         gui: bool = False,
+        perception: str = "fused",
     ) -> None:
         """Create the environment.
 
@@ -173,9 +202,16 @@ class DriveEnv(gym.Env):
             episode_source: Overrides the scenario sampler (tests, custom setups).
             vehicle_params: Ego parameters (default: the documented mid-size car).
             gui: Run sumo-gui through traci (same code path).
+            perception: ``fused`` (the onboard fusion stack) or ``truth`` (see
+                :data:`PERCEPTION_MODES`).
         """
         if split not in ("train", "eval"):
             raise ValueError(f"split must be 'train' or 'eval', got {split!r}")
+        if perception not in PERCEPTION_MODES:
+            raise ValueError(f"perception must be one of {PERCEPTION_MODES}, got {perception!r}")
+        self.perception_mode = perception
+        self.fusion = FusionStack(NOMINAL) if perception == "fused" else None
+        self.perception: Perception | None = None
         self.family, self.network, self.split = family, network, split
         self.source = episode_source or _scenario_source(family, network)
         self.params = vehicle_params or VehicleParams()
@@ -186,9 +222,12 @@ class DriveEnv(gym.Env):
             high=np.array([p.max_steer_rate_rad_s, p.max_accel_mps2], dtype=np.float32),
             dtype=np.float32,
         )
+        self._action_low = tuple(float(v) for v in self.action_space.low)
+        self._action_high = tuple(float(v) for v in self.action_space.high)
         self.observation_space = gym.spaces.Box(
             -np.inf, np.inf, shape=(OBSERVATION_SIZE,), dtype=np.float32
         )
+        self._preview = np.asarray(PREVIEW_M)
         self._index = 0
         self.episode: EpisodeInfo | None = None
         self.world: World | None = None
@@ -211,8 +250,15 @@ class DriveEnv(gym.Env):
         self._departed = False
         self._prev_accel = (0.0, 0.0)
         self._energy0 = 0.0
+        self._sensors_before, self._sensors_after, self._sensor_shift_step = _sensor_plan(
+            self.episode
+        )
+        if self.fusion is not None:
+            self.fusion.reset(self.episode.seed)
+            self.fusion.set_settings(self._sensors_before)
         self.world = self.sim.reset(self.episode.setup)
-        self._agents_frenet = self._frenet(self.world)
+        self.perception = self._perceive(self.world)
+        self._agents_frenet = self._frenet(self.world, self.perception.tracks)
         self._energy0 = self.world.ego.energy_j
         self._start_s = self.world.front_s_m
         self._prev_s = self.world.front_s_m
@@ -220,12 +266,18 @@ class DriveEnv(gym.Env):
 
     def step(self, action):
         """One 50 ms control cycle."""
-        action = np.clip(
-            np.asarray(action, dtype=np.float64), self.action_space.low, self.action_space.high
+        steer_rate, accel = float(action[0]), float(action[1])
+        if not (math.isfinite(steer_rate) and math.isfinite(accel)):
+            raise ValueError(f"action must be finite, got {tuple(action)}")
+        low, high = self._action_low, self._action_high
+        world = self.sim.step(
+            (min(max(steer_rate, low[0]), high[0]), min(max(accel, low[1]), high[1]))
         )
-        world = self.sim.step((float(action[0]), float(action[1])))
         self.world = world
-        self._agents_frenet = self._frenet(world)  # this step's agents, for TTC and obs
+        if self.fusion is not None and world.step == self._sensor_shift_step:
+            self.fusion.set_settings(self._sensors_after)
+        self.perception = self._perceive(world)
+        self._agents_frenet = self._frenet(world, self.perception.tracks)
         ev = world.events
         costs, ttc = self._costs(world)
         rewards = self._rewards(world)
@@ -267,25 +319,29 @@ class DriveEnv(gym.Env):
             world.grade_rad,
         )
         cos_y, sin_y = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
-        preview = [proj.lateral_m, proj.heading_error_rad]
-        for distance in PREVIEW_M:
-            x, y, _ = path.point_at(world.front_s_m + distance)
-            dx, dy = x - ego.x_m, y - ego.y_m
-            preview += [cos_y * dx + sin_y * dy, -sin_y * dx + cos_y * dy]
-        obs[lay["path"]] = preview
-        half = 0.5 * path.width_at(proj.segment)
-        obs[lay["lane"]] = (half - proj.lateral_m, half + proj.lateral_m, 1.0)
-        signal = world.signal
+        s = world.front_s_m + self._preview
+        dx = np.interp(s, path.s_array, path.x_array) - ego.x_m
+        dy = np.interp(s, path.s_array, path.y_array) - ego.y_m
+        preview = obs[lay["path"]]
+        preview[0], preview[1] = proj.lateral_m, proj.heading_error_rad
+        preview[2::2] = cos_y * dx + sin_y * dy
+        preview[3::2] = -sin_y * dx + cos_y * dy
+        seen = self.perception
+        lane = seen.lane
+        obs[lay["lane"]] = (lane.left_m, lane.right_m, lane.confidence, lane.std_m)
+        signal, light = world.signal, seen.signal
         stop = signal.stop
-        state = signal.state
+        # Map facts (from the route): is there a signal, must the route's movement yield
+        # (a permissive "g" link is a map fact of the signal program), a stop sign.
+        permissive = signal.state == "g"
         obs[lay["stop"]] = (
             min(signal.distance_m, STOP_HORIZON_M),
             1.0 if stop is not None and stop.tls_id else 0.0,
-            1.0 if state in ("r", "u", "s") else 0.0,
-            1.0 if state in ("y", "Y") else 0.0,
-            1.0 if state in ("G", "g") else 0.0,
+            light.p_red,
+            light.p_amber,
+            light.p_green,
             1.0
-            if stop is not None and ((stop.must_yield and not stop.tls_id) or state == "g")
+            if stop is not None and ((stop.must_yield and not stop.tls_id) or permissive)
             else 0.0,
             1.0 if stop is not None and stop.stop_sign else 0.0,
             (stop.junction_s_m - stop.s_m) if stop is not None else 0.0,
@@ -293,26 +349,87 @@ class DriveEnv(gym.Env):
         remaining = max(path.length_m - world.front_s_m, 0.0)
         limit = self.episode.setup.time_limit_s
         obs[lay["route"]] = (remaining / 1000.0, world.time_s / limit)
+        obs[lay["perception"]] = (
+            seen.detection_range_m,
+            1.0 if seen.camera_frame_lost else 0.0,
+            light.confidence,
+            float(len(seen.tracks)),
+        )
         obs[lay["agents"]] = self._agent_block()
         return obs
 
-    def _frenet(self, world: World):
-        """(s, d, v_s, v_d, heading, length, width) of each agent relative to the ego."""
+    def _perceive(self, world: World) -> Perception:
+        """What the onboard stack reports this cycle (or the truth, in ``truth`` mode)."""
+        ego, proj, path = world.ego, world.projection, self.sim.path
+        half = 0.5 * path.width_at(proj.segment)
+        signal = world.signal
+        signal_truth = None
+        if signal.stop is not None and signal.stop.tls_id and signal.state not in ("", "o", "O"):
+            signal_truth = (signal.state, signal.distance_m)
+        if self.fusion is None:
+            return _truth_perception(world, half, signal_truth)
+        _, _, heading_here = path.point_at(world.front_s_m)
+        _, _, heading_ahead = path.point_at(world.front_s_m + 10.0)
+        curvature = math.remainder(heading_ahead - heading_here, 2.0 * math.pi) / 10.0
+        lane_truth = (half - proj.lateral_m, half + proj.lateral_m, curvature)
+        return self.fusion.update(
+            world.agents, ego.x_m, ego.y_m, ego.yaw_rad, lane_truth, signal_truth, STEP_LENGTH_S
+        )
+
+    def step_log(self) -> dict[str, float | int | bool]:
+        """This step's record for the per-step log (``arcrl simulate --step-log``).
+
+        One flat row: time, friction, shift flag, perception confidences and the mean SUMO
+        vehicle parameters (decel, tau, speed factor) of the traffic around the ego.
+        """
+        world, seen, api = self.world, self.perception, self.sim.api
+        decel, tau, factor = [], [], []
+        for agent in world.agents:
+            try:
+                decel.append(api.vehicle.getDecel(agent.vehicle_id))
+                tau.append(api.vehicle.getTau(agent.vehicle_id))
+                factor.append(api.vehicle.getSpeedFactor(agent.vehicle_id))
+            except Exception:  # left the simulation this step
+                continue
+        stds = [t.position_std_m for t in seen.tracks]
+        return {
+            "step": world.step,
+            "time_s": round(world.time_s, 2),
+            "friction": world.friction,
+            "shifted": world.shifted,
+            "speed_mps": world.ego.vx_mps,
+            "lane_confidence": seen.lane.confidence,
+            "signal_confidence": seen.signal.confidence,
+            "tracks": len(seen.tracks),
+            "track_std_mean_m": float(np.mean(stds)) if stds else 0.0,
+            "camera_frame_lost": seen.camera_frame_lost,
+            "detection_range_m": seen.detection_range_m,
+            "traffic_decel_mean": float(np.mean(decel)) if decel else None,
+            "traffic_tau_mean": float(np.mean(tau)) if tau else None,
+            "traffic_speed_factor_mean": float(np.mean(factor)) if factor else None,
+        }
+
+    def _frenet(self, world: World, tracks: tuple[Track, ...]):
+        """Each track relative to the ego: (s, d, v_s, v_d, heading, length, width, std, p)."""
         path, proj, ego = self.sim.path, world.projection, world.ego
         rows = []
-        for agent in world.agents:
-            p = path.project(agent.x, agent.y, agent.yaw, proj.segment, 8, search_all=False)
-            heading = path.heading[p.segment]
-            rel = math.remainder(agent.yaw - heading, 2.0 * math.pi)
+        origin_s = world.front_s_m - 0.5 * EGO_LENGTH_M
+        two_pi = 2.0 * math.pi
+        for track in tracks:
+            s, lateral, segment = path.locate(track.x_m, track.y_m, proj.segment, 8)
+            heading = path.heading[segment]
+            cos_h, sin_h = math.cos(heading), math.sin(heading)
             rows.append(
                 (
-                    p.s_m - world.front_s_m + 0.5 * EGO_LENGTH_M,
-                    p.lateral_m - proj.lateral_m,
-                    agent.speed * math.cos(rel),
-                    agent.speed * math.sin(rel),
-                    math.remainder(agent.yaw - ego.yaw_rad, 2.0 * math.pi),
-                    agent.length,
-                    agent.width,
+                    s - origin_s,
+                    lateral - proj.lateral_m,
+                    cos_h * track.vx_mps + sin_h * track.vy_mps,
+                    -sin_h * track.vx_mps + cos_h * track.vy_mps,
+                    math.remainder(track.yaw_rad - ego.yaw_rad, two_pi),
+                    track.length_m,
+                    track.width_m,
+                    track.position_std_m,
+                    track.existence,
                 )
             )
         rows.sort(key=lambda r: r[0] * r[0] + r[1] * r[1])
@@ -321,8 +438,8 @@ class DriveEnv(gym.Env):
     def _agent_block(self) -> np.ndarray:
         block = np.zeros((MAX_AGENTS, len(AGENT_FIELDS)), dtype=np.float32)
         for k, row in enumerate(self._agents_frenet[:MAX_AGENTS]):
-            block[k, :7] = row
-            block[k, 7] = 1.0
+            block[k, :9] = row
+            block[k, 9] = 1.0
         return block.ravel()
 
     # -- reward, costs, metrics ----------------------------------------------------------
@@ -330,7 +447,7 @@ class DriveEnv(gym.Env):
     def _leader_ttc(self, world: World) -> float:
         ego_v = world.ego.vx_mps
         best = math.inf
-        for s, d, v_s, _, _, length, width in self._agents_frenet:
+        for s, d, v_s, _, _, length, width in self._truth_frenet(world):
             if s <= 0.0 or abs(d) > 0.5 * (EGO_WIDTH_M + width):
                 continue
             gap = s - 0.5 * (EGO_LENGTH_M + length)
@@ -338,6 +455,12 @@ class DriveEnv(gym.Env):
             if closing > 1e-6:
                 best = min(best, max(gap, 0.0) / closing)
         return best
+
+    def _truth_frenet(self, world: World):
+        """Ground-truth (s, d, v_s, v_d, heading, length, width) of the agents (for costs)."""
+        if self.fusion is None:
+            return [row[:7] for row in self._agents_frenet]
+        return [row[:7] for row in self._frenet(world, _truth_tracks(world.agents))]
 
     def _jerks(self, world: World) -> tuple[float, float]:
         ax, ay = world.ego.ax_mps2, world.ego.ay_mps2
@@ -422,6 +545,7 @@ class DriveEnv(gym.Env):
             "world": world,
             "path": self.sim.path,
             "episode": self.episode,
+            "perception": self.perception,
             "metrics": self.metrics,
             "error": world.events.error,
         }
@@ -431,3 +555,56 @@ def _scenario_source(family: str, network: str | None) -> EpisodeSource:
     from arcrl_sumo.sim.episode import episode_source
 
     return episode_source(family, network)
+
+
+def _truth_tracks(agents) -> tuple[Track, ...]:
+    """Ground-truth agents as tracks (no uncertainty), nearest first is not required."""
+    zero = np.zeros((4, 4))
+    return tuple(
+        Track(
+            a.vehicle_id,
+            a.x,
+            a.y,
+            a.speed * math.cos(a.yaw),
+            a.speed * math.sin(a.yaw),
+            a.yaw,
+            a.length,
+            a.width,
+            zero,
+        )
+        for a in agents
+    )
+
+
+def _truth_perception(world: World, half_width: float, signal_truth) -> Perception:
+    """Ground truth through the perception interface (``perception="truth"``)."""
+    lateral = world.projection.lateral_m
+    if signal_truth is None:
+        signal = NO_SIGNAL
+    else:
+        state = signal_truth[0]
+        red = 1.0 if state in ("r", "u", "s") else 0.0
+        amber = 1.0 if state in ("y", "Y") else 0.0
+        signal = SignalEstimate(red, amber, 1.0 - red - amber, 1.0, True)
+    return Perception(
+        tracks=_truth_tracks(world.agents),
+        lane=LaneEstimate(half_width - lateral, half_width + lateral, 1.0, 0.0),
+        signal=signal,
+        detection_range_m=CONTEXT_RADIUS_M,
+    )
+
+
+def _sensor_plan(episode: EpisodeInfo) -> tuple[SensorSettings, SensorSettings, int | None]:
+    """Sensor settings before and after the episode's shift, and its control step.
+
+    Weather (visibility, rain) acts on the sensors too. Without a mid-episode shift the
+    sampled settings hold throughout; with one, nominal sensors until the shift step.
+    """
+    spec = episode.spec
+    if spec is None:
+        return NOMINAL, NOMINAL, None
+    sampled = SensorSettings.from_samples(spec.sensors, spec.weather)
+    shift = spec.shift
+    if shift.at_step is None or not (shift.changes_sensors or shift.changes_weather):
+        return sampled, sampled, None
+    return NOMINAL, sampled, shift.at_step

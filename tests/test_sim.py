@@ -149,8 +149,11 @@ def test_sumo_follower_slows_behind_the_braking_ego():
 
 def test_forced_collision_is_detected():
     net, edges = _straight_route()
+    # Ground-truth perception: the cost is computed from the truth, so the observed TTC
+    # matches it exactly.
     env = DriveEnv(
-        episode_source=_source(_quiet_setup(net, edges, start_offset_m=20.0, start_speed_mps=8.0))
+        episode_source=_source(_quiet_setup(net, edges, start_offset_m=20.0, start_speed_mps=8.0)),
+        perception="truth",
     )
     try:
         env.reset(seed=0)
@@ -164,7 +167,7 @@ def test_forced_collision_is_detected():
                 outcome = info
                 break
             # The collision-risk cost is this step's TTC to the parked car in the observation.
-            row = next(r for r in decode(obs)["agents"] if r[7] > 0.5)
+            row = next(r for r in decode(obs)["agents"] if r[9] > 0.5)
             gap = row[0] - 0.5 * (4.8 + row[5])
             ttc = gap / (info["world"].ego.vx_mps - row[2])
             risks.append((info["costs"]["collision"], 0.5 * max(0.0, (2.0 - ttc) / 2.0)))
@@ -268,7 +271,7 @@ def test_observation_layout_is_named_and_consistent():
     try:
         obs, _ = env.reset(seed=0)
         parts = decode(obs)
-        assert parts["agents"].shape == (12, 8)
+        assert parts["agents"].shape == (12, 10)
         assert parts["ego"][0] == pytest.approx(7.0, abs=0.05)
         # the path runs straight ahead: preview points lie on the ego's x axis
         preview = parts["path"][2:].reshape(-1, 2)

@@ -14,6 +14,7 @@ import tempfile
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NamedTuple
 
 from traci import constants as tc
 
@@ -45,7 +46,8 @@ STUCK_WAITING_S = 140.0
 """SUMO's waiting clock of the ego (time below 0.1 m/s) that also counts as stuck [s]; below
 SUMO's teleport threshold (session.py), so SUMO never teleports the ego."""
 
-_VARIABLES = (tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_TYPE)
+_POSITION, _ANGLE, _SPEED, _TYPE = tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_TYPE
+_VARIABLES = (_POSITION, _ANGLE, _SPEED, _TYPE)
 
 
 @dataclass(frozen=True)
@@ -63,6 +65,10 @@ class EpisodeSetup:
         time_limit_s: Episode time limit after the ego enters [s].
         start_offset_m: Ego front bumper position on its first edge at the start [m].
         start_speed_mps: Ego speed at the start [m/s]; None for half the speed limit.
+        shift_at_step: Control step of the unannounced mid-episode shift, or None; there
+            the ego's friction becomes ``shift_friction`` and the traffic applies its
+            ``traffic.shift``.
+        shift_friction: Tyre-road friction after the shift (None: unchanged) [-].
     """
 
     network_path: str
@@ -75,11 +81,12 @@ class EpisodeSetup:
     time_limit_s: float = 900.0
     start_offset_m: float = 15.0
     start_speed_mps: float | None = None
+    shift_at_step: int | None = None
+    shift_friction: float | None = None
 
 
-@dataclass(frozen=True)
-class Agent:
-    """A background vehicle near the ego (ground truth).
+class Agent(NamedTuple):
+    """A background vehicle near the ego (ground truth; a tuple: cheap to build per step).
 
     Attributes:
         vehicle_id: SUMO id.
@@ -154,6 +161,9 @@ class World:
         agents: Vehicles within the context radius.
         signal: The next stop line ahead.
         events: This step's events.
+        step: Control steps since the ego entered.
+        friction: Tyre-road friction of the ego this step [-].
+        shifted: The mid-episode shift has happened (at or before this step).
     """
 
     time_s: float
@@ -165,6 +175,9 @@ class World:
     agents: tuple[Agent, ...]
     signal: SignalAhead
     events: StepEvents = field(default_factory=StepEvents)
+    step: int = 0
+    friction: float = 1.0
+    shifted: bool = False
 
 
 class CoSimulation:
@@ -211,7 +224,19 @@ class CoSimulation:
         self._t0 = api.simulation.getTime()
         self._progress_t, self._progress_s = self._t0, -math.inf
         self._segment = 0
+        self.steps = 0
+        self.friction = setup.friction
+        self.shifted = False
         return self._observe(self.model.state, StepEvents(), first=True)
+
+    def _shift(self) -> None:
+        """The unannounced mid-episode shift: road friction and traffic change now."""
+        setup = self.setup
+        self.shifted = True
+        if setup.shift_friction is not None:
+            self.friction = setup.shift_friction
+        if setup.traffic.shift is not None:
+            self.traffic.apply_shift()
 
     def _insert_ego(self) -> None:
         setup, api, path = self.setup, self.api, self.path
@@ -225,6 +250,11 @@ class CoSimulation:
         api.route.add("ego_route", list(setup.route_edges))
         for attempt in range(20):
             # Clear the start: insertion must not wait for a gap.
+            # Background vehicles still waiting to depart on the first edge would be
+            # inserted before the ego (SUMO's queue is per edge): drop them.
+            for vid in api.simulation.getPendingVehicles():
+                if vid != EGO_ID and api.vehicle.getRoute(vid)[0] == first:
+                    api.vehicle.remove(vid)
             for vid in api.edge.getLastStepVehicleIDs(first):
                 position = api.vehicle.getLanePosition(vid)
                 if abs(position - front) < 25.0 + 2.0 * speed:
@@ -258,8 +288,11 @@ class CoSimulation:
         setup, api = self.setup, self.api
         previous_front = self._front_s
         grade = self.path.grade_at(self._segment)
-        state = self.model.step(action, STEP_LENGTH_S, setup.friction, grade)
+        self.steps += 1
+        state = self.model.step(action, STEP_LENGTH_S, self.friction, grade)
         try:
+            if self.steps == setup.shift_at_step:
+                self._shift()
             self._push_ego(state)
             self.traffic.step(previous_front)
             self.session.step()
@@ -327,17 +360,18 @@ class CoSimulation:
         results = self.api.vehicle.getContextSubscriptionResults(EGO_ID) or {}
         agents = []
         limit = CONTEXT_RADIUS_M * CONTEXT_RADIUS_M
+        dims = self._type_dims
         for vid in sorted(results):
             if vid == EGO_ID:
                 continue
             values = results[vid]
-            type_id = values[tc.VAR_TYPE]
-            length, width = self._dims(type_id)
-            fx, fy = values[tc.VAR_POSITION]
-            x, y, yaw = sumo_pose_to_centre(fx, fy, values[tc.VAR_ANGLE], length)
+            type_id = values[_TYPE]
+            size = dims.get(type_id) or self._dims(type_id)
+            fx, fy = values[_POSITION]
+            x, y, yaw = sumo_pose_to_centre(fx, fy, values[_ANGLE], size[0])
             if (x - ego_x) ** 2 + (y - ego_y) ** 2 > limit:
                 continue
-            agents.append(Agent(vid, x, y, yaw, values[tc.VAR_SPEED], length, width, type_id))
+            agents.append(Agent(vid, x, y, yaw, values[_SPEED], size[0], size[1], type_id))
         return tuple(agents)
 
     # -- world -------------------------------------------------------------------------
@@ -373,6 +407,9 @@ class CoSimulation:
             agents=agents,
             signal=signal,
             events=events,
+            step=self.steps if not first else 0,
+            friction=self.friction if not first else self.setup.friction,
+            shifted=self.shifted if not first else False,
         )
 
     def _link_state(self, stop: StopPoint) -> str:

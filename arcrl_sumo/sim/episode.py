@@ -5,10 +5,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from arcrl_sumo.env import EpisodeInfo, EpisodeSource
-from arcrl_sumo.scenarios.behaviour import BEHAVIOURS_PATH, load_behaviours, vtype_attributes
+from arcrl_sumo.scenarios.behaviour import (
+    BEHAVIOURS_PATH,
+    load_behaviours,
+    profile_shares,
+    vtype_attributes,
+)
 from arcrl_sumo.scenarios.sampler import EpisodeSpec, load_family, sample_episode
 from arcrl_sumo.sim.cosim import EpisodeSetup
-from arcrl_sumo.sim.traffic import TrafficPlan
+from arcrl_sumo.sim.traffic import TrafficPlan, TrafficShift
 
 
 @dataclass(frozen=True)
@@ -23,26 +28,60 @@ class ProfileSampler:
         return vtype_attributes(vehicle_class, profiles[profile].sample(rng))
 
 
-def setup_from_spec(spec: EpisodeSpec) -> EpisodeSetup:
-    """The co-simulation setup of a sampled episode."""
-    sampler = ProfileSampler()
+PRE_SHIFT_AGGRESSIVE_PROBABILITY = 0.05
+"""Aggressive share of the traffic before a behaviour shift (the low end of the grid)."""
 
+
+def setup_from_spec(spec: EpisodeSpec) -> EpisodeSetup:
+    """The co-simulation setup of a sampled episode.
+
+    Without a mid-episode shift the sampled conditions hold from the start. With one
+    (``spec.shift.at_step``) the episode starts nominal in what the shift changes (dry road
+    for a weather shift; the family's training profiles with 5 % aggressive drivers for a
+    behaviour shift) and switches to the sampled conditions at that control step.
+    """
+    sampler = ProfileSampler()
+    shift = spec.shift
+    live = shift.at_step is not None
+    shares = dict(spec.behaviour.profile_shares)
+    friction = spec.weather.friction
+    traffic_shift = None
+    shift_friction = None
+    if live and (shift.changes_behaviour or shift.changes_weather):
+        if shift.changes_behaviour:
+            family = load_family(spec.family)
+            before = profile_shares(
+                dict(family.behaviour.train_profiles), PRE_SHIFT_AGGRESSIVE_PROBABILITY
+            )
+            traffic_shift = TrafficShift(profile_shares=shares)
+            shares = before
+        if shift.changes_weather:
+            shift_friction = friction
+            traffic_shift = TrafficShift(
+                profile_shares=traffic_shift.profile_shares if traffic_shift else None,
+                friction=friction,
+            )
+            friction = 1.0
     traffic = TrafficPlan(
         urban_rate_veh_h=spec.demand.urban_veh_per_h_per_approach,
         highway_density_veh_km_lane=spec.demand.highway_density_veh_per_km_per_lane,
         vehicle_mix=dict(spec.demand.vehicle_mix),
-        profile_shares=dict(spec.behaviour.profile_shares),
+        profile_shares=shares,
         seed=spec.seed,
+        friction=friction,
+        shift=traffic_shift,
     )
     return EpisodeSetup(
         network_path=spec.network_path,
         route_edges=tuple(spec.route_edges),
         traffic=traffic,
         vtype_sampler=sampler,
-        friction=spec.weather.friction,
+        friction=friction,
         sumo_seed=spec.sumo_seed,
         warmup_s=spec.warmup_s,
         time_limit_s=spec.time_limit_s,
+        shift_at_step=shift.at_step if live else None,
+        shift_friction=shift_friction,
     )
 
 

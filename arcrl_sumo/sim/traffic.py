@@ -22,6 +22,7 @@ from xml.sax.saxutils import quoteattr
 import sumolib
 
 from arcrl_sumo.networks.graph import RoadGraph
+from arcrl_sumo.scenarios.behaviour import weather_attributes
 from arcrl_sumo.sim.roadmap import ReferencePath
 
 VARIANTS_PER_PROFILE = 4
@@ -68,6 +69,11 @@ class TrafficPlan:
         profile_shares: Probability that a vehicle uses each behaviour profile (aggressive
             drivers included).
         seed: Seed of the traffic's random draws.
+        lookahead_m: Distance ahead of the ego at which a junction's approaches start
+            receiving urban traffic [m]; larger values populate more of the town.
+        friction: Road friction the traffic drives on from the start (see
+            :func:`~arcrl_sumo.scenarios.behaviour.weather_attributes`).
+        shift: The traffic's part of a mid-episode shift, or None.
     """
 
     urban_rate_veh_h: float | None
@@ -75,6 +81,28 @@ class TrafficPlan:
     vehicle_mix: Mapping[str, float]
     profile_shares: Mapping[str, float]
     seed: int
+    lookahead_m: float = LOOKAHEAD_M
+    friction: float = 1.0
+    shift: TrafficShift | None = None
+
+
+@dataclass(frozen=True)
+class TrafficShift:
+    """How the traffic changes at an unannounced mid-episode shift.
+
+    Attributes:
+        profile_shares: Behaviour profile mix after the shift (None: unchanged); present
+            vehicles switch to a variant of a profile drawn from it, new ones draw from it.
+        friction: Road friction after the shift (None: unchanged); present and new vehicles
+            switch to the variants of their vType for that friction.
+    """
+
+    profile_shares: Mapping[str, float] | None = None
+    friction: float | None = None
+
+
+WET_SUFFIX = "__wet"
+"""Suffix of the vType variant for the post-shift road friction."""
 
 
 def write_vtypes(
@@ -83,19 +111,36 @@ def write_vtypes(
     sampler: VTypeSampler,
     ego_attrs: Mapping[str, str],
 ) -> list[tuple[str, str, str]]:
-    """Write the episode's vType file; returns (vType id, class, profile) of each variant."""
+    """Write the episode's vType file; returns (vType id, class, profile) of each variant.
+
+    Variants cover the profiles before and after a shift; with a friction shift every
+    variant also gets a ``__wet`` twin for the post-shift friction (SUMO cannot change
+    junction-model parameters per vehicle at runtime, so shifts switch vTypes).
+    """
     rng = random.Random(plan.seed * 7919 + 17)
-    profiles = {name for name, share in plan.profile_shares.items() if share > 0.0}
+    shares = dict(plan.profile_shares)
+    if plan.shift is not None and plan.shift.profile_shares:
+        for name, share in plan.shift.profile_shares.items():
+            shares[name] = max(shares.get(name, 0.0), share)
+    profiles = {name for name, share in shares.items() if share > 0.0}
+    shift_friction = plan.shift.friction if plan.shift is not None else None
     rows, variants = [], []
     attrs = " ".join(f"{k}={quoteattr(str(v))}" for k, v in ego_attrs.items())
     rows.append(f'    <vType id="{EGO_TYPE}" {attrs}/>')
+
+    def row(type_id: str, values: Mapping[str, str]) -> str:
+        attrs = " ".join(f"{key}={quoteattr(str(v))}" for key, v in sorted(values.items()))
+        return f'    <vType id="{type_id}" {attrs}/>'
+
     for vclass in sorted(plan.vehicle_mix):
         for profile in sorted(profiles):
             for k in range(VARIANTS_PER_PROFILE):
                 type_id = f"{vclass}__{profile}__{k}"
                 values = sampler(vclass, profile, rng)
-                attrs = " ".join(f"{key}={quoteattr(str(v))}" for key, v in sorted(values.items()))
-                rows.append(f'    <vType id="{type_id}" {attrs}/>')
+                rows.append(row(type_id, weather_attributes(values, plan.friction)))
+                if shift_friction is not None:
+                    wet = weather_attributes(values, shift_friction)
+                    rows.append(row(type_id + WET_SUFFIX, wet))
                 variants.append((type_id, vclass, profile))
     path.write_text("<additional>\n" + "\n".join(rows) + "\n</additional>\n", encoding="utf-8")
     return variants
@@ -124,8 +169,11 @@ class TrafficManager:
         self._routes: dict[tuple[str, ...], str] = {}
         self._downstream_cache: dict[str, tuple[str, ...]] = {}
         self._by_class_profile: dict[tuple[str, str], list[str]] = {}
+        self._class_of: dict[str, str] = {}
+        self._suffix = ""
         for type_id, vclass, profile in variants:
             self._by_class_profile.setdefault((vclass, profile), []).append(type_id)
+            self._class_of[type_id] = vclass
         self._classes = sorted(plan.vehicle_mix)
         self._class_weights = [plan.vehicle_mix[c] for c in self._classes]
         self._profiles = sorted(p for p, share in plan.profile_shares.items() if share > 0.0)
@@ -151,10 +199,43 @@ class TrafficManager:
 
     # -- vehicles --------------------------------------------------------------------
 
-    def _vtype(self) -> str:
-        vclass = self.rng.choices(self._classes, self._class_weights)[0]
+    def _vtype(self, vclass: str | None = None) -> str:
+        if vclass is None:
+            vclass = self.rng.choices(self._classes, self._class_weights)[0]
         profile = self.rng.choices(self._profiles, self._profile_weights)[0]
-        return self.rng.choice(self._by_class_profile[vclass, profile])
+        return self.rng.choice(self._by_class_profile[vclass, profile]) + self._suffix
+
+    def apply_shift(self) -> int:
+        """Switch the traffic to its post-shift behaviour and road (present and new vehicles).
+
+        Returns:
+            How many present vehicles changed vType.
+
+        Raises:
+            ValueError: if the plan has no shift.
+        """
+        shift = self.plan.shift
+        if shift is None:
+            raise ValueError("the traffic plan has no shift")
+        if shift.profile_shares:
+            self._profiles = sorted(p for p, w in shift.profile_shares.items() if w > 0.0)
+            self._profile_weights = [shift.profile_shares[p] for p in self._profiles]
+        if shift.friction is not None:
+            self._suffix = WET_SUFFIX
+        changed = 0
+        for vehicle_id in self.api.vehicle.getIDList():
+            if not vehicle_id.startswith("bg"):
+                continue
+            current = self.api.vehicle.getTypeID(vehicle_id)
+            base = current.removesuffix(WET_SUFFIX)
+            vclass = self._class_of.get(base)
+            if vclass is None:
+                continue
+            target = self._vtype(vclass) if shift.profile_shares else base + self._suffix
+            if target != current:
+                self.api.vehicle.setType(vehicle_id, target)
+                changed += 1
+        return changed
 
     def _route_id(self, edges: tuple[str, ...]) -> str:
         route_id = self._routes.get(edges)
@@ -199,7 +280,7 @@ class TrafficManager:
         if self._approaches:
             probability = self.plan.urban_rate_veh_h / 3600.0 * self.step_s
             for stop_s, share, incoming in self._approaches:
-                if stop_s - position > LOOKAHEAD_M:
+                if stop_s - position > self.plan.lookahead_m:
                     break
                 if position - stop_s > LOOKBEHIND_M:
                     continue
