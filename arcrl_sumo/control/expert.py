@@ -23,6 +23,9 @@ from arcrl_sumo.vehicle import VehicleParams
 
 PREVIEW = np.array(PREVIEW_M)
 
+SIDE_CLEARANCE_M = 1.0
+"""Lateral clearance kept to a vehicle alongside [m]."""
+
 
 @register("expert")
 class ExpertController(Controller):
@@ -34,8 +37,8 @@ class ExpertController(Controller):
         max_accel_mps2: IDM maximum acceleration [m/s^2].
         comfort_decel_mps2: IDM comfortable deceleration [m/s^2].
         lateral_accel_mps2: Speed in curves keeps lateral acceleration below this [m/s^2].
-        accepted_gap_s: Margin between the ego clearing a junction and a conflicting vehicle
-            reaching it [s].
+        accepted_gap_s: Margin between the ego clearing a conflict point and a conflicting
+            vehicle reaching it [s].
         lead_s: Steering feed-forward looks this far ahead in time [s].
         window_m: Path length over which the feed-forward curvature is measured [m].
         lateral_gain: Stanley gain on the lateral error [-].
@@ -66,19 +69,21 @@ class ExpertController(Controller):
         self.lateral_accel_mps2 = lateral_accel_mps2
         self.accepted_gap_s = accepted_gap_s
         self._diag: dict[str, float] = {}
-        self._amber_s = 0.0
-        self._waited_s = 0.0
+        self._points: dict[str, np.ndarray] = {}
+        self._path = None
         self._stopped_at_sign = False
         self._last_stop = math.inf
+        self._amber_s = 0.0
+        self._waited_s = 0.0
 
     def reset(self, episode) -> None:
         """Forget the previous episode's waiting state."""
-        self._centres: dict[str, tuple[float, float]] = {}
+        self._points = {}
         self._path = None
-        self._waited_s = 0.0
-        self._amber_s = 0.0
         self._stopped_at_sign = False
         self._last_stop = math.inf
+        self._amber_s = 0.0
+        self._waited_s = 0.0
 
     def act(self, observation: np.ndarray, info: dict) -> np.ndarray:
         """IDM acceleration and pure-pursuit steering rate."""
@@ -91,9 +96,24 @@ class ExpertController(Controller):
         limit = float(ego[6])
         points = path[2:].reshape(-1, 2)
 
+        # Side clearance: where the path moves into the next lane (the route's lane change)
+        # while a vehicle is alongside there, hold the lateral clearance and drop back
+        # behind it instead of squeezing into it.
+        offset, alongside_v = 0.0, math.inf
+        for s, d, v_s, _, heading, length, width, _, existence, mask in agents:
+            if mask < 0.5 or existence < 0.3 or abs(heading) > 0.5 or abs(d) < 0.5:
+                continue
+            if abs(s) > 0.5 * (4.8 + length) + 1.0:
+                continue  # not alongside
+            clearance = abs(d) - 0.5 * (1.85 + width)
+            if clearance < SIDE_CLEARANCE_M:
+                offset -= math.copysign(min(SIDE_CLEARANCE_M - clearance, 1.0), d)
+                alongside_v = min(alongside_v, float(v_s))
+        offset = min(max(offset, -1.0), 1.0)
+
         # Lateral: Stanley at the front with a curvature feed-forward taken far enough ahead
         # to cover the actuation delay and the steering-rate limit.
-        lateral, heading_error = float(path[0]), float(path[1])
+        lateral, heading_error = float(path[0]) - offset, float(path[1])
         wheelbase = self.params.wheelbase_m
         lead = self.lead_s * v + 0.5
         curvature = self._curvature(points, lead, self.window_m)
@@ -123,10 +143,13 @@ class ExpertController(Controller):
             if curvature > 1e-4:
                 desired = min(desired, math.sqrt(self.lateral_accel_mps2 / curvature))
 
+        if math.isfinite(alongside_v) and alongside_v > 3.0:
+            desired = min(desired, alongside_v - 1.5)  # let a moving neighbour pass
+
         # Leader: the nearest agent ahead in the ego's lane.
         gap, leader_v = math.inf, v
-        for s, d, v_s, _, heading, length, width, mask in agents:
-            if mask < 0.5 or s <= 0.0 or abs(d) > 0.5 * (1.85 + width) + 0.3:
+        for s, d, v_s, _, heading, length, width, _, existence, mask in agents:
+            if mask < 0.5 or existence < 0.3 or s <= 0.0 or abs(d) > 0.5 * (1.85 + width) + 0.3:
                 continue
             candidate = s - 0.5 * (4.8 + length)
             if abs(heading) > 1.0 and candidate > 3.0:
@@ -135,115 +158,116 @@ class ExpertController(Controller):
                 gap, leader_v = candidate, float(v_s)
 
         # Stop line: red, amber we can stop for, a stop sign not yet served, or a yield
-        # with conflicting traffic; a virtual stationary leader 1 m before the line.
+        # with conflicting traffic; a virtual stationary leader before the line.
         stop_distance = float(stop[0])
-        p_red, p_amber, _p_green = float(stop[2]), float(stop[3]), float(stop[4])
-        must_yield, stop_sign = stop[5] > 0.5, stop[6] > 0.5
+        p_red, p_amber = float(stop[2]), float(stop[3])
+        signalised, must_yield, stop_sign = stop[1] > 0.5, stop[5] > 0.5, stop[6] > 0.5
+        junction_length = float(stop[7])
         if stop_distance > self._last_stop + 5.0:  # a new junction
             self._stopped_at_sign = False
-            self._waited_s = 0.0
         self._last_stop = stop_distance
-        hold = False
+        world = info.get("world") if info else None
         # Waiting at the line for a permissive turn, the first second of amber means the
         # oncoming traffic stops: clear the junction then, as drivers do (later, stay).
         self._amber_s = self._amber_s + 0.05 if p_amber > 0.5 else 0.0
-        world = info.get("world") if info else None
-        clearing = (
-            self._waited_s > 5.0
-            and 0.0 < self._amber_s <= 1.0
-            and stop_distance < 2.0
-            and world is not None
-            and not self._occupied(world, float(stop[7]))
-        )
-        if stop[1] > 0.5 and not clearing:
+        clearing = self._waited_s > 5.0 and 0.0 < self._amber_s <= 1.0 and stop_distance < 2.0
+        hold_at = math.inf  # distance ahead of the front bumper to stop at [m]
+        if signalised and not clearing:
             stopping_decel = v * v / max(2.0 * (stop_distance - 1.0), 0.1)
-            hold = p_red > 0.5 or (p_amber > 0.5 and stopping_decel < 4.0)
+            if p_red > 0.5 or (p_amber > 0.5 and stopping_decel < 4.0):
+                hold_at = stop_distance - 1.5
         if stop_sign and not self._stopped_at_sign:
             if stop_distance < 3.0 and v < 0.3:
                 self._stopped_at_sign = True
             else:
-                hold = True
-        yielding = (must_yield or stop_sign) and not hold and not clearing
-        if yielding and stop_distance < 40.0 and world is not None:
-            hold = self._conflict(world, stop_distance, float(stop[7]), v)
+                hold_at = min(hold_at, stop_distance - 1.5)
+        yielding = (must_yield or stop_sign or clearing) and not math.isfinite(hold_at)
+        # Gap acceptance at the line; once across it the ego is committed.
+        if (
+            yielding
+            and stop_distance < 40.0
+            and world is not None
+            and self._path is not None
+            and self._first_conflict(world, world.signal.stop, v, desired) is not None
+        ):
+            hold_at = stop_distance - 1.5
         # Do not block the box: enter a junction only with room for the ego beyond it.
-        junction_length = float(stop[7])
-        if not hold and stop_distance < 30.0 and math.isfinite(gap):
+        if not math.isfinite(hold_at) and stop_distance < 30.0 and math.isfinite(gap):
             room = gap - (stop_distance + junction_length) - 4.8
             if room < 2.0 and leader_v < 3.0:
-                hold = True
-        if hold and stop_distance > -1.0:
-            line_gap = max(stop_distance - 1.5, 0.0) + self.min_gap_m
+                hold_at = stop_distance - 1.5
+        if math.isfinite(hold_at) and hold_at > -1.0:
+            line_gap = max(hold_at, 0.0) + self.min_gap_m
             if line_gap < gap:
                 gap, leader_v = line_gap, 0.0
-        if v < 0.3 and hold:
+        if v < 0.3 and math.isfinite(hold_at):
             self._waited_s += 0.05
+        elif v > 2.0:
+            self._waited_s = 0.0
         accel = self._idm(v, desired, gap, leader_v)
         self._diag = {
             "desired_speed": desired,
             "gap": gap if math.isfinite(gap) else -1.0,
-            "hold": float(hold),
+            "hold": float(math.isfinite(hold_at)),
             "steer_target": target,
         }
         return np.array([rate, accel], dtype=np.float32)
 
-    def _conflict(self, world, stop_distance: float, junction_length: float, v: float) -> bool:
-        """Whether a vehicle reaches the junction ahead before the ego could clear it.
+    # -- gap acceptance ------------------------------------------------------------------
 
-        Uses the tracked agents' positions and velocities relative to the junction centre
-        (from ``info["world"]``): gap acceptance against every vehicle approaching it.
-        """
-        stop = world.signal.stop
-        if stop is None:
-            return False
-        cx, cy = self._junction_centre(world, stop)
-        ego = world.ego
-        # Time to clear the junction from here, accelerating at the IDM maximum.
-        crossing = stop_distance + junction_length + 5.0
-        a = self.max_accel_mps2
-        clear_s = (-v + math.sqrt(v * v + 2.0 * a * crossing)) / a
-        for agent in world.agents:
-            dx, dy = cx - agent.x, cy - agent.y
-            distance = math.hypot(dx, dy)
-            if distance > 80.0:
-                continue
-            along = math.remainder(agent.yaw - ego.yaw_rad, 2.0 * math.pi)
-            ahead = (agent.x - ego.x_m) * math.cos(ego.yaw_rad) + (agent.y - ego.y_m) * math.sin(
-                ego.yaw_rad
-            )
-            if abs(along) < 0.5 and ahead < stop_distance + 2.0:
-                continue  # queued with the ego on its own approach
-            closing = (
-                agent.speed
-                * (math.cos(agent.yaw) * dx + math.sin(agent.yaw) * dy)
-                / max(distance, 1e-3)
-            )
-            inside = distance < 0.5 * junction_length + 2.0
-            if inside and agent.speed > 0.5 and closing > -1.0:
-                return True  # in the junction, not yet leaving it
-            if closing < 1.0:
-                continue  # moving away or standing
-            arrival = max(distance - 0.5 * junction_length, 0.0) / closing
-            if arrival < clear_s + self.accepted_gap_s:
-                return True
-        return False
-
-    def _occupied(self, world, junction_length: float) -> bool:
-        """Whether any vehicle stands or moves inside the junction ahead."""
-        stop = world.signal.stop
-        if stop is None:
-            return False
-        cx, cy = self._junction_centre(world, stop)
-        reach = 0.5 * junction_length + 2.0
-        return any(math.hypot(a.x - cx, a.y - cy) < reach for a in world.agents)
-
-    def _junction_centre(self, world, stop) -> tuple[float, float]:
-        cached = self._centres.get(stop.junction_id)
+    def _junction_points(self, stop) -> np.ndarray:
+        """(x, y, s) every metre of the ego's path through a junction and 6 m beyond."""
+        cached = self._points.get(stop.junction_id)
         if cached is None:
-            x0, y0, _ = self._path.point_at(stop.s_m)
-            x1, y1, _ = self._path.point_at(stop.junction_s_m)
-            cached = self._centres[stop.junction_id] = (0.5 * (x0 + x1), 0.5 * (y0 + y1))
+            s_values = np.arange(stop.s_m - 2.0, stop.junction_s_m + 6.0, 1.0)
+            rows = [(*self._path.point_at(s)[:2], s) for s in s_values]
+            cached = self._points[stop.junction_id] = np.array(rows)
         return cached
+
+    def _first_conflict(self, world, stop, v: float, v_max: float) -> float | None:
+        """Distance ahead to the first conflict point on the ego's path through a junction.
+
+        A conflict point is where a moving vehicle would arrive before the ego had cleared
+        it (with the accepted gap); None when every vehicle leaves enough time.
+
+        Each vehicle is extrapolated along its heading; its conflict point is the first
+        point of the ego's junction path that its swept width covers. The ego's times come
+        from accelerating at the IDM maximum from its speed up to ``v_max``.
+        """
+        points = self._junction_points(stop)
+        front_s = world.front_s_m
+        ahead = points[points[:, 2] > front_s - 1.0]
+        if len(ahead) == 0:
+            return None
+        ego = world.ego
+        first = math.inf
+        a = self.max_accel_mps2
+        for agent in world.agents:
+            if agent.speed < 0.5:
+                continue  # standing: queued or yielding (blocking ones are IDM leaders)
+            dx, dy = ahead[:, 0] - agent.x, ahead[:, 1] - agent.y
+            ux, uy = math.cos(agent.yaw), math.sin(agent.yaw)
+            along = dx * ux + dy * uy
+            across = np.abs(dx * uy - dy * ux)
+            reach = 0.5 * (agent.width + 1.85) + 0.5
+            hits = np.nonzero((across < reach) & (along > -0.5 * agent.length) & (along < 80.0))[0]
+            if len(hits) == 0:
+                continue
+            k = int(hits[0])
+            rel = math.remainder(agent.yaw - ego.yaw_rad, 2.0 * math.pi)
+            behind = (agent.x - ego.x_m) * math.cos(ego.yaw_rad) + (agent.y - ego.y_m) * math.sin(
+                ego.yaw_rad
+            ) < 0.0
+            if abs(rel) < 0.4 and behind and k == 0:
+                continue  # a follower on the ego's own lane
+            distance = float(ahead[k, 2]) - front_s
+            arrive = max(float(along[k]) - 0.5 * agent.length, 0.0) / agent.speed
+            leave = (float(along[k]) + 0.5 * agent.length + reach) / agent.speed
+            ego_arrive = _travel_time(v, a, max(distance, 0.0), v_max)
+            ego_clear = _travel_time(v, a, max(distance, 0.0) + 4.8 + 1.0, v_max)
+            if arrive < ego_clear + self.accepted_gap_s and leave > ego_arrive - 0.5:
+                first = min(first, distance)
+        return first if math.isfinite(first) else None
 
     @staticmethod
     def _curvature(points: np.ndarray, distance: float, window: float) -> float:
@@ -267,8 +291,25 @@ class ExpertController(Controller):
             )
             interaction = (s_star / max(gap, 0.1)) ** 2
         accel = a * (free - interaction)
+        if math.isfinite(gap) and accel < 0.0:
+            # ACC model (Treiber and Kesting, Traffic Flow Dynamics, 2013, sec. 11.3.7):
+            # the constant-acceleration heuristic keeps a vehicle cutting in close but
+            # faster than the ego from causing an emergency stop (followers would hit us).
+            closing = max(v - leader_v, 0.0)
+            cah = -closing * closing / (2.0 * max(gap, 0.1))
+            if accel < cah:
+                accel = 0.01 * accel + 0.99 * (cah + b * math.tanh((accel - cah) / b))
         return float(np.clip(accel, self.params.min_accel_mps2, self.params.max_accel_mps2))
 
     def diagnostics(self) -> dict[str, float]:
         """Desired speed, gap to the (virtual) leader, hold flag, steering target."""
         return dict(self._diag)
+
+
+def _travel_time(v: float, a: float, distance: float, v_max: float) -> float:
+    """Time to cover ``distance`` from speed ``v`` accelerating at ``a`` up to ``v_max`` [s]."""
+    v_max = max(v_max, v, 0.5)
+    to_top = (v_max * v_max - v * v) / (2.0 * a)
+    if distance <= to_top:
+        return (-v + math.sqrt(v * v + 2.0 * a * distance)) / a
+    return (v_max - v) / a + (distance - to_top) / v_max
