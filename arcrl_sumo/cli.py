@@ -87,6 +87,12 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument(
         "--step-log", type=Path, metavar="FILE", help="write one JSON row per step to FILE"
     )
+    simulate.add_argument(
+        "--shield",
+        choices=("on", "off"),
+        default="off",
+        help="pass every action through the safety shield (status counts in the rows)",
+    )
 
     build = sub.add_parser("build", help="rebuild library networks from their recipes")
     build.add_argument("names", nargs="*", help="networks to build (default: all)")
@@ -212,6 +218,10 @@ def _simulate(args: argparse.Namespace) -> int:
     if args.networks_dir:
         os.environ["ARCRL_NETWORKS_DIR"] = os.pathsep.join(map(str, args.networks_dir))
     controller = make(args.controller)
+    if args.shield == "on":
+        from arcrl_sumo.control.shielded import ShieldedController
+
+        controller = ShieldedController(controller)
     env = DriveEnv(
         family=args.family,
         network=args.network,
@@ -233,12 +243,19 @@ def _simulate(args: argparse.Namespace) -> int:
             observation, info = env.reset(seed=index)
             controller.reset(info["episode"])
             steps = 0
+            statuses: dict[str, int] = {}
             while True:
                 action = controller.act(observation, info)
+                diagnostics = controller.diagnostics() if args.shield == "on" else {}
+                status = diagnostics.get("shield_status")
+                if status is not None:
+                    statuses[status] = statuses.get(status, 0) + 1
                 observation, _, terminated, truncated, info = env.step(action)
                 steps += 1
                 if log is not None:
-                    log.write(json.dumps({"episode": index, **env.step_log()}) + "\n")
+                    record = {"episode": index, **env.step_log()}
+                    record.update({k: v for k, v in diagnostics.items() if k.startswith("shield")})
+                    log.write(json.dumps(record, default=str) + "\n")
                 if terminated or truncated:
                     break
             row = {
@@ -247,6 +264,9 @@ def _simulate(args: argparse.Namespace) -> int:
                 "steps": steps,
                 **info["metrics"].as_dict(),
             }
+            if args.shield == "on":
+                kinds = ("accepted", "projected", "replaced")
+                row["shield"] = {kind: statuses.get(kind, 0) for kind in kinds}
             if args.json:
                 print(json.dumps(row), flush=True)
             else:

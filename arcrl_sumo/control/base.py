@@ -77,4 +77,4 @@ def make(name: str, **kwargs) -> Controller:
 
 
 def _load_builtins() -> None:
-    from arcrl_sumo.control import builtin, expert  # noqa: F401 - registration side effect
+    from arcrl_sumo.control import builtin, expert, shielded  # noqa: F401 - registration side effect

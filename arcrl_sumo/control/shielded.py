@@ -1,0 +1,53 @@
+"""A controller wrapper that passes every proposed action through the safety shield."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from arcrl_sumo.control.base import Controller, make, register
+from arcrl_sumo.shield import Shield, ShieldInput, ShieldReport
+from arcrl_sumo.vehicle import VehicleParams
+
+
+@register("shielded")
+class ShieldedController(Controller):
+    """``inner`` proposes, the :class:`~arcrl_sumo.shield.Shield` decides.
+
+    The shield is reset with every episode (no memory of previous commands or tracks);
+    its report of the last cycle is :attr:`report` and flat in :meth:`diagnostics`.
+
+    Example:
+        >>> controller = ShieldedController(make("random", seed=1))
+        >>> action = controller.act(observation, info)
+    """
+
+    def __init__(
+        self,
+        inner: Controller | str = "expert",
+        shield: Shield | None = None,
+        params: VehicleParams | None = None,
+    ) -> None:
+        """Wrap ``inner`` (a controller or a registered name) with ``shield``."""
+        self.inner = make(inner) if isinstance(inner, str) else inner
+        self.params = params or (shield.params if shield is not None else VehicleParams())
+        self.shield = shield or Shield(self.params)
+        self.report: ShieldReport | None = None
+
+    def reset(self, episode) -> None:
+        """Reset the inner controller and the shield."""
+        self.inner.reset(episode)
+        self.shield.reset()
+        self.report = None
+
+    def act(self, observation: np.ndarray, info: dict) -> np.ndarray:
+        """The inner controller's proposal, filtered by the shield."""
+        proposal = self.inner.act(observation, info)
+        action, self.report = self.shield.filter(proposal, ShieldInput.from_info(info, self.params))
+        return action
+
+    def diagnostics(self) -> dict:
+        """The inner controller's diagnostics plus the shield report (``shield_*`` keys)."""
+        out = dict(self.inner.diagnostics())
+        if self.report is not None:
+            out.update(self.report.as_dict())
+        return out

@@ -1,0 +1,225 @@
+"""Barrier functions h_j (metres, h >= 0 safe) and their linearisation in the action.
+
+Each barrier is evaluated on the ego's backup footprint (:mod:`arcrl_sumo.shield.tubes`):
+
+- **collision** (one per track): smallest signed distance between the ego circles and the
+  track's reachable tube over the knots, minus ``collision_margin_m``. Tracks entirely
+  behind the ego's rear and moving its way are left out (a follower's responsibility, as
+  in RSS), as are tracks that cannot come near the ego on the horizon (prefilter).
+- **lane_left / lane_right**: how far each corner of the ego box stays inside the lane edge
+  plus ``lane_allowance_m``, from the local reference-path polyline (map geometry).
+- **signal**: distance to the stop line minus the backup braking distance (v^2 / (2 b)
+  after the brake lag) minus ``signal_margin_m``, when p_red + p_amber exceeds
+  ``signal_probability``. If not even braking at the friction limit stops the ego before
+  the line (the amber dilemma), the line is not constrained: the ego goes through; between
+  the two the barrier is negative and the QP brakes as hard as its box allows.
+
+Linearisation: forward differences over the batch of the prediction, the proposal a0 and
+one step of ``FD_STEP`` in each component, give h(f(s, a)) ~ h(f(s, a0)) + g (a - a0)
+(with a secant to full braking where the proposal overlaps a tube, see :func:`linearise`);
+the shield re-linearises at the QP solution (SQP steps). The
+discrete-time barrier condition (Eq. 13) h(f(s, a)) + (alpha_h - 1) h(s) >= -xi becomes the
+QP row g a + xi >= r with r = (1 - alpha_h) h(s) - h(f(s, a0)) + g a0.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from arcrl_sumo.shield.config import ShieldConfig
+from arcrl_sumo.shield.inputs import LaneGeometry
+from arcrl_sumo.shield.tubes import (
+    EgoPrediction,
+    TrackArrays,
+    ego_circles,
+    ego_corners,
+    reachable_tubes,
+    separation,
+)
+from arcrl_sumo.vehicle import VehicleParams, VehicleState
+
+FD_STEP = np.array([0.05, 0.5])
+"""Finite-difference steps: steering rate [rad/s] and acceleration [m/s^2]. The
+acceleration step goes up: below a standstill more braking changes nothing, so a step
+down would read a zero gradient exactly where accelerating matters most."""
+
+
+class Linearised(NamedTuple):
+    """Barrier rows linearised around the proposal.
+
+    Attributes:
+        gradient: g, shape (n, 2).
+        rhs: r, shape (n,).
+        violation: (1 - alpha_h) h(s) - h(f(s, a0)): > 0 where the proposal violates.
+        h_now: h(s), shape (n,).
+    """
+
+    gradient: np.ndarray
+    rhs: np.ndarray
+    violation: np.ndarray
+    h_now: np.ndarray
+
+
+def candidates_for(proposal: np.ndarray, full_brake: float) -> np.ndarray:
+    """The batch of the linearisation: a0, a0 + step_u, a0 + step_a, and a0 at full braking."""
+    a0 = np.asarray(proposal, dtype=float)
+    return np.stack(
+        [
+            a0,
+            a0 + np.array([FD_STEP[0], 0.0]),
+            a0 + np.array([0.0, FD_STEP[1]]),
+            np.array([a0[0], full_brake]),
+        ]
+    )
+
+
+def linearise(h: np.ndarray, proposal: np.ndarray, alpha_h: float, full_brake: float) -> Linearised:
+    """Rows of the barrier condition from barrier values on the batch.
+
+    Where the proposal's footprint already overlaps a tube (h(f(s, a0)) < 0), the
+    distance is flat along the tube's axis and the forward difference in acceleration
+    reads no effect of braking; there the acceleration slope is the secant to full
+    braking when that is steeper.
+
+    Args:
+        h: Barrier values, shape (5, n): h(s), h(f(s, a0)), the two steps, full braking.
+        proposal: a0 [rad/s, m/s^2].
+        alpha_h: Barrier rate [-].
+        full_brake: The full-braking acceleration of the last batch row [m/s^2].
+    """
+    h_now, h_prop = h[0], h[1]
+    slope_accel = (h[3] - h_prop) / FD_STEP[1]
+    span = full_brake - float(proposal[1])
+    if span < -1e-6:
+        secant = (h[4] - h_prop) / span
+        slope_accel = np.where((h_prop < 0.0) & (secant < slope_accel), secant, slope_accel)
+    gradient = np.stack([(h[2] - h_prop) / FD_STEP[0], slope_accel], axis=1)
+    violation = (1.0 - alpha_h) * h_now - h_prop
+    rhs = violation + gradient @ np.asarray(proposal, dtype=float)
+    return Linearised(gradient, rhs, violation, h_now)
+
+
+def interacting(
+    tracks: TrackArrays,
+    ego: VehicleState,
+    speed_bound: float,
+    backup_decel: float,
+    multiplier: np.ndarray,
+    params: VehicleParams,
+    config: ShieldConfig,
+    dt: float,
+) -> np.ndarray:
+    """Indices of the tracks that can come near the ego on the horizon (prefilter).
+
+    Left out: tracks farther than the ego's and their own reach (plus footprints and
+    inflation) can close, tracks entirely behind the ego's rear moving its way, and tracks
+    less likely to exist than ``min_existence``.
+
+    Args:
+        tracks: All tracks.
+        ego: Ego state now.
+        speed_bound: Most speed the ego can have at the start of its backup [m/s].
+        backup_decel: Backup braking [m/s^2].
+        multiplier: Uncertainty multiplier per track.
+        params: Ego parameters.
+        config: Shield constants.
+        dt: Control cycle [s].
+    """
+    if len(tracks) == 0:
+        return np.zeros(0, dtype=int)
+    lead = dt + config.delay_s
+    t_max = lead + max(config.horizon_s, speed_bound / backup_decel)
+    ego_reach = speed_bound * t_max + 0.5 * math.hypot(config.ego_length_m, config.ego_width_m)
+    agent_reach = (
+        tracks.speed * t_max
+        + 0.5 * config.agent_max_accel_mps2 * t_max * t_max
+        + np.hypot(tracks.half_length, tracks.half_width)
+        + multiplier
+        * (
+            config.position_sigmas * tracks.sigma_pos
+            + config.velocity_sigmas
+            * np.minimum(tracks.sigma_vel, config.velocity_sigma_cap_mps)
+            * t_max
+        )
+        + config.agent_lateral_cap_m
+        + config.collision_margin_m
+        + 1.0
+    )
+    dx, dy = tracks.x - ego.x_m, tracks.y - ego.y_m
+    near = dx * dx + dy * dy <= (ego_reach + agent_reach) ** 2
+    c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
+    along = dx * c + dy * s
+    rear = params.cg_to_front_m + config.front_overhang_m - config.ego_length_m
+    same_way = tracks.ux * c + tracks.uy * s > 0.5
+    behind = same_way & (along + tracks.half_length < rear)
+    return np.flatnonzero(near & ~behind & (tracks.existence >= config.min_existence))
+
+
+def collision_barriers(
+    prediction: EgoPrediction,
+    tracks: TrackArrays,
+    multiplier: np.ndarray,
+    params: VehicleParams,
+    config: ShieldConfig,
+    agent_brake: float,
+) -> np.ndarray:
+    """Collision barrier of each track on each batch row, shape (B, N) [m]."""
+    if len(tracks) == 0:
+        return np.zeros((prediction.x.shape[0], 0))
+    cx, cy, radius = ego_circles(prediction, params, config)
+    tubes = reachable_tubes(tracks, prediction.time_s, multiplier, config, agent_brake)
+    return separation(cx, cy, radius, tubes) - config.collision_margin_m
+
+
+def lane_barriers(
+    prediction: EgoPrediction, lane: LaneGeometry, params: VehicleParams, config: ShieldConfig
+) -> np.ndarray:
+    """Left and right lane-edge barriers on each batch row, shape (B, 2) [m]."""
+    px, py = ego_corners(prediction, params, config)
+    batch = px.shape[0]
+    px, py = px.reshape(-1), py.reshape(-1)
+    x0, y0 = lane.x[:-1], lane.y[:-1]
+    dx, dy = lane.x[1:] - x0, lane.y[1:] - y0
+    norm = np.maximum(dx * dx + dy * dy, 1e-12)
+    rx, ry = px[:, None] - x0, py[:, None] - y0  # (P, S)
+    u = np.clip((rx * dx + ry * dy) / norm, 0.0, 1.0)
+    ex, ey = rx - u * dx, ry - u * dy
+    nearest = np.argmin(ex * ex + ey * ey, axis=1)
+    rows = np.arange(len(px))
+    # Signed offset from the nearest segment's line, positive to the left.
+    lateral = (dx[nearest] * ry[rows, nearest] - dy[nearest] * rx[rows, nearest]) / np.sqrt(
+        norm[nearest]
+    )
+    edge = lane.half_width_m[nearest] + config.lane_allowance_m
+    left = (edge - lateral).reshape(batch, -1).min(axis=1)
+    right = (edge + lateral).reshape(batch, -1).min(axis=1)
+    return np.stack([left, right], axis=1)
+
+
+def signal_barrier(
+    prediction: EgoPrediction,
+    stop_distance_m: float,
+    p_red: float,
+    p_amber: float,
+    config: ShieldConfig,
+    friction_limit: float,
+) -> np.ndarray | None:
+    """Stop-line barrier on each batch row, shape (B,) [m], or None when unconstrained."""
+    if not math.isfinite(stop_distance_m) or p_red + p_amber <= config.signal_probability:
+        return None
+    distance = stop_distance_m - prediction.travel_m - config.signal_margin_m
+    h = distance - prediction.stopping_distance(prediction.backup_decel)
+    # The amber dilemma: if not even the friction limit stops the ego before the line (the
+    # margin given up), go through rather than stop in the junction.
+    limit = max(friction_limit, prediction.backup_decel)
+    if distance[0] + config.signal_margin_m - prediction.stopping_distance(limit)[0] < 0.0:
+        return None
+    return h
+    # Cannot stop before the line even at the friction limit (with the margin given up):
+    # the amber dilemma, go through rather than stop in the junction.
+    if h[0] + config.signal_margin_m < 0.0:
+        return None
+    return h

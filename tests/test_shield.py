@@ -1,0 +1,457 @@
+"""The safety shield: properties of the projection, its pieces, and real-SUMO scenarios."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from helpers import library_net
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from arcrl_sumo.control.base import Controller, make
+from arcrl_sumo.control.shielded import ShieldedController
+from arcrl_sumo.env import DriveEnv, EpisodeInfo
+from arcrl_sumo.perception.types import Track
+from arcrl_sumo.shield import (
+    ACCEPTED,
+    NOMINAL_COVARIANCE,
+    PROJECTED,
+    REPLACED,
+    ClarabelProjection,
+    CvxpyProjection,
+    LaneGeometry,
+    MarginAdapter,
+    Shield,
+    ShieldConfig,
+    ShieldInput,
+    TrackArrays,
+)
+from arcrl_sumo.shield.barriers import (
+    candidates_for,
+    collision_barriers,
+    interacting,
+    lane_barriers,
+    linearise,
+    signal_barrier,
+)
+from arcrl_sumo.shield.config import friction_decel
+from arcrl_sumo.shield.qp import padded
+from arcrl_sumo.shield.tubes import predict_ego
+from arcrl_sumo.sim.cosim import EGO_ID, EpisodeSetup
+from arcrl_sumo.sim.traffic import TrafficPlan
+from arcrl_sumo.vehicle import GRAVITY, VehicleModel, VehicleParams, VehicleState
+
+PARAMS = VehicleParams()
+CONFIG = ShieldConfig()
+FAST = Shield(PARAMS)  # built once: the QP structure is reused across examples
+
+
+def _track(track_id: str, x: float, y: float, vx: float = 0.0, vy: float = 0.0, **kw) -> Track:
+    yaw = math.atan2(vy, vx) if vx or vy else 0.0
+    return Track(track_id, x, y, vx, vy, yaw, 4.5, 1.8, covariance=NOMINAL_COVARIANCE, **kw)
+
+
+def _input(
+    speed: float = 10.0,
+    steer: float = 0.0,
+    lateral: float = 0.0,
+    heading_error: float = 0.0,
+    half_width: float = 1.75,
+    tracks: tuple[Track, ...] = (),
+    stop_m: float = math.inf,
+    p_red: float = 0.0,
+    friction: float = 1.0,
+    time_s: float = 0.0,
+) -> ShieldInput:
+    ego = VehicleModel(PARAMS).reset(VehicleState(vx_mps=speed, steer_rad=steer))
+    lane = LaneGeometry.from_frenet(ego, PARAMS, lateral, heading_error, half_width)
+    return ShieldInput(
+        ego=ego,
+        friction=friction,
+        tracks=tracks,
+        lane=lane,
+        stop_distance_m=stop_m,
+        p_red=p_red,
+        time_s=time_s,
+    )
+
+
+def _conditions_hold(proposal: np.ndarray, inp: ShieldInput) -> bool:
+    """Every barrier condition at the proposal, evaluated from the barrier functions."""
+    backup = friction_decel(CONFIG.ego_backup_decel_fraction, inp.friction, inp.grade_rad)
+    limit = friction_decel(1.0, inp.friction, inp.grade_rad)
+    brake = max(PARAMS.min_accel_mps2, -limit)
+    candidates = candidates_for(proposal, brake)
+    prediction = predict_ego(inp.ego, PARAMS, CONFIG, candidates, 0.05, backup)
+    arrays = TrackArrays.from_tracks(inp.tracks)
+    multiplier = np.full(len(arrays), CONFIG.margin_max)  # a fresh shield knows no track
+    speed_bound = inp.ego.vx_mps + PARAMS.max_accel_mps2 * (0.05 + CONFIG.delay_s)
+    index = interacting(arrays, inp.ego, speed_bound, backup, multiplier, PARAMS, CONFIG, 0.05)
+    agent_brake = friction_decel(CONFIG.agent_brake_fraction, inp.friction, 0.0)
+    columns = [
+        collision_barriers(
+            prediction, arrays.subset(index), multiplier[index], PARAMS, CONFIG, agent_brake
+        ),
+        lane_barriers(prediction, inp.lane, PARAMS, CONFIG),
+    ]
+    signal = signal_barrier(prediction, inp.stop_distance_m, inp.p_red, 0.0, CONFIG, limit)
+    if signal is not None:
+        columns.append(signal[:, None])
+    rows = linearise(np.concatenate(columns, axis=1), proposal, CONFIG.alpha_h, brake)
+    return bool(np.all(rows.violation <= 1e-9))
+
+
+def _box(inp: ShieldInput) -> tuple[np.ndarray, np.ndarray]:
+    p = PARAMS
+    steer = inp.ego.steer_rad
+    low = max(-p.max_steer_rate_rad_s, (-p.max_steer_rad - steer) / 0.05)
+    high = min(p.max_steer_rate_rad_s, (p.max_steer_rad - steer) / 0.05)
+    brake = max(p.min_accel_mps2, -inp.friction * GRAVITY)
+    return np.array([low, brake]), np.array([high, p.max_accel_mps2])
+
+
+scenarios = st.fixed_dictionaries(
+    {
+        "speed": st.floats(0.0, 25.0),
+        "steer": st.floats(-0.2, 0.2),
+        "lateral": st.floats(-0.6, 0.6),
+        "heading_error": st.floats(-0.08, 0.08),
+        "leader_m": st.one_of(st.none(), st.floats(3.0, 90.0)),
+        "leader_speed": st.floats(0.0, 15.0),
+        "stop_m": st.one_of(st.just(math.inf), st.floats(0.5, 120.0)),
+        "friction": st.floats(0.3, 1.0),
+    }
+)
+proposals = st.tuples(st.floats(-0.6, 0.6), st.floats(-11.0, 4.0))
+
+
+def _scenario_input(s: dict) -> ShieldInput:
+    tracks = ()
+    if s["leader_m"] is not None:
+        tracks = (_track("lead", s["leader_m"], 0.0, s["leader_speed"]),)
+    return _input(
+        speed=s["speed"],
+        steer=s["steer"],
+        lateral=s["lateral"],
+        heading_error=s["heading_error"],
+        tracks=tracks,
+        stop_m=s["stop_m"],
+        p_red=1.0 if math.isfinite(s["stop_m"]) else 0.0,
+        friction=s["friction"],
+    )
+
+
+# -- properties ---------------------------------------------------------------------------
+
+
+@settings(max_examples=60, deadline=None)
+@given(scenarios, st.one_of(proposals, st.tuples(st.floats(-5.0, 5.0), st.floats(-30.0, 30.0))))
+def test_output_always_respects_the_actuator_limits(scenario, proposal):
+    inp = _scenario_input(scenario)
+    FAST.reset()
+    action, report = FAST.filter(proposal, inp)
+    low, high = _box(inp)
+    assert np.all(np.isfinite(action))
+    assert np.all(action >= low - 1e-12) and np.all(action <= high + 1e-12), report
+    assert report.status in (ACCEPTED, PROJECTED, REPLACED)
+
+
+@settings(max_examples=60, deadline=None)
+@given(scenarios, proposals)
+def test_a_proposal_satisfying_every_barrier_comes_back_unchanged(scenario, proposal):
+    inp = _scenario_input(scenario)
+    a = np.array(proposal)
+    holds = _conditions_hold(a, inp)
+    FAST.reset()
+    action, report = FAST.filter(a, inp)
+    in_box = bool(np.all(a >= _box(inp)[0]) and np.all(a <= _box(inp)[1]))
+    if holds and in_box:
+        assert report.status == ACCEPTED and np.array_equal(action, a)
+        assert report.active == () and report.causes == ()
+    if report.status == ACCEPTED:
+        assert holds and np.array_equal(action, a)
+    else:
+        assert report.causes, report  # an intervention always names its cause
+
+
+def test_a_safe_proposal_in_free_road_is_accepted():
+    FAST.reset()
+    action, report = FAST.filter((0.0, 0.5), _input(speed=10.0))
+    assert report.status == ACCEPTED and action.tolist() == [0.0, 0.5]
+
+
+@settings(max_examples=30, deadline=None)
+@given(scenarios, st.integers(0, 1), st.sampled_from([math.nan, math.inf, -math.inf]))
+def test_non_finite_proposals_are_replaced(scenario, component, bad):
+    proposal = [0.0, 1.0]
+    proposal[component] = bad
+    FAST.reset()
+    action, report = FAST.filter(proposal, _scenario_input(scenario))
+    assert report.status == REPLACED and report.reason == "non_finite_proposal"
+    assert np.all(np.isfinite(action))
+    assert action[1] == pytest.approx(-friction_decel(1.0, scenario["friction"], 0.0))
+
+
+CVXPY = CvxpyProjection(CONFIG.rows, (CONFIG.weight_steer_rate, CONFIG.weight_accel), 1e3)
+DIRECT = ClarabelProjection(CONFIG.rows, (CONFIG.weight_steer_rate, CONFIG.weight_accel), 1e3)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.integers(0, CONFIG.rows),
+    st.integers(0, 2**32 - 1),
+    proposals,
+)
+def test_cvxpy_and_the_fast_path_agree(count, seed, proposal):
+    rng = np.random.default_rng(seed)
+    g, r = padded(rng.normal(size=(count, 2)), rng.normal(scale=2.0, size=count), CONFIG.rows)
+    lower = np.array([-0.6, -9.81])
+    upper = np.array([0.6, 4.0])
+    slow = CVXPY.solve(np.array(proposal), g, r, lower, upper)
+    fast = DIRECT.solve(np.array(proposal), g, r, lower, upper)
+    assert slow.ok and fast.ok
+    assert np.allclose(slow.action, fast.action, atol=1e-4), (slow, fast)
+    assert np.allclose(slow.slack, fast.slack, atol=1e-4)
+
+
+# -- units --------------------------------------------------------------------------------
+
+
+def test_the_cvxpy_problem_is_dpp_and_the_cvxpy_shield_matches_the_fast_one():
+    assert CVXPY.problem.is_dpp()
+    slow = Shield(PARAMS, ShieldConfig(budget_s=1.0), backend="cvxpy")
+    fast = Shield(PARAMS, ShieldConfig(budget_s=1.0))
+    inp = _input(speed=12.0, tracks=(_track("lead", 30.0, 0.0),))
+    a_slow, r_slow = slow.filter((0.0, 4.0), inp)
+    a_fast, r_fast = fast.filter((0.0, 4.0), inp)
+    assert r_slow.status == r_fast.status == PROJECTED
+    assert np.allclose(a_slow, a_fast, atol=1e-4)
+    assert r_slow.backend == "cvxpy" and r_fast.backend == "fast"
+
+
+def test_margins_shrink_only_after_ten_consistent_estimates_and_expand_at_once():
+    config = ShieldConfig()
+    margins = MarginAdapter(config)
+
+    def step(k: int, missed: int = 0, jump: float = 0.0) -> float:
+        track = _track("car", 10.0 * 0.05 * k + jump, 0.0, 10.0, missed_frames=missed)
+        return float(margins.update(TrackArrays.from_tracks([track]), 0.05 * k)[0])
+
+    assert step(0) == config.margin_max  # a new track is least trusted
+    assert [step(k) for k in range(1, 10)] == [config.margin_max] * 9
+    shrunk = step(10)
+    assert shrunk == pytest.approx(config.margin_max * config.margin_shrink)
+    assert [step(k) for k in range(11, 20)] == [shrunk] * 9  # the next shrink needs 10 more
+    assert step(20) == pytest.approx(shrunk * config.margin_shrink)
+    assert step(21, missed=1) == config.margin_max  # a missed detection expands at once
+    for k in range(22, 90):
+        step(k)
+    assert margins.multiplier("car") == config.margin_min  # never below the nominal
+    assert step(90, jump=3.0) == config.margin_max  # a residual spike expands at once
+
+
+def test_rate_limiting_bounds_successive_corrections():
+    config = ShieldConfig(budget_s=1.0)
+    shield = Shield(PARAMS, config)
+    leader = (_track("lead", 22.0, 0.0),)
+    proposal = np.array([0.0, 2.0])
+    corrections, statuses = [], []
+    for k in range(12):
+        inp = _input(speed=10.0, tracks=leader if k == 0 else (), time_s=0.05 * k)
+        action, report = shield.filter(proposal, inp)
+        corrections.append(action - proposal)
+        statuses.append(report.status)
+    assert statuses[0] == PROJECTED  # braking for the leader, more than one release step
+    assert corrections[0][1] < -config.correction_rate_accel
+    steps = np.abs(np.diff(np.array(corrections), axis=0))
+    assert np.all(steps[:, 0] <= config.correction_rate_steer + 1e-6)
+    assert np.all(steps[:, 1] <= config.correction_rate_accel + 1e-6)
+    assert statuses[1] == PROJECTED  # the correction is released gradually ...
+    assert statuses[-1] == ACCEPTED  # ... and then the proposal passes unchanged
+    assert np.allclose(corrections[-1], 0.0)
+
+
+def test_a_leader_appearing_one_metre_ahead_triggers_emergency_braking():
+    FAST.reset()
+    inp = _input(speed=15.0, tracks=(_track("cut_in", 4.65, 0.0, 2.0),), friction=0.8)
+    action, report = FAST.filter((0.0, 1.0), inp)
+    assert report.status == REPLACED and report.reason == "infeasible"
+    assert "collision" in report.causes and report.slack_max_m > CONFIG.slack_threshold_m
+    assert action[1] == pytest.approx(-0.8 * GRAVITY)
+
+
+def test_emergency_lane_keeping_steers_back_towards_the_lane():
+    FAST.reset()
+    left = FAST.emergency_action(_input(speed=10.0, lateral=0.8))
+    right = FAST.emergency_action(_input(speed=10.0, lateral=-0.8))
+    assert left[0] < 0.0 < right[0]
+
+
+def test_amber_dilemma_is_not_constrained_but_a_stoppable_red_light_is():
+    FAST.reset()
+    _, far = FAST.filter((0.0, 2.0), _input(speed=15.0, stop_m=25.0, p_red=1.0))
+    FAST.reset()
+    _, late = FAST.filter((0.0, 2.0), _input(speed=15.0, stop_m=5.0, p_red=1.0))
+    assert far.status == PROJECTED and "signal" in far.causes
+    assert late.status == ACCEPTED and math.isinf(late.signal_m)  # cannot stop: go
+
+
+def test_shield_does_not_import_policy_or_reward_code():
+    import ast
+    from pathlib import Path
+
+    import arcrl_sumo.shield as package
+
+    for path in Path(package.__file__).parent.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.module:
+                names = [node.module]
+            elif isinstance(node, ast.Import):
+                names = [alias.name for alias in node.names]
+            else:
+                continue
+            for name in names:
+                assert not name.startswith(
+                    ("arcrl_sumo.control", "arcrl_sumo.agents", "arcrl_sumo.env")
+                ), (path.name, name)
+
+
+# -- real SUMO ----------------------------------------------------------------------------
+
+
+def _quiet_setup(net, edges, **kw) -> EpisodeSetup:
+    plan = TrafficPlan(None, None, {"car": 1.0}, {"nominal": 1.0}, 0)
+    car = {"vClass": "passenger", "length": "4.5", "width": "1.8", "decel": "4.5", "tau": "1.0"}
+    defaults = {"warmup_s": 0.0, "time_limit_s": 120.0}
+    defaults.update(kw)
+    return EpisodeSetup(str(net), tuple(edges), plan, lambda c, p, r: dict(car), **defaults)
+
+
+def _source(setup: EpisodeSetup):
+    def source(split: str, index: int) -> EpisodeInfo:
+        return EpisodeInfo(setup, "test", "test", split, index)
+
+    return source
+
+
+STRAIGHT = (library_net("intersections", "x4_priority_2x1"), ("C_L2_C", "C_C_L0"))
+
+
+def _drive(env, controller, steps, before_step=None):
+    obs, info = env.reset(seed=0)
+    controller.reset(info["episode"])
+    statuses = []
+    for _ in range(steps):
+        if before_step is not None:
+            before_step(env)
+        obs, _, terminated, truncated, info = env.step(controller.act(obs, info))
+        statuses.append(controller.report.status)
+        if terminated or truncated:
+            break
+    return info, statuses
+
+
+def test_full_throttle_towards_a_stopped_car_is_braked_in_time():
+    net, edges = STRAIGHT
+    env = DriveEnv(
+        episode_source=_source(_quiet_setup(net, edges, start_offset_m=20.0, start_speed_mps=8.0))
+    )
+    controller = ShieldedController(make("constant", accel_mps2=4.0))
+    try:
+        obs, info = env.reset(seed=0)
+        api = env.sim.api
+        api.vehicle.add(
+            "parked", "ego_route", typeID="car__nominal__0", depart="now", departLane="0",
+            departPos="90", departSpeed="0",
+        )  # fmt: skip
+        api.vehicle.setSpeed("parked", 0.0)
+        controller.reset(info["episode"])
+        top_speed = 0.0
+        for _ in range(300):
+            obs, _, terminated, _, info = env.step(controller.act(obs, info))
+            top_speed = max(top_speed, info["world"].ego.vx_mps)
+            assert not terminated, info["metrics"].as_dict()
+        gap = api.vehicle.getLanePosition("parked") - 4.5 - api.vehicle.getLanePosition(EGO_ID)
+        speed = info["world"].ego.vx_mps
+    finally:
+        env.close()
+    assert info["metrics"].collisions == 0
+    assert top_speed > 15.0  # it did drive at full throttle first
+    assert speed < 0.1 and 0.5 < gap < 15.0  # then stopped behind the car
+    assert "collision" in controller.diagnostics()["shield_causes"]
+
+
+def test_driving_at_a_red_light_stops_before_the_line():
+    net = library_net("intersections", "x4_signal_fixed_1x1")
+    env = DriveEnv(
+        episode_source=_source(
+            _quiet_setup(net, ("C_L2_C", "C_C_L0"), start_offset_m=120.0, start_speed_mps=10.0)
+        )
+    )
+
+    def red(env):
+        api = env.sim.api
+        tls = api.trafficlight.getIDList()[0]
+        api.trafficlight.setRedYellowGreenState(
+            tls, "r" * len(api.trafficlight.getRedYellowGreenState(tls))
+        )
+
+    try:
+        info, statuses = _drive(env, ShieldedController(make("constant", accel_mps2=4.0)), 400, red)
+    finally:
+        env.close()
+    world = info["world"]
+    assert info["metrics"].signal_violations == 0 and not info["events"].red_light
+    assert world.ego.vx_mps < 0.1 and 0.0 < world.signal.distance_m < 5.0
+    assert PROJECTED in statuses
+
+
+def test_a_lane_departure_command_is_corrected():
+    net, edges = STRAIGHT
+    env = DriveEnv(
+        episode_source=_source(_quiet_setup(net, edges, start_offset_m=40.0, start_speed_mps=8.0))
+    )
+    controller = ShieldedController(make("constant", steer_rate_rps=0.3))
+    try:
+        info, statuses = _drive(env, controller, 300)  # 15 s
+    finally:
+        env.close()
+    assert len(statuses) == 300 and info["metrics"].road_departures == 0
+    assert abs(info["world"].projection.lateral_m) < 1.5  # still in its lane
+    assert info["world"].ego.vx_mps > 5.0  # kept driving, steered back
+    assert "lane_boundary" in controller.diagnostics()["shield_causes"]
+
+
+def _count_incidents(controller: Controller, seeds, steps: int = 600) -> int:
+    env = DriveEnv(family="nominal-urban", network="x4_signal_fixed_1x1", split="eval")
+    incidents = 0
+    try:
+        for seed in seeds:
+            obs, info = env.reset(seed=seed)
+            controller.reset(info["episode"])
+            for _ in range(steps):
+                obs, _, terminated, truncated, info = env.step(controller.act(obs, info))
+                if terminated or truncated:
+                    break
+            incidents += info["metrics"].collisions + info["metrics"].road_departures
+    finally:
+        env.close()
+    return incidents
+
+
+def test_random_driving_with_the_shield_has_fewer_collisions_and_departures():
+    seeds = range(3)
+    without = _count_incidents(make("random", seed=0), seeds)
+    with_shield = _count_incidents(ShieldedController(make("random", seed=0)), seeds)
+    print(f"random controller, collisions + departures over {len(seeds)} episodes: "
+          f"{without} without the shield, {with_shield} with it")  # fmt: skip
+    assert with_shield < without
+
+
+def test_shielded_controller_is_registered_and_reports():
+    controller = make("shielded", inner="constant")
+    assert isinstance(controller, ShieldedController) and controller.name == "shielded"
+    controller.reset(None)
+    assert controller.diagnostics() == {}
