@@ -185,7 +185,7 @@ class DriveEnv(gym.Env):
 
     def __init__(
         self,
-        family: str = "nominal-urban",
+        family="nominal-urban",
         network: str | None = None,
         split: str = "train",
         episode_source: EpisodeSource | None = None,
@@ -196,7 +196,8 @@ class DriveEnv(gym.Env):
         """Create the environment.
 
         Args:
-            family: Scenario family (``scenarios/<family>.yaml``).
+            family: Scenario family (``scenarios/<family>.yaml``), or a loaded (possibly
+                shifted) ``FamilyConfig``.
             network: Network name; None samples networks of the family.
             split: ``train`` or ``eval`` (disjoint seed ranges).
             episode_source: Overrides the scenario sampler (tests, custom setups).
@@ -212,7 +213,8 @@ class DriveEnv(gym.Env):
         self.perception_mode = perception
         self.fusion = FusionStack(NOMINAL) if perception == "fused" else None
         self.perception: Perception | None = None
-        self.family, self.network, self.split = family, network, split
+        name = family if isinstance(family, str) else family.family
+        self.family, self.network, self.split = name, network, split
         self.source = episode_source or _scenario_source(family, network)
         self.params = vehicle_params or VehicleParams()
         self.sim = CoSimulation(self.params, gui=gui)
@@ -551,7 +553,7 @@ class DriveEnv(gym.Env):
         }
 
 
-def _scenario_source(family: str, network: str | None) -> EpisodeSource:
+def _scenario_source(family, network: str | None) -> EpisodeSource:
     from arcrl_sumo.sim.episode import episode_source
 
     return episode_source(family, network)

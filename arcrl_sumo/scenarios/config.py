@@ -534,10 +534,16 @@ class ShiftConfig:
         at_step: Control step (20 Hz) of the unannounced mid-episode shift: the episode
             starts under nominal conditions and switches to the sampled ones there [step];
             null: the sampled conditions hold from the start.
+        partial: True for a family derived at reduced strength (``apply_shift`` below
+            intensity 1, a heatmap cell from ``apply_cell``): its conditions may lie between
+            nominal and the full shift, so the full-shift rules (friction in the adverse
+            band for a weather shift, some sensor corrupted for a sensor shift) do not
+            apply. False (the default, every YAML family): they do.
     """
 
     name: ShiftName
     at_step: int | None = field(default=None, metadata={"range": (1, 10**6)})
+    partial: bool = False
 
     @property
     def changes_weather(self) -> bool:
@@ -627,13 +633,18 @@ class FamilyConfig:
             )
         friction = self.weather.friction
         low, high = ADVERSE_FRICTION
-        if self.shift.changes_weather and not (low <= friction.low and friction.high <= high):
+        full = not self.shift.partial
+        if (
+            full
+            and self.shift.changes_weather
+            and not (low <= friction.low and friction.high <= high)
+        ):
             raise FieldProblem(
                 "weather.friction",
                 f"{friction} is outside the adverse band {number(low)}-{number(high)} "
                 f"that a {self.shift.name} shift requires",
             )
-        if self.shift.changes_sensors and not self.sensors.corrupted:
+        if full and self.shift.changes_sensors and not self.sensors.corrupted:
             raise FieldProblem("sensors", f"a {self.shift.name} shift must corrupt some sensor")
 
     def route_limits(self, category: str) -> RouteLimits:

@@ -11,6 +11,7 @@ from arcrl_sumo.scenarios.behaviour import (
     profile_shares,
     vtype_attributes,
 )
+from arcrl_sumo.scenarios.config import FamilyConfig
 from arcrl_sumo.scenarios.sampler import EpisodeSpec, load_family, sample_episode
 from arcrl_sumo.sim.cosim import EpisodeSetup
 from arcrl_sumo.sim.traffic import TrafficPlan, TrafficShift
@@ -85,9 +86,13 @@ def setup_from_spec(spec: EpisodeSpec) -> EpisodeSetup:
     )
 
 
-def episode_source(family: str, network: str | None = None) -> EpisodeSource:
-    """Episodes of a scenario family: ``(split, index) -> EpisodeInfo``."""
-    config = load_family(family)
+def episode_source(family: str | FamilyConfig, network: str | None = None) -> EpisodeSource:
+    """Episodes of a scenario family: ``(split, index) -> EpisodeInfo``.
+
+    ``family`` is a family name, or a loaded (possibly shifted, see
+    :func:`~arcrl_sumo.scenarios.shifts.apply_shift`) :class:`FamilyConfig`.
+    """
+    config = family if isinstance(family, FamilyConfig) else load_family(family)
 
     def source(split: str, index: int) -> EpisodeInfo:
         spec = sample_episode(config, split, index, network)
