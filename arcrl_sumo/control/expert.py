@@ -250,7 +250,7 @@ class ExpertController(Controller):
             along = dx * ux + dy * uy
             across = np.abs(dx * uy - dy * ux)
             reach = 0.5 * (agent.width + 1.85) + 0.5
-            hits = np.nonzero((across < reach) & (along > -0.5 * agent.length) & (along < 80.0))[0]
+            hits = np.nonzero((across < reach) & (along > -0.5 * agent.length))[0]
             if len(hits) == 0:
                 continue
             k = int(hits[0])

@@ -8,6 +8,7 @@ east); the environment converts to the ego-centred Frenet frame.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -56,7 +57,12 @@ class Track:
     @property
     def position_std_m(self) -> float:
         """Largest standard deviation of the position estimate [m]."""
-        return float(np.sqrt(np.linalg.eigvalsh(self.covariance[:2, :2])[-1]))
+        # Largest eigenvalue of the symmetric 2x2 block, in closed form (called per track
+        # per step: numpy's eigvalsh costs ~10 us here).
+        a, b = float(self.covariance[0, 0]), float(self.covariance[0, 1])
+        c = float(self.covariance[1, 1])
+        half = 0.5 * (a - c)
+        return math.sqrt(max(0.5 * (a + c) + math.sqrt(half * half + b * b), 0.0))
 
 
 @dataclass(frozen=True)

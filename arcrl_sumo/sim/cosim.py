@@ -39,6 +39,10 @@ CONTEXT_MARGIN_M = 15.0
 DEPARTURE_TOLERANCE_M = 0.5
 """How far a corner may stick out beyond the road edge before it is a departure [m]."""
 
+SEAM_TOLERANCE_M = 0.05
+"""Adjacent lane rectangles leave slivers of a few mm between them (their shapes are not
+exactly parallel): the centre counts as off the road only beyond this [m]."""
+
 STUCK_AFTER_S = 120.0
 """No progress (1 m along the route) for this long truncates the episode as stuck [s]."""
 
@@ -436,7 +440,7 @@ class CoSimulation:
                 contacts.add(agent.vehicle_id)
         worst = max(self.area.outside_m(x, y) for x, y in ego_box.corners())
         centre_out = self.area.outside_m(ego_box.x, ego_box.y)
-        departure = centre_out > 0.0 or worst > DEPARTURE_TOLERANCE_M
+        departure = centre_out > SEAM_TOLERANCE_M or worst > DEPARTURE_TOLERANCE_M
         # Stop lines the front crossed this step (the stops are sorted along the path).
         red = False
         crossed = self.path.next_stop(previous_front + 1e-9)
