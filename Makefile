@@ -4,12 +4,17 @@ VENV ?= .venv
 TORCH_SPEC ?= torch==2.13.0
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
-# Passed through to the CLI by `make train` / `make eval-shift` in later issues.
+# Passed through to the CLI by `make train` / `make eval-shift`.
 TOWN ?= all
 SHIFT ?= combined
+METHOD ?= csac
+PROFILE ?= small
+SEED ?= 0
+WORKERS ?=
+BACKEND ?= local
 PYTEST_ARGS ?=
 
-.PHONY: venv test test-slow lint format networks bench clean
+.PHONY: venv test test-slow lint format networks bench train eval-shift clean
 
 venv: $(STAMP)
 
@@ -19,7 +24,7 @@ $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet "$(TORCH_SPEC)"
-	$(BIN)/python -m pip install --quiet -e ".[dev]"
+	$(BIN)/python -m pip install --quiet -e ".[dev,ray]"
 	touch $(STAMP)
 
 test: $(STAMP)
@@ -42,6 +47,16 @@ networks: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python -m benchmarks.run
+
+# Train one method on the towns (TOWN=all: every network of the profile's families).
+train: $(STAMP)
+	$(BIN)/arcrl train --method $(METHOD) --town $(TOWN) --profile $(PROFILE) --seed $(SEED) \
+		--backend $(BACKEND) $(if $(WORKERS),--workers $(WORKERS))
+
+# Evaluate every trained checkpoint under runs/ plus the expert under a named shift.
+eval-shift: $(STAMP)
+	$(BIN)/arcrl eval-shift --shift $(SHIFT) --profile $(PROFILE) --backend $(BACKEND) \
+		$(if $(WORKERS),--workers $(WORKERS))
 
 clean:
 	rm -rf $(VENV) .pytest_cache .ruff_cache benchmarks/results

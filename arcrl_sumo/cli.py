@@ -97,6 +97,44 @@ def build_parser() -> argparse.ArgumentParser:
     build = sub.add_parser("build", help="rebuild library networks from their recipes")
     build.add_argument("names", nargs="*", help="networks to build (default: all)")
     build.add_argument("--root", type=Path, help="library root to write (default: networks/)")
+
+    train = top.add_parser("train", help="train a method (sac, csac, drsac, bc)")
+    train.add_argument("--method", default="csac", choices=("sac", "csac", "drsac", "bc"))
+    train.add_argument("--town", default="all", help="all, or one network name")
+    train.add_argument("--profile", default="small", help="smoke, small, paper or a YAML path")
+    train.add_argument("--seed", type=int, default=0, help="training seed")
+    train.add_argument("--workers", type=_positive_int, help="rollout workers (profile's)")
+    train.add_argument("--backend", choices=("local", "ray"), default="local")
+    train.add_argument("--address", help="Ray cluster address (ray backend)")
+    train.add_argument("--runs-dir", type=Path, default=Path("runs"), help="run directories")
+    resume = train.add_mutually_exclusive_group()
+    resume.add_argument("--resume", action="store_true", help="resume (error if none)")
+    resume.add_argument("--fresh", action="store_true", help="start over, ignoring a checkpoint")
+    train.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+    evaluate = top.add_parser("eval-shift", help="evaluate checkpoints and references under shift")
+    evaluate.add_argument(
+        "--shift", default="combined", help="nominal, weather, behaviour, sensor or combined"
+    )
+    evaluate.add_argument("--intensity", type=float, help="shift intensity (the shift's default)")
+    evaluate.add_argument("--runs", type=Path, default=Path("runs"), help="training runs")
+    evaluate.add_argument("--methods", help="comma-separated trained methods (default: all found)")
+    evaluate.add_argument(
+        "--references", default="expert", help="comma-separated reference controllers"
+    )
+    evaluate.add_argument("--families", help="comma-separated scenario families (default: all 4)")
+    evaluate.add_argument("--episodes", type=_positive_int, help="episodes per family")
+    evaluate.add_argument("--profile", default="small", help="smoke, small or paper")
+    evaluate.add_argument("--workers", type=_positive_int, help="parallel episodes")
+    evaluate.add_argument("--backend", choices=("local", "ray"), default="local")
+    evaluate.add_argument("--address", help="Ray cluster address (ray backend)")
+    evaluate.add_argument("--shield", choices=("on", "off"), default="off")
+    evaluate.add_argument("--out", type=Path, help="results directory (results/eval-SHIFT)")
+    evaluate.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+    report = top.add_parser("report", help="rewrite the report of a results directory")
+    report.add_argument("results", type=Path, help="results directory of an eval-shift run")
+    report.add_argument("--reference", help="method the others are compared with")
     return parser
 
 
@@ -108,7 +146,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _networks(args)
         if args.command == "simulate":
             return _simulate(args)
-    except (KeyError, ValueError) as error:
+        if args.command == "train":
+            return _train(args)
+        if args.command == "eval-shift":
+            return _eval_shift(args)
+        if args.command == "report":
+            from arcrl_sumo.experiment.evaluate import report
+
+            print(report(args.results, args.reference))
+            return 0
+    except (KeyError, ValueError, FileNotFoundError) as error:
         message = error.args[0] if isinstance(error, KeyError) and error.args else error
         print(f"arcrl: error: {message}", file=sys.stderr)
         return 2
@@ -279,6 +326,64 @@ def _simulate(args: argparse.Namespace) -> int:
         env.close()
         if log is not None:
             log.close()
+    return 0
+
+
+def _train(args: argparse.Namespace) -> int:
+    from arcrl_sumo.experiment.train import TrainRequest, train
+
+    request = TrainRequest(
+        method=args.method,
+        town=args.town,
+        profile=args.profile,
+        seed=args.seed,
+        workers=args.workers,
+        backend=args.backend,
+        address=args.address,
+        runs_dir=args.runs_dir,
+        resume=True if args.resume else (False if args.fresh else None),
+        progress=not args.no_progress,
+    )
+    result = train(request)
+    print(
+        json.dumps(
+            {
+                "run_dir": str(result.run_dir),
+                "env_steps": result.env_steps,
+                "updates": result.updates,
+                "episodes": result.episodes,
+                "checkpoint": str(result.checkpoint),
+            }
+        ),
+        flush=True,
+    )
+    return 0
+
+
+def _eval_shift(args: argparse.Namespace) -> int:
+    from arcrl_sumo.experiment.evaluate import FAMILIES, EvalRequest, evaluate
+
+    def names(text: str | None) -> tuple[str, ...] | None:
+        return None if text is None else tuple(n.strip() for n in text.split(",") if n.strip())
+
+    request = EvalRequest(
+        shift=args.shift,
+        intensity=args.intensity,
+        runs_dir=args.runs,
+        methods=names(args.methods),
+        references=names(args.references) or (),
+        families=names(args.families) or FAMILIES,
+        episodes=args.episodes,
+        profile=args.profile,
+        workers=args.workers,
+        backend=args.backend,
+        address=args.address,
+        shield=args.shield == "on",
+        out_dir=args.out,
+        progress=not args.no_progress,
+    )
+    out = evaluate(request)
+    print(out / "report.md")
     return 0
 
 

@@ -9,6 +9,7 @@ by name like the built-in ones.
 
 from __future__ import annotations
 
+import importlib
 from abc import ABC, abstractmethod
 from collections.abc import Callable
 from importlib.metadata import entry_points
@@ -50,10 +51,14 @@ def register(name: str) -> Callable[[type[Controller]], type[Controller]]:
     return decorate
 
 
+_LAZY = {"shielded": "arcrl_sumo.control.shielded"}
+"""Built-in controllers imported on first use (the shield pulls in cvxpy)."""
+
+
 def available() -> list[str]:
     """Names of every built-in and entry-point controller."""
     _load_builtins()
-    names = set(_REGISTRY)
+    names = set(_REGISTRY) | set(_LAZY)
     names |= {ep.name for ep in entry_points(group=ENTRY_POINT_GROUP)}
     return sorted(names)
 
@@ -65,6 +70,8 @@ def make(name: str, **kwargs) -> Controller:
         KeyError: naming the available controllers when ``name`` is unknown.
     """
     _load_builtins()
+    if name in _LAZY and name not in _REGISTRY:
+        importlib.import_module(_LAZY[name])
     factory = _REGISTRY.get(name)
     if factory is None:
         for ep in entry_points(group=ENTRY_POINT_GROUP):
@@ -77,4 +84,4 @@ def make(name: str, **kwargs) -> Controller:
 
 
 def _load_builtins() -> None:
-    from arcrl_sumo.control import builtin, expert, shielded  # noqa: F401 - registration side effect
+    from arcrl_sumo.control import builtin, expert  # noqa: F401 - registration side effect

@@ -1,0 +1,53 @@
+"""Learning algorithms: SAC, constrained SAC and behavioural cloning, and their parts.
+
+Agents never import SUMO, the environment or the controllers (the invariant the package
+layout keeps): they see flat observation vectors, actions in the environment's bounds and
+costs as named channels. The pieces (networks, replay buffer, normaliser, configs) are
+shared with the ARCRL agent.
+"""
+
+from arcrl_sumo.agents.bc import BehaviourCloning, Dataset
+from arcrl_sumo.agents.common import (
+    CONTROL_PERIOD_S,
+    DEFAULT_COST_NAMES,
+    ActionScaler,
+    BCConfig,
+    CSACConfig,
+    RunningNormalizer,
+    SACConfig,
+    seed_everything,
+)
+from arcrl_sumo.agents.csac import CSAC, pessimistic_value, upper_confidence
+from arcrl_sumo.agents.networks import (
+    CostCriticEnsemble,
+    EnsembleLinear,
+    QEnsemble,
+    TanhGaussianActor,
+    mlp,
+)
+from arcrl_sumo.agents.replay import Batch, ReplayBuffer
+from arcrl_sumo.agents.sac import SAC
+
+__all__ = [
+    "CONTROL_PERIOD_S",
+    "CSAC",
+    "DEFAULT_COST_NAMES",
+    "SAC",
+    "ActionScaler",
+    "BCConfig",
+    "Batch",
+    "BehaviourCloning",
+    "CSACConfig",
+    "CostCriticEnsemble",
+    "Dataset",
+    "EnsembleLinear",
+    "QEnsemble",
+    "ReplayBuffer",
+    "RunningNormalizer",
+    "SACConfig",
+    "TanhGaussianActor",
+    "mlp",
+    "pessimistic_value",
+    "seed_everything",
+    "upper_confidence",
+]

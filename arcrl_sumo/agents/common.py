@@ -1,0 +1,472 @@
+"""What every agent shares: configs, action scaling, observation normalisation, seeding.
+
+Agents never import SUMO, the environment or the controllers: they see observations as flat
+float vectors, actions as vectors between the environment's bounds and costs as named
+channels. The few facts they need about the environment are restated here
+(:data:`DEFAULT_COST_NAMES`, :data:`CONTROL_PERIOD_S`); ``tests/test_agents.py`` checks them
+against :mod:`arcrl_sumo.env`.
+
+Configs are frozen dataclasses in the form that the scenario loader
+(:func:`arcrl_sumo.scenarios.config.from_mapping`) builds from YAML: plain typed fields with
+``metadata["range"]`` bounds, checked here as well when a config is built in code.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import copy
+import dataclasses
+import math
+import random
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal, TypeVar
+
+import numpy as np
+import torch
+from torch import nn
+
+DEFAULT_COST_NAMES = ("collision", "road_departure", "red_light", "jerk")
+"""The environment's cost channels (``info["costs"]`` of :class:`arcrl_sumo.env.DriveEnv`)."""
+
+CONTROL_PERIOD_S = 0.05
+"""Duration of one environment step, the 20 Hz control cycle [s]."""
+
+C = TypeVar("C")
+
+
+# ---------------------------------------------------------------------------------------
+# Configs
+# ---------------------------------------------------------------------------------------
+
+
+def _range(low: float, high: float) -> dict[str, tuple[float, float]]:
+    return {"range": (low, high)}
+
+
+def check_config(config: object) -> None:
+    """Check every field with ``metadata["range"]`` of a config dataclass.
+
+    Numbers, ``None`` (skipped), every item of a tuple and every value of a dict are checked.
+
+    Raises:
+        ValueError: naming the class, the field and the offending value.
+    """
+    for spec in dataclasses.fields(config):  # type: ignore[arg-type]
+        if "range" not in spec.metadata:
+            continue
+        low, high = spec.metadata["range"]
+        value = getattr(config, spec.name)
+        if isinstance(value, Mapping):
+            items = list(value.values())
+        elif isinstance(value, (tuple, list)):
+            items = list(value)
+        else:
+            items = [value]
+        for item in items:
+            if item is None:
+                continue
+            if isinstance(item, bool) or not isinstance(item, (int, float)):
+                raise ValueError(f"{type(config).__name__}.{spec.name}: {item!r} is not a number")
+            if not low <= item <= high:  # also rejects NaN
+                raise ValueError(
+                    f"{type(config).__name__}.{spec.name}: {item:g} is outside [{low:g}, {high:g}]"
+                )
+
+
+def config_to_dict(config: object) -> dict[str, Any]:
+    """A config as plain data (tuples as lists), safe for ``torch.load(weights_only=True)``."""
+
+    def plain(value: Any) -> Any:
+        if isinstance(value, (tuple, list)):
+            return [plain(v) for v in value]
+        if isinstance(value, Mapping):
+            return {str(k): plain(v) for k, v in value.items()}
+        return value
+
+    return {f.name: plain(getattr(config, f.name)) for f in dataclasses.fields(config)}  # type: ignore[arg-type]
+
+
+def config_from_dict(cls: type[C], data: Mapping[str, Any]) -> C:
+    """Rebuild a config saved by :func:`config_to_dict` (lists back to tuples).
+
+    Raises:
+        ValueError: for a key that is not a field of ``cls``.
+    """
+    names = {f.name for f in dataclasses.fields(cls)}  # type: ignore[arg-type]
+    unknown = sorted(set(data) - names)
+    if unknown:
+        raise ValueError(f"{cls.__name__}: unknown field(s) {', '.join(unknown)}")
+    values = {k: tuple(v) if isinstance(v, list) else v for k, v in data.items()}
+    return cls(**values)
+
+
+@dataclass(frozen=True)
+class SACConfig:
+    """Soft actor-critic hyperparameters (defaults: Haarnoja et al. 2018, CleanRL).
+
+    Attributes:
+        hidden_sizes: Hidden layer widths of the actor and of every critic.
+        actor_lr: Adam learning rate of the actor.
+        critic_lr: Adam learning rate of the reward critics.
+        alpha_lr: Adam learning rate of the entropy temperature log(alpha).
+        gamma: Discount factor per environment step (0.99 at 20 Hz: a 2 s horizon).
+        tau: Polyak averaging rate of the target critics per update.
+        batch_size: Transitions per update (sampled by the training loop).
+        buffer_capacity: Replay buffer capacity in transitions (used by the training loop).
+        learning_starts: Environment steps of uniform random actions before the first update
+            (used by the training loop).
+        initial_alpha: Entropy temperature before any tuning.
+        autotune_alpha: Tune alpha towards ``target_entropy`` (else alpha stays fixed).
+        target_entropy: Target policy entropy [nats]; None means -|A| (-2 for driving).
+        log_std_min: Lower bound of the actor's pre-tanh log standard deviation.
+        log_std_max: Upper bound of the actor's pre-tanh log standard deviation.
+        normalize_observations: Normalise observations with running mean and variance.
+        observation_clip: Normalised observations are clipped to +- this [std].
+        seed: Seed of every random draw of the agent (initialisation, sampling).
+    """
+
+    hidden_sizes: tuple[int, ...] = field(default=(256, 256), metadata=_range(1, 1 << 16))
+    actor_lr: float = field(default=3e-4, metadata=_range(0.0, 1.0))
+    critic_lr: float = field(default=3e-4, metadata=_range(0.0, 1.0))
+    alpha_lr: float = field(default=3e-4, metadata=_range(0.0, 1.0))
+    gamma: float = field(default=0.99, metadata=_range(0.0, 0.9999))
+    tau: float = field(default=0.005, metadata=_range(0.0, 1.0))
+    batch_size: int = field(default=256, metadata=_range(1, 1 << 20))
+    buffer_capacity: int = field(default=1_000_000, metadata=_range(1, 1 << 34))
+    learning_starts: int = field(default=5_000, metadata=_range(0, 1 << 34))
+    initial_alpha: float = field(default=1.0, metadata=_range(1e-8, 1e4))
+    autotune_alpha: bool = True
+    target_entropy: float | None = None
+    log_std_min: float = -5.0
+    log_std_max: float = 2.0
+    normalize_observations: bool = True
+    observation_clip: float = field(default=10.0, metadata=_range(1e-3, math.inf))
+    seed: int = field(default=0, metadata=_range(0, 2**63 - 1))
+
+    def __post_init__(self) -> None:
+        check_config(self)
+        if not self.hidden_sizes:
+            raise ValueError(f"{type(self).__name__}.hidden_sizes: needs at least one layer")
+        if not self.log_std_min < self.log_std_max:
+            raise ValueError(f"{type(self).__name__}.log_std_min: must be below log_std_max")
+
+
+def _default_budgets() -> dict[str, float]:
+    return {"collision": 1.0, "road_departure": 0.5, "red_light": 0.5, "jerk": 10.0}
+
+
+@dataclass(frozen=True)
+class CSACConfig(SACConfig):
+    """Constrained SAC: SAC plus per-channel cost-critic ensembles and Lagrange multipliers.
+
+    Budgets are per episode (cumulative undiscounted cost d_k of Eq. 2) and are mapped to the
+    per-step scale with ``expected_episode_steps``: see :mod:`arcrl_sumo.agents.csac`.
+
+    Attributes:
+        cost_budgets: Episode budget d_k per cost channel, in the channel's cost units summed
+            over an episode; the keys name the channels (their order is the cost order). The
+            defaults are placeholders for experiments to set.
+        expected_episode_steps: Episode length the budgets refer to [steps]; 6000 steps are
+            300 s at 20 Hz, a 3.3 km route at 11 m/s.
+        ensemble_size: Cost critics per channel (E of Eq. 8).
+        kappa_u: Weight of the ensemble standard deviation in the upper-confidence cost.
+        cost_target_members: Ensemble members whose largest target estimate is the cost TD
+            target: None for all E members, 2 for the larger of two members drawn at random
+            per update and channel.
+        cost_critic_lr: Adam learning rate of the cost critics.
+        lambda_lr: Step size eta_lambda of the projected multiplier update (Eq. 10), per unit
+            of episode-budget violation.
+        lambda_max: Upper end of the multiplier interval [0, lambda_max] (Eq. 10).
+        initial_lambda: Multiplier value before any update.
+    """
+
+    cost_budgets: dict[str, float] = field(
+        default_factory=_default_budgets, metadata=_range(0.0, math.inf)
+    )
+    expected_episode_steps: int = field(default=6000, metadata=_range(1, 1 << 31))
+    ensemble_size: int = field(default=3, metadata=_range(1, 64))
+    kappa_u: float = field(default=1.0, metadata=_range(0.0, 100.0))
+    cost_target_members: int | None = field(default=None, metadata=_range(1, 64))
+    cost_critic_lr: float = field(default=3e-4, metadata=_range(0.0, 1.0))
+    lambda_lr: float = field(default=0.01, metadata=_range(0.0, math.inf))
+    lambda_max: float = field(default=100.0, metadata=_range(0.0, math.inf))
+    initial_lambda: float = field(default=0.0, metadata=_range(0.0, math.inf))
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        name = type(self).__name__
+        if not self.cost_budgets:
+            raise ValueError(f"{name}.cost_budgets: needs at least one cost channel")
+        members = self.cost_target_members
+        if members is not None and members > self.ensemble_size:
+            raise ValueError(
+                f"{name}.cost_target_members: {members} is above ensemble_size {self.ensemble_size}"
+            )
+        if self.initial_lambda > self.lambda_max:
+            raise ValueError(f"{name}.initial_lambda: above lambda_max {self.lambda_max:g}")
+
+    @property
+    def cost_names(self) -> tuple[str, ...]:
+        """The constrained cost channels, in order."""
+        return tuple(self.cost_budgets)
+
+
+@dataclass(frozen=True)
+class BCConfig:
+    """Behavioural cloning of the SAC actor network from demonstrations.
+
+    Attributes:
+        hidden_sizes: Hidden layer widths of the actor (the SAC actor's, to warm-start it).
+        lr: Adam learning rate.
+        batch_size: Demonstration steps per update.
+        loss: ``nll``: negative log-likelihood of the demonstrated action under the
+            tanh-Gaussian policy (trains mean and spread); ``mse``: squared error of the
+            deterministic action tanh(mean) (trains the mean only).
+        action_epsilon: For ``nll``, normalised actions are clamped into
+            [-1 + eps, 1 - eps] so that atanh stays finite for actions at the bounds.
+        log_std_min: Lower bound of the actor's pre-tanh log standard deviation.
+        log_std_max: Upper bound of the actor's pre-tanh log standard deviation.
+        normalize_observations: Normalise observations with the dataset's mean and variance.
+        observation_clip: Normalised observations are clipped to +- this [std].
+        seed: Seed of initialisation and minibatch sampling.
+    """
+
+    hidden_sizes: tuple[int, ...] = field(default=(256, 256), metadata=_range(1, 1 << 16))
+    lr: float = field(default=3e-4, metadata=_range(0.0, 1.0))
+    batch_size: int = field(default=256, metadata=_range(1, 1 << 20))
+    loss: Literal["nll", "mse"] = "nll"
+    action_epsilon: float = field(default=1e-3, metadata=_range(1e-7, 0.5))
+    log_std_min: float = -5.0
+    log_std_max: float = 2.0
+    normalize_observations: bool = True
+    observation_clip: float = field(default=10.0, metadata=_range(1e-3, math.inf))
+    seed: int = field(default=0, metadata=_range(0, 2**63 - 1))
+
+    def __post_init__(self) -> None:
+        check_config(self)
+        if self.loss not in ("nll", "mse"):
+            raise ValueError(f"BCConfig.loss: {self.loss!r} is not one of nll, mse")
+        if not self.hidden_sizes:
+            raise ValueError("BCConfig.hidden_sizes: needs at least one layer")
+        if not self.log_std_min < self.log_std_max:
+            raise ValueError("BCConfig.log_std_min: must be below log_std_max")
+
+
+# ---------------------------------------------------------------------------------------
+# Seeding
+# ---------------------------------------------------------------------------------------
+
+
+def seed_everything(seed: int) -> None:
+    """Seed Python's, NumPy's and torch's global generators (for scripts and tests).
+
+    The agents do not rely on this: they draw from their own generators seeded from their
+    config, so their results do not depend on what else used the global generators.
+    """
+    random.seed(seed)
+    np.random.seed(seed % 2**32)
+    torch.manual_seed(seed)
+
+
+def derive_seeds(seed: int, count: int) -> list[int]:
+    """``count`` independent 63-bit seeds derived from ``seed`` (NumPy SeedSequence)."""
+    words = np.random.SeedSequence(seed).generate_state(2 * count, dtype=np.uint32)
+    return [int(words[2 * k]) << 31 ^ int(words[2 * k + 1]) for k in range(count)]
+
+
+@contextlib.contextmanager
+def seeded_initialisation(seed: int) -> Iterator[None]:
+    """Run a block (network construction) with torch's CPU generator seeded, then restore it.
+
+    Module initialisation draws from the global generator; forking it keeps the agent's
+    initial parameters a function of its seed only, without disturbing the caller.
+    """
+    with torch.random.fork_rng(devices=[]):
+        torch.manual_seed(seed)
+        yield
+
+
+def make_generator(seed: int, device: torch.device | str) -> torch.Generator:
+    """A torch generator on ``device`` seeded with ``seed``."""
+    generator = torch.Generator(device=device)
+    generator.manual_seed(seed)
+    return generator
+
+
+# ---------------------------------------------------------------------------------------
+# Actions and observations
+# ---------------------------------------------------------------------------------------
+
+ArrayOrTensor = TypeVar("ArrayOrTensor", np.ndarray, torch.Tensor)
+
+
+class ActionScaler:
+    """Affine map between the environment's action box [low, high] and the policy's [-1, 1].
+
+    Works on NumPy arrays and torch tensors of shape (..., A), keeping type, dtype and device.
+    """
+
+    def __init__(self, low: Sequence[float] | np.ndarray, high: Sequence[float] | np.ndarray):
+        """Create the scaler.
+
+        Args:
+            low: Lower action bound per dimension, in environment units.
+            high: Upper action bound per dimension, in environment units.
+
+        Raises:
+            ValueError: for bounds that are not finite, of different lengths, or not
+                low < high in every dimension.
+        """
+        self.low = np.asarray(low, dtype=np.float64).reshape(-1)
+        self.high = np.asarray(high, dtype=np.float64).reshape(-1)
+        if self.low.shape != self.high.shape or self.low.size == 0:
+            raise ValueError(f"action bounds: low {self.low} and high {self.high} do not match")
+        if not (np.all(np.isfinite(self.low)) and np.all(np.isfinite(self.high))):
+            raise ValueError("action bounds: must be finite")
+        if not np.all(self.low < self.high):
+            raise ValueError(f"action bounds: low {self.low} must be below high {self.high}")
+        self._tensors: dict[tuple[torch.dtype, torch.device], tuple[torch.Tensor, ...]] = {}
+
+    @property
+    def action_dim(self) -> int:
+        """Number of action dimensions."""
+        return int(self.low.size)
+
+    def _bounds(self, like: ArrayOrTensor) -> tuple[Any, Any]:
+        if isinstance(like, torch.Tensor):
+            key = (like.dtype, like.device)
+            if key not in self._tensors:
+                self._tensors[key] = tuple(
+                    torch.as_tensor(b, dtype=like.dtype, device=like.device)
+                    for b in (self.low, self.high)
+                )
+            return self._tensors[key]
+        return self.low.astype(like.dtype, copy=False), self.high.astype(like.dtype, copy=False)
+
+    def to_unit(self, action: ArrayOrTensor) -> ArrayOrTensor:
+        """Environment action -> [-1, 1] (not clipped)."""
+        low, high = self._bounds(action)
+        return 2.0 * (action - low) / (high - low) - 1.0
+
+    def from_unit(self, unit: ArrayOrTensor) -> ArrayOrTensor:
+        """[-1, 1] -> environment action (not clipped)."""
+        low, high = self._bounds(unit)
+        return low + 0.5 * (unit + 1.0) * (high - low)
+
+
+class RunningNormalizer(nn.Module):
+    """Observation normalisation by running mean and variance (Chan et al. parallel update).
+
+    Statistics are float64 buffers, so they travel in ``state_dict`` and checkpoints. The
+    normaliser only changes when :meth:`update` is called; :meth:`forward` is pure.
+    """
+
+    def __init__(
+        self, size: int, clip: float = 10.0, epsilon: float = 1e-8, enabled: bool = True
+    ) -> None:
+        """Create the normaliser.
+
+        Args:
+            size: Observation size.
+            clip: Normalised values are clipped to [-clip, clip].
+            epsilon: Added to the variance before the square root.
+            enabled: False makes the normaliser the identity (and :meth:`update` a no-op).
+        """
+        super().__init__()
+        self.clip, self.epsilon, self.enabled = float(clip), float(epsilon), bool(enabled)
+        self.register_buffer("mean", torch.zeros(size, dtype=torch.float64))
+        self.register_buffer("var", torch.ones(size, dtype=torch.float64))
+        self.register_buffer("count", torch.zeros((), dtype=torch.float64))
+
+    @torch.no_grad()
+    def update(self, observations: np.ndarray | torch.Tensor) -> None:
+        """Fold a batch of observations, shape (N, size) or (size,), into the statistics."""
+        if not self.enabled:
+            return
+        x = torch.as_tensor(observations, dtype=torch.float64, device=self.mean.device)
+        x = x.reshape(-1, self.mean.numel())
+        n = x.shape[0]
+        if n == 0:
+            return
+        batch_mean = x.mean(dim=0)
+        batch_var = x.var(dim=0, unbiased=False)
+        total = self.count + n
+        delta = batch_mean - self.mean
+        m2 = self.var * self.count + batch_var * n + delta.square() * self.count * n / total
+        self.mean += delta * n / total
+        self.var.copy_(m2 / total)
+        self.count.copy_(total)
+
+    def forward(self, observations: torch.Tensor) -> torch.Tensor:
+        """Normalised and clipped observations, in the input's dtype."""
+        if not self.enabled:
+            return observations
+        mean = self.mean.to(observations.dtype)
+        std = torch.sqrt(self.var + self.epsilon).to(observations.dtype)
+        return ((observations - mean) / std).clamp(-self.clip, self.clip)
+
+
+def policy_action(
+    actor: nn.Module,
+    normalizer: RunningNormalizer,
+    scaler: ActionScaler,
+    observation: np.ndarray,
+    generator: torch.Generator | None,
+) -> np.ndarray:
+    """Environment action(s) of a tanh-Gaussian actor for observation(s) (no gradient).
+
+    Args:
+        actor: A :class:`~arcrl_sumo.agents.networks.TanhGaussianActor`.
+        normalizer: The agent's observation normaliser.
+        scaler: The agent's action scaler.
+        observation: Shape (O,) or (N, O).
+        generator: Draw a stochastic action from this generator; None for the deterministic
+            action tanh(mean).
+
+    Returns:
+        Float32 action(s) in environment units, shape (A,) or (N, A).
+    """
+    device = next(actor.parameters()).device
+    obs = torch.as_tensor(np.asarray(observation, dtype=np.float32), device=device)
+    single = obs.ndim == 1
+    with torch.no_grad():
+        x = normalizer(obs.reshape(1, -1) if single else obs)
+        unit = actor.act(x) if generator is None else actor.sample(x, generator)[0]
+        action = scaler.from_unit(unit).cpu().numpy().astype(np.float32)
+    return action[0] if single else action
+
+
+def checkpoint_header(kind: str, obs_dim: int, scaler: ActionScaler) -> dict[str, Any]:
+    """The identifying entries of an agent checkpoint: kind, sizes and action bounds."""
+    return {
+        "kind": kind,
+        "obs_dim": int(obs_dim),
+        "action_low": scaler.low.tolist(),
+        "action_high": scaler.high.tolist(),
+    }
+
+
+def check_checkpoint(state: Mapping[str, Any], kind: str, obs_dim: int, scaler: ActionScaler):
+    """Refuse a checkpoint of another agent kind, observation size or action bounds.
+
+    Raises:
+        ValueError: naming what differs.
+    """
+    if state.get("kind") != kind:
+        raise ValueError(f"{kind} agent: the checkpoint is of kind {state.get('kind')!r}")
+    expected = checkpoint_header(kind, obs_dim, scaler)
+    for key in ("obs_dim", "action_low", "action_high"):
+        saved = list(state[key]) if isinstance(state[key], (list, tuple)) else state[key]
+        if saved != expected[key]:
+            raise ValueError(f"{kind} agent: checkpoint {key} {saved}, the agent's {expected[key]}")
+
+
+def load_optimizer_state(optimizer: torch.optim.Optimizer, state: Mapping[str, Any]) -> None:
+    """Load an optimiser state without sharing its tensors with ``state``.
+
+    ``Optimizer.load_state_dict`` keeps tensors that already have the right dtype and device,
+    and steps update them in place: two agents loaded from one checkpoint dict would then
+    share (and doubly advance) their Adam moments.
+    """
+    optimizer.load_state_dict(copy.deepcopy(dict(state)))

@@ -1,0 +1,393 @@
+"""Evaluation under shift: ``arcrl eval-shift --shift combined`` and ``arcrl report DIR``.
+
+Every trained checkpoint found under the runs directory (every method, every training seed)
+plus the reference controllers (the expert driver by default) drives the same evaluation
+episodes: for each scenario family with the named shift applied
+(:func:`~arcrl_sumo.scenarios.shifts.apply_shift`), evaluation indices 0..N-1, whose seeds
+(10**9 + index) never occur in training. A given (family, index) is the same route, the same
+traffic seed and the same shift draw for every method, so results are paired across methods.
+
+Episodes run in parallel (a local process pool by default, Ray actors with ``--backend
+ray``), one SUMO per worker process. Each finished episode is appended to the crash-safe
+results store (:class:`~arcrl_sumo.experiment.store.ResultsStore`) by this process alone;
+a rerun after ``kill -9`` skips the episodes already stored and redoes none of them.
+Finally the store is exported (Parquet, CSV) and the report written
+(:func:`~arcrl_sumo.analysis.report.write_report`).
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import sys
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from arcrl_sumo.experiment.store import ResultsStore, episode_key, evaluation_row
+
+FAMILIES = ("nominal-urban", "dense-highway", "adverse-weather", "combined-shift")
+REFERENCES = ("expert",)
+CHECKPOINT = "checkpoint.pt"
+
+
+@dataclass(frozen=True)
+class Task:
+    """One evaluation episode (picklable).
+
+    Attributes:
+        method: Method name (a reference's controller name for references).
+        train_seed: Training seed of the checkpoint; None for references.
+        checkpoint: Checkpoint path; None for references.
+        family: Scenario family.
+        shift: Named shift applied to the family.
+        intensity: Shift intensity.
+        index: Evaluation episode index.
+        shield: Wrap the policy in the safety shield.
+    """
+
+    method: str
+    train_seed: int | None
+    checkpoint: str | None
+    family: str
+    shift: str
+    intensity: float
+    index: int
+    shield: bool = False
+
+
+@dataclass(frozen=True)
+class EvalRequest:
+    """An ``eval-shift`` run.
+
+    Attributes:
+        shift: Named shift (``scenarios/shifts/<shift>.yaml``).
+        intensity: Shift intensity (None: the shift's default).
+        runs_dir: Where the training runs are.
+        methods: Trained methods to evaluate (None: every one found).
+        references: Reference controllers evaluated next to them.
+        families: Scenario families.
+        episodes: Episodes per family (None: the profile's).
+        profile: Size profile (``smoke``, ``small``, ``paper``).
+        workers: Parallel episodes (None: the profile's workers).
+        backend: ``local`` or ``ray``.
+        address: Ray cluster address.
+        shield: Wrap every policy in the shield.
+        out_dir: Results directory (None: ``results/eval-<shift>``).
+        progress: Show a progress bar.
+    """
+
+    shift: str = "combined"
+    intensity: float | None = None
+    runs_dir: Path = Path("runs")
+    methods: tuple[str, ...] | None = None
+    references: tuple[str, ...] = REFERENCES
+    families: tuple[str, ...] = FAMILIES
+    episodes: int | None = None
+    profile: str = "small"
+    workers: int | None = None
+    backend: str = "local"
+    address: str | None = None
+    shield: bool = False
+    out_dir: Path | None = None
+    progress: bool = True
+
+
+def find_checkpoints(runs_dir: Path, methods: Sequence[str] | None = None):
+    """(method, town, seed, path) of every checkpoint ``<runs>/<method>/<town>/seed<k>/``."""
+    found = []
+    for path in sorted(Path(runs_dir).glob(f"*/*/seed*/{CHECKPOINT}")):
+        method, town, seed_dir = path.parts[-4], path.parts[-3], path.parts[-2]
+        if methods is not None and method not in methods:
+            continue
+        try:
+            seed = int(seed_dir.removeprefix("seed"))
+        except ValueError:
+            continue
+        found.append((method, town, seed, path))
+    return found
+
+
+def plan(request: EvalRequest, episodes: int) -> list[Task]:
+    """Every episode of the evaluation, references first, in a fixed order."""
+    from arcrl_sumo.scenarios.shifts import load_shift
+
+    definition = load_shift(request.shift)
+    intensity = definition.intensity if request.intensity is None else float(request.intensity)
+    policies: list[tuple[str, int | None, str | None]] = [
+        (name, None, None) for name in request.references
+    ]
+    for method, town, seed, path in find_checkpoints(request.runs_dir, request.methods):
+        label = method if town == "all" else f"{method}@{town}"
+        policies.append((label, seed, str(path)))
+    return [
+        Task(method, seed, path, family, request.shift, intensity, index, request.shield)
+        for method, seed, path in policies
+        for family in request.families
+        for index in range(episodes)
+    ]
+
+
+def task_key(task: Task, network: str) -> tuple:
+    """The store key of a task's row (the network comes from the sampled episode)."""
+    return episode_key(
+        {
+            "method": task.method,
+            "train_seed": task.train_seed,
+            "family": task.family,
+            "network": network,
+            "route_seed": 10**9 + task.index,
+            "shift": task.shift,
+            "intensity": float(task.intensity),
+        }
+    )
+
+
+# -- the worker ---------------------------------------------------------------------------
+
+
+class _PolicyController:
+    """A rollout policy as a :class:`~arcrl_sumo.control.base.Controller` (for the shield)."""
+
+    def __init__(self, policy) -> None:
+        self.policy = policy
+
+    def reset(self, episode) -> None:
+        self.policy.reset(episode)
+
+    def act(self, observation, info):
+        return self.policy(observation, info)
+
+    def diagnostics(self) -> dict:
+        return {}
+
+
+class EvalWorker:
+    """Runs evaluation episodes in one process with one environment (one SUMO)."""
+
+    def __init__(self) -> None:
+        """Create the environment (SUMO starts at the first episode)."""
+        from arcrl_sumo.env import DriveEnv
+
+        self._source = None
+        self._families: dict[tuple, object] = {}
+        self._policies: dict[tuple, object] = {}
+        self.env = DriveEnv(episode_source=self._dispatch, split="eval")
+
+    def _dispatch(self, split: str, index: int):
+        return self._source(split, index)
+
+    def _family_source(self, task: Task):
+        key = (task.family, task.shift, task.intensity)
+        if key not in self._families:
+            from arcrl_sumo.scenarios.sampler import load_family
+            from arcrl_sumo.scenarios.shifts import apply_shift
+            from arcrl_sumo.sim.episode import episode_source
+
+            config = load_family(task.family)
+            if task.shift != "nominal":
+                config = apply_shift(config, task.shift, task.intensity)
+            self._families[key] = episode_source(config)
+        return self._families[key]
+
+    def _controller(self, task: Task):
+        from arcrl_sumo.control.base import make
+
+        key = (task.method, task.checkpoint, task.shield)
+        if key not in self._policies:
+            if task.checkpoint is None:
+                controller = make(task.method)
+            else:
+                controller = _PolicyController(load_policy(task.checkpoint))
+            if task.shield:
+                from arcrl_sumo.control.shielded import ShieldedController
+
+                controller = ShieldedController(controller)
+            self._policies[key] = controller
+        return self._policies[key]
+
+    def run(self, task: Task) -> dict:
+        """One episode; returns its store row (errors of SUMO end up in the row)."""
+        self._source = self._family_source(task)
+        controller = self._controller(task)
+        obs, info = self.env.reset(options={"index": task.index})
+        controller.reset(info["episode"])
+        steps = 0
+        statuses: dict[str, int] = {}
+        while True:
+            action = controller.act(obs, info)
+            if task.shield:
+                status = controller.diagnostics().get("shield_status")
+                statuses[status] = statuses.get(status, 0) + 1
+            obs, _, terminated, truncated, info = self.env.step(action)
+            steps += 1
+            if terminated or truncated:
+                break
+        extra = {}
+        if task.shield:
+            extra["shield"] = {k: statuses.get(k, 0) for k in ("accepted", "projected", "replaced")}
+        return evaluation_row(
+            info["metrics"],
+            method=task.method,
+            train_seed=task.train_seed,
+            shift=task.shift,
+            intensity=task.intensity,
+            controller=task.method if task.checkpoint is None else "policy",
+            steps=steps,
+            **extra,
+        )
+
+    def close(self) -> None:
+        """Stop SUMO."""
+        self.env.close()
+
+
+def load_policy(checkpoint: str):
+    """The deterministic policy of a training checkpoint (any method)."""
+    import torch
+
+    from arcrl_sumo.agents.bc import BehaviourCloning
+    from arcrl_sumo.agents.csac import CSAC
+    from arcrl_sumo.agents.sac import SAC
+    from arcrl_sumo.experiment.policies import ActorPolicy
+
+    saved = torch.load(checkpoint, weights_only=True)
+    kinds = {"sac": SAC, "drsac": SAC, "csac": CSAC, "bc": BehaviourCloning}
+    cls = kinds.get(saved["method"])
+    if cls is None:
+        raise ValueError(f"{checkpoint}: unknown method {saved['method']!r}")
+    agent = cls.from_state_dict(saved["agent"])
+    return ActorPolicy(agent, deterministic=True)
+
+
+_WORKER: EvalWorker | None = None
+
+
+def _init_worker() -> None:
+    global _WORKER
+    import torch
+
+    torch.set_num_threads(1)
+    _WORKER = EvalWorker()
+
+
+def _run_task(task: Task) -> dict:
+    return _WORKER.run(task)
+
+
+def _results(tasks: list[Task], workers: int, backend: str, address: str | None) -> Iterator:
+    """Rows of ``tasks`` as they finish (any order)."""
+    if backend == "local":
+        context = mp.get_context("spawn")
+        with context.Pool(workers, initializer=_init_worker) as pool:
+            yield from pool.imap_unordered(_run_task, tasks)
+        return
+    if backend != "ray":
+        raise ValueError(f"backend must be 'local' or 'ray', got {backend!r}")
+    try:
+        import ray
+    except ImportError as error:
+        raise RuntimeError("the Ray backend needs: pip install 'arcrl_sumo[ray]'") from error
+    started = not ray.is_initialized()
+    if started:
+        ray.init(address=address, include_dashboard=False, log_to_driver=False)
+    try:
+        actor = ray.remote(num_cpus=1)(EvalWorker)
+        actors = [actor.remote() for _ in range(workers)]
+        pending, queue = {}, list(tasks)
+        for handle in actors:
+            if queue:
+                pending[handle.run.remote(queue.pop(0))] = handle
+        while pending:
+            (done,), _ = ray.wait(list(pending), num_returns=1)
+            handle = pending.pop(done)
+            if queue:
+                pending[handle.run.remote(queue.pop(0))] = handle
+            yield ray.get(done)
+    finally:
+        if started:
+            ray.shutdown()
+
+
+# -- the run ------------------------------------------------------------------------------
+
+
+def evaluate(request: EvalRequest) -> Path:
+    """Run (or resume) an evaluation, then export the store and write the report.
+
+    Returns:
+        The results directory.
+    """
+    from tqdm import tqdm
+
+    from arcrl_sumo.experiment.profiles import load_profile
+
+    profile = load_profile(request.profile)
+    episodes = request.episodes or profile.eval_episodes_per_family
+    workers = request.workers or profile.workers
+    out = Path(request.out_dir or Path("results") / f"eval-{request.shift}")
+    tasks = plan(request, episodes)
+    if not find_checkpoints(request.runs_dir, request.methods):
+        print(
+            f"eval-shift: no checkpoint under {request.runs_dir} yet "
+            f"(train one with `make train`); evaluating the references only: "
+            f"{', '.join(request.references)}",
+            file=sys.stderr,
+        )
+    with ResultsStore(out) as store:
+        done = {
+            (k.method, k.train_seed, k.family, k.route_seed, k.shift, k.intensity)
+            for k in store.done_keys()
+        }
+        todo = [
+            t
+            for t in tasks
+            if (t.method, t.train_seed, t.family, 10**9 + t.index, t.shift, t.intensity) not in done
+        ]
+        bar = tqdm(
+            total=len(tasks),
+            initial=len(tasks) - len(todo),
+            unit="episode",
+            desc=f"eval-shift {request.shift}",
+            disable=not request.progress,
+            dynamic_ncols=True,
+        )
+        try:
+            if todo:
+                for row in _results(todo, min(workers, len(todo)), request.backend,
+                                    request.address):  # fmt: skip
+                    store.add(row)
+                    bar.update(1)
+        finally:
+            bar.close()
+        store.export(out / "episodes.parquet", out / "episodes.csv")
+    report(out)
+    return out
+
+
+def report(results_dir: Path | str, reference: str | None = None) -> Path:
+    """(Re)write the report of a results directory from its stored rows only."""
+    from arcrl_sumo.analysis.report import write_report
+
+    results_dir = Path(results_dir)
+    with ResultsStore(results_dir, readonly=True) as store:
+        frame = store.to_frame()
+    if frame.empty:
+        raise ValueError(f"{results_dir}: no stored episodes to report")
+    methods = set(frame["method"].astype(str))
+    if reference is None:
+        reference = next((m for m in ("csac", "sac", "expert") if m in methods), None)
+    written = write_report(frame, results_dir, reference=reference)
+    return written.markdown if hasattr(written, "markdown") else results_dir
+
+
+__all__ = [
+    "FAMILIES",
+    "EvalRequest",
+    "EvalWorker",
+    "Task",
+    "evaluate",
+    "find_checkpoints",
+    "load_policy",
+    "plan",
+    "report",
+]

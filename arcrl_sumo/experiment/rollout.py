@@ -1,0 +1,420 @@
+"""Rollout workers: one SUMO per worker process, on a local process pool or on Ray.
+
+libsumo runs one simulation per process, so every worker is a process that owns one
+:class:`~arcrl_sumo.env.DriveEnv` for its whole life; episodes continue across collection
+calls. Collection is synchronous: :meth:`WorkerPool.collect` sends the current policy to
+every worker, each steps its environment ``steps`` times, and the results come back in worker
+order, so a run with a fixed seed and worker count is reproducible.
+
+Episode indices: worker ``w`` of training seed ``s`` draws the training episodes
+``s * 10**7 + w * 10**6 + k`` (k = 0, 1, ...), disjoint across workers and seeds and, like
+every training index, disjoint from the evaluation seeds (:func:`~arcrl_sumo.scenarios.
+sampler.episode_seed`).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import multiprocessing as mp
+import random
+import traceback
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+EPISODES_PER_WORKER = 10**6
+"""Episode index stride between workers of one training seed."""
+
+EPISODES_PER_SEED = 10**7
+"""Episode index stride between training seeds."""
+
+Policy = Callable[[np.ndarray, dict], np.ndarray]
+"""(observation, info) -> action; must be picklable (it travels to the workers)."""
+
+
+@dataclass(frozen=True)
+class EnvSpec:
+    """What environment a worker builds (picklable).
+
+    Attributes:
+        families: Scenario family -> weight; each episode draws its family from these.
+        networks: Networks to draw each episode's network from (uniformly), each used only
+            with the families whose categories include it; empty: every network of the
+            drawn family.
+        split: ``train`` (or ``eval`` for evaluation runs).
+        perception: ``fused`` or ``truth`` (see :data:`arcrl_sumo.env.PERCEPTION_MODES`).
+        randomise: Domain randomisation: each episode also draws a named shift and an
+            intensity from ``experiments/domain-randomisation.yaml``, applied from the start.
+    """
+
+    families: Mapping[str, float] = field(default_factory=lambda: {"nominal-urban": 1.0})
+    networks: tuple[str, ...] = ()
+    split: str = "train"
+    perception: str = "fused"
+    randomise: bool = False
+
+
+@dataclass
+class Transition:
+    """One control step of experience (numpy arrays; costs keyed by channel)."""
+
+    obs: np.ndarray
+    action: np.ndarray
+    reward: float
+    next_obs: np.ndarray
+    terminated: bool
+    truncated: bool
+    costs: dict[str, float]
+
+
+@dataclass
+class Collected:
+    """What one worker returns from one collection call.
+
+    Attributes:
+        transitions: The steps, in order.
+        episodes: Metrics rows (``EpisodeMetrics.as_dict()``) of the episodes that ended.
+        worker: Worker index.
+        next_index: Episode index the worker starts next (for resuming).
+    """
+
+    transitions: list[Transition]
+    episodes: list[dict]
+    worker: int
+    next_index: int = 0
+
+
+def mixed_source(spec: EnvSpec):
+    """An episode source over ``spec``'s families, networks and randomisation.
+
+    Seeded by the episode index: the same index gives the same episode.
+
+    Raises:
+        ValueError: if a listed network fits none of the families.
+    """
+    from arcrl_sumo.networks.registry import find
+    from arcrl_sumo.scenarios.sampler import load_family
+    from arcrl_sumo.sim.episode import episode_source
+
+    configs = {n: load_family(n) for n in sorted(spec.families) if spec.families[n] > 0}
+    pairs: list[tuple[str, str | None]] = []
+    for network in spec.networks:
+        category = find(network).category
+        fitting = [n for n, c in configs.items() if category in c.categories]
+        if not fitting:
+            raise ValueError(f"network {network} ({category}) fits none of {sorted(configs)}")
+        pairs += [(n, network) for n in fitting]
+    if not spec.networks:
+        pairs = [(n, None) for n in configs]
+    randomisation = None
+    if spec.randomise:
+        from arcrl_sumo.experiment.profiles import load_randomisation
+
+        randomisation = load_randomisation()
+    cache: dict[tuple, object] = {}
+
+    def family_source(name: str, network: str | None, rng: random.Random):
+        key: tuple = (name, network)
+        config = configs[name]
+        if randomisation is not None:
+            from arcrl_sumo.scenarios.shifts import apply_shift
+
+            shift, intensity = randomisation.draw(rng)
+            intensity = round(intensity, 1)  # a bounded set of families to cache
+            key += (shift, intensity)
+            if key not in cache:
+                shifted = apply_shift(config, shift, intensity)
+                # Randomised conditions hold for the whole episode (no mid-episode switch).
+                config = dataclasses.replace(
+                    shifted, shift=dataclasses.replace(shifted.shift, at_step=None)
+                )
+        if key not in cache:
+            cache[key] = episode_source(config, network)
+        return cache[key]
+
+    def source(split: str, index: int):
+        rng = random.Random(index * 2654435761 % 2**32)
+        weights = [float(spec.families[n]) for n, _ in pairs]
+        name, network = rng.choices(pairs, weights)[0]
+        return family_source(name, network, rng)(split, index)
+
+    return source
+
+
+class _Runner:
+    """The worker body: one environment, stepped under the policy it is sent."""
+
+    def __init__(self, spec: EnvSpec, worker: int, seed: int, next_index: int | None) -> None:
+        from arcrl_sumo.env import DriveEnv
+
+        self.env = DriveEnv(
+            episode_source=mixed_source(spec), split=spec.split, perception=spec.perception
+        )
+        self.worker = worker
+        first = seed * EPISODES_PER_SEED + worker * EPISODES_PER_WORKER
+        self.next_index = first if next_index is None else next_index
+        self.obs = None
+        self.info = None
+        self.policy_reset = None
+
+    def _reset(self, policy) -> None:
+        self.obs, self.info = self.env.reset(options={"index": self.next_index})
+        self.next_index += 1
+        self._return = 0.0
+        self._costs = dict.fromkeys(self.info.get("costs") or (), 0.0)
+        reset = getattr(policy, "reset", None)
+        if reset is not None:
+            reset(self.info["episode"])
+
+    def collect(self, policy: Policy, steps: int, restart: bool = False) -> Collected:
+        transitions, episodes = [], []
+        bind = getattr(policy, "bind", None)
+        if bind is not None:
+            bind(self.worker)
+        if self.obs is None or restart:
+            self._reset(policy)
+        for _ in range(steps):
+            action = np.asarray(policy(self.obs, self.info), dtype=np.float32)
+            next_obs, reward, terminated, truncated, info = self.env.step(action)
+            transitions.append(
+                Transition(
+                    self.obs,
+                    action,
+                    float(reward),
+                    next_obs,
+                    bool(terminated),
+                    bool(truncated),
+                    dict(info["costs"]),
+                )
+            )
+            self.obs, self.info = next_obs, info
+            self._return += float(reward)
+            for name, value in info["costs"].items():
+                self._costs[name] = self._costs.get(name, 0.0) + float(value)
+            if terminated or truncated:
+                row = info["metrics"].as_dict()
+                row["return"] = self._return
+                row.update({f"cost_{k}": v for k, v in self._costs.items()})
+                episodes.append(row)
+                self._reset(policy)
+        return Collected(transitions, episodes, self.worker, self.next_index)
+
+    def close(self) -> None:
+        self.env.close()
+
+
+def _serve(connection, spec: EnvSpec, worker: int, seed: int, next_index: int | None) -> None:
+    """Process entry point of a local worker."""
+    runner = None
+    try:
+        runner = _Runner(spec, worker, seed, next_index)
+        connection.send(("ready", None))
+        while True:
+            command, payload = connection.recv()
+            if command == "collect":
+                policy, steps, restart = payload
+                connection.send(("ok", runner.collect(policy, steps, restart)))
+            elif command == "close":
+                break
+    except Exception:
+        connection.send(("error", traceback.format_exc()))
+    finally:
+        if runner is not None:
+            runner.close()
+        connection.close()
+
+
+class WorkerError(RuntimeError):
+    """A rollout worker failed; the message carries its traceback."""
+
+
+class LocalPool:
+    """Rollout workers as local processes (the default backend)."""
+
+    def __init__(
+        self, spec: EnvSpec, workers: int, seed: int, next_indices: Sequence[int] | None = None
+    ) -> None:
+        """Start ``workers`` processes, each with its own SUMO.
+
+        ``next_indices`` continues each worker's episode sequence (resuming a run).
+        """
+        if workers < 1:
+            raise ValueError(f"workers must be >= 1, got {workers}")
+        context = mp.get_context("spawn")
+        self._connections, self._processes = [], []
+        for worker in range(workers):
+            parent, child = context.Pipe()
+            start = None if next_indices is None else next_indices[worker]
+            process = context.Process(
+                target=_serve, args=(child, spec, worker, seed, start), daemon=True
+            )
+            process.start()
+            child.close()
+            self._connections.append(parent)
+            self._processes.append(process)
+        for connection in self._connections:
+            self._receive(connection)
+
+    @staticmethod
+    def _receive(connection):
+        try:
+            status, payload = connection.recv()
+        except EOFError as error:
+            raise WorkerError("a rollout worker died") from error
+        if status == "error":
+            raise WorkerError(f"rollout worker failed:\n{payload}")
+        return payload
+
+    @property
+    def size(self) -> int:
+        """Number of workers."""
+        return len(self._connections)
+
+    def collect(self, policy: Policy, steps: int, restart: bool = False) -> list[Collected]:
+        """``steps`` environment steps on every worker under ``policy`` (worker order).
+
+        ``restart`` abandons the workers' running episodes first (at checkpoints, so that a
+        resumed run continues exactly like an uninterrupted one).
+        """
+        for connection in self._connections:
+            connection.send(("collect", (policy, steps, restart)))
+        return [self._receive(connection) for connection in self._connections]
+
+    def close(self) -> None:
+        """Stop the workers (and their SUMOs)."""
+        for connection in self._connections:
+            with contextlib.suppress(BrokenPipeError, OSError):
+                connection.send(("close", None))
+        for process in self._processes:
+            process.join(timeout=10)
+            if process.is_alive():
+                process.kill()
+        self._connections, self._processes = [], []
+
+
+class RayPool:
+    """Rollout workers as Ray actors (``pip install arcrl_sumo[ray]``), for clusters.
+
+    Each actor is a separate worker process of its own with one SUMO, exactly like a local
+    worker; ``address`` joins a running cluster (None starts a local Ray instance).
+    """
+
+    def __init__(
+        self,
+        spec: EnvSpec,
+        workers: int,
+        seed: int,
+        address: str | None = None,
+        next_indices: Sequence[int] | None = None,
+    ) -> None:
+        """Start ``workers`` actors (``next_indices`` as for :class:`LocalPool`)."""
+        try:
+            import ray
+        except ImportError as error:
+            raise RuntimeError(
+                "the Ray backend needs the optional extra: pip install 'arcrl_sumo[ray]'"
+            ) from error
+        if workers < 1:
+            raise ValueError(f"workers must be >= 1, got {workers}")
+        self._ray = ray
+        self._started = not ray.is_initialized()
+        if self._started:
+            ray.init(
+                address=address,
+                num_cpus=None if address else max(workers, 1),
+                include_dashboard=False,
+                log_to_driver=False,
+            )
+        actor = ray.remote(num_cpus=1)(_Runner)
+        self._actors = [
+            actor.remote(spec, w, seed, None if next_indices is None else next_indices[w])
+            for w in range(workers)
+        ]
+
+    @property
+    def size(self) -> int:
+        """Number of workers."""
+        return len(self._actors)
+
+    def collect(self, policy: Policy, steps: int, restart: bool = False) -> list[Collected]:
+        """``steps`` environment steps on every worker under ``policy`` (worker order)."""
+        ray = self._ray
+        try:
+            return ray.get([a.collect.remote(policy, steps, restart) for a in self._actors])
+        except ray.exceptions.RayError as error:
+            raise WorkerError(f"rollout worker failed: {error}") from error
+
+    def close(self) -> None:
+        """Stop the actors (and the local Ray instance if this pool started it)."""
+        ray = self._ray
+        for actor in self._actors:
+            with contextlib.suppress(ray.exceptions.RayError):
+                ray.get(actor.close.remote())
+            ray.kill(actor)
+        self._actors = []
+        if self._started:
+            ray.shutdown()
+
+
+WorkerPool = LocalPool | RayPool
+
+
+def make_pool(
+    spec: EnvSpec,
+    workers: int,
+    seed: int,
+    backend: str = "local",
+    address: str | None = None,
+    next_indices: Sequence[int] | None = None,
+) -> WorkerPool:
+    """A pool of ``workers`` on ``backend`` (``local`` or ``ray``)."""
+    if next_indices is not None and len(next_indices) != workers:
+        raise ValueError(f"{len(next_indices)} resume indices for {workers} workers")
+    if backend == "local":
+        if address:
+            raise ValueError("--address is only for the ray backend")
+        return LocalPool(spec, workers, seed, next_indices)
+    if backend == "ray":
+        return RayPool(spec, workers, seed, address, next_indices)
+    raise ValueError(f"backend must be 'local' or 'ray', got {backend!r}")
+
+
+def flatten(results: Sequence[Collected]) -> tuple[list[Transition], list[dict]]:
+    """All transitions and finished episodes of one collection round, in worker order."""
+    transitions, episodes = [], []
+    for result in results:
+        transitions.extend(result.transitions)
+        episodes.extend(result.episodes)
+    return transitions, episodes
+
+
+class ControllerPolicy:
+    """A registered controller (e.g. the expert) as a rollout policy (picklable by name)."""
+
+    def __init__(self, name: str, **kwargs) -> None:
+        """Use controller ``name`` built with ``kwargs`` (in the worker)."""
+        self.name, self.kwargs = name, kwargs
+        self._controller = None
+
+    def __getstate__(self) -> dict:
+        return {"name": self.name, "kwargs": self.kwargs}
+
+    def __setstate__(self, state: dict) -> None:
+        self.name, self.kwargs, self._controller = state["name"], state["kwargs"], None
+
+    def _get(self):
+        if self._controller is None:
+            from arcrl_sumo.control.base import make
+
+            self._controller = make(self.name, **self.kwargs)
+        return self._controller
+
+    def reset(self, episode) -> None:
+        """Start an episode."""
+        self._get().reset(episode)
+
+    def __call__(self, observation: np.ndarray, info: dict) -> np.ndarray:
+        """The controller's action."""
+        return self._get().act(observation, info)

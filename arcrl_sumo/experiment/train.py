@@ -1,0 +1,414 @@
+"""Training runs: ``arcrl train --method sac|csac|drsac|bc --town all|NAME --profile P``.
+
+A run directory per (method, town set, seed): ``<runs>/<method>/<town>/seed<k>/`` with
+
+- ``config.json``: the resolved request and profile;
+- ``checkpoint.pt``: the latest checkpoint (agent, replay buffer, counters, the workers'
+  next episode indices), written atomically (temporary file + ``os.replace``) and loadable
+  with ``torch.load(..., weights_only=True)``;
+- ``metrics.csv`` and ``tensorboard/``: one row per update phase (see
+  :mod:`~arcrl_sumo.experiment.metrics_log`);
+- ``demonstrations.npz`` (behavioural cloning): the expert's steps and driving hours.
+
+A killed run resumes from its last checkpoint (automatically, or ``--resume``; ``--fresh``
+starts over). At every checkpoint the workers start new episodes, in an uninterrupted run as
+in a resumed one, so a resumed run continues exactly as the uninterrupted run would have.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from arcrl_sumo.agents.bc import BehaviourCloning, Dataset
+from arcrl_sumo.agents.common import BCConfig, CSACConfig, SACConfig, seed_everything
+from arcrl_sumo.agents.csac import CSAC
+from arcrl_sumo.agents.replay import ReplayBuffer
+from arcrl_sumo.agents.sac import SAC
+from arcrl_sumo.experiment.metrics_log import MetricsLog
+from arcrl_sumo.experiment.policies import ActorPolicy, RandomPolicy
+from arcrl_sumo.experiment.profiles import Profile, load_profile
+from arcrl_sumo.experiment.rollout import (
+    ControllerPolicy,
+    EnvSpec,
+    Transition,
+    flatten,
+    make_pool,
+)
+
+METHODS = ("sac", "csac", "drsac", "bc")
+COST_NAMES = ("collision", "road_departure", "red_light", "jerk")
+CHECKPOINT = "checkpoint.pt"
+RUNS_DIR = Path("runs")
+
+
+@dataclass(frozen=True)
+class TrainRequest:
+    """One training run.
+
+    Attributes:
+        method: sac, csac, drsac or bc.
+        town: ``all`` (the profile's networks) or one network name.
+        profile: Profile name or path (``experiments/<profile>.yaml``).
+        seed: Training seed.
+        workers: Rollout workers (None: the profile's).
+        backend: ``local`` (process pool) or ``ray``.
+        address: Ray cluster address (None: a local Ray instance).
+        runs_dir: Where run directories go.
+        resume: True: resume (error if no checkpoint); False: start over; None: resume when
+            a checkpoint exists.
+        progress: Show a progress bar.
+    """
+
+    method: str = "csac"
+    town: str = "all"
+    profile: str = "small"
+    seed: int = 0
+    workers: int | None = None
+    backend: str = "local"
+    address: str | None = None
+    runs_dir: Path = RUNS_DIR
+    resume: bool | None = None
+    progress: bool = True
+
+
+@dataclass(frozen=True)
+class TrainResult:
+    """What a finished run reports."""
+
+    run_dir: Path
+    env_steps: int
+    updates: int
+    episodes: int
+    checkpoint: Path
+
+
+def run_directory(request: TrainRequest) -> Path:
+    """``<runs>/<method>/<town>/seed<k>``."""
+    return Path(request.runs_dir) / request.method / request.town / f"seed{request.seed}"
+
+
+def action_bounds() -> tuple[np.ndarray, np.ndarray]:
+    """The environment's action bounds (steering rate, acceleration)."""
+    from arcrl_sumo.vehicle import VehicleParams
+
+    p = VehicleParams()
+    low = np.array([-p.max_steer_rate_rad_s, p.min_accel_mps2], dtype=np.float32)
+    high = np.array([p.max_steer_rate_rad_s, p.max_accel_mps2], dtype=np.float32)
+    return low, high
+
+
+def env_spec(request: TrainRequest, profile: Profile) -> EnvSpec:
+    """The training environment of a request."""
+    if request.town == "all":
+        networks = tuple(profile.towns)
+    else:
+        from arcrl_sumo.networks.registry import find
+
+        try:
+            find(request.town)
+        except KeyError as error:
+            raise ValueError(f"--town {request.town}: {error.args[0]}") from None
+        networks = (request.town,)
+    return EnvSpec(
+        families=dict(profile.families),
+        networks=networks,
+        split="train",
+        randomise=request.method == "drsac",
+    )
+
+
+def make_agent(method: str, profile: Profile, seed: int, obs_dim: int):
+    """A fresh agent of ``method`` sized by ``profile``."""
+    low, high = action_bounds()
+    common = {
+        "hidden_sizes": tuple(profile.hidden),
+        "batch_size": profile.batch_size,
+        "buffer_capacity": profile.replay_capacity,
+        "learning_starts": profile.random_steps,
+        "seed": seed,
+    }
+    if method in ("sac", "drsac"):
+        return SAC(obs_dim, low, high, SACConfig(**common))
+    if method == "csac":
+        return CSAC(obs_dim, low, high, CSACConfig(**common))
+    if method == "bc":
+        config = BCConfig(hidden_sizes=tuple(profile.hidden), batch_size=profile.batch_size)
+        return BehaviourCloning(obs_dim, low, high, dataclasses.replace(config, seed=seed))
+    raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+
+
+def train(request: TrainRequest) -> TrainResult:
+    """Run (or resume) a training run to the profile's environment-step budget.
+
+    Raises:
+        ValueError: for a bad method, town, profile or backend.
+        FileNotFoundError: ``resume=True`` without a checkpoint.
+    """
+    if request.method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {request.method!r}")
+    profile = load_profile(request.profile)
+    workers = request.workers or profile.workers
+    run_dir = run_directory(request)
+    checkpoint_path = run_dir / CHECKPOINT
+    resume = request.resume
+    if resume is None:
+        resume = checkpoint_path.exists()
+    if resume and not checkpoint_path.exists():
+        raise FileNotFoundError(f"--resume: no checkpoint at {checkpoint_path}")
+    run_dir.mkdir(parents=True, exist_ok=True)
+    _write_json(
+        run_dir / "config.json",
+        {
+            "request": {k: str(v) for k, v in dataclasses.asdict(request).items()},
+            "workers": workers,
+            "profile": dataclasses.asdict(profile),
+        },
+    )
+    seed_everything(request.seed)
+    torch.set_num_threads(1)
+    if request.method == "bc":
+        return _train_bc(request, profile, workers, run_dir)
+    return _train_sac(request, profile, workers, run_dir, resume)
+
+
+# -- SAC family ------------------------------------------------------------------------
+
+
+def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: bool):
+    from arcrl_sumo.env import OBSERVATION_SIZE
+
+    agent = make_agent(request.method, profile, request.seed, OBSERVATION_SIZE)
+    low, high = action_bounds()
+    replay = ReplayBuffer(
+        profile.replay_capacity, OBSERVATION_SIZE, len(low), COST_NAMES, seed=request.seed
+    )
+    state = {"env_steps": 0, "updates": 0, "episodes": 0, "rounds": 0, "next_indices": None}
+    checkpoint_path = run_dir / CHECKPOINT
+    if resume:
+        saved = torch.load(checkpoint_path, weights_only=True)
+        _check_checkpoint(saved, request, workers, checkpoint_path)
+        agent.load_state_dict(saved["agent"])
+        replay.load_state_dict(saved["replay"])
+        state = dict(saved["counters"])
+    log = MetricsLog(run_dir, resume_step=state["env_steps"] if resume else None)
+    pool = make_pool(
+        env_spec(request, profile),
+        workers,
+        request.seed,
+        request.backend,
+        request.address,
+        next_indices=state["next_indices"],
+    )
+    bar = _progress(profile.env_steps, state["env_steps"], request)
+    restart = resume  # a resumed run starts fresh episodes, as the killed run did
+    next_checkpoint = (
+        state["env_steps"] // profile.checkpoint_every + 1
+    ) * profile.checkpoint_every
+    try:
+        while state["env_steps"] < profile.env_steps:
+            started = time.perf_counter()
+            if state["env_steps"] < profile.random_steps:
+                policy = RandomPolicy(low, high, seed=request.seed * 1000 + state["rounds"])
+            else:
+                policy = ActorPolicy(agent, seed=request.seed * 1000 + state["rounds"])
+            results = pool.collect(policy, profile.steps_per_collect, restart=restart)
+            restart = False
+            transitions, episodes = flatten(results)
+            _store(agent, replay, transitions)
+            state["env_steps"] += len(transitions)
+            state["episodes"] += len(episodes)
+            state["rounds"] += 1
+            state["next_indices"] = [r.next_index for r in results]
+            losses = _updates(agent, replay, profile, len(transitions), state)
+            row = _round_metrics(transitions, episodes, losses, agent, started)
+            if isinstance(agent, CSAC):
+                measured = {n: row[f"cost_{n}_per_step"] for n in COST_NAMES}
+                row.update({f"lambda_{k}": v for k, v in agent.update_lagrange(measured).items()})
+                row.update({f"budget_{k}": v for k, v in _budgets(agent).items()})
+            row.update(updates=state["updates"], episodes_total=state["episodes"])
+            log.log(state["env_steps"], row)
+            bar.update(len(transitions))
+            done = state["env_steps"] >= profile.env_steps
+            if state["env_steps"] >= next_checkpoint or done:
+                _save_checkpoint(checkpoint_path, agent, replay, state, request, workers)
+                next_checkpoint += profile.checkpoint_every
+                restart = True
+    finally:
+        bar.close()
+        pool.close()
+        log.close()
+    return TrainResult(
+        run_dir, state["env_steps"], state["updates"], state["episodes"], checkpoint_path
+    )
+
+
+def _store(agent, replay: ReplayBuffer, transitions: list[Transition]) -> None:
+    if not transitions:
+        return
+    obs = np.stack([t.obs for t in transitions])
+    agent.observe(obs)
+    replay.add_batch(
+        obs=obs,
+        action=np.stack([t.action for t in transitions]),
+        reward=np.array([t.reward for t in transitions], dtype=np.float32),
+        next_obs=np.stack([t.next_obs for t in transitions]),
+        terminated=np.array([t.terminated for t in transitions]),
+        costs=np.array([[t.costs[n] for n in COST_NAMES] for t in transitions], np.float32),
+    )
+
+
+def _updates(agent, replay: ReplayBuffer, profile: Profile, collected: int, state: dict):
+    """The update phase after a collection round: ``updates_per_step`` per new step."""
+    if state["env_steps"] < profile.random_steps or len(replay) < profile.batch_size:
+        return {}
+    target = math.floor(state["env_steps"] * profile.updates_per_step)
+    done = state["updates"]
+    sums: dict[str, float] = {}
+    count = 0
+    for _ in range(max(target - done, 0)):
+        stats = agent.update(replay.sample(profile.batch_size))
+        for key, value in stats.items():
+            sums[key] = sums.get(key, 0.0) + float(value)
+        count += 1
+    state["updates"] = done + count
+    return {k: v / count for k, v in sums.items()} if count else {}
+
+
+def _round_metrics(transitions, episodes, losses, agent, started: float) -> dict[str, float]:
+    elapsed = max(time.perf_counter() - started, 1e-9)
+    row: dict[str, float] = {"steps_per_s": len(transitions) / elapsed}
+    for name in COST_NAMES:
+        values = [t.costs[name] for t in transitions]
+        row[f"cost_{name}_per_step"] = float(np.mean(values)) if values else 0.0
+    if episodes:
+        row["episodes"] = len(episodes)
+        row["return_mean"] = float(np.mean([e["return"] for e in episodes]))
+        row["completion_rate"] = float(np.mean([bool(e["completed"]) for e in episodes]))
+        row["collisions_per_episode"] = float(np.mean([e["collisions"] for e in episodes]))
+        for name in COST_NAMES:
+            row[f"cost_{name}_per_episode"] = float(np.mean([e[f"cost_{name}"] for e in episodes]))
+    row["alpha"] = float(agent.alpha)
+    row.update(losses)
+    return row
+
+
+def _budgets(agent: CSAC) -> dict[str, float]:
+    return dict(agent.config.cost_budgets)
+
+
+# -- behavioural cloning -----------------------------------------------------------------
+
+
+def _train_bc(request, profile: Profile, workers: int, run_dir: Path) -> TrainResult:
+    from arcrl_sumo.env import OBSERVATION_SIZE
+
+    low, high = action_bounds()
+    data_path = run_dir / "demonstrations.npz"
+    if data_path.exists():
+        dataset = Dataset.load(data_path)
+    else:
+        per_worker = math.ceil(profile.bc_demo_steps / workers)
+        pool = make_pool(
+            env_spec(request, profile), workers, request.seed, request.backend, request.address
+        )
+        try:
+            transitions, episodes = flatten(pool.collect(ControllerPolicy("expert"), per_worker))
+        finally:
+            pool.close()
+        dataset = Dataset(
+            obs=np.stack([t.obs for t in transitions]).astype(np.float32),
+            action=np.stack([t.action for t in transitions]).astype(np.float32),
+            action_low=tuple(float(v) for v in low),
+            action_high=tuple(float(v) for v in high),
+            source="expert",
+            seeds=tuple(int(e["seed"]) for e in episodes),
+        )
+        dataset.save(data_path)
+    agent = make_agent("bc", profile, request.seed, OBSERVATION_SIZE)
+    log = MetricsLog(run_dir)
+    steps = max(1, profile.bc_epochs * math.ceil(dataset.steps / profile.batch_size))
+    stats = agent.fit(dataset, steps)
+    log.log(
+        dataset.steps,
+        {
+            "demo_steps": dataset.steps,
+            "driving_hours": dataset.driving_hours,
+            "updates": agent.updates,
+            "action_error": agent.action_error(dataset),
+            **stats,
+        },
+    )
+    log.close()
+    state = {"env_steps": dataset.steps, "updates": agent.updates, "episodes": 0}
+    checkpoint_path = run_dir / CHECKPOINT
+    _save_checkpoint(checkpoint_path, agent, None, state, request, workers)
+    return TrainResult(run_dir, dataset.steps, agent.updates, 0, checkpoint_path)
+
+
+# -- checkpoints ---------------------------------------------------------------------------
+
+
+def _save_checkpoint(path: Path, agent, replay, state: dict, request, workers: int) -> None:
+    """Atomic write: a temporary file in the same folder, then ``os.replace``."""
+    payload = {
+        "method": request.method,
+        "town": request.town,
+        "seed": int(request.seed),
+        "workers": int(workers),
+        "agent": agent.state_dict(),
+        "counters": {
+            k: (list(v) if isinstance(v, list) else v) for k, v in state.items() if v is not None
+        },
+    }
+    if replay is not None:
+        payload["replay"] = replay.state_dict()
+    tmp = path.with_name(path.name + ".tmp")
+    torch.save(payload, tmp)
+    with open(tmp, "rb") as handle:
+        os.fsync(handle.fileno())
+    os.replace(tmp, path)
+
+
+def _check_checkpoint(saved: dict, request: TrainRequest, workers: int, path: Path) -> None:
+    for key, value in (("method", request.method), ("seed", request.seed)):
+        if saved.get(key) != value:
+            raise ValueError(f"{path}: checkpoint {key} {saved.get(key)!r} != {value!r}")
+    if saved.get("workers") != workers:
+        raise ValueError(
+            f"{path}: the run used {saved.get('workers')} workers; resume with --workers "
+            f"{saved.get('workers')} (episode streams are per worker)"
+        )
+    saved["counters"].setdefault("next_indices", None)
+
+
+def load_checkpoint(path: Path | str) -> dict:
+    """A run's checkpoint (``weights_only=True``)."""
+    return torch.load(Path(path), weights_only=True)
+
+
+def _write_json(path: Path, data: dict) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(data, indent=2, default=str), encoding="utf-8")
+    os.replace(tmp, path)
+
+
+def _progress(total: int, initial: int, request: TrainRequest):
+    from tqdm import tqdm
+
+    return tqdm(
+        total=total,
+        initial=initial,
+        unit="step",
+        desc=f"{request.method} {request.town} seed {request.seed}",
+        disable=not request.progress,
+        dynamic_ncols=True,
+    )

@@ -1,0 +1,132 @@
+"""Gradient updates per second of SAC, constrained SAC and BC at the driving observation size.
+
+Batch 256, hidden sizes (256, 256), the environment's observation (OBSERVATION_SIZE floats)
+and 2-D action; constrained SAC with the four cost channels and 3 cost critics each. One
+update is the full ``update(batch)`` call (all critics, actor, temperature, targets), on a
+batch already sampled; replay sampling is timed as its own row. Baseline in the same run:
+one forward + backward pass of a plain MLP of the critic's size (obs + action -> 256 -> 256
+-> 1) on the same batch, so ``over_mlp_fwd_bwd`` compares across machines. ``per_s`` is
+1 / median (robust to other load on shared machines); ``mean_ms`` shows that load.
+"""
+
+from __future__ import annotations
+
+import itertools
+import statistics
+import time
+
+import numpy as np
+import torch
+
+from arcrl_sumo.agents import (
+    CSAC,
+    DEFAULT_COST_NAMES,
+    SAC,
+    BCConfig,
+    BehaviourCloning,
+    CSACConfig,
+    ReplayBuffer,
+    SACConfig,
+    mlp,
+)
+from arcrl_sumo.env import OBSERVATION_SIZE
+from arcrl_sumo.vehicle import VehicleParams
+
+BATCH = 256
+HIDDEN = (256, 256)
+WARMUP = 10
+UPDATES = 150
+TRANSITIONS = 20_000
+
+
+def _bounds() -> tuple[list[float], list[float]]:
+    p = VehicleParams()
+    return [-p.max_steer_rate_rad_s, p.min_accel_mps2], [p.max_steer_rate_rad_s, p.max_accel_mps2]
+
+
+def _buffer(low: list[float], high: list[float]) -> ReplayBuffer:
+    rng = np.random.default_rng(0)
+    buffer = ReplayBuffer(TRANSITIONS, OBSERVATION_SIZE, 2, cost_names=DEFAULT_COST_NAMES)
+    n = TRANSITIONS
+    buffer.add_batch(
+        rng.normal(size=(n, OBSERVATION_SIZE)).astype(np.float32),
+        rng.uniform(low, high, size=(n, 2)).astype(np.float32),
+        rng.normal(size=n).astype(np.float32),
+        rng.normal(size=(n, OBSERVATION_SIZE)).astype(np.float32),
+        rng.random(n) < 0.01,
+        (rng.random((n, len(DEFAULT_COST_NAMES))) < 0.05).astype(np.float32),
+    )
+    return buffer
+
+
+def _time(step, count: int) -> list[float]:
+    for _ in range(WARMUP):
+        step()
+    samples = []
+    for _ in range(count):
+        start = time.perf_counter()
+        step()
+        samples.append(time.perf_counter() - start)
+    return samples
+
+
+def _mlp_step():
+    net = mlp(OBSERVATION_SIZE + 2, HIDDEN, 1)
+    x = torch.randn(BATCH, OBSERVATION_SIZE + 2)
+
+    def step() -> None:
+        net.zero_grad(set_to_none=True)
+        net(x).square().mean().backward()
+
+    return step
+
+
+def _cases(low: list[float], high: list[float], buffer: ReplayBuffer) -> list[tuple[str, object]]:
+    sac = SAC(OBSERVATION_SIZE, low, high, SACConfig(hidden_sizes=HIDDEN))
+    csac = CSAC(OBSERVATION_SIZE, low, high, CSACConfig(hidden_sizes=HIDDEN))
+    bc = BehaviourCloning(OBSERVATION_SIZE, low, high, BCConfig(hidden_sizes=HIDDEN))
+    batches = itertools.cycle([buffer.sample(BATCH) for _ in range(8)])
+
+    def bc_update() -> None:
+        batch = next(batches)
+        bc.update(batch.obs, batch.action)
+
+    return [
+        ("baseline: MLP forward+backward", _mlp_step()),
+        ("SAC update", lambda: sac.update(next(batches))),
+        ("constrained SAC update (4 channels x 3)", lambda: csac.update(next(batches))),
+        ("BC update (nll)", bc_update),
+        ("replay sample", lambda: buffer.sample(BATCH)),
+    ]
+
+
+def run() -> dict:
+    low, high = _bounds()
+    buffer = _buffer(low, high)
+    default_threads = torch.get_num_threads()
+    rows = []
+    for threads in sorted({1, default_threads}):
+        torch.set_num_threads(threads)
+        timings = {name: _time(step, UPDATES) for name, step in _cases(low, high, buffer)}
+        reference = statistics.median(next(iter(timings.values())))
+        for name, samples in timings.items():
+            median = statistics.median(samples)
+            rows.append(
+                {
+                    "case": name,
+                    "threads": threads,
+                    "per_s": round(1.0 / median, 1),
+                    "median_ms": round(1e3 * median, 3),
+                    "mean_ms": round(1e3 * statistics.fmean(samples), 3),
+                    "over_mlp_fwd_bwd": round(median / reference, 2),
+                }
+            )
+    torch.set_num_threads(default_threads)
+    return {
+        "name": "train",
+        "notes": f"gradient updates only (no environment): batch {BATCH}, hidden {HIDDEN}, "
+        f"observation {OBSERVATION_SIZE}, action 2, {UPDATES} timed calls after {WARMUP} "
+        "warm-up, CPU; environment steps per second with 1 and 2 workers are the runner's "
+        "benchmark",
+        "rows": rows,
+    }

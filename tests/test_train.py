@@ -1,0 +1,135 @@
+"""Training runs end to end on real SUMO: every method, resume after kill -9, the Ray backend."""
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import torch
+from helpers import REPO, run_cli
+
+from arcrl_sumo.experiment.metrics_log import read_metrics
+from arcrl_sumo.experiment.profiles import load_profile
+from arcrl_sumo.scenarios.config import ScenarioConfigError
+
+TINY = """\
+profile: {name}
+description: test profile
+env_steps: {steps}
+workers: 1
+steps_per_collect: 100
+random_steps: 200
+updates_per_step: 0.25
+batch_size: 32
+replay_capacity: 5000
+hidden: [32, 32]
+checkpoint_every: 300
+families: {{nominal-urban: 1.0}}
+towns: [x4_signal_fixed_1x1]
+bc_demo_steps: 200
+bc_epochs: 2
+"""
+
+
+def _train(*args: str) -> dict:
+    result = run_cli("train", "--no-progress", *args)
+    assert result.returncode == 0, result.stderr[-3000:]
+    return json.loads(result.stdout.strip().splitlines()[-1])
+
+
+@pytest.mark.parametrize("method", ["sac", "csac", "drsac", "bc"])
+def test_smoke_profile_trains_every_method(tmp_path, method):
+    out = _train("--method", method, "--profile", "smoke", "--runs-dir", str(tmp_path))
+    run_dir = Path(out["run_dir"])
+    assert out["updates"] > 0 and out["env_steps"] > 0
+    checkpoint = torch.load(run_dir / "checkpoint.pt", weights_only=True)
+    assert checkpoint["method"] == method and checkpoint["agent"]
+    rows = read_metrics(run_dir)
+    assert rows
+    losses = [float(v) for row in rows for k, v in row.items() if "loss" in k and v not in ("",)]
+    assert losses and all(math.isfinite(v) for v in losses)
+    if method == "csac":
+        assert any(k.startswith("lambda_") for k in rows[-1])
+    if method == "bc":
+        assert float(rows[-1]["driving_hours"]) == pytest.approx(
+            int(rows[-1]["demo_steps"]) * 0.05 / 3600
+        )
+
+
+def _tensors(state, prefix=""):
+    if isinstance(state, torch.Tensor):
+        yield prefix, state
+    elif isinstance(state, dict):
+        for key in sorted(state, key=str):
+            yield from _tensors(state[key], f"{prefix}.{key}")
+    elif isinstance(state, (list, tuple)):
+        for k, item in enumerate(state):
+            yield from _tensors(item, f"{prefix}[{k}]")
+
+
+def test_resume_after_kill_matches_an_uninterrupted_run(tmp_path):
+    profile = tmp_path / "resume.yaml"
+    profile.write_text(TINY.format(name="resume", steps=900), encoding="utf-8")
+    common = ("--method", "csac", "--profile", str(profile))
+    _train(*common, "--runs-dir", str(tmp_path / "a"))
+    # The same run, killed with SIGKILL after its first checkpoint, then resumed.
+    runs_b = tmp_path / "b"
+    checkpoint = runs_b / "csac" / "all" / "seed0" / "checkpoint.pt"
+    child = subprocess.Popen(
+        [sys.executable, "-m", "arcrl_sumo.cli", "train", "--no-progress", *common,
+         "--runs-dir", str(runs_b)],
+        cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True,
+    )  # fmt: skip
+    deadline = time.monotonic() + 300
+    while not checkpoint.exists() and time.monotonic() < deadline and child.poll() is None:
+        time.sleep(0.05)
+    os.killpg(child.pid, signal.SIGKILL)
+    child.wait()
+    assert checkpoint.exists()
+    killed_at = torch.load(checkpoint, weights_only=True)["counters"]["env_steps"]
+    assert killed_at < 900
+    _train(*common, "--runs-dir", str(runs_b))  # resumes automatically
+    a = torch.load(tmp_path / "a" / "csac" / "all" / "seed0" / "checkpoint.pt", weights_only=True)
+    b = torch.load(checkpoint, weights_only=True)
+    assert a["counters"] == b["counters"]
+    pairs = list(zip(_tensors(a["agent"]), _tensors(b["agent"]), strict=True))
+    assert pairs
+    for (name, x), (_, y) in pairs:
+        assert torch.equal(x, y), name
+    rows_a = read_metrics(tmp_path / "a" / "csac" / "all" / "seed0")
+    rows_b = read_metrics(runs_b / "csac" / "all" / "seed0")
+    steps = [int(r["env_steps"]) for r in rows_b]
+    assert steps == sorted(set(steps)) == [int(r["env_steps"]) for r in rows_a]
+    for ra, rb in zip(rows_a, rows_b, strict=True):
+        assert {k: v for k, v in ra.items() if k != "steps_per_s"} == {
+            k: v for k, v in rb.items() if k != "steps_per_s"
+        }
+
+
+def test_ray_backend_trains_like_the_local_pool(tmp_path):
+    pytest.importorskip("ray")
+    local = _train("--method", "csac", "--profile", "smoke", "--runs-dir", str(tmp_path / "l"))
+    ray = _train(
+        "--method", "csac", "--profile", "smoke", "--backend", "ray",
+        "--runs-dir", str(tmp_path / "r"),
+    )  # fmt: skip
+    assert ray["env_steps"] == local["env_steps"] and ray["updates"] == local["updates"] > 0
+    a = torch.load(Path(local["checkpoint"]), weights_only=True)
+    b = torch.load(Path(ray["checkpoint"]), weights_only=True)
+    # Same seed, same worker count: the Ray workers collect the same episodes.
+    for (name, x), (_, y) in zip(_tensors(a["agent"]), _tensors(b["agent"]), strict=True):
+        assert torch.equal(x, y), name
+
+
+def test_bad_profile_is_a_clear_error(tmp_path):
+    bad = tmp_path / "broken.yaml"
+    bad.write_text(TINY.format(name="broken", steps=0), encoding="utf-8")
+    with pytest.raises(ScenarioConfigError, match="env_steps"):
+        load_profile(bad)
+    result = run_cli("train", "--profile", "nonexistent", "--runs-dir", str(tmp_path))
+    assert result.returncode == 2 and "no such profile" in result.stderr
