@@ -3,9 +3,13 @@
 from __future__ import annotations
 
 import json
+import shutil
+import subprocess
+import sys
 from collections import Counter
 
-from helpers import run_cli
+import pytest
+from helpers import REPO, run_cli
 
 
 def test_list_json_shows_the_whole_library_valid():
@@ -52,3 +56,20 @@ def test_routes_text_output_and_errors():
     impossible = run_cli("networks", "routes", "t3_priority", "--length", "5-6")
     assert impossible.returncode == 1 and "longest fastest route seen" in impossible.stderr
     assert "Traceback" not in unknown.stderr + impossible.stderr
+
+
+@pytest.mark.skipif(shutil.which("xvfb-run") is None, reason="needs xvfb-run (apt install xvfb)")
+def test_gui_path_through_traci_gives_the_libsumo_episode():
+    args = ("simulate", "--controller", "expert", "--family", "nominal-urban", "--network",
+            "x4_signal_fixed_1x1", "--episodes", "1", "--seed", "0", "--json",
+            "--perception", "truth")  # fmt: skip
+    plain = run_cli(*args)
+    gui = subprocess.run(
+        ["xvfb-run", "-a", sys.executable, "-m", "arcrl_sumo.cli", *args, "--gui"],
+        capture_output=True, text=True, check=False, cwd=REPO, timeout=300,
+    )  # fmt: skip
+    assert plain.returncode == 0 and gui.returncode == 0, gui.stderr[-2000:]
+    row_plain = json.loads(plain.stdout.strip().splitlines()[-1])
+    row_gui = json.loads(gui.stdout.strip().splitlines()[-1])
+    assert row_plain["completed"] and row_gui["steps"] == row_plain["steps"]
+    assert row_gui["distance_km"] == pytest.approx(row_plain["distance_km"], abs=1e-9)

@@ -11,6 +11,8 @@ import contextlib
 from collections.abc import Sequence
 from pathlib import Path
 
+from arcrl_sumo.networks.plainxml import sumo_binary
+
 STEP_LENGTH_S = 0.05
 """Simulation step and control cycle [s] (20 Hz) for everything."""
 
@@ -68,7 +70,7 @@ class SumoSession:
         if SumoSession._active is not None and SumoSession._active is not self:
             raise SumoError("another SumoSession is running in this process (libsumo allows one)")
         self.close()
-        binary = "sumo-gui" if self.gui else "sumo"
+        binary = sumo_binary("sumo-gui") if self.gui else "sumo"
         command = [binary, "-n", str(net_file), "--seed", str(int(seed)), *BASE_OPTIONS]
         if additional_files:
             command += ["-a", ",".join(str(p) for p in additional_files)]
