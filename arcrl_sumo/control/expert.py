@@ -196,7 +196,7 @@ class ExpertController(Controller):
             room = gap - (stop_distance + junction_length) - 4.8
             if room < 2.0 and leader_v < 3.0:
                 hold_at = stop_distance - 1.5
-        if math.isfinite(hold_at) and hold_at > -1.0:
+        if math.isfinite(hold_at) and stop_distance > 0.0:  # not yet across the line
             line_gap = max(hold_at, 0.0) + self.min_gap_m
             if line_gap < gap:
                 gap, leader_v = line_gap, 0.0

@@ -212,10 +212,13 @@ class ReferencePath:
     def locate(self, x: float, y: float, hint: int, window: int) -> tuple[float, float, int]:
         """(arc length [m], lateral offset [m], segment) of the closest point near ``hint``.
 
-        The light form of :meth:`project` for other vehicles: no full-path search, no
+        The light form of :meth:`project` for other vehicles: ``window`` segments on both
+        sides of ``hint`` (vehicles behind the ego as well as ahead), no full-path search, no
         heading error.
         """
-        _, segment, t = self._search(x, y, max(0, hint - 2), min(len(self.x) - 1, hint + window))
+        _, segment, t = self._search(
+            x, y, max(0, hint - window), min(len(self.x) - 1, hint + window)
+        )
         heading = self.heading[segment]
         lateral = -math.sin(heading) * (x - self.x[segment]) + math.cos(heading) * (
             y - self.y[segment]
