@@ -6,7 +6,8 @@ update is the full ``update(batch)`` call (all critics, actor, temperature, targ
 batch already sampled; replay sampling is timed as its own row. Baseline in the same run:
 one forward + backward pass of a plain MLP of the critic's size (obs + action -> 256 -> 256
 -> 1) on the same batch, so ``over_mlp_fwd_bwd`` compares across machines. ``per_s`` is
-1 / median (robust to other load on shared machines); ``mean_ms`` shows that load.
+1 / median (robust to other load on shared machines); ``mean_ms`` shows that load. One
+torch thread, so that the numbers do not depend on how many cores are free.
 """
 
 from __future__ import annotations
@@ -35,7 +36,7 @@ from arcrl_sumo.vehicle import VehicleParams
 BATCH = 256
 HIDDEN = (256, 256)
 WARMUP = 10
-UPDATES = 150
+UPDATES = 100
 TRANSITIONS = 20_000
 
 
@@ -103,30 +104,30 @@ def _cases(low: list[float], high: list[float], buffer: ReplayBuffer) -> list[tu
 def run() -> dict:
     low, high = _bounds()
     buffer = _buffer(low, high)
-    default_threads = torch.get_num_threads()
-    rows = []
-    for threads in sorted({1, default_threads}):
-        torch.set_num_threads(threads)
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)  # one learner per core; more threads only measure the load
+    try:
         timings = {name: _time(step, UPDATES) for name, step in _cases(low, high, buffer)}
-        reference = statistics.median(next(iter(timings.values())))
-        for name, samples in timings.items():
-            median = statistics.median(samples)
-            rows.append(
-                {
-                    "case": name,
-                    "threads": threads,
-                    "per_s": round(1.0 / median, 1),
-                    "median_ms": round(1e3 * median, 3),
-                    "mean_ms": round(1e3 * statistics.fmean(samples), 3),
-                    "over_mlp_fwd_bwd": round(median / reference, 2),
-                }
-            )
-    torch.set_num_threads(default_threads)
+    finally:
+        torch.set_num_threads(threads)
+    reference = statistics.median(next(iter(timings.values())))
+    rows = []
+    for name, samples in timings.items():
+        median = statistics.median(samples)
+        rows.append(
+            {
+                "case": name,
+                "per_s": round(1.0 / median, 1),
+                "median_ms": round(1e3 * median, 3),
+                "mean_ms": round(1e3 * statistics.fmean(samples), 3),
+                "over_mlp_fwd_bwd": round(median / reference, 2),
+            }
+        )
     return {
         "name": "train",
         "notes": f"gradient updates only (no environment): batch {BATCH}, hidden {HIDDEN}, "
         f"observation {OBSERVATION_SIZE}, action 2, {UPDATES} timed calls after {WARMUP} "
-        "warm-up, CPU; environment steps per second with 1 and 2 workers are the runner's "
-        "benchmark",
+        "warm-up, CPU, one torch thread; environment steps per second with 1 and 2 workers "
+        "are the runner's benchmark",
         "rows": rows,
     }

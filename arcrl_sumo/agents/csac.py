@@ -227,7 +227,7 @@ class CSAC(SAC):
             self.cost_names,
             cost_q.detach().mean(dim=(1, 2)).tolist(),
             target_cost.mean(dim=1).tolist(),
-            cost_ucb.mean(dim=1).tolist(),
+            cost_ucb.detach().mean(dim=1).tolist(),
             self.lambdas.tolist(),
             strict=True,
         )
