@@ -38,7 +38,8 @@ from arcrl_sumo.shield.barriers import (
 )
 from arcrl_sumo.shield.config import friction_decel
 from arcrl_sumo.shield.qp import padded
-from arcrl_sumo.shield.tubes import predict_ego
+from arcrl_sumo.shield.shield import _Cycle
+from arcrl_sumo.shield.tubes import EgoPrediction, predict_ego
 from arcrl_sumo.sim.cosim import EGO_ID, EpisodeSetup
 from arcrl_sumo.sim.traffic import TrafficPlan
 from arcrl_sumo.vehicle import GRAVITY, VehicleModel, VehicleParams, VehicleState
@@ -316,6 +317,314 @@ def test_shield_does_not_import_policy_or_reward_code():
                 assert not name.startswith(
                     ("arcrl_sumo.control", "arcrl_sumo.agents", "arcrl_sumo.env")
                 ), (path.name, name)
+
+
+# -- the plain vectorised formulation, as a reference for the fast one ------------------
+#
+# The shield's barriers were first written as straightforward numpy over the whole batch
+# (kept here, unchanged in substance). The fast path computes the same quantities with
+# scalar arithmetic for the ego prediction (math instead of numpy ufuncs: last-bit
+# differences), per-cycle constants, and matrix products for the tubes; these tests pin it
+# to the reference on random scenes. Tolerances: 1e-9 m (rounding is ~1e-13 m here).
+
+REFERENCE_TOLERANCE_M = 1e-9
+
+
+def _ref_arc(s, theta):
+    return s * np.sinc(theta / np.pi), s * np.sin(0.5 * theta) * np.sinc(theta / (2.0 * np.pi))
+
+
+def _ref_travel(v, a, t):
+    v_end = v + a * t
+    stopped = v_end < 0.0
+    a_safe = np.where(stopped, a, 1.0)
+    dist = np.where(stopped, v * v / (-2.0 * a_safe), v * t + 0.5 * a * t * t)
+    return np.maximum(dist, 0.0), np.maximum(v_end, 0.0)
+
+
+def _ref_lag(params, target, current):
+    fast = 1.5 * params.brake_time_constant_s
+    engaged = np.clip(np.asarray(current) / 2.0, 0.0, 1.0)
+    slow = fast + (params.drive_time_constant_s - fast) * engaged
+    return np.where(np.asarray(target) < np.asarray(current), slow, fast)
+
+
+def _ref_lagged(v, a, target, lag, duration):
+    e = np.exp(-duration / lag)
+    v_end = v + target * duration + (a - target) * lag * (1.0 - e)
+    dist = (
+        v * duration
+        + 0.5 * target * duration**2
+        + (a - target) * lag * (duration - lag * (1.0 - e))
+    )
+    a_end = target + (a - target) * e
+    stopped = v_end < 0.0
+    mean = np.where(stopped, (v_end - v) / np.maximum(duration, 1e-9), -1.0)
+    dist = np.where(stopped, v * v / np.maximum(-2.0 * mean, 1e-9), dist)
+    return np.maximum(v_end, 0.0), np.where(stopped, 0.0, a_end), np.maximum(dist, 0.0)
+
+
+def _ref_segment(x, y, yaw, v, a, steer, rate, target, duration, params, understeer):
+    steer_end = np.clip(steer + rate * duration, -params.max_steer_rad, params.max_steer_rad)
+    v_end, a_end, dist = _ref_lagged(v, a, target, _ref_lag(params, target, a), duration)
+    v_mid = 0.5 * (v + v_end)
+    kappa = np.tan(0.5 * (steer + steer_end)) / (params.wheelbase_m + understeer * v_mid**2)
+    theta = kappa * dist
+    along, across = _ref_arc(dist, theta)
+    c, s = np.cos(yaw), np.sin(yaw)
+    return (
+        x + c * along - s * across,
+        y + s * along + c * across,
+        yaw + theta,
+        v_end,
+        a_end,
+        (steer_end),
+        dist,
+    )
+
+
+def _ref_predict(state, params, config, candidates, dt, b):
+    """Rows: x, y, yaw, time (B, K) and speed, travel, accel, steer, dead (B,)."""
+    understeer = params.understeer_gradient()
+    tau = config.delay_s
+    if state.pending:
+        _, rate_pipe, accel_pipe = state.pending[-1]
+    else:
+        rate_pipe, accel_pipe = state.steer_rate_cmd, state.accel_cmd
+    cand = np.asarray(candidates, dtype=float).reshape(-1, 2)
+    count = cand.shape[0] + 1
+    first = np.full(count, dt)
+    first[0] = tau
+    x, y, yaw, v, a, steer, dist1 = _ref_segment(
+        state.x_m, state.y_m, state.yaw_rad, max(state.vx_mps, 0.0), state.ax_mps2,
+        state.steer_rad, rate_pipe, np.full(count, accel_pipe), first, params, understeer,
+    )  # fmt: skip
+    second = np.full(count, tau)
+    second[0] = 0.0
+    rate = np.concatenate(([0.0], cand[:, 0]))
+    accel = np.concatenate(([accel_pipe], cand[:, 1]))
+    x, y, yaw, v, a, steer, dist2 = _ref_segment(
+        x, y, yaw, v, a, steer, rate, accel, second, params, understeer
+    )
+    dead = _ref_lag(params, -1.0, a)
+    v_dead = np.maximum(v + a * dead, 0.0)
+    span = np.maximum(config.horizon_s, dead + v_dead / b)
+    dt_k = span[:, None] * np.linspace(0.0, 1.0, config.knots)[None, :]
+    d1, v1 = _ref_travel(v[:, None], a[:, None], np.minimum(dt_k, dead[:, None]))
+    d2, _ = _ref_travel(v1, -b, np.maximum(dt_k - dead[:, None], 0.0))
+    sk = d1 + d2
+    theta = (np.tan(steer) / (params.wheelbase_m + understeer * v * v))[:, None] * sk
+    along, across = _ref_arc(sk, theta)
+    c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+    return {
+        "x": x[:, None] + c * along - s * across,
+        "y": y[:, None] + s * along + c * across,
+        "yaw": yaw[:, None] + theta,
+        "time_s": (first + second)[:, None] + dt_k,
+        "speed": v,
+        "travel_m": dist1 + dist2,
+        "accel": a,
+        "steer": steer,
+        "dead_s": dead,
+    }
+
+
+def _ref_collision(prediction, tracks, multiplier, params, config, agent_brake):
+    """Circles against capsules given by their end points, (B, N)."""
+    n = config.ego_circles
+    length, width = config.ego_length_m, config.ego_width_m
+    centre = params.cg_to_front_m + config.front_overhang_m - 0.5 * length
+    offsets = centre + length * ((np.arange(n) + 0.5) / n - 0.5)
+    circle = math.hypot(0.5 * length / n, 0.5 * width)
+    c, s = np.cos(prediction.yaw)[..., None], np.sin(prediction.yaw)[..., None]
+    px = (prediction.x[..., None] + c * offsets)[:, :, None, :]  # (B, K, 1, C)
+    py = (prediction.y[..., None] + s * offsets)[:, :, None, :]
+    t = prediction.time_s[..., None]
+    v = tracks.speed
+    braking = np.where(
+        t < v / agent_brake, v * t - 0.5 * agent_brake * t * t, v * v / (2.0 * agent_brake)
+    )
+    spread = config.velocity_sigmas * np.minimum(tracks.sigma_vel, 0.5) * multiplier * t
+    back = v * t - braking + spread + tracks.half_length
+    forward = 0.5 * config.agent_max_accel_mps2 * t * t + spread + tracks.half_length
+    lateral = np.minimum(
+        0.5 * (v + config.agent_max_accel_mps2 * t) * config.agent_heading_rate_rps * t * t
+        + spread,
+        config.agent_lateral_cap_m,
+    )
+    radius = tracks.half_width + config.position_sigmas * tracks.sigma_pos * multiplier + lateral
+    cx, cy = tracks.x + tracks.vx * t, tracks.y + tracks.vy * t
+    ax, ay = (cx - back * tracks.ux)[..., None], (cy - back * tracks.uy)[..., None]
+    dx = (cx + forward * tracks.ux)[..., None] - ax
+    dy = (cy + forward * tracks.uy)[..., None] - ay
+    u = np.clip(((px - ax) * dx + (py - ay) * dy) / np.maximum(dx * dx + dy * dy, 1e-12), 0, 1)
+    distance = np.hypot(ax + u * dx - px, ay + u * dy - py).min(axis=-1)
+    return (distance - radius - circle).min(axis=1) - config.collision_margin_m
+
+
+def _ref_lane(prediction, lane, params, config):
+    """The nearest segment of each corner by brute force, (B, 2)."""
+    length, width = config.ego_length_m, config.ego_width_m
+    centre = params.cg_to_front_m + config.front_overhang_m - 0.5 * length
+    along = centre + 0.5 * length * np.array([1.0, 1.0, -1.0, -1.0])
+    across = 0.5 * width * np.array([1.0, -1.0, -1.0, 1.0])
+    c, s = np.cos(prediction.yaw)[..., None], np.sin(prediction.yaw)[..., None]
+    px = (prediction.x[..., None] + c * along - s * across).reshape(-1)
+    py = (prediction.y[..., None] + s * along + c * across).reshape(-1)
+    x0, y0 = lane.x[:-1], lane.y[:-1]
+    dx, dy = lane.x[1:] - x0, lane.y[1:] - y0
+    norm = np.maximum(dx * dx + dy * dy, 1e-12)
+    rx, ry = px[:, None] - x0, py[:, None] - y0
+    u = np.clip((rx * dx + ry * dy) / norm, 0.0, 1.0)
+    ex, ey = rx - u * dx, ry - u * dy
+    k = np.argmin(ex * ex + ey * ey, axis=1)
+    rows = np.arange(len(px))
+    lateral = (dx[k] * ry[rows, k] - dy[k] * rx[rows, k]) / np.sqrt(norm[k])
+    edge = lane.half_width_m[k] + config.lane_allowance_m
+    batch = prediction.x.shape[0]
+    left = (edge - lateral).reshape(batch, -1).min(axis=1)
+    right = (edge + lateral).reshape(batch, -1).min(axis=1)
+    return np.stack([left, right], axis=1)
+
+
+def _random_state(rng) -> VehicleState:
+    model = VehicleModel(PARAMS)
+    state = model.reset(
+        VehicleState(
+            x_m=rng.uniform(-500.0, 500.0),
+            y_m=rng.uniform(-500.0, 500.0),
+            yaw_rad=rng.uniform(-math.pi, math.pi),
+            vx_mps=rng.uniform(0.0, 25.0),
+            steer_rad=rng.uniform(-0.3, 0.3),
+        )
+    )
+    for _ in range(int(rng.integers(0, 4))):  # a command or two in the pipe, lags engaged
+        state = model.step(rng.uniform([-0.6, -11.0], [0.6, 4.0]))
+    return state
+
+
+def _random_tracks(rng, ego: VehicleState, count: int) -> tuple[Track, ...]:
+    tracks = []
+    for k in range(count):
+        speed = rng.choice([0.0, rng.uniform(0.0, 0.6), rng.uniform(0.0, 20.0)])
+        heading = rng.uniform(-math.pi, math.pi)
+        a = rng.normal(size=(4, 4)) * rng.uniform(0.05, 1.0)
+        tracks.append(
+            Track(
+                f"t{k}",
+                ego.x_m + rng.uniform(-60.0, 60.0),
+                ego.y_m + rng.uniform(-60.0, 60.0),
+                speed * math.cos(heading),
+                speed * math.sin(heading),
+                heading + rng.normal(scale=0.2),
+                rng.uniform(3.5, 12.0),
+                rng.uniform(1.6, 2.6),
+                covariance=a @ a.T,
+                existence=rng.uniform(0.2, 1.0),
+                missed_frames=int(rng.integers(0, 3)),
+            )
+        )
+    return tuple(tracks)
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_the_ego_prediction_matches_the_reference(seed):
+    rng = np.random.default_rng(seed)
+    state = _random_state(rng)
+    candidates = rng.uniform([-1.0, -12.0], [1.0, 5.0], size=(int(rng.integers(1, 9)), 2))
+    backup = rng.uniform(2.0, 9.0)
+    fast = predict_ego(state, PARAMS, CONFIG, candidates, 0.05, backup)
+    reference = _ref_predict(state, PARAMS, CONFIG, candidates, 0.05, backup)
+    for name, expected in reference.items():
+        np.testing.assert_allclose(
+            getattr(fast, name), expected, rtol=0, atol=REFERENCE_TOLERANCE_M, err_msg=name
+        )
+    d1, v1 = _ref_travel(reference["speed"], reference["accel"], reference["dead_s"])
+    expected = d1 + v1 * v1 / (2.0 * backup)
+    np.testing.assert_allclose(fast.stopping_distance(backup), expected, atol=1e-9)
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_collision_and_lane_barriers_match_the_reference(seed):
+    rng = np.random.default_rng(seed)
+    state = _random_state(rng)
+    candidates = rng.uniform([-1.0, -12.0], [1.0, 5.0], size=(4, 2))
+    prediction = predict_ego(state, PARAMS, CONFIG, candidates, 0.05, 7.0)
+    arrays = TrackArrays.from_tracks(_random_tracks(rng, state, int(rng.integers(1, 30))))
+    multiplier = rng.uniform(CONFIG.margin_min, CONFIG.margin_max, len(arrays))
+    agent_brake = rng.uniform(3.0, 9.0)
+    np.testing.assert_allclose(
+        collision_barriers(prediction, arrays, multiplier, PARAMS, CONFIG, agent_brake),
+        _ref_collision(prediction, arrays, multiplier, PARAMS, CONFIG, agent_brake),
+        rtol=0,
+        atol=REFERENCE_TOLERANCE_M,
+    )
+    lane = LaneGeometry.from_frenet(
+        state,
+        PARAMS,
+        rng.uniform(-1.5, 1.5),
+        rng.uniform(-0.2, 0.2),
+        rng.uniform(1.4, 2.0),
+        curvature_1pm=rng.uniform(-0.08, 0.08),
+    )
+    # The same arithmetic on the same footprint: equal to the last bit, so corners beyond
+    # a polyline vertex (equally near to both of its segments) pick the same segment.
+    assert np.array_equal(
+        lane_barriers(prediction, lane, PARAMS, CONFIG),
+        _ref_lane(prediction, lane, PARAMS, CONFIG),
+    )
+
+
+@settings(max_examples=60, deadline=None)
+@given(scenarios, proposals, st.integers(0, 2**32 - 1))
+def test_a_shield_cycle_evaluates_the_reference_barriers(scenario, proposal, seed):
+    """h(s) and h(f(s, a)) on a cycle's linearisation batch, against the reference."""
+    rng = np.random.default_rng(seed)
+    inp = _scenario_input(scenario)
+    inp = ShieldInput(
+        ego=inp.ego,
+        friction=inp.friction,
+        tracks=inp.tracks + _random_tracks(rng, inp.ego, int(rng.integers(0, 12))),
+        lane=inp.lane,
+        stop_distance_m=inp.stop_distance_m,
+        p_red=inp.p_red,
+    )
+    arrays = TrackArrays.from_tracks(inp.tracks)
+    multiplier = FAST.margins.update(arrays, 0.0)
+    cycle = _Cycle(FAST, inp, arrays, multiplier)
+    candidates = candidates_for(np.array(proposal), cycle.full_brake)
+    h_after = cycle._after(candidates)
+    fast = np.vstack((cycle.h_now, h_after))
+
+    reference = _ref_predict(inp.ego, PARAMS, CONFIG, candidates, 0.05, cycle.backup)
+    prediction = EgoPrediction(backup_decel=cycle.backup, **reference)
+    n = len(cycle.index)
+    collision = _ref_collision(
+        prediction,
+        arrays.subset(cycle.index),
+        multiplier[cycle.index],
+        PARAMS,
+        CONFIG,
+        cycle.agent_brake,
+    )
+    np.testing.assert_allclose(fast[:, :n], collision, rtol=0, atol=REFERENCE_TOLERANCE_M)
+    signal = signal_barrier(
+        prediction, inp.stop_distance_m, inp.p_red, inp.p_amber, CONFIG, cycle.limit
+    )
+    assert (signal is not None) == cycle.has_signal
+    if signal is not None:
+        np.testing.assert_allclose(fast[:, -1], signal, rtol=0, atol=REFERENCE_TOLERANCE_M)
+    # A corner beyond a polyline vertex is equally near to both of its segments; which one
+    # counts can change with the last bit of the footprint, and the two predictions differ
+    # there (~1e-14 m). Where that happens the reference itself changes on the fast
+    # footprint; everywhere else the lane barriers agree.
+    lane = _ref_lane(prediction, cycle.lane, PARAMS, CONFIG)
+    fast_prediction = predict_ego(inp.ego, PARAMS, CONFIG, candidates, 0.05, cycle.backup)
+    on_fast = _ref_lane(fast_prediction, cycle.lane, PARAMS, CONFIG)
+    if np.allclose(lane, on_fast, rtol=0, atol=REFERENCE_TOLERANCE_M):
+        np.testing.assert_allclose(fast[:, n : n + 2], lane, rtol=0, atol=REFERENCE_TOLERANCE_M)
 
 
 # -- real SUMO ----------------------------------------------------------------------------

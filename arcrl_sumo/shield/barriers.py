@@ -34,17 +34,22 @@ from arcrl_sumo.shield.inputs import LaneGeometry
 from arcrl_sumo.shield.tubes import (
     EgoPrediction,
     TrackArrays,
-    ego_circles,
-    ego_corners,
-    reachable_tubes,
-    separation,
+    TubeSet,
+    corners_at,
+    ego_corner_geometry,
 )
 from arcrl_sumo.vehicle import VehicleParams, VehicleState
 
-FD_STEP = np.array([0.05, 0.5])
-"""Finite-difference steps: steering rate [rad/s] and acceleration [m/s^2]. The
-acceleration step goes up: below a standstill more braking changes nothing, so a step
-down would read a zero gradient exactly where accelerating matters most."""
+FD_STEP_STEER_RATE = 0.05
+"""Finite-difference step of the steering rate [rad/s]."""
+
+FD_STEP_ACCEL = 0.5
+"""Finite-difference step of the acceleration [m/s^2]. It goes up: below a standstill more
+braking changes nothing, so a step down would read a zero gradient exactly where
+accelerating matters most."""
+
+FD_STEP = np.array([FD_STEP_STEER_RATE, FD_STEP_ACCEL])
+"""Both finite-difference steps: steering rate [rad/s] and acceleration [m/s^2]."""
 
 
 class Linearised(NamedTuple):
@@ -65,15 +70,20 @@ class Linearised(NamedTuple):
 
 def candidates_for(proposal: np.ndarray, full_brake: float) -> np.ndarray:
     """The batch of the linearisation: a0, a0 + step_u, a0 + step_a, and a0 at full braking."""
-    a0 = np.asarray(proposal, dtype=float)
-    return np.stack(
+    rate, accel = (float(v) for v in np.asarray(proposal, dtype=float).reshape(2))
+    return np.array(
         [
-            a0,
-            a0 + np.array([FD_STEP[0], 0.0]),
-            a0 + np.array([0.0, FD_STEP[1]]),
-            np.array([a0[0], full_brake]),
+            [rate, accel],
+            [rate + FD_STEP_STEER_RATE, accel],
+            [rate, accel + FD_STEP_ACCEL],
+            [rate, float(full_brake)],
         ]
     )
+
+
+def violation_of(h_now: np.ndarray, h_after: np.ndarray, alpha_h: float) -> np.ndarray:
+    """(1 - alpha_h) h(s) - h(f(s, a)): > 0 where the barrier condition fails at a."""
+    return (1.0 - alpha_h) * h_now - h_after
 
 
 def linearise(h: np.ndarray, proposal: np.ndarray, alpha_h: float, full_brake: float) -> Linearised:
@@ -90,15 +100,37 @@ def linearise(h: np.ndarray, proposal: np.ndarray, alpha_h: float, full_brake: f
         alpha_h: Barrier rate [-].
         full_brake: The full-braking acceleration of the last batch row [m/s^2].
     """
-    h_now, h_prop = h[0], h[1]
-    slope_accel = (h[3] - h_prop) / FD_STEP[1]
+    return linearise_rows(h[0], h[1:], proposal, alpha_h, full_brake)
+
+
+def linearise_rows(
+    h_now: np.ndarray,
+    h_after: np.ndarray,
+    proposal: np.ndarray,
+    alpha_h: float,
+    full_brake: float,
+) -> Linearised:
+    """:func:`linearise` with h(s) given apart.
+
+    Args:
+        h_now: h(s), shape (n,).
+        h_after: Barrier values after the batch of :func:`candidates_for`, shape (4, n).
+        proposal: a0 [rad/s, m/s^2].
+        alpha_h: Barrier rate [-].
+        full_brake: The full-braking acceleration of the last batch row [m/s^2].
+    """
+    h_prop = h_after[0]
+    proposal = np.asarray(proposal, dtype=float)
+    gradient = np.empty((len(h_prop), 2))
+    gradient[:, 0] = (h_after[1] - h_prop) / FD_STEP_STEER_RATE
+    slope_accel = (h_after[2] - h_prop) / FD_STEP_ACCEL
     span = full_brake - float(proposal[1])
     if span < -1e-6:
-        secant = (h[4] - h_prop) / span
+        secant = (h_after[3] - h_prop) / span
         slope_accel = np.where((h_prop < 0.0) & (secant < slope_accel), secant, slope_accel)
-    gradient = np.stack([(h[2] - h_prop) / FD_STEP[0], slope_accel], axis=1)
-    violation = (1.0 - alpha_h) * h_now - h_prop
-    rhs = violation + gradient @ np.asarray(proposal, dtype=float)
+    gradient[:, 1] = slope_accel
+    violation = violation_of(h_now, h_prop, alpha_h)
+    rhs = violation + gradient @ proposal
     return Linearised(gradient, rhs, violation, h_now)
 
 
@@ -169,34 +201,96 @@ def collision_barriers(
     """Collision barrier of each track on each batch row, shape (B, N) [m]."""
     if len(tracks) == 0:
         return np.zeros((prediction.x.shape[0], 0))
-    cx, cy, radius = ego_circles(prediction, params, config)
-    tubes = reachable_tubes(tracks, prediction.time_s, multiplier, config, agent_brake)
-    return separation(cx, cy, radius, tubes) - config.collision_margin_m
+    tubes = TubeSet(tracks, multiplier, params, config, agent_brake)
+    return tubes.separation(prediction) - config.collision_margin_m
+
+
+class LaneBarrier:
+    """The lane-edge barriers of one lane window, its segment geometry precomputed.
+
+    Each corner of the ego box is assigned the polyline segment nearest to it; its signed
+    offset from that segment's line (positive left) is held against the segment's half
+    width plus ``lane_allowance_m``. A corner beyond a vertex is equally near to the
+    segments on both sides of it, so the arithmetic is kept exactly as written (the first
+    of exactly tied segments wins).
+    """
+
+    def __init__(self, lane: LaneGeometry, params: VehicleParams, config: ShieldConfig) -> None:
+        """Segment vectors, squared lengths and edges of ``lane``; the ego's corners."""
+        self._x0, self._y0 = lane.x[:-1], lane.y[:-1]
+        self._dx, self._dy = lane.x[1:] - self._x0, lane.y[1:] - self._y0
+        self._norm = np.maximum(self._dx * self._dx + self._dy * self._dy, 1e-12)
+        self._length = np.sqrt(self._norm)
+        self._edge = lane.half_width_m + config.lane_allowance_m
+        self._corners = ego_corner_geometry(params, config)
+
+    def barriers(self, prediction: EgoPrediction) -> np.ndarray:
+        """Left and right lane-edge barriers on each batch row, shape (B, 2) [m]."""
+        px, py = corners_at(prediction, *self._corners)
+        rows = px.shape[0]
+        px, py = px.reshape(-1), py.reshape(-1)
+        dx, dy = self._dx, self._dy
+        rx, ry = px[:, None] - self._x0, py[:, None] - self._y0  # (P, S)
+        # Projection onto each segment, clipped to it (in place: the same arithmetic).
+        u = rx * dx
+        u += ry * dy
+        u /= self._norm
+        np.maximum(u, 0.0, out=u)
+        np.minimum(u, 1.0, out=u)
+        ex, ey = u * dx, u * dy
+        np.subtract(rx, ex, out=ex)
+        np.subtract(ry, ey, out=ey)
+        ex *= ex
+        ey *= ey
+        ex += ey
+        nearest = np.argmin(ex, axis=1)
+        at = np.arange(len(px)) * len(dx) + nearest
+        # Signed offset from the nearest segment's line, positive to the left.
+        length = self._length[nearest]
+        lateral = (dx[nearest] * ry.ravel()[at] - dy[nearest] * rx.ravel()[at]) / length
+        edge = self._edge[nearest]
+        out = np.empty((rows, 2))
+        out[:, 0] = (edge - lateral).reshape(rows, -1).min(axis=1)
+        out[:, 1] = (edge + lateral).reshape(rows, -1).min(axis=1)
+        return out
 
 
 def lane_barriers(
     prediction: EgoPrediction, lane: LaneGeometry, params: VehicleParams, config: ShieldConfig
 ) -> np.ndarray:
     """Left and right lane-edge barriers on each batch row, shape (B, 2) [m]."""
-    px, py = ego_corners(prediction, params, config)
-    batch = px.shape[0]
-    px, py = px.reshape(-1), py.reshape(-1)
-    x0, y0 = lane.x[:-1], lane.y[:-1]
-    dx, dy = lane.x[1:] - x0, lane.y[1:] - y0
-    norm = np.maximum(dx * dx + dy * dy, 1e-12)
-    rx, ry = px[:, None] - x0, py[:, None] - y0  # (P, S)
-    u = np.clip((rx * dx + ry * dy) / norm, 0.0, 1.0)
-    ex, ey = rx - u * dx, ry - u * dy
-    nearest = np.argmin(ex * ex + ey * ey, axis=1)
-    rows = np.arange(len(px))
-    # Signed offset from the nearest segment's line, positive to the left.
-    lateral = (dx[nearest] * ry[rows, nearest] - dy[nearest] * rx[rows, nearest]) / np.sqrt(
-        norm[nearest]
+    return LaneBarrier(lane, params, config).barriers(prediction)
+
+
+def signal_constrained(
+    prediction: EgoPrediction,
+    stop_distance_m: float,
+    p_red: float,
+    p_amber: float,
+    config: ShieldConfig,
+    friction_limit: float,
+) -> bool:
+    """Whether the stop line is constrained, decided on row 0 of ``prediction`` (now).
+
+    It is when the signal is likely red or amber, unless not even braking at the friction
+    limit stops the ego before the line with the margin given up (the amber dilemma: go
+    through rather than stop in the junction).
+    """
+    if not math.isfinite(stop_distance_m) or p_red + p_amber <= config.signal_probability:
+        return False
+    limit = max(friction_limit, prediction.backup_decel)
+    distance = stop_distance_m - float(prediction.travel_m[0]) - config.signal_margin_m
+    return (
+        not distance + config.signal_margin_m - float(prediction.stopping_distance(limit)[0]) < 0.0
     )
-    edge = lane.half_width_m[nearest] + config.lane_allowance_m
-    left = (edge - lateral).reshape(batch, -1).min(axis=1)
-    right = (edge + lateral).reshape(batch, -1).min(axis=1)
-    return np.stack([left, right], axis=1)
+
+
+def signal_values(
+    prediction: EgoPrediction, stop_distance_m: float, config: ShieldConfig
+) -> np.ndarray:
+    """Stop-line barrier on each batch row, shape (B,) [m] (where constrained)."""
+    distance = stop_distance_m - prediction.travel_m - config.signal_margin_m
+    return distance - prediction.stopping_distance(prediction.backup_decel)
 
 
 def signal_barrier(
@@ -208,18 +302,6 @@ def signal_barrier(
     friction_limit: float,
 ) -> np.ndarray | None:
     """Stop-line barrier on each batch row, shape (B,) [m], or None when unconstrained."""
-    if not math.isfinite(stop_distance_m) or p_red + p_amber <= config.signal_probability:
+    if not signal_constrained(prediction, stop_distance_m, p_red, p_amber, config, friction_limit):
         return None
-    distance = stop_distance_m - prediction.travel_m - config.signal_margin_m
-    h = distance - prediction.stopping_distance(prediction.backup_decel)
-    # The amber dilemma: if not even the friction limit stops the ego before the line (the
-    # margin given up), go through rather than stop in the junction.
-    limit = max(friction_limit, prediction.backup_decel)
-    if distance[0] + config.signal_margin_m - prediction.stopping_distance(limit)[0] < 0.0:
-        return None
-    return h
-    # Cannot stop before the line even at the friction limit (with the margin given up):
-    # the amber dilemma, go through rather than stop in the junction.
-    if h[0] + config.signal_margin_m < 0.0:
-        return None
-    return h
+    return signal_values(prediction, stop_distance_m, config)

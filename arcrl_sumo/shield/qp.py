@@ -7,9 +7,9 @@ a = (steering rate, acceleration), W = diag(weight_steer_rate, weight_accel); on
 G, r per barrier; a fixed number of rows (unused rows padded with G = 0, r = -PAD_RHS, which
 holds with xi = 0), so each problem is built once. Two solvers of the same problem:
 
-- :class:`CvxpyProjection`: cvxpy with Parameters (DPP, canonicalised once), solved by
-  Clarabel with ``warm_start=True`` (cvxpy then keeps the Clarabel solver and only updates
-  its data between cycles).
+- :class:`CvxpyProjection`: cvxpy with a parameter vector (DPP, canonicalised once),
+  solved by Clarabel with ``warm_start=True`` (cvxpy then keeps the Clarabel solver and only
+  updates its data between cycles).
 - :class:`ClarabelProjection` (the fast path): the same QP handed to a persistent
   ``clarabel.DefaultSolver`` directly, with a fixed sparsity pattern whose values are
   updated in place each cycle (no canonicalisation, no symbolic factorisation after the
@@ -64,7 +64,16 @@ def padded(gradient: np.ndarray, rhs: np.ndarray, rows: int) -> tuple[np.ndarray
 
 
 class CvxpyProjection:
-    """The projection QP in cvxpy (DPP-compliant, built once), solved by Clarabel."""
+    """The projection QP in cvxpy (DPP-compliant, built once), solved by Clarabel.
+
+    All data enter through one parameter vector, ``data`` = (a_t, G row-major, r, lo, hi),
+    and the named slices of it below: cvxpy validates every parameter on assignment, so one
+    parameter instead of five saves about a tenth of a solve. Each solve then applies the
+    parameters to the canonicalised problem (no re-canonicalisation: the problem is DPP and
+    its compiled form is cached on the first solve) and updates the cached Clarabel solver
+    (``warm_start=True``). Even so, cvxpy's parameter application and result unpacking cost
+    about 0.9 ms per solve on top of Clarabel's 0.1 ms (see ``benchmarks/shield.py``).
+    """
 
     def __init__(self, rows: int, weights: tuple[float, float], slack_penalty: float) -> None:
         """Build the parametrised problem.
@@ -74,14 +83,16 @@ class CvxpyProjection:
             weights: Diagonal of W.
             slack_penalty: rho.
         """
-        self.rows = rows
+        self.rows = m = rows
         self.action = cp.Variable(2, name="action")
         self.slack = cp.Variable(rows, nonneg=True, name="slack")
-        self.proposal = cp.Parameter(2, name="proposal")
-        self.gradient = cp.Parameter((rows, 2), name="gradient")
-        self.rhs = cp.Parameter(rows, name="rhs")
-        self.lower = cp.Parameter(2, name="lower")
-        self.upper = cp.Parameter(2, name="upper")
+        self.data = cp.Parameter(3 * m + 6, name="data")
+        self._buffer = np.zeros(3 * m + 6)
+        self.proposal = self.data[0:2]
+        self.gradient = cp.reshape(self.data[2 : 2 + 2 * m], (m, 2), order="C")
+        self.rhs = self.data[2 + 2 * m : 2 + 3 * m]
+        self.lower = self.data[2 + 3 * m : 4 + 3 * m]
+        self.upper = self.data[4 + 3 * m : 6 + 3 * m]
         root = np.diag(np.sqrt(np.asarray(weights, dtype=float)))
         objective = 0.5 * cp.sum_squares(root @ (self.action - self.proposal))
         objective = objective + slack_penalty * cp.sum(self.slack)
@@ -104,14 +115,16 @@ class CvxpyProjection:
         upper: np.ndarray,
     ) -> QPResult:
         """Solve with the given data (``gradient``/``rhs`` already padded to ``rows``)."""
-        self.proposal.value = np.asarray(proposal, dtype=float)
-        self.gradient.value = np.asarray(gradient, dtype=float)
-        self.rhs.value = np.asarray(rhs, dtype=float)
-        self.lower.value = np.asarray(lower, dtype=float)
-        self.upper.value = np.asarray(upper, dtype=float)
+        m, data = self.rows, self._buffer
+        data[0:2] = proposal
+        data[2 : 2 + 2 * m] = np.asarray(gradient, dtype=float).reshape(-1)
+        data[2 + 2 * m : 2 + 3 * m] = rhs
+        data[2 + 3 * m : 4 + 3 * m] = lower
+        data[4 + 3 * m : 6 + 3 * m] = upper
+        self.data.value = data
         start = time.perf_counter()
         try:
-            self.problem.solve(solver=cp.CLARABEL, warm_start=True)
+            self.problem.solve(solver=cp.CLARABEL, warm_start=True, ignore_dpp=False)
             status = str(self.problem.status)
         except cp.error.SolverError as error:
             status = f"error: {error}"
@@ -146,6 +159,7 @@ class ClarabelProjection:
         """
         self.rows = m = rows
         self.weights = np.asarray(weights, dtype=float)
+        self._minus_weights = -self.weights
         n = 2 + m
         self._p = sp.csc_matrix((self.weights, (np.arange(2), np.arange(2))), shape=(n, n))
         # Column-major values: column 0 and 1 hold -G[:, j] in rows 0..m-1, then +1 (upper
@@ -193,16 +207,14 @@ class ClarabelProjection:
     ) -> QPResult:
         """Solve with the given data (``gradient``/``rhs`` already padded to ``rows``)."""
         m = self.rows
-        data = self._data
+        data, q, b = self._data, self._q, self._b
         gradient = np.asarray(gradient, dtype=float)
-        data[:m] = -gradient[:, 0]
-        data[self._nnz_action : self._nnz_action + m] = -gradient[:, 1]
-        q = self._q
-        q[:2] = -self.weights * np.asarray(proposal, dtype=float)
-        b = self._b
-        b[:m] = -np.asarray(rhs, dtype=float)
+        np.negative(gradient[:, 0], out=data[:m])
+        np.negative(gradient[:, 1], out=data[self._nnz_action : self._nnz_action + m])
+        np.multiply(self._minus_weights, proposal, out=q[:2])
+        np.negative(rhs, out=b[:m])
         b[2 * m : 2 * m + 2] = upper
-        b[2 * m + 2 :] = -np.asarray(lower, dtype=float)
+        np.negative(lower, out=b[2 * m + 2 :])
         start = time.perf_counter()
         try:
             self._solver.update(q=q, A=data, b=b)

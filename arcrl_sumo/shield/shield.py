@@ -34,22 +34,30 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
+from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 
 from arcrl_sumo.shield.barriers import (
+    LaneBarrier,
     Linearised,
     candidates_for,
-    collision_barriers,
     interacting,
-    lane_barriers,
-    linearise,
-    signal_barrier,
+    linearise_rows,
+    signal_constrained,
+    signal_values,
+    violation_of,
 )
 from arcrl_sumo.shield.config import ShieldConfig, friction_decel
 from arcrl_sumo.shield.inputs import LaneGeometry, ShieldInput
 from arcrl_sumo.shield.qp import PAD_RHS, ClarabelProjection, CvxpyProjection, QPResult, padded
-from arcrl_sumo.shield.tubes import MarginAdapter, TrackArrays, predict_ego
+from arcrl_sumo.shield.tubes import (
+    EgoPredictor,
+    MarginAdapter,
+    TrackArrays,
+    TubeSet,
+)
 from arcrl_sumo.vehicle import VehicleParams
 
 ACCEPTED = "accepted"
@@ -162,10 +170,17 @@ class ShieldReport:
 
 @dataclass(frozen=True)
 class _Box:
+    """The actuator box and the name of each of its limits."""
+
     lower: np.ndarray
     upper: np.ndarray
     names_lower: tuple[str, str]
     names_upper: tuple[str, str]
+
+    def holds(self, action: np.ndarray) -> bool:
+        """Whether ``action`` lies within the box."""
+        (rate, accel), lower, upper = action.tolist(), self.lower, self.upper
+        return bool(lower[0] <= rate <= upper[0] and lower[1] <= accel <= upper[1])
 
 
 class Shield:
@@ -198,6 +213,7 @@ class Shield:
         weights = (cfg.weight_steer_rate, cfg.weight_accel)
         solver_cls = ClarabelProjection if backend == "fast" else CvxpyProjection
         self.solver = solver_cls(cfg.rows, weights, cfg.slack_penalty)
+        self.understeer = self.params.understeer_gradient()
         # Warm up (cvxpy canonicalises on the first solve) so no cycle pays for it.
         g, r = padded(np.zeros((0, 2)), np.zeros(0), cfg.rows)
         self.solver.solve(np.zeros(2), g, r, -np.ones(2), np.ones(2))
@@ -232,50 +248,51 @@ class Shield:
         box = self._actuator_box(inp)
         arrays = TrackArrays.from_tracks(inp.tracks)
         multiplier = self.margins.update(arrays, inp.time_s)
-        if not np.all(np.isfinite(a_t)):
+        if not (math.isfinite(a_t[0]) and math.isfinite(a_t[1])):
             summary = {"tracks": len(arrays)}
             return self._emergency(a_t, inp, start, "non_finite_proposal", [], None, summary)
 
-        # Barriers on the backup footprint of the proposal and its two neighbours.
-        a0 = np.clip(a_t, box.lower, box.upper)
+        # Barriers on the backup footprint of the proposal and its neighbours (the batch of
+        # the linearisation).
+        a0 = np.minimum(np.maximum(a_t, box.lower), box.upper)
         cycle = _Cycle(self, inp, arrays, multiplier)
         releasing = bool(np.any(self._correction != 0.0))
-        # While releasing, last cycle's correction is the better guess of the solution:
-        # linearise there too, in the same batch.
-        guess = np.clip(a_t + self._correction, box.lower, box.upper)
-        points = [a0, guess] if releasing else [a0]
-        linearised = cycle.linearise_many(points)
-        first = rows = linearised[0]
-        summary = cycle.summary(rows)
-        violated = rows.violation > VIOLATION_TOLERANCE_M
-        in_box = bool(np.all(a_t >= box.lower) and np.all(a_t <= box.upper))
+        if releasing:
+            # While releasing, last cycle's correction is the better guess of the solution:
+            # linearise there, and check the proposal itself in the same batch.
+            guess = np.minimum(np.maximum(a_t + self._correction, box.lower), box.upper)
+            rows, (h_proposal,) = cycle.linearise(guess, also=a0[None, :])
+            violation = violation_of(cycle.h_now, h_proposal, cfg.alpha_h)
+        else:
+            rows, _ = cycle.linearise(a0)
+            violation = rows.violation
+        summary = cycle.summary()
+        violated = violation > VIOLATION_TOLERANCE_M
+        in_box = box.holds(a_t)
         if not violated.any() and in_box and not releasing:
             return self._finish(ACCEPTED, a_t, a_t.copy(), (), start, summary=summary)
-        violated_names = self._named(np.flatnonzero(violated), cycle, first)
 
         # Projection. Rate limits yield to safety: without them if they cost slack.
         lower, upper = self._rate_box(a_t, box)
-        rows = linearised[-1]
-        gradient, rhs, row_of = cycle.qp_rows(rows)
-        result = self.solver.solve(a_t, gradient, rhs, lower, upper)
+        qp = cycle.qp_rows(rows)
+        result = self.solver.solve(a_t, qp.gradient, qp.rhs, lower, upper)
         if result.ok and float(result.slack.max()) > cfg.slack_threshold_m:
             lower, upper = box.lower, box.upper
-            result = self.solver.solve(a_t, gradient, rhs, lower, upper)
+            result = self.solver.solve(a_t, qp.gradient, qp.rhs, lower, upper)
         solve_time = result.solve_time_s
         # SQP steps: check the barrier conditions at the solution (the linearisation there
         # gives them), re-solve with that linearisation while they are violated.
         for _ in range(cfg.sqp_iterations):
-            if not (result.ok and np.all(np.isfinite(result.action))):
+            if not (result.ok and _finite(result.action)):
                 break
-            point = np.clip(result.action, box.lower, box.upper)
-            at_solution = cycle.linearise(point)
-            slack = np.zeros(len(cycle.names))
-            kept = np.fromiter(row_of.keys(), dtype=int, count=len(row_of))
-            slack[kept] = result.slack[np.fromiter(row_of.values(), dtype=int, count=len(row_of))]
+            point = np.minimum(np.maximum(result.action, box.lower), box.upper)
+            at_solution, _ = cycle.linearise(point)
+            slack = np.zeros(cycle.count)
+            slack[qp.keys] = result.slack[qp.slots]
             if float(np.max(at_solution.violation - slack, initial=0.0)) <= cfg.sqp_tolerance_m:
                 break
-            gradient, rhs, row_of = cycle.qp_rows(at_solution)
-            refined = self.solver.solve(a_t, gradient, rhs, lower, upper)
+            qp = cycle.qp_rows(at_solution)
+            refined = self.solver.solve(a_t, qp.gradient, qp.rhs, lower, upper)
             solve_time += refined.solve_time_s
             if not refined.ok:
                 break
@@ -289,24 +306,23 @@ class Shield:
         reason = ""
         if not result.ok:
             reason = "solver_failure"
-        elif not np.all(np.isfinite(result.action)):
+        elif not _finite(result.action):
             reason = "non_finite_solution"
         elif float(result.slack.max()) > cfg.slack_threshold_m:
             reason = "infeasible"
         elif elapsed > cfg.budget_s:
             reason = "over_budget"
         if reason:
+            violated_names = self._named(np.flatnonzero(violated), cycle, violation)
             return self._emergency(a_t, inp, start, reason, violated_names, result, summary)
 
-        action = np.clip(result.action, box.lower, box.upper)
-        residual = gradient @ action + result.slack - rhs
-        binding = {
-            k
-            for k, slot in row_of.items()
-            if abs(residual[slot]) <= BINDING_TOLERANCE or result.slack[slot] > BINDING_TOLERANCE
-        }
-        binding |= set(np.flatnonzero(violated).tolist())
-        active = self._named(sorted(binding), cycle, first)
+        action = np.minimum(np.maximum(result.action, box.lower), box.upper)
+        residual = qp.gradient @ action + result.slack - qp.rhs
+        binding_rows = (np.abs(residual[qp.slots]) <= BINDING_TOLERANCE) | (
+            result.slack[qp.slots] > BINDING_TOLERANCE
+        )
+        binding = set(qp.keys[binding_rows].tolist()) | set(np.flatnonzero(violated).tolist())
+        active = self._named(sorted(binding), cycle, violation)
         active += self._actuator_active(a_t, action, box)
         at_lower = (np.abs(action - lower) <= BINDING_TOLERANCE) & (lower > box.lower + 1e-12)
         at_upper = (np.abs(action - upper) <= BINDING_TOLERANCE) & (upper < box.upper - 1e-12)
@@ -349,13 +365,13 @@ class Shield:
     def _rate_box(self, a_t: np.ndarray, box: _Box) -> tuple[np.ndarray, np.ndarray]:
         """Actuator box, then command-rate box, then correction-rate box (each if nonempty)."""
         cfg = self.config
-        lower, upper = box.lower.copy(), box.upper.copy()
+        lower, upper = box.lower.tolist(), box.upper.tolist()
         if self._previous is not None:
-            step = np.array([cfg.command_rate_steer, cfg.command_rate_accel])
-            lower, upper = _intersect(lower, upper, self._previous - step, self._previous + step)
-        step = np.array([cfg.correction_rate_steer, cfg.correction_rate_accel])
-        centre = a_t + self._correction
-        return _intersect(lower, upper, centre - step, centre + step)
+            steps = (cfg.command_rate_steer, cfg.command_rate_accel)
+            lower, upper = _intersect(lower, upper, self._previous.tolist(), steps)
+        steps = (cfg.correction_rate_steer, cfg.correction_rate_accel)
+        lower, upper = _intersect(lower, upper, (a_t + self._correction).tolist(), steps)
+        return np.array(lower), np.array(upper)
 
     @staticmethod
     def _actuator_active(a_t: np.ndarray, action: np.ndarray, box: _Box) -> list[ActiveConstraint]:
@@ -370,10 +386,11 @@ class Shield:
         return out
 
     @staticmethod
-    def _named(indices, cycle: _Cycle, rows: Linearised) -> list[ActiveConstraint]:
+    def _named(indices, cycle: _Cycle, violation: np.ndarray) -> list[ActiveConstraint]:
+        """The barriers at ``indices`` with h(s) and the proposal's ``violation``."""
         return [
             ActiveConstraint(
-                cycle.names[k], cycle.causes[k], float(rows.h_now[k]), float(rows.violation[k])
+                cycle.names[k], cycle.causes[k], float(cycle.h_now[k]), float(violation[k])
             )
             for k in indices
         ]
@@ -431,9 +448,11 @@ class Shield:
         rate_limited: bool = False,
     ) -> tuple[np.ndarray, ShieldReport]:
         self._previous = action.copy()
-        finite = bool(np.all(np.isfinite(a_t)))
-        correction = (action - a_t) if finite and status != ACCEPTED else np.zeros(2)
-        correction[np.abs(correction) < CORRECTION_ZERO] = 0.0  # solver round-off
+        if status != ACCEPTED and _finite(a_t):
+            correction = action - a_t
+            correction[np.abs(correction) < CORRECTION_ZERO] = 0.0  # solver round-off
+        else:
+            correction = np.zeros(2)
         self._correction = correction
         slack = result.slack if result is not None and result.ok else np.zeros(0)
         present = {c.cause for c in active}
@@ -456,8 +475,30 @@ class Shield:
         return action, report
 
 
+class _QPRows(NamedTuple):
+    """The padded QP data of one linearisation.
+
+    Attributes:
+        gradient: G, shape (rows, 2).
+        rhs: r, shape (rows,).
+        keys: Barrier index of each kept row.
+        slots: QP row of each kept barrier (same order as ``keys``).
+    """
+
+    gradient: np.ndarray
+    rhs: np.ndarray
+    keys: np.ndarray
+    slots: np.ndarray
+
+
 class _Cycle:
-    """One cycle's barrier evaluation: the prefiltered tracks and the barrier columns."""
+    """One cycle's barrier evaluation: the prefiltered tracks and the barrier columns.
+
+    Everything that does not depend on the candidate command is prepared once: the ego
+    prediction's shared part (:class:`~.tubes.EgoPredictor`), the tubes' per-track
+    constants (:class:`~.tubes.TubeSet`), the lane segments (:class:`~.barriers.
+    LaneBarrier`) and, with the first batch, the barriers now, h(s).
+    """
 
     def __init__(
         self, shield: Shield, inp: ShieldInput, arrays: TrackArrays, multiplier: np.ndarray
@@ -473,7 +514,7 @@ class _Cycle:
         self.index = interacting(
             arrays, ego, speed_bound, self.backup, multiplier, params, cfg, inp.dt_s
         )
-        self.tracks = arrays.subset(self.index)
+        self.track_ids = [arrays.ids[k] for k in self.index.tolist()]
         self.lane = None
         if inp.lane is not None:  # the lane segments the footprint can reach
             lane = inp.lane
@@ -487,88 +528,130 @@ class _Cycle:
             self.lane = LaneGeometry(
                 lane.x[lo : hi + 1], lane.y[lo : hi + 1], lane.half_width_m[lo:hi]
             )
-        self.multiplier = multiplier[self.index]
         self.n_tracks = len(arrays)
-        n = len(self.tracks)
-        self.names = [f"collision:{i}" for i in self.tracks.ids]
-        self.causes = ["collision"] * n
-        self.slots = list(range(n))
-        if inp.lane is not None:
-            self.names += ["lane_left", "lane_right"]
-            self.causes += ["lane_boundary", "lane_boundary"]
-            self.slots += [cfg.max_collision_rows, cfg.max_collision_rows + 1]
-        self.signal_slot = len(self.names)
-        self.has_signal = False
-
-    def linearise(self, point: np.ndarray) -> Linearised:
-        """Barrier rows linearised at ``point`` (h(s) does not depend on it)."""
-        return self.linearise_many([point])[0]
-
-    def linearise_many(self, points: list[np.ndarray]) -> list[Linearised]:
-        """Barrier rows linearised at each of ``points``, from one batched prediction."""
-        cfg, params, inp = self.config, self.params, self.inp
-        candidates = np.concatenate([candidates_for(p, self.full_brake) for p in points])
-        prediction = predict_ego(inp.ego, params, cfg, candidates, inp.dt_s, self.backup)
-        columns = [
-            collision_barriers(
-                prediction, self.tracks, self.multiplier, params, cfg, self.agent_brake
-            )
-        ]
-        if self.lane is not None:
-            columns.append(lane_barriers(prediction, self.lane, params, cfg))
-        signal = signal_barrier(
-            prediction, inp.stop_distance_m, inp.p_red, inp.p_amber, cfg, self.limit
+        self.predictor = EgoPredictor(
+            ego, params, cfg, inp.dt_s, self.backup, understeer=shield.understeer
         )
-        if signal is not None:
-            columns.append(signal[:, None])
-        if (signal is not None) != self.has_signal:  # first call, or the level changed
-            self.has_signal = signal is not None
-            del self.names[self.signal_slot :], self.causes[self.signal_slot :]
-            del self.slots[self.signal_slot :]
-            if self.has_signal:
-                self.names.append("signal")
-                self.causes.append("signal")
-                self.slots.append(cfg.max_collision_rows + 2)
-        h = np.concatenate(columns, axis=1)
-        return [
-            linearise(h[[0, *range(1 + 4 * i, 5 + 4 * i)]], p, cfg.alpha_h, self.full_brake)
-            for i, p in enumerate(points)
-        ]
+        self.tubes = TubeSet(
+            arrays, multiplier, params, cfg, self.agent_brake, origin=(ego.x_m, ego.y_m)
+        ).subset(self.index)
+        self.lane_barrier = LaneBarrier(self.lane, params, cfg) if self.lane is not None else None
+        self.has_signal = False  # decided with h(s), in the first batch
+        self.count = len(self.track_ids) + (2 if self.lane is not None else 0)
+        self.h_now: np.ndarray | None = None
 
-    def qp_rows(self, rows: Linearised) -> tuple[np.ndarray, np.ndarray, dict[int, int]]:
+    @cached_property
+    def names(self) -> list[str]:
+        """Barrier names, in column order (known after the first batch)."""
+        names = [f"collision:{i}" for i in self.track_ids]
+        names += ["lane_left", "lane_right"] if self.lane is not None else []
+        return names + (["signal"] if self.has_signal else [])
+
+    @cached_property
+    def causes(self) -> list[str]:
+        """The cause of each barrier, in column order."""
+        causes = ["collision"] * len(self.track_ids)
+        causes += ["lane_boundary", "lane_boundary"] if self.lane is not None else []
+        return causes + (["signal"] if self.has_signal else [])
+
+    def linearise(self, point: np.ndarray, also=()) -> tuple[Linearised, np.ndarray]:
+        """Barrier rows linearised at ``point``, and h(f(s, a)) for each ``a`` in ``also``.
+
+        One batched prediction covers ``also`` and the linearisation batch at ``point``
+        (:func:`~.barriers.candidates_for`); the first call adds the state now, h(s).
+        """
+        candidates = candidates_for(point, self.full_brake)
+        extra = len(also)
+        if extra:
+            candidates = np.concatenate((np.reshape(also, (-1, 2)), candidates))
+        h = self._after(candidates)
+        rows = linearise_rows(self.h_now, h[extra:], point, self.config.alpha_h, self.full_brake)
+        return rows, h[:extra]
+
+    def _after(self, candidates: np.ndarray) -> np.ndarray:
+        """Barrier values after each candidate, (C, count); h(s) too on the first call."""
+        cfg, inp = self.config, self.inp
+        first = self.h_now is None
+        prediction = self.predictor.predict(candidates, now=first)
+        if first:  # the stop line's constraint is decided on the state now
+            self.has_signal = signal_constrained(
+                prediction, inp.stop_distance_m, inp.p_red, inp.p_amber, cfg, self.limit
+            )
+            self.count += int(self.has_signal)
+        h = np.empty((prediction.x.shape[0], self.count))
+        n = len(self.track_ids)
+        if n:
+            separation = self.tubes.separation(prediction)
+            h[:, :n] = separation - cfg.collision_margin_m
+        if self.lane_barrier is not None:
+            h[:, n : n + 2] = self.lane_barrier.barriers(prediction)
+        if self.has_signal:
+            h[:, -1] = signal_values(prediction, inp.stop_distance_m, cfg)
+        if first:
+            self.h_now = h[0]
+            return h[1:]
+        return h
+
+    def qp_rows(self, rows: Linearised) -> _QPRows:
         """Padded G, r and the QP slot of each kept row (the most violated tracks)."""
         cfg = self.config
-        n = len(self.tracks)
+        n = len(self.track_ids)
+        order = np.argsort(-rows.violation[:n], kind="stable")[: cfg.max_collision_rows]
+        fixed_keys, slots = self._slots
+        keys = np.concatenate((order, fixed_keys))
         gradient = np.zeros((cfg.rows, 2))
         rhs = np.full(cfg.rows, -PAD_RHS)
-        order = np.argsort(-rows.violation[:n], kind="stable")[: cfg.max_collision_rows]
-        row_of = {int(k): slot for slot, k in enumerate(order)}
-        for k in range(n, len(self.names)):
-            row_of[k] = self.slots[k]
-        keys = np.fromiter(row_of.keys(), dtype=int, count=len(row_of))
-        slots = np.fromiter(row_of.values(), dtype=int, count=len(row_of))
         gradient[slots] = rows.gradient[keys]
         rhs[slots] = rows.rhs[keys]
-        return gradient, rhs, row_of
+        return _QPRows(gradient, rhs, keys, slots)
 
-    def summary(self, rows: Linearised) -> dict:
+    @cached_property
+    def _slots(self) -> tuple[np.ndarray, np.ndarray]:
+        """Indices of the lane and signal barriers, and the QP row of every kept barrier.
+
+        The kept collision rows come first (as many as tracks, at most
+        ``max_collision_rows``), then the lane edges and the signal in their fixed rows.
+        """
+        cfg = self.config
+        n = len(self.track_ids)
+        slots = list(range(min(n, cfg.max_collision_rows)))
+        slots += (
+            [cfg.max_collision_rows, cfg.max_collision_rows + 1] if self.lane is not None else []
+        )
+        slots += [cfg.max_collision_rows + 2] if self.has_signal else []
+        return np.arange(n, self.count), np.array(slots, dtype=int)
+
+    def summary(self) -> dict:
         """Report fields: track counts and the smallest barrier of each kind."""
-        n = len(self.tracks)
-        lane = self.inp.lane is not None
+        n = len(self.track_ids)
+        h_now = self.h_now
         return {
             "tracks": self.n_tracks,
             "tracks_constrained": n,
-            "min_collision_m": float(rows.h_now[:n].min()) if n else math.inf,
-            "min_lane_m": float(rows.h_now[n : n + 2].min()) if lane else math.inf,
-            "signal_m": float(rows.h_now[-1]) if self.has_signal else math.inf,
+            "min_collision_m": float(h_now[:n].min()) if n else math.inf,
+            "min_lane_m": float(h_now[n : n + 2].min()) if self.lane is not None else math.inf,
+            "signal_m": float(h_now[-1]) if self.has_signal else math.inf,
         }
 
 
-def _intersect(lower, upper, low, high):
-    """Componentwise intersection of two boxes (an empty component keeps the first box)."""
-    new_lower, new_upper = np.maximum(lower, low), np.minimum(upper, high)
-    empty = new_lower > new_upper
-    return np.where(empty, lower, new_lower), np.where(empty, upper, new_upper)
+def _intersect(lower, upper, centre, step) -> tuple[list[float], list[float]]:
+    """Componentwise intersection of a box with centre +- step, in plain floats.
+
+    A component whose intersection would be empty keeps the first box.
+    """
+    new_lower, new_upper = [], []
+    for lo, hi, c, s in zip(lower, upper, centre, step, strict=True):
+        low, high = max(lo, c - s), min(hi, c + s)
+        if low > high:
+            low, high = lo, hi
+        new_lower.append(low)
+        new_upper.append(high)
+    return new_lower, new_upper
+
+
+def _finite(action: np.ndarray) -> bool:
+    """Both components of an action are finite."""
+    return math.isfinite(action[0]) and math.isfinite(action[1])
 
 
 def lane_frame(lane: LaneGeometry, x: float, y: float, yaw: float) -> tuple[float, float, float]:
