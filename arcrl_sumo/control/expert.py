@@ -23,6 +23,9 @@ from arcrl_sumo.vehicle import VehicleParams
 
 PREVIEW = np.array(PREVIEW_M)
 
+ALIGNED_RAD = 0.15
+"""Heading error below which the expert accelerates out of a turn [rad]."""
+
 SIDE_CLEARANCE_M = 1.0
 """Lateral clearance kept to a vehicle alongside [m]."""
 
@@ -142,6 +145,11 @@ class ExpertController(Controller):
             curvature = turn / max(0.5 * (spans[k] + spans[k + 1]), 1.0)
             if curvature > 1e-4:
                 desired = min(desired, math.sqrt(self.lateral_accel_mps2 / curvature))
+
+        # Out of a turn, speed up only once aligned with the path again (Stanley's heading
+        # error decays slower than the speed would grow, and the car runs wide).
+        if abs(heading_error) > ALIGNED_RAD:
+            desired = min(desired, max(v, 3.0))
 
         if math.isfinite(alongside_v) and alongside_v > 3.0:
             desired = min(desired, alongside_v - 1.5)  # let a moving neighbour pass
