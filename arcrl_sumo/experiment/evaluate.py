@@ -207,9 +207,14 @@ class EvalWorker:
 
     def run(self, task: Task) -> dict:
         """One episode; returns its store row (errors of SUMO end up in the row)."""
+        from arcrl_sumo.sim.session import SumoError
+
         self._source = self._family_source(task)
         controller = self._controller(task)
-        obs, info = self.env.reset(options={"index": task.index})
+        try:
+            obs, info = self.env.reset(options={"index": task.index})
+        except SumoError as error:
+            return self._failed_start(task, str(error))
         controller.reset(info["episode"])
         steps = 0
         statuses: dict[str, int] = {}
@@ -234,6 +239,28 @@ class EvalWorker:
             controller=task.method if task.checkpoint is None else "policy",
             steps=steps,
             **extra,
+        )
+
+    def _failed_start(self, task: Task, error: str) -> dict:
+        """The row of an episode SUMO could not start: outcome ``error``, not completed."""
+        from arcrl_sumo.env import EpisodeMetrics
+
+        spec = self._source("eval", task.index).spec
+        metrics = EpisodeMetrics(
+            outcome="error",
+            error=error,
+            network=spec.network,
+            family=spec.family,
+            seed=spec.seed,
+        )
+        return evaluation_row(
+            metrics,
+            method=task.method,
+            train_seed=task.train_seed,
+            shift=task.shift,
+            intensity=task.intensity,
+            controller=task.method if task.checkpoint is None else "policy",
+            steps=0,
         )
 
     def close(self) -> None:

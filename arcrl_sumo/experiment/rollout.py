@@ -30,6 +30,9 @@ EPISODES_PER_WORKER = 10**6
 EPISODES_PER_SEED = 10**7
 """Episode index stride between training seeds."""
 
+MAX_SKIPPED_RESETS = 20
+"""Consecutive episodes that may fail to start before a worker gives up."""
+
 Policy = Callable[[np.ndarray, dict], np.ndarray]
 """(observation, info) -> action; must be picklable (it travels to the workers)."""
 
@@ -78,12 +81,14 @@ class Collected:
         episodes: Metrics rows (``EpisodeMetrics.as_dict()``) of the episodes that ended.
         worker: Worker index.
         next_index: Episode index the worker starts next (for resuming).
+        skipped: Episodes that failed to start during this call, with the reason.
     """
 
     transitions: list[Transition]
     episodes: list[dict]
     worker: int
     next_index: int = 0
+    skipped: list[str] = field(default_factory=list)
 
 
 def mixed_source(spec: EnvSpec):
@@ -157,11 +162,26 @@ class _Runner:
         self.next_index = first if next_index is None else next_index
         self.obs = None
         self.info = None
-        self.policy_reset = None
+        self.skipped: list[str] = []
 
     def _reset(self, policy) -> None:
-        self.obs, self.info = self.env.reset(options={"index": self.next_index})
-        self.next_index += 1
+        """Start the next episode.
+
+        An episode SUMO cannot start (e.g. the ego cannot be inserted on a jammed first
+        edge) is skipped and counted, not fatal.
+        """
+        from arcrl_sumo.sim.session import SumoError
+
+        for _ in range(MAX_SKIPPED_RESETS):
+            index = self.next_index
+            self.next_index += 1
+            try:
+                self.obs, self.info = self.env.reset(options={"index": index})
+                break
+            except SumoError as error:
+                self.skipped.append(f"episode {index}: {error}")
+        else:
+            raise WorkerError(f"{MAX_SKIPPED_RESETS} episodes in a row failed to start")
         self._return = 0.0
         self._costs = dict.fromkeys(self.info.get("costs") or (), 0.0)
         reset = getattr(policy, "reset", None)
@@ -170,6 +190,7 @@ class _Runner:
 
     def collect(self, policy: Policy, steps: int, restart: bool = False) -> Collected:
         transitions, episodes = [], []
+        self.skipped = []
         bind = getattr(policy, "bind", None)
         if bind is not None:
             bind(self.worker)
@@ -199,7 +220,7 @@ class _Runner:
                 row.update({f"cost_{k}": v for k, v in self._costs.items()})
                 episodes.append(row)
                 self._reset(policy)
-        return Collected(transitions, episodes, self.worker, self.next_index)
+        return Collected(transitions, episodes, self.worker, self.next_index, self.skipped)
 
     def close(self) -> None:
         self.env.close()

@@ -191,7 +191,10 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
     replay = ReplayBuffer(
         profile.replay_capacity, OBSERVATION_SIZE, len(low), COST_NAMES, seed=request.seed
     )
-    state = {"env_steps": 0, "updates": 0, "episodes": 0, "rounds": 0, "next_indices": None}
+    state = {
+        "env_steps": 0, "updates": 0, "episodes": 0, "rounds": 0, "skipped": 0,
+        "next_indices": None,
+    }  # fmt: skip
     checkpoint_path = run_dir / CHECKPOINT
     if resume:
         saved = torch.load(checkpoint_path, weights_only=True)
@@ -234,7 +237,13 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
                 measured = {n: row[f"cost_{n}_per_step"] for n in COST_NAMES}
                 row.update({f"lambda_{k}": v for k, v in agent.update_lagrange(measured).items()})
                 row.update({f"budget_{k}": v for k, v in _budgets(agent).items()})
-            row.update(updates=state["updates"], episodes_total=state["episodes"])
+            skipped = sum(len(r.skipped) for r in results)
+            state["skipped"] = state.get("skipped", 0) + skipped  # old checkpoints lack it
+            row.update(
+                updates=state["updates"],
+                episodes_total=state["episodes"],
+                episodes_skipped=state["skipped"],
+            )
             log.log(state["env_steps"], row)
             bar.update(len(transitions))
             done = state["env_steps"] >= profile.env_steps
