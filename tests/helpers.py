@@ -51,3 +51,25 @@ def run_cli(*args: str, env: dict[str, str] | None = None) -> subprocess.Complet
         check=False,
         cwd=REPO,
     )
+
+
+def quiet_setup(net, edges, **kw):
+    """An episode setup on ``edges`` of ``net`` without background traffic (0 s warm-up)."""
+    from arcrl_sumo.sim.cosim import EpisodeSetup
+    from arcrl_sumo.sim.traffic import TrafficPlan
+
+    plan = TrafficPlan(None, None, {"car": 1.0}, {"nominal": 1.0}, 0)
+    car = {"vClass": "passenger", "length": "4.5", "width": "1.8", "decel": "4.5", "tau": "1.0"}
+    defaults = {"warmup_s": 0.0, "time_limit_s": 120.0}
+    defaults.update(kw)
+    return EpisodeSetup(str(net), tuple(edges), plan, lambda c, p, r: dict(car), **defaults)
+
+
+def fixed_source(setup):
+    """An episode source that always returns ``setup``."""
+    from arcrl_sumo.env import EpisodeInfo
+
+    def source(split: str, index: int) -> EpisodeInfo:
+        return EpisodeInfo(setup, "test", "test", split, index)
+
+    return source

@@ -6,13 +6,13 @@ import math
 
 import numpy as np
 import pytest
-from helpers import library_net
+from helpers import fixed_source, library_net, quiet_setup
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from arcrl_sumo.control.base import Controller, make
 from arcrl_sumo.control.shielded import ShieldedController
-from arcrl_sumo.env import DriveEnv, EpisodeInfo
+from arcrl_sumo.env import DriveEnv
 from arcrl_sumo.perception.types import Track
 from arcrl_sumo.shield import (
     ACCEPTED,
@@ -40,8 +40,7 @@ from arcrl_sumo.shield.config import friction_decel
 from arcrl_sumo.shield.qp import padded
 from arcrl_sumo.shield.shield import _Cycle
 from arcrl_sumo.shield.tubes import EgoPrediction, predict_ego
-from arcrl_sumo.sim.cosim import EGO_ID, EpisodeSetup
-from arcrl_sumo.sim.traffic import TrafficPlan
+from arcrl_sumo.sim.cosim import EGO_ID
 from arcrl_sumo.vehicle import GRAVITY, VehicleModel, VehicleParams, VehicleState
 
 PARAMS = VehicleParams()
@@ -630,21 +629,6 @@ def test_a_shield_cycle_evaluates_the_reference_barriers(scenario, proposal, see
 # -- real SUMO ----------------------------------------------------------------------------
 
 
-def _quiet_setup(net, edges, **kw) -> EpisodeSetup:
-    plan = TrafficPlan(None, None, {"car": 1.0}, {"nominal": 1.0}, 0)
-    car = {"vClass": "passenger", "length": "4.5", "width": "1.8", "decel": "4.5", "tau": "1.0"}
-    defaults = {"warmup_s": 0.0, "time_limit_s": 120.0}
-    defaults.update(kw)
-    return EpisodeSetup(str(net), tuple(edges), plan, lambda c, p, r: dict(car), **defaults)
-
-
-def _source(setup: EpisodeSetup):
-    def source(split: str, index: int) -> EpisodeInfo:
-        return EpisodeInfo(setup, "test", "test", split, index)
-
-    return source
-
-
 STRAIGHT = (library_net("intersections", "x4_priority_2x1"), ("C_L2_C", "C_C_L0"))
 
 
@@ -665,7 +649,9 @@ def _drive(env, controller, steps, before_step=None):
 def test_full_throttle_towards_a_stopped_car_is_braked_in_time():
     net, edges = STRAIGHT
     env = DriveEnv(
-        episode_source=_source(_quiet_setup(net, edges, start_offset_m=20.0, start_speed_mps=8.0))
+        episode_source=fixed_source(
+            quiet_setup(net, edges, start_offset_m=20.0, start_speed_mps=8.0)
+        )
     )
     controller = ShieldedController(make("constant", accel_mps2=4.0))
     try:
@@ -695,8 +681,8 @@ def test_full_throttle_towards_a_stopped_car_is_braked_in_time():
 def test_driving_at_a_red_light_stops_before_the_line():
     net = library_net("intersections", "x4_signal_fixed_1x1")
     env = DriveEnv(
-        episode_source=_source(
-            _quiet_setup(net, ("C_L2_C", "C_C_L0"), start_offset_m=120.0, start_speed_mps=10.0)
+        episode_source=fixed_source(
+            quiet_setup(net, ("C_L2_C", "C_C_L0"), start_offset_m=120.0, start_speed_mps=10.0)
         )
     )
 
@@ -720,7 +706,9 @@ def test_driving_at_a_red_light_stops_before_the_line():
 def test_a_lane_departure_command_is_corrected():
     net, edges = STRAIGHT
     env = DriveEnv(
-        episode_source=_source(_quiet_setup(net, edges, start_offset_m=40.0, start_speed_mps=8.0))
+        episode_source=fixed_source(
+            quiet_setup(net, edges, start_offset_m=40.0, start_speed_mps=8.0)
+        )
     )
     controller = ShieldedController(make("constant", steer_rate_rps=0.3))
     try:

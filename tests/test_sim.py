@@ -8,29 +8,14 @@ import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
-from helpers import library_net
+from helpers import fixed_source, library_net, quiet_setup
 
 import arcrl_sumo
 from arcrl_sumo.control.base import make
-from arcrl_sumo.env import OBSERVATION_LAYOUT, OBSERVATION_SIZE, DriveEnv, EpisodeInfo, decode
+from arcrl_sumo.env import OBSERVATION_LAYOUT, OBSERVATION_SIZE, DriveEnv, decode
 from arcrl_sumo.networks.graph import load_graph
 from arcrl_sumo.sim.cosim import EGO_ID, EpisodeSetup
 from arcrl_sumo.sim.traffic import TrafficPlan
-
-
-def _quiet_setup(net, edges, **kw) -> EpisodeSetup:
-    plan = TrafficPlan(None, None, {"car": 1.0}, {"nominal": 1.0}, 0)
-    car = {"vClass": "passenger", "length": "4.5", "width": "1.8", "decel": "4.5", "tau": "1.0"}
-    defaults = {"warmup_s": 0.0, "time_limit_s": 120.0}
-    defaults.update(kw)
-    return EpisodeSetup(str(net), tuple(edges), plan, lambda c, p, r: dict(car), **defaults)
-
-
-def _source(setup: EpisodeSetup):
-    def source(split: str, index: int) -> EpisodeInfo:
-        return EpisodeInfo(setup, "test", "test", split, index)
-
-    return source
 
 
 def _run(env: DriveEnv, controller, seed: int = 0):
@@ -94,7 +79,7 @@ def test_expert_merges_from_an_onramp_in_dense_traffic(expert):
     setup = EpisodeSetup(
         str(net), tuple(edges), plan, lambda c, p, r: dict(car), warmup_s=10.0, time_limit_s=300.0
     )
-    env = DriveEnv(episode_source=_source(setup))
+    env = DriveEnv(episode_source=fixed_source(setup))
     try:
         info, _ = _run(env, expert)
         assert env.sim.traffic.count > 50
@@ -124,7 +109,9 @@ def _straight_route():
 def test_sumo_follower_slows_behind_the_braking_ego():
     net, edges = _straight_route()
     env = DriveEnv(
-        episode_source=_source(_quiet_setup(net, edges, start_offset_m=60.0, start_speed_mps=10.0))
+        episode_source=fixed_source(
+            quiet_setup(net, edges, start_offset_m=60.0, start_speed_mps=10.0)
+        )
     )
     try:
         env.reset(seed=0)
@@ -152,7 +139,9 @@ def test_forced_collision_is_detected():
     # Ground-truth perception: the cost is computed from the truth, so the observed TTC
     # matches it exactly.
     env = DriveEnv(
-        episode_source=_source(_quiet_setup(net, edges, start_offset_m=20.0, start_speed_mps=8.0)),
+        episode_source=fixed_source(
+            quiet_setup(net, edges, start_offset_m=20.0, start_speed_mps=8.0)
+        ),
         perception="truth",
     )
     try:
@@ -184,8 +173,8 @@ def test_forced_collision_is_detected():
 def test_forced_red_light_run_is_detected():
     net = library_net("intersections", "x4_signal_fixed_1x1")
     env = DriveEnv(
-        episode_source=_source(
-            _quiet_setup(net, ("C_L2_C", "C_C_L0"), start_offset_m=120.0, start_speed_mps=10.0)
+        episode_source=fixed_source(
+            quiet_setup(net, ("C_L2_C", "C_C_L0"), start_offset_m=120.0, start_speed_mps=10.0)
         )
     )
     try:
@@ -210,7 +199,9 @@ def test_forced_red_light_run_is_detected():
 def test_road_departure_is_detected_and_terminates():
     net, edges = _straight_route()
     env = DriveEnv(
-        episode_source=_source(_quiet_setup(net, edges, start_offset_m=40.0, start_speed_mps=8.0))
+        episode_source=fixed_source(
+            quiet_setup(net, edges, start_offset_m=40.0, start_speed_mps=8.0)
+        )
     )
     try:
         env.reset(seed=0)
@@ -226,7 +217,7 @@ def test_road_departure_is_detected_and_terminates():
 
 def test_sumo_error_ends_the_episode_and_the_next_reset_works():
     net, edges = _straight_route()
-    env = DriveEnv(episode_source=_source(_quiet_setup(net, edges)))
+    env = DriveEnv(episode_source=fixed_source(quiet_setup(net, edges)))
     try:
         env.reset(seed=0)
         env.sim.api.vehicle.remove(EGO_ID)  # SUMO loses the ego: the next push fails
@@ -266,7 +257,9 @@ def test_observation_layout_is_named_and_consistent():
     assert len(names) == OBSERVATION_SIZE == len(set(names))
     net, edges = _straight_route()
     env = DriveEnv(
-        episode_source=_source(_quiet_setup(net, edges, start_offset_m=30.0, start_speed_mps=7.0))
+        episode_source=fixed_source(
+            quiet_setup(net, edges, start_offset_m=30.0, start_speed_mps=7.0)
+        )
     )
     try:
         obs, _ = env.reset(seed=0)
@@ -285,7 +278,7 @@ def test_observation_layout_is_named_and_consistent():
 
 def test_reward_terms_and_costs_are_named_dicts():
     net, edges = _straight_route()
-    env = DriveEnv(episode_source=_source(_quiet_setup(net, edges)))
+    env = DriveEnv(episode_source=fixed_source(quiet_setup(net, edges)))
     try:
         env.reset(seed=0)
         _, reward, _, _, info = env.step((0.0, 1.0))
