@@ -261,6 +261,7 @@ def _simulate(args: argparse.Namespace) -> int:
 
     from arcrl_sumo.control.base import make
     from arcrl_sumo.env import DriveEnv
+    from arcrl_sumo.sim.session import SumoError
 
     if args.networks_dir:
         os.environ["ARCRL_NETWORKS_DIR"] = os.pathsep.join(map(str, args.networks_dir))
@@ -287,7 +288,13 @@ def _simulate(args: argparse.Namespace) -> int:
     )
     try:
         for index in range(args.seed, args.seed + args.episodes):
-            observation, info = env.reset(seed=index)
+            try:
+                observation, info = env.reset(seed=index)
+            except SumoError as error:  # e.g. the ego cannot be inserted: report, go on
+                row = {"episode": index, "controller": args.controller, "steps": 0,
+                       "completed": False, "outcome": "error", "error": str(error)}  # fmt: skip
+                print(json.dumps(row) if args.json else f"episode {index}: error: {error}")
+                continue
             controller.reset(info["episode"])
             steps = 0
             statuses: dict[str, int] = {}

@@ -22,7 +22,14 @@ from arcrl_sumo.networks.graph import load_graph
 from arcrl_sumo.sim.events import Box, boxes_overlap, sumo_pose_to_centre
 from arcrl_sumo.sim.roadmap import PathProjection, ReferencePath, StopPoint, drivable_area, load_net
 from arcrl_sumo.sim.session import STEP_LENGTH_S, SumoError, SumoSession
-from arcrl_sumo.sim.traffic import EGO_TYPE, TrafficManager, TrafficPlan, VTypeSampler, write_vtypes
+from arcrl_sumo.sim.traffic import (
+    EGO_TYPE,
+    MOTORWAY_MIN_SPEED_MPS,
+    TrafficManager,
+    TrafficPlan,
+    VTypeSampler,
+    write_vtypes,
+)
 from arcrl_sumo.vehicle import VehicleModel, VehicleParams, VehicleState
 
 EGO_ID = "ego"
@@ -38,6 +45,10 @@ CONTEXT_MARGIN_M = 15.0
 
 DEPARTURE_TOLERANCE_M = 0.5
 """How far a corner may stick out beyond the road edge before it is a departure [m]."""
+
+INSERTION_CLEAR_UPSTREAM_M = 120.0
+"""Background vehicles this close to the end of a motorway edge feeding the ego's first edge
+are removed when the ego is inserted [m]."""
 
 SEAM_TOLERANCE_M = 0.05
 """Adjacent lane rectangles leave slivers of a few mm between them (their shapes are not
@@ -252,6 +263,11 @@ class CoSimulation:
         limit = path.speed_limit_at(0)
         speed = 0.5 * limit if setup.start_speed_mps is None else setup.start_speed_mps
         api.route.add("ego_route", list(setup.route_edges))
+        upstream = [
+            (e.getID(), e.getLength())
+            for e in self.net.getEdge(first).getIncoming()
+            if e.getFunction() != "internal" and e.getSpeed() >= MOTORWAY_MIN_SPEED_MPS
+        ]
         for attempt in range(20):
             # Clear the start: insertion must not wait for a gap.
             # Background vehicles still waiting to depart on the first edge would be
@@ -263,6 +279,12 @@ class CoSimulation:
                 position = api.vehicle.getLanePosition(vid)
                 if abs(position - front) < 25.0 + 2.0 * speed:
                     api.vehicle.remove(vid)
+            # Followers arriving from upstream at motorway speed need room to brake to the
+            # ego's speed (SUMO refuses an insertion that would force them to brake hard).
+            for edge_id, length in upstream:
+                for vid in api.edge.getLastStepVehicleIDs(edge_id):
+                    if length - api.vehicle.getLanePosition(vid) < INSERTION_CLEAR_UPSTREAM_M:
+                        api.vehicle.remove(vid)
             if attempt == 0:
                 api.vehicle.add(
                     EGO_ID,
