@@ -52,10 +52,10 @@ def run() -> dict:
         "rows": [
             {"workers": 1, "episodes_per_min": round(one, 2), "scaling": 1.0},
             {"workers": 2, "episodes_per_min": round(two, 2), "scaling": round(two / one, 2)},
-            {
-                "store_add_ms": round(add_ms, 3),
-                "episode_ms": round(episode_ms, 1),
-                "store_overhead": f"{add_ms / episode_ms:.2e}",
-            },
         ],
+        "store": {
+            "add_ms": round(add_ms, 3),
+            "episode_ms": round(episode_ms, 1),
+            "overhead_per_episode": f"{add_ms / episode_ms:.2e}",
+        },
     }
