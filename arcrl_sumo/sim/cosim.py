@@ -242,7 +242,7 @@ class CoSimulation:
         self.steps = 0
         self.friction = setup.friction
         self.shifted = False
-        return self._observe(self.model.state, StepEvents(), first=True)
+        return self._observe(self.model.state, StepEvents())
 
     def _shift(self) -> None:
         """The unannounced mid-episode shift: road friction and traffic change now."""
@@ -406,7 +406,6 @@ class CoSimulation:
         self,
         state: VehicleState,
         events: StepEvents | None,
-        first: bool = False,
         previous_front: float = 0.0,
         sumo_hits: set[str] | None = None,
     ) -> World:
@@ -414,7 +413,7 @@ class CoSimulation:
         projection = self._project_front(state)
         self._segment = projection.segment
         self._front_s = projection.s_m
-        time_s = self.api.simulation.getTime() - self._t0 if not first else 0.0
+        time_s = self.api.simulation.getTime() - self._t0
         agents = self._agents(state.x_m, state.y_m) if events is None or not events.error else ()
         stop = path.next_stop(projection.s_m)
         signal_state = self._link_state(stop) if stop is not None else ""
@@ -433,9 +432,9 @@ class CoSimulation:
             agents=agents,
             signal=signal,
             events=events,
-            step=self.steps if not first else 0,
-            friction=self.friction if not first else self.setup.friction,
-            shifted=self.shifted if not first else False,
+            step=self.steps,
+            friction=self.friction,
+            shifted=self.shifted,
         )
 
     def _link_state(self, stop: StopPoint) -> str:
