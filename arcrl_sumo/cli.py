@@ -297,13 +297,9 @@ def _simulate(args: argparse.Namespace) -> int:
                 continue
             controller.reset(info["episode"])
             steps = 0
-            statuses: dict[str, int] = {}
             while True:
                 action = controller.act(observation, info)
                 diagnostics = controller.diagnostics() if args.shield == "on" else {}
-                status = diagnostics.get("shield_status")
-                if status is not None:
-                    statuses[status] = statuses.get(status, 0) + 1
                 observation, _, terminated, truncated, info = env.step(action)
                 steps += 1
                 if log is not None:
@@ -319,8 +315,7 @@ def _simulate(args: argparse.Namespace) -> int:
                 **info["metrics"].as_dict(),
             }
             if args.shield == "on":
-                kinds = ("accepted", "projected", "replaced")
-                row["shield"] = {kind: statuses.get(kind, 0) for kind in kinds}
+                row["shield"] = dict(controller.counts)
             if args.json:
                 print(json.dumps(row), flush=True)
             else:

@@ -6,6 +6,7 @@ import numpy as np
 
 from arcrl_sumo.control.base import Controller, make, register
 from arcrl_sumo.shield import Shield, ShieldInput, ShieldReport
+from arcrl_sumo.shield.shield import STATUSES
 from arcrl_sumo.vehicle import VehicleParams
 
 
@@ -32,17 +33,21 @@ class ShieldedController(Controller):
         self.params = params or (shield.params if shield is not None else VehicleParams())
         self.shield = shield or Shield(self.params)
         self.report: ShieldReport | None = None
+        self.counts = dict.fromkeys(STATUSES, 0)
+        """Steps of the current episode by shield status (accepted, projected, replaced)."""
 
     def reset(self, episode) -> None:
         """Reset the inner controller and the shield."""
         self.inner.reset(episode)
         self.shield.reset()
         self.report = None
+        self.counts = dict.fromkeys(STATUSES, 0)
 
     def act(self, observation: np.ndarray, info: dict) -> np.ndarray:
         """The inner controller's proposal, filtered by the shield."""
         proposal = self.inner.act(observation, info)
         action, self.report = self.shield.filter(proposal, ShieldInput.from_info(info, self.params))
+        self.counts[self.report.status] += 1
         return action
 
     def diagnostics(self) -> dict:

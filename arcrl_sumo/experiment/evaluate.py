@@ -217,19 +217,13 @@ class EvalWorker:
             return self._failed_start(task, str(error))
         controller.reset(info["episode"])
         steps = 0
-        statuses: dict[str, int] = {}
         while True:
             action = controller.act(obs, info)
-            if task.shield:
-                status = controller.diagnostics().get("shield_status")
-                statuses[status] = statuses.get(status, 0) + 1
             obs, _, terminated, truncated, info = self.env.step(action)
             steps += 1
             if terminated or truncated:
                 break
-        extra = {}
-        if task.shield:
-            extra["shield"] = {k: statuses.get(k, 0) for k in ("accepted", "projected", "replaced")}
+        extra = {"shield": dict(controller.counts)} if task.shield else {}
         return evaluation_row(
             info["metrics"],
             method=task.method,
