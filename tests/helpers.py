@@ -73,3 +73,23 @@ def fixed_source(setup):
         return EpisodeInfo(setup, "test", "test", split, index)
 
     return source
+
+
+DELETE = object()
+"""Value for :func:`with_field` that removes the field."""
+
+
+def with_field(data: dict, dotted: str, value) -> dict:
+    """A deep copy of parsed YAML ``data`` with the field at ``dotted`` set (or DELETEd)."""
+    import copy
+
+    data = copy.deepcopy(data)
+    *parents, last = dotted.split(".")
+    node = data
+    for key in parents:
+        node = node[key]
+    if value is DELETE:
+        del node[last]
+    else:
+        node[last] = value
+    return data

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import copy
 import random
 import re
 import statistics
 
 import pytest
 import yaml
+from helpers import DELETE, with_field
 
 from arcrl_sumo.networks.routes import NoRouteError
 from arcrl_sumo.scenarios import (
@@ -71,22 +71,6 @@ def test_the_four_families_load_with_their_shifts():
     )
 
 
-def _set(data: dict, dotted: str, value) -> dict:
-    data = copy.deepcopy(data)
-    *parents, last = dotted.split(".")
-    node = data
-    for key in parents:
-        node = node[key]
-    if value is _DELETE:
-        del node[last]
-    else:
-        node[last] = value
-    return data
-
-
-_DELETE = object()
-
-
 @pytest.mark.parametrize(
     ("dotted", "value", "expected"),
     [
@@ -110,8 +94,8 @@ _DELETE = object()
         ("categories", ["towns", "village"], "categories[1]: 'village' is not one of"),
         ("behaviour.train_profiles.nominal", "heavy", "behaviour.train_profiles.nominal: expected"),
         ("route.eval_length_km", [1.8, 7.4], "route.eval_length_km: expected a mapping, got list"),
-        ("sensors.camera_blur", _DELETE, "sensors.camera_blur: missing required field"),
-        ("weather.friction.high", _DELETE, "weather.friction.high: missing required field"),
+        ("sensors.camera_blur", DELETE, "sensors.camera_blur: missing required field"),
+        ("weather.friction.high", DELETE, "weather.friction.high: missing required field"),
         ("route.by_category.intersections.interactions", {"low": 0.5, "high": 2}, "whole counts"),
         (
             "route.by_category.highways",
@@ -123,12 +107,12 @@ _DELETE = object()
     ],
 )
 def test_invalid_fields_raise_naming_file_and_field(tmp_path, dotted, value, expected):
-    message = _error(tmp_path, _set(_raw("nominal-urban"), dotted, value))
+    message = _error(tmp_path, with_field(_raw("nominal-urban"), dotted, value))
     assert expected in message
 
 
 def test_unknown_key_error_suggests_the_close_name(tmp_path):
-    message = _error(tmp_path, _set(_raw("nominal-urban"), "episode.warmup", 60.0))
+    message = _error(tmp_path, with_field(_raw("nominal-urban"), "episode.warmup", 60.0))
     assert "did you mean 'warmup_s'" in message
 
 
@@ -142,24 +126,24 @@ def test_duplicate_yaml_key_is_rejected(tmp_path):
 
 def test_vehicle_mix_must_sum_to_one_and_name_known_classes(tmp_path):
     data = _raw("nominal-urban")
-    short = _set(data, "demand.vehicle_mix", {"car": 0.8, "van": 0.1})
+    short = with_field(data, "demand.vehicle_mix", {"car": 0.8, "van": 0.1})
     assert "demand.vehicle_mix: shares sum to 0.9, not 1" in _error(tmp_path, short)
-    tram = _set(data, "demand.vehicle_mix", {"car": 0.9, "tram": 0.1})
+    tram = with_field(data, "demand.vehicle_mix", {"car": 0.9, "tram": 0.1})
     assert "demand.vehicle_mix.tram: unknown vehicle class" in _error(tmp_path, tram)
-    within = _set(data, "demand.vehicle_mix", {"car": 0.7, "van": 0.2, "bus": 0.1 + 1e-9})
+    within = with_field(data, "demand.vehicle_mix", {"car": 0.7, "van": 0.2, "bus": 0.1 + 1e-9})
     assert load_family(_write(tmp_path, within)).demand.vehicle_mix["bus"] == pytest.approx(0.1)
 
 
 def test_behaviour_shift_must_evaluate_on_held_out_profiles(tmp_path):
     data = _raw("combined-shift")
-    leaked = _set(
+    leaked = with_field(
         data, "behaviour.eval_profiles", {"hesitant": 1.0, "nominal": 1.0, "tailgater": 1}
     )
     message = _error(tmp_path, leaked)
     assert "behaviour.eval_profiles.nominal: 'nominal' is a training profile" in message
     # a nominal family may evaluate on training profiles, but never train on held-out ones
     assert load_family("nominal-urban").behaviour.eval_profiles == {"nominal": 0.8, "cautious": 0.2}
-    peeking = _set(_raw("nominal-urban"), "behaviour.train_profiles", {"hesitant": 1.0})
+    peeking = with_field(_raw("nominal-urban"), "behaviour.train_profiles", {"hesitant": 1.0})
     assert "behaviour.train_profiles.hesitant: 'hesitant' is a held-out" in _error(
         tmp_path, peeking
     )
@@ -167,16 +151,16 @@ def test_behaviour_shift_must_evaluate_on_held_out_profiles(tmp_path):
 
 def test_aggressive_probability_needs_and_excludes_aggressive_profiles(tmp_path):
     data = _raw("dense-highway")
-    none = _set(data, "behaviour.train_profiles", {"nominal": 1.0})
+    none = with_field(data, "behaviour.train_profiles", {"nominal": 1.0})
     assert "behaviour.train_profiles: has no aggressive profile" in _error(tmp_path, none)
-    zero = _set(data, "behaviour.aggressive_probability", {"low": 0.0, "high": 0.0})
+    zero = with_field(data, "behaviour.aggressive_probability", {"low": 0.0, "high": 0.0})
     assert "behaviour.train_profiles.aggressive: is an aggressive profile" in _error(tmp_path, zero)
-    small = _set(data, "behaviour.aggressive_probability", {"low": 0.01, "high": 0.2})
+    small = with_field(data, "behaviour.aggressive_probability", {"low": 0.01, "high": 0.2})
     assert "low 0.01 is below the allowed 0.05" in _error(tmp_path, small)
 
 
 def test_shift_rules_tie_friction_and_sensors_to_the_shift(tmp_path):
-    dry = _set(_raw("adverse-weather"), "weather.friction", {"low": 0.5, "high": 1.0})
+    dry = with_field(_raw("adverse-weather"), "weather.friction", {"low": 0.5, "high": 1.0})
     assert "weather.friction: 0.5-1 is outside the adverse band 0.38-0.82" in _error(tmp_path, dry)
     clean = _raw("combined-shift")
     for name in ("camera_dropout", "camera_blur", "lidar_dropout_scale"):

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 import itertools
 import math
@@ -10,6 +9,7 @@ import re
 
 import pytest
 import yaml
+from helpers import DELETE, with_field
 
 from arcrl_sumo.scenarios import (
     GridCell,
@@ -44,22 +44,6 @@ def _write(tmp_path, data: dict, name: str):
     path = tmp_path / f"{name}.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     return path
-
-
-def _set(data: dict, dotted: str, value) -> dict:
-    data = copy.deepcopy(data)
-    *parents, last = dotted.split(".")
-    node = data
-    for key in parents:
-        node = node[key]
-    if value is _DELETE:
-        del node[last]
-    else:
-        node[last] = value
-    return data
-
-
-_DELETE = object()
 
 
 # ---- shift definitions -------------------------------------------------------------------
@@ -139,10 +123,10 @@ def test_shift_and_grid_subfolders_are_not_scenario_families():
         ),
         ("combined", "intensity", 1.5, "intensity: 1.5 is above the allowed 1"),
         ("combined", "at_step", 400.5, "at_step: expected an integer, got float"),
-        ("combined", "sensors", _DELETE, "sensors: required: a combined shift changes sensors"),
+        ("combined", "sensors", DELETE, "sensors: required: a combined shift changes sensors"),
         ("nominal", "at_step", 400, "at_step: a nominal shift switches nothing"),
         ("weather", "name", "sunny", "name: 'sunny' is not one of nominal"),
-        ("weather", "description", _DELETE, "description: missing required field"),
+        ("weather", "description", DELETE, "description: missing required field"),
         (
             "behaviour",
             "behaviour.eval_profiles",
@@ -164,7 +148,7 @@ def test_shift_and_grid_subfolders_are_not_scenario_families():
     ],
 )
 def test_invalid_shift_files_raise_naming_file_and_field(tmp_path, name, dotted, value, expected):
-    path = _write(tmp_path, _set(_raw(SHIFTS_DIR, name), dotted, value), name)
+    path = _write(tmp_path, with_field(_raw(SHIFTS_DIR, name), dotted, value), name)
     with pytest.raises(ScenarioConfigError) as caught:
         load_shift(path)
     message = str(caught.value)
@@ -406,11 +390,11 @@ def test_a_grid_without_a_dropout_axis_keeps_the_family_dropout(tmp_path):
         ("friction", [0.385], "friction[0]: 0.385 is not a multiple of 0.01"),
         ("friction", [], "friction: must list at least one value"),
         ("camera_droput", [0.0], "camera_droput: unknown field (did you mean 'camera_dropout'"),
-        ("aggressive_probability", _DELETE, "aggressive_probability: missing required field"),
+        ("aggressive_probability", DELETE, "aggressive_probability: missing required field"),
     ],
 )
 def test_bad_grid_values_raise_naming_file_and_field(tmp_path, dotted, value, expected):
-    path = _write(tmp_path, _set(_raw(GRIDS_DIR, "heatmap"), dotted, value), "grid")
+    path = _write(tmp_path, with_field(_raw(GRIDS_DIR, "heatmap"), dotted, value), "grid")
     with pytest.raises(ScenarioConfigError) as caught:
         load_grid(path)
     message = str(caught.value)

@@ -236,7 +236,7 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
             if isinstance(agent, CSAC):
                 measured = {n: row[f"cost_{n}_per_step"] for n in COST_NAMES}
                 row.update({f"lambda_{k}": v for k, v in agent.update_lagrange(measured).items()})
-                row.update({f"budget_{k}": v for k, v in _budgets(agent).items()})
+                row.update({f"budget_{k}": v for k, v in agent.config.cost_budgets.items()})
             skipped = sum(len(r.skipped) for r in results)
             state["skipped"] = state.get("skipped", 0) + skipped  # old checkpoints lack it
             row.update(
@@ -308,10 +308,6 @@ def _round_metrics(transitions, episodes, losses, agent, started: float) -> dict
     row["alpha"] = float(agent.alpha)
     row.update(losses)
     return row
-
-
-def _budgets(agent: CSAC) -> dict[str, float]:
-    return dict(agent.config.cost_budgets)
 
 
 # -- behavioural cloning -----------------------------------------------------------------
