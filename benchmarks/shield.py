@@ -17,7 +17,8 @@ Both QP back ends run the same scenes: the fast path (persistent direct Clarabel
 Clarabel directly and through cvxpy, without building tubes or barriers; their difference
 is cvxpy's overhead per solve. Times are wall time of ``Shield.filter``; ``p99_cpu_ms`` is
 the thread's CPU time (what the shield's budget is checked on), which leaves out
-preemption by other processes on a shared machine.
+preemption by other processes on a shared machine. Building a shield (outside the timed
+cycles, once per case) compiles or loads its numba kernels and warms them up.
 Targets on one core: fast path p99 <= 1 ms at 40 agents; cvxpy within the 4 ms budget.
 """
 

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
+import cvxpy as cp
 import numpy as np
 import pytest
 from helpers import fixed_source, library_net, quiet_setup
@@ -19,6 +21,7 @@ from arcrl_sumo.shield import (
     NOMINAL_COVARIANCE,
     PROJECTED,
     REPLACED,
+    ActiveConstraint,
     ClarabelProjection,
     CvxpyProjection,
     LaneGeometry,
@@ -27,6 +30,7 @@ from arcrl_sumo.shield import (
     ShieldConfig,
     ShieldInput,
     TrackArrays,
+    kernels,
 )
 from arcrl_sumo.shield.barriers import (
     candidates_for,
@@ -34,12 +38,13 @@ from arcrl_sumo.shield.barriers import (
     interacting,
     lane_barriers,
     linearise,
+    linearise_rows,
     signal_barrier,
 )
 from arcrl_sumo.shield.config import friction_decel
 from arcrl_sumo.shield.qp import padded
-from arcrl_sumo.shield.shield import _Cycle
-from arcrl_sumo.shield.tubes import EgoPrediction, predict_ego
+from arcrl_sumo.shield.shield import _constraint, _Cycle
+from arcrl_sumo.shield.tubes import EgoPrediction, TubeSet, predict_ego
 from arcrl_sumo.sim.cosim import EGO_ID
 from arcrl_sumo.vehicle import GRAVITY, VehicleModel, VehicleParams, VehicleState
 
@@ -321,10 +326,10 @@ def test_shield_does_not_import_policy_or_reward_code():
 # -- the plain vectorised formulation, as a reference for the fast one ------------------
 #
 # The shield's barriers were first written as straightforward numpy over the whole batch
-# (kept here, unchanged in substance). The fast path computes the same quantities with
-# scalar arithmetic for the ego prediction (math instead of numpy ufuncs: last-bit
-# differences), per-cycle constants, and matrix products for the tubes; these tests pin it
-# to the reference on random scenes. Tolerances: 1e-9 m (rounding is ~1e-13 m here).
+# (kept here, unchanged in substance). The fast path computes the same quantities in
+# compiled scalar loops (arcrl_sumo.shield.kernels: math instead of numpy ufuncs, last-bit
+# differences) with per-cycle constants; these tests pin it to the reference on random
+# scenes. Tolerances: 1e-9 m (rounding is ~1e-13 m here).
 
 REFERENCE_TOLERANCE_M = 1e-9
 
@@ -624,6 +629,276 @@ def test_a_shield_cycle_evaluates_the_reference_barriers(scenario, proposal, see
     on_fast = _ref_lane(fast_prediction, cycle.lane, PARAMS, CONFIG)
     if np.allclose(lane, on_fast, rtol=0, atol=REFERENCE_TOLERANCE_M):
         np.testing.assert_allclose(fast[:, n : n + 2], lane, rtol=0, atol=REFERENCE_TOLERANCE_M)
+
+
+# -- the compiled kernels against plain numpy ---------------------------------------------
+#
+# What the shield used to compute with numpy (track arrays, margins, the prefilter, the
+# linearisation, the QP rows, the report's binding rows), kept here as the reference of
+# arcrl_sumo.shield.kernels.
+
+
+def _ref_track_arrays(tracks):
+    columns = np.array(
+        [(t.x_m, t.y_m, t.vx_mps, t.vy_mps, t.yaw_rad, t.length_m, t.width_m) for t in tracks]
+    ).T
+    cov = np.array([t.covariance for t in tracks], dtype=float)
+    x, y, vx, vy, yaw, length, width = columns
+    speed = np.hypot(vx, vy)
+    still = speed < 0.5
+    ux = np.where(still, np.cos(yaw), vx / np.maximum(speed, 1e-9))
+    uy = np.where(still, np.sin(yaw), vy / np.maximum(speed, 1e-9))
+
+    def sigma(a, b, c):
+        return np.sqrt(np.maximum(0.5 * (a + c) + np.sqrt(0.25 * (a - c) ** 2 + b * b), 0.0))
+
+    return {
+        "x": x,
+        "y": y,
+        "speed": speed,
+        "ux": ux,
+        "uy": uy,
+        "half_length": 0.5 * length,
+        "half_width": 0.5 * width,
+        "sigma_pos": sigma(cov[:, 0, 0], cov[:, 0, 1], cov[:, 1, 1]),
+        "sigma_vel": sigma(cov[:, 2, 2], cov[:, 2, 3], cov[:, 3, 3]),
+        "missed": np.array([t.missed_frames for t in tracks]),
+        "existence": np.array([t.existence for t in tracks]),
+    }
+
+
+def _ref_margins(old, previous, tracks, time_s, config):
+    """One MarginAdapter.update: (new state, multiplier)."""
+    n, known = len(tracks), previous >= 0
+    old = old[np.where(known, previous, 0)].T if len(old) else np.zeros((8, n))
+    elapsed = np.maximum(time_s - old[5], 0.0)
+    ex = tracks.x - (old[0] + old[2] * elapsed)
+    ey = tracks.y - (old[1] + old[3] * elapsed)
+    spread = np.sqrt(old[4] ** 2 + tracks.sigma_pos**2 + (tracks.sigma_vel * elapsed) ** 2)
+    spike = np.hypot(ex, ey) > config.residual_spike_sigmas * np.maximum(spread, 1e-3)
+    reset = ~known | spike | (tracks.missed > 0)
+    count = np.where(reset, 0, old[7] + 1)
+    multiplier = np.where(reset, config.margin_max, old[6])
+    shrink = ~reset & (count >= config.consistent_needed)
+    multiplier = np.where(
+        shrink, np.maximum(config.margin_min, multiplier * config.margin_shrink), multiplier
+    )
+    count = np.where(shrink, 0, count)
+    state = np.column_stack(
+        (tracks.x, tracks.y, tracks.vx, tracks.vy, tracks.sigma_pos, np.full(n, time_s))
+    )
+    return np.column_stack((state, multiplier, count)), multiplier
+
+
+def _ref_interacting(tracks, ego, speed_bound, backup, multiplier, config, dt):
+    lead = dt + config.delay_s
+    t_max = lead + max(config.horizon_s, speed_bound / backup)
+    ego_reach = speed_bound * t_max + 0.5 * math.hypot(config.ego_length_m, config.ego_width_m)
+    agent_reach = (
+        tracks.speed * t_max
+        + 0.5 * config.agent_max_accel_mps2 * t_max * t_max
+        + np.hypot(tracks.half_length, tracks.half_width)
+        + multiplier
+        * (
+            config.position_sigmas * tracks.sigma_pos
+            + config.velocity_sigmas
+            * np.minimum(tracks.sigma_vel, config.velocity_sigma_cap_mps)
+            * t_max
+        )
+        + config.agent_lateral_cap_m
+        + config.collision_margin_m
+        + 1.0
+    )
+    dx, dy = tracks.x - ego.x_m, tracks.y - ego.y_m
+    near = dx * dx + dy * dy <= (ego_reach + agent_reach) ** 2
+    c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
+    rear = PARAMS.cg_to_front_m + config.front_overhang_m - config.ego_length_m
+    same_way = tracks.ux * c + tracks.uy * s > 0.5
+    behind = same_way & (dx * c + dy * s + tracks.half_length < rear)
+    return np.flatnonzero(near & ~behind & (tracks.existence >= config.min_existence))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_track_margin_and_prefilter_kernels_match_numpy(seed):
+    rng = np.random.default_rng(seed)
+    state = _random_state(rng)
+    tracks = _random_tracks(rng, state, int(rng.integers(1, 40)))
+    arrays = TrackArrays.from_tracks(tracks)
+    for name, expected in _ref_track_arrays(tracks).items():
+        np.testing.assert_allclose(getattr(arrays, name), expected, rtol=1e-15, err_msg=name)
+    assert arrays.missed.dtype.kind == "i"
+
+    # Two margin updates: every track new, then some kept (moved, missed or jumped), some
+    # dropped, some new.
+    margins = MarginAdapter(CONFIG)
+    multiplier = margins.update(arrays, 0.0)
+    state0, _ = _ref_margins(np.zeros((0, 8)), np.full(len(arrays), -1), arrays, 0.0, CONFIG)
+    np.testing.assert_array_equal(margins._state, state0)
+    keep = rng.random(len(tracks)) < 0.7
+    later = tuple(
+        Track(
+            t.track_id if kept else f"new{k}",
+            t.x_m + 0.1 * t.vx_mps + rng.choice([0.0, 0.0, 5.0]),
+            t.y_m + 0.1 * t.vy_mps,
+            t.vx_mps,
+            t.vy_mps,
+            t.yaw_rad,
+            t.length_m,
+            t.width_m,
+            covariance=t.covariance,
+            missed_frames=int(rng.integers(0, 2)),
+        )
+        for k, (t, kept) in enumerate(zip(tracks, keep, strict=True))
+    )
+    later_arrays = TrackArrays.from_tracks(later)
+    previous = np.array([margins._index.get(t.track_id, -1) for t in later])
+    old = margins._state.copy()
+    old[:, 6] = rng.uniform(CONFIG.margin_min, CONFIG.margin_max, len(old))
+    old[:, 7] = rng.integers(0, CONFIG.consistent_needed + 1, len(old))
+    margins._state = old.copy()
+    multiplier = margins.update(later_arrays, 0.1)
+    expected_state, expected = _ref_margins(old, previous, later_arrays, 0.1, CONFIG)
+    np.testing.assert_array_equal(multiplier, expected)
+    np.testing.assert_array_equal(margins._state, expected_state)
+
+    speed_bound = state.vx_mps + PARAMS.max_accel_mps2 * (0.05 + CONFIG.delay_s)
+    backup = rng.uniform(2.0, 9.0)
+    np.testing.assert_array_equal(
+        interacting(later_arrays, state, speed_bound, backup, multiplier, PARAMS, CONFIG, 0.05),
+        _ref_interacting(later_arrays, state, speed_bound, backup, multiplier, CONFIG, 0.05),
+    )
+
+
+@settings(max_examples=60, deadline=None)
+@given(scenarios, proposals, st.integers(0, 2**32 - 1))
+def test_the_compiled_linearisation_and_qp_rows_match_numpy(scenario, proposal, seed):
+    """A cycle's fused linearisation, QP rows and binding rows against the numpy steps."""
+    rng = np.random.default_rng(seed)
+    inp = _scenario_input(scenario)
+    inp = ShieldInput(
+        ego=inp.ego,
+        friction=inp.friction,
+        tracks=inp.tracks + _random_tracks(rng, inp.ego, int(rng.integers(0, 30))),
+        lane=inp.lane,
+        stop_distance_m=inp.stop_distance_m,
+        p_red=inp.p_red,
+    )
+    arrays = TrackArrays.from_tracks(inp.tracks)
+    multiplier = FAST.margins.update(arrays, 0.0)
+    cycle = _Cycle(FAST, inp, arrays, multiplier)
+    reference = _Cycle(FAST, inp, arrays, multiplier)
+    # The cycle's fused prefilter and tube rows against the separate public steps.
+    speed_bound = max(inp.ego.vx_mps, 0.0) + PARAMS.max_accel_mps2 * (0.05 + CONFIG.delay_s)
+    index = interacting(
+        arrays, inp.ego, speed_bound, cycle.backup, multiplier, PARAMS, CONFIG, 0.05
+    )
+    np.testing.assert_array_equal(cycle.index, index)
+    origin = (inp.ego.x_m, inp.ego.y_m)
+    tubes = TubeSet(arrays, multiplier, PARAMS, CONFIG, cycle.agent_brake, origin, index)
+    np.testing.assert_array_equal(cycle.tubes.tubes, tubes.tubes)
+    point = np.array(proposal)
+    also = rng.uniform([-0.6, -11.0], [0.6, 4.0], size=(int(rng.integers(0, 2)), 2))
+    for _ in range(2):  # the first call adds h(s), the second reuses it
+        rows, h_also = cycle.linearise(point, also=also)
+        candidates = np.concatenate((also, candidates_for(point, cycle.full_brake)))
+        h = reference._after(candidates)
+        expected = linearise_rows(
+            reference.h_now, h[len(also) :], point, CONFIG.alpha_h, cycle.full_brake
+        )
+        np.testing.assert_array_equal(cycle.h_now, reference.h_now)
+        np.testing.assert_array_equal(h_also, h[: len(also)])
+        np.testing.assert_allclose(rows.gradient, expected.gradient, rtol=1e-12, atol=1e-9)
+        np.testing.assert_allclose(rows.rhs, expected.rhs, rtol=1e-12, atol=1e-9)
+        np.testing.assert_array_equal(rows.violation, expected.violation)
+        point = point + rng.normal(scale=[0.1, 1.0])
+
+    # QP rows: the most violated collision rows (stable order), then lane and signal.
+    qp = cycle.qp_rows(rows)
+    n = len(cycle.track_ids)
+    order = np.argsort(-rows.violation[:n], kind="stable")[: CONFIG.max_collision_rows]
+    keys = np.concatenate((order, np.arange(n, cycle.count)))
+    slots = list(range(len(order)))
+    slots += [CONFIG.max_collision_rows, CONFIG.max_collision_rows + 1] if cycle.has_lane else []
+    slots += [CONFIG.max_collision_rows + 2] if cycle.has_signal else []
+    gradient, rhs = padded(np.zeros((0, 2)), np.zeros(0), CONFIG.rows)
+    gradient[slots], rhs[slots] = rows.gradient[keys], rows.rhs[keys]
+    np.testing.assert_array_equal(qp.keys, keys)
+    np.testing.assert_array_equal(qp.slots, slots)
+    np.testing.assert_array_equal(qp.gradient, gradient)
+    np.testing.assert_array_equal(qp.rhs, rhs)
+
+    # The SQP check and the binding rows of the report, on a made-up solution.
+    slack_qp = np.where(rng.random(CONFIG.rows) < 0.3, rng.uniform(0.0, 0.1, CONFIG.rows), 0.0)
+    slack = np.zeros(cycle.count)
+    slack[qp.keys] = slack_qp[qp.slots]
+    assert kernels.excess_violation(rows.violation, slack_qp, qp.keys, qp.slots) == pytest.approx(
+        float(np.max(rows.violation - slack, initial=0.0)), abs=0.0
+    )
+    action = rng.uniform([-0.6, -9.0], [0.6, 4.0])
+    violated = rows.violation > 1e-9
+    # Rows within the tolerance of equality: shift the rhs of some rows onto the solution.
+    rhs_qp = qp.rhs.copy()
+    exact = rng.random(CONFIG.rows) < 0.3
+    rhs_qp[exact] = (qp.gradient @ action + slack_qp)[exact]
+    residual = qp.gradient @ action + slack_qp - rhs_qp
+    binding = (np.abs(residual[qp.slots]) <= 1e-5) | (slack_qp[qp.slots] > 1e-5)
+    expected = sorted(set(qp.keys[binding].tolist()) | set(np.flatnonzero(violated).tolist()))
+    out = np.empty(cycle.count, dtype=np.int64)
+    count = kernels.binding_barriers(
+        qp.gradient, rhs_qp, slack_qp, *action.tolist(), qp.keys, qp.slots, violated, 1e-5, out
+    )
+    assert out[:count].tolist() == expected
+    summary = cycle.summary()
+    if n:
+        assert summary["min_collision_m"] == float(cycle.h_now[:n].min())
+    if cycle.has_lane:
+        assert summary["min_lane_m"] == float(cycle.h_now[n : n + 2].min())
+
+
+def test_the_cvxpy_projection_matches_a_plain_cvxpy_solve():
+    """The lower-level cvxpy path against Problem.solve of the same DPP problem.
+
+    Both are Clarabel on cvxpy's canonical form; the plain solve builds a new solver from
+    cvxpy's data each time (its sparsity pattern can drop entries that are zero at these
+    values), so the two agree to the solver's tolerance, not to the last bit.
+    """
+    rng = np.random.default_rng(7)
+    lower, upper = np.array([-0.6, -9.81]), np.array([0.6, 4.0])
+    for count in range(CONFIG.rows + 1):
+        g, r = padded(rng.normal(size=(count, 2)), rng.normal(scale=2.0, size=count), CONFIG.rows)
+        proposal = rng.uniform(lower, upper)
+        result = CVXPY.solve(proposal, g, r, lower, upper)
+        CVXPY.problem.solve(solver=cp.CLARABEL)  # the parameter still holds this data
+        assert result.ok and CVXPY.problem.status == cp.OPTIMAL
+        np.testing.assert_allclose(result.action, CVXPY.action.value, atol=1e-4)
+        np.testing.assert_allclose(result.slack, np.maximum(CVXPY.slack.value, 0.0), atol=1e-4)
+
+
+def test_fast_active_constraints_equal_the_dataclass():
+    fast = _constraint("collision:a", "collision", 1.5, -0.25)
+    assert fast == ActiveConstraint("collision:a", "collision", 1.5, -0.25)
+    assert hash(fast) == hash(ActiveConstraint("collision:a", "collision", 1.5, -0.25))
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        fast.name = "other"
+
+
+def test_no_kernel_compiles_after_the_shield_is_built():
+    """Shield.__init__ warms every kernel with the argument types a cycle uses."""
+    dispatchers = [f for f in vars(kernels).values() if hasattr(f, "signatures")]
+    shield = Shield(PARAMS, ShieldConfig(budget_s=1.0), backend="cvxpy")
+    before = {f.__name__: len(f.signatures) for f in dispatchers}
+    inputs = [
+        _input(speed=12.0, tracks=(_track("lead", 25.0, 0.0),), stop_m=30.0, p_red=1.0),
+        _input(speed=0.0),
+        ShieldInput(ego=_input().ego),  # no lane, no tracks
+        _input(speed=8.0, tracks=_random_tracks(np.random.default_rng(1), _input().ego, 30)),
+    ]
+    for inp in inputs:
+        for proposal in ((0.0, 4.0), (0.3, -2.0), (0.0, 0.5), (math.nan, 0.0)):
+            shield.filter(proposal, inp)
+        shield.reset()
+    assert {f.__name__: len(f.signatures) for f in dispatchers} == before
 
 
 # -- real SUMO ----------------------------------------------------------------------------

@@ -29,13 +29,13 @@ from typing import NamedTuple
 
 import numpy as np
 
+from arcrl_sumo.shield import kernels
 from arcrl_sumo.shield.config import ShieldConfig
 from arcrl_sumo.shield.inputs import LaneGeometry
 from arcrl_sumo.shield.tubes import (
     EgoPrediction,
     TrackArrays,
     TubeSet,
-    corners_at,
     ego_corner_geometry,
 )
 from arcrl_sumo.vehicle import VehicleParams, VehicleState
@@ -143,6 +143,7 @@ def interacting(
     params: VehicleParams,
     config: ShieldConfig,
     dt: float,
+    constants: tuple[float, ...] | None = None,
 ) -> np.ndarray:
     """Indices of the tracks that can come near the ego on the horizon (prefilter).
 
@@ -159,35 +160,79 @@ def interacting(
         params: Ego parameters.
         config: Shield constants.
         dt: Control cycle [s].
+        constants: :func:`interaction_constants` of ``config``, if already known.
     """
     if len(tracks) == 0:
         return np.zeros(0, dtype=int)
+    setup = interaction_setup(ego, speed_bound, backup_decel, params, config, dt, constants)
+    out = np.empty(len(tracks), dtype=np.int64)
+    count = kernels.prefilter(tracks.matrix(), np.asarray(multiplier, dtype=float), setup, out)
+    return out[:count]
+
+
+def interaction_setup(
+    ego: VehicleState,
+    speed_bound: float,
+    backup_decel: float,
+    params: VehicleParams,
+    config: ShieldConfig,
+    dt: float,
+    constants: tuple[float, ...] | None = None,
+    tubes: tuple[float, float, float] = (0.0, 0.0, 0.0),
+) -> np.ndarray:
+    """The setup scalars (:data:`~.kernels.SETUP_FIELDS`) of the prefilter.
+
+    Args:
+        ego: Ego state now.
+        speed_bound: Most speed the ego can have at the start of its backup [m/s].
+        backup_decel: Backup braking [m/s^2].
+        params: Ego parameters.
+        config: Shield constants.
+        dt: Control cycle [s].
+        constants: :func:`interaction_constants` of ``config``, if already known.
+        tubes: The tubes' local origin and the agents' braking (origin_x, origin_y,
+            agent_brake), for :func:`~.kernels.cycle_tracks`.
+    """
+    ego_reach, t_max, rear = interaction_reach(speed_bound, backup_decel, params, config, dt)
+    if constants is None:
+        constants = interaction_constants(config)
+    pose = (float(ego.x_m), float(ego.y_m), float(ego.yaw_rad))
+    return np.array((*pose, ego_reach, t_max, rear, *constants, *tubes))
+
+
+def interaction_reach(
+    speed_bound: float,
+    backup_decel: float,
+    params: VehicleParams,
+    config: ShieldConfig,
+    dt: float,
+) -> tuple[float, float, float]:
+    """The ego's side of the prefilter: its reach [m], the horizon [s], its rear [m].
+
+    A track is near when its distance is at most the ego's reach plus its own: its speed
+    and the largest acceleration over the horizon, its footprint, its inflation (position
+    and velocity uncertainty times its multiplier), the lateral cap, the collision margin
+    and 1 m. It is behind when it moves the ego's way (the cosine of the angle between
+    the headings above 0.5) and its front is behind the ego's rear.
+    """
     lead = dt + config.delay_s
     t_max = lead + max(config.horizon_s, speed_bound / backup_decel)
     ego_reach = speed_bound * t_max + 0.5 * math.hypot(config.ego_length_m, config.ego_width_m)
-    agent_reach = (
-        tracks.speed * t_max
-        + 0.5 * config.agent_max_accel_mps2 * t_max * t_max
-        + np.hypot(tracks.half_length, tracks.half_width)
-        + multiplier
-        * (
-            config.position_sigmas * tracks.sigma_pos
-            + config.velocity_sigmas
-            * np.minimum(tracks.sigma_vel, config.velocity_sigma_cap_mps)
-            * t_max
-        )
-        + config.agent_lateral_cap_m
-        + config.collision_margin_m
-        + 1.0
-    )
-    dx, dy = tracks.x - ego.x_m, tracks.y - ego.y_m
-    near = dx * dx + dy * dy <= (ego_reach + agent_reach) ** 2
-    c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
-    along = dx * c + dy * s
     rear = params.cg_to_front_m + config.front_overhang_m - config.ego_length_m
-    same_way = tracks.ux * c + tracks.uy * s > 0.5
-    behind = same_way & (along + tracks.half_length < rear)
-    return np.flatnonzero(near & ~behind & (tracks.existence >= config.min_existence))
+    return ego_reach, t_max, rear
+
+
+def interaction_constants(config: ShieldConfig) -> tuple[float, ...]:
+    """The prefilter's constants (entries 6..12 of :data:`~.kernels.SETUP_FIELDS`)."""
+    return (
+        float(config.agent_max_accel_mps2),
+        float(config.position_sigmas),
+        float(config.velocity_sigmas),
+        float(config.velocity_sigma_cap_mps),
+        float(config.agent_lateral_cap_m),
+        float(config.collision_margin_m),
+        float(config.min_existence),
+    )
 
 
 def collision_barriers(
@@ -206,7 +251,7 @@ def collision_barriers(
 
 
 class LaneBarrier:
-    """The lane-edge barriers of one lane window, its segment geometry precomputed.
+    """The lane-edge barriers of one lane window (:func:`~.kernels.lane_barriers`).
 
     Each corner of the ego box is assigned the polyline segment nearest to it; its signed
     offset from that segment's line (positive left) is held against the segment's half
@@ -216,43 +261,51 @@ class LaneBarrier:
     """
 
     def __init__(self, lane: LaneGeometry, params: VehicleParams, config: ShieldConfig) -> None:
-        """Segment vectors, squared lengths and edges of ``lane``; the ego's corners."""
-        self._x0, self._y0 = lane.x[:-1], lane.y[:-1]
-        self._dx, self._dy = lane.x[1:] - self._x0, lane.y[1:] - self._y0
-        self._norm = np.maximum(self._dx * self._dx + self._dy * self._dy, 1e-12)
-        self._length = np.sqrt(self._norm)
-        self._edge = lane.half_width_m + config.lane_allowance_m
-        self._corners = ego_corner_geometry(params, config)
+        """The lane polyline, the segments' edges and the ego's corners."""
+        self.x = np.ascontiguousarray(lane.x, dtype=float)
+        self.y = np.ascontiguousarray(lane.y, dtype=float)
+        self.edge = np.ascontiguousarray(lane.half_width_m + config.lane_allowance_m, dtype=float)
+        self.corners = ego_corner_geometry(params, config)
+
+    @classmethod
+    def of_window(
+        cls,
+        lane: LaneGeometry,
+        lo: int,
+        hi: int,
+        corners: tuple[np.ndarray, np.ndarray],
+        allowance: float,
+    ) -> LaneBarrier:
+        """The barriers of points ``lo..hi`` of ``lane``, the corners already known."""
+        out = object.__new__(cls)
+        out.x = np.ascontiguousarray(lane.x[lo : hi + 1], dtype=float)
+        out.y = np.ascontiguousarray(lane.y[lo : hi + 1], dtype=float)
+        out.edge = np.ascontiguousarray(lane.half_width_m[lo:hi] + allowance, dtype=float)
+        out.corners = corners
+        return out
 
     def barriers(self, prediction: EgoPrediction) -> np.ndarray:
         """Left and right lane-edge barriers on each batch row, shape (B, 2) [m]."""
-        px, py = corners_at(prediction, *self._corners)
-        rows = px.shape[0]
-        px, py = px.reshape(-1), py.reshape(-1)
-        dx, dy = self._dx, self._dy
-        rx, ry = px[:, None] - self._x0, py[:, None] - self._y0  # (P, S)
-        # Projection onto each segment, clipped to it (in place: the same arithmetic).
-        u = rx * dx
-        u += ry * dy
-        u /= self._norm
-        np.maximum(u, 0.0, out=u)
-        np.minimum(u, 1.0, out=u)
-        ex, ey = u * dx, u * dy
-        np.subtract(rx, ex, out=ex)
-        np.subtract(ry, ey, out=ey)
-        ex *= ex
-        ey *= ey
-        ex += ey
-        nearest = np.argmin(ex, axis=1)
-        at = np.arange(len(px)) * len(dx) + nearest
-        # Signed offset from the nearest segment's line, positive to the left.
-        length = self._length[nearest]
-        lateral = (dx[nearest] * ry.ravel()[at] - dy[nearest] * rx.ravel()[at]) / length
-        edge = self._edge[nearest]
-        out = np.empty((rows, 2))
-        out[:, 0] = (edge - lateral).reshape(rows, -1).min(axis=1)
-        out[:, 1] = (edge + lateral).reshape(rows, -1).min(axis=1)
+        out = np.empty((prediction.x.shape[0], 2))
+        self.barriers_into(
+            prediction.x, prediction.y, prediction.cos_yaw, prediction.sin_yaw, out, 0
+        )
         return out
+
+    def barriers_into(self, x, y, cos_yaw, sin_yaw, out, column) -> None:
+        """:meth:`barriers` from knot arrays (B, K) into columns of ``out``."""
+        kernels.lane_barriers(
+            np.ascontiguousarray(x),
+            np.ascontiguousarray(y),
+            np.ascontiguousarray(cos_yaw),
+            np.ascontiguousarray(sin_yaw),
+            self.x,
+            self.y,
+            self.edge,
+            *self.corners,
+            out,
+            column,
+        )
 
 
 def lane_barriers(
@@ -283,6 +336,25 @@ def signal_constrained(
     return (
         not distance + config.signal_margin_m - float(prediction.stopping_distance(limit)[0]) < 0.0
     )
+
+
+def signal_constrained_row(
+    row: np.ndarray,
+    stop_distance_m: float,
+    p_red: float,
+    p_amber: float,
+    config: ShieldConfig,
+    friction_limit: float,
+    backup_decel: float,
+) -> bool:
+    """:func:`signal_constrained` on a prediction row (:meth:`~.tubes.EgoPredictor.rows`)."""
+    if not math.isfinite(stop_distance_m) or p_red + p_amber <= config.signal_probability:
+        return False
+    limit = max(friction_limit, backup_decel)
+    speed, travelled, accel, _, dead = row[: kernels.ROW_HEAD].tolist()
+    distance = stop_distance_m - travelled - config.signal_margin_m
+    d1, v1 = kernels.travel(speed, accel, dead)
+    return not distance + config.signal_margin_m - (d1 + v1 * v1 / (2.0 * limit)) < 0.0
 
 
 def signal_values(

@@ -27,6 +27,13 @@ Both are boxes on a inside the QP, intersected with the actuator box in order of
 intersection would be empty is dropped, so the QP is never made infeasible by smoothness
 and the output never leaves the actuator limits. The emergency command is not rate
 limited (the brake hydraulics' own lag applies).
+
+Implementation: a cycle's arithmetic (the ego prediction, the tubes, the barriers, their
+linearisation, the QP rows) runs in compiled kernels (:mod:`~.kernels`, numba, cached on
+disk) over arrays prepared once per cycle (:class:`_Cycle`), with two-component vectors
+handled in plain floats: numpy's per-call overhead, not the arithmetic, was most of a
+cycle. The kernels are compiled (or loaded from the cache) when the shield is built, so
+no cycle pays for it.
 """
 
 from __future__ import annotations
@@ -34,19 +41,19 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field
-from functools import cached_property
 from typing import NamedTuple
 
 import numpy as np
 
+from arcrl_sumo.perception.types import Track
+from arcrl_sumo.shield import kernels
 from arcrl_sumo.shield.barriers import (
+    FD_STEP,
     LaneBarrier,
     Linearised,
-    candidates_for,
-    interacting,
-    linearise_rows,
-    signal_constrained,
-    signal_values,
+    interaction_constants,
+    interaction_setup,
+    signal_constrained_row,
     violation_of,
 )
 from arcrl_sumo.shield.config import ShieldConfig, friction_decel
@@ -57,8 +64,11 @@ from arcrl_sumo.shield.tubes import (
     MarginAdapter,
     TrackArrays,
     TubeSet,
+    ego_circle_geometry,
+    ego_corner_geometry,
+    tube_constants,
 )
-from arcrl_sumo.vehicle import VehicleParams
+from arcrl_sumo.vehicle import VehicleParams, VehicleState
 
 ACCEPTED = "accepted"
 PROJECTED = "projected"
@@ -94,6 +104,20 @@ class ActiveConstraint:
     cause: str
     barrier_m: float
     violation_m: float
+
+
+def _constraint(name: str, cause: str, barrier_m: float, violation_m: float) -> ActiveConstraint:
+    """``ActiveConstraint(name, cause, barrier_m, violation_m)``, built faster.
+
+    The frozen dataclass's ``__init__`` sets each field through ``object.__setattr__``
+    (about a microsecond per instance, and a cycle may report two dozen); filling the
+    instance's ``__dict__`` gives the same object.
+    """
+    out = object.__new__(ActiveConstraint)
+    fields = out.__dict__
+    fields["name"], fields["cause"] = name, cause
+    fields["barrier_m"], fields["violation_m"] = barrier_m, violation_m
+    return out
 
 
 @dataclass(frozen=True)
@@ -168,19 +192,24 @@ class ShieldReport:
         }
 
 
-@dataclass(frozen=True)
-class _Box:
-    """The actuator box and the name of each of its limits."""
+class _Box(NamedTuple):
+    """The actuator box and the name of each of its limits (a tuple: built every cycle)."""
 
     lower: np.ndarray
     upper: np.ndarray
     names_lower: tuple[str, str]
     names_upper: tuple[str, str]
+    bounds: tuple[float, float, float, float]  # lower and upper as floats
 
     def holds(self, action: np.ndarray) -> bool:
         """Whether ``action`` lies within the box."""
-        (rate, accel), lower, upper = action.tolist(), self.lower, self.upper
-        return bool(lower[0] <= rate <= upper[0] and lower[1] <= accel <= upper[1])
+        (rate, accel), (lo0, lo1, hi0, hi1) = action.tolist(), self.bounds
+        return bool(lo0 <= rate <= hi0 and lo1 <= accel <= hi1)
+
+    def clip(self, action: np.ndarray) -> np.ndarray:
+        """``action`` clipped to the box, in plain floats (finite values)."""
+        (rate, accel), (lo0, lo1, hi0, hi1) = action.tolist(), self.bounds
+        return np.array((min(max(rate, lo0), hi0), min(max(accel, lo1), hi1)))
 
 
 class Shield:
@@ -214,11 +243,34 @@ class Shield:
         solver_cls = ClarabelProjection if backend == "fast" else CvxpyProjection
         self.solver = solver_cls(cfg.rows, weights, cfg.slack_penalty)
         self.understeer = self.params.understeer_gradient()
+        # Per-shield constants of the cycle's compiled calls.
+        self.corners = ego_corner_geometry(self.params, cfg)
+        self.circles = ego_circle_geometry(self.params, cfg)
+        self.interaction = interaction_constants(cfg)
         # Warm up (cvxpy canonicalises on the first solve) so no cycle pays for it.
         g, r = padded(np.zeros((0, 2)), np.zeros(0), cfg.rows)
         self.solver.solve(np.zeros(2), g, r, -np.ones(2), np.ones(2))
         self.margins = MarginAdapter(cfg)
         self.reset()
+        self._warm_up()
+        self.reset()
+
+    def _warm_up(self) -> None:
+        """Run the compiled kernels (:mod:`~.kernels`) with the types a cycle uses.
+
+        Each kernel is compiled on its first call (or loaded from numba's on-disk cache,
+        still tens of milliseconds in all): here, rather than in a measured cycle or an
+        environment step. A synthetic cycle (a car ahead, a red light, a lane, a strong
+        proposal) runs every kernel through the same calls as :meth:`filter`, with the same
+        argument types; the shield is reset afterwards.
+        """
+        kernels.warm_up()
+        ego = VehicleState(vx_mps=10.0)
+        lane = LaneGeometry.from_frenet(ego, self.params, 0.0, 0.0, 1.75)
+        ahead = Track("warm_up", 20.0, 0.0, 0.0, 0.0, 0.0, 4.5, 1.8, covariance=np.eye(4) * 0.05)
+        inp = ShieldInput(ego=ego, tracks=(ahead,), lane=lane, stop_distance_m=30.0, p_red=1.0)
+        self.filter((0.0, 3.0), inp)
+        self.filter((0.0, -1.0), inp)
 
     def reset(self) -> None:
         """Forget the previous command, the correction and every track's margin."""
@@ -253,14 +305,16 @@ class Shield:
             return self._emergency(a_t, inp, start, "non_finite_proposal", [], None, summary)
 
         # Barriers on the backup footprint of the proposal and its neighbours (the batch of
-        # the linearisation).
-        a0 = np.minimum(np.maximum(a_t, box.lower), box.upper)
+        # the linearisation). Two-component vectors are clipped in plain floats (numpy's
+        # per-call overhead exceeds the arithmetic).
+        a0 = box.clip(a_t)
         cycle = _Cycle(self, inp, arrays, multiplier)
-        releasing = bool(np.any(self._correction != 0.0))
+        c_rate, c_accel = self._correction.tolist()
+        releasing = c_rate != 0.0 or c_accel != 0.0
         if releasing:
             # While releasing, last cycle's correction is the better guess of the solution:
             # linearise there, and check the proposal itself in the same batch.
-            guess = np.minimum(np.maximum(a_t + self._correction, box.lower), box.upper)
+            guess = box.clip(a_t + self._correction)
             rows, (h_proposal,) = cycle.linearise(guess, also=a0[None, :])
             violation = violation_of(cycle.h_now, h_proposal, cfg.alpha_h)
         else:
@@ -268,8 +322,9 @@ class Shield:
             violation = rows.violation
         summary = cycle.summary()
         violated = violation > VIOLATION_TOLERANCE_M
+        any_violated = bool(violated.any())
         in_box = box.holds(a_t)
-        if not violated.any() and in_box and not releasing:
+        if not any_violated and in_box and not releasing:
             return self._finish(ACCEPTED, a_t, a_t.copy(), (), start, summary=summary)
 
         # Projection. Rate limits yield to safety: without them if they cost slack.
@@ -285,11 +340,11 @@ class Shield:
         for _ in range(cfg.sqp_iterations):
             if not (result.ok and _finite(result.action)):
                 break
-            point = np.minimum(np.maximum(result.action, box.lower), box.upper)
-            at_solution, _ = cycle.linearise(point)
-            slack = np.zeros(cycle.count)
-            slack[qp.keys] = result.slack[qp.slots]
-            if float(np.max(at_solution.violation - slack, initial=0.0)) <= cfg.sqp_tolerance_m:
+            at_solution, _ = cycle.linearise(box.clip(result.action))
+            excess = kernels.excess_violation(
+                at_solution.violation, result.slack, qp.keys, qp.slots
+            )
+            if excess <= cfg.sqp_tolerance_m:
                 break
             qp = cycle.qp_rows(at_solution)
             refined = self.solver.solve(a_t, qp.gradient, qp.rhs, lower, upper)
@@ -297,7 +352,7 @@ class Shield:
             if not refined.ok:
                 break
             result = refined
-        result = result._replace(solve_time_s=solve_time)
+        result = QPResult(result.action, result.slack, result.ok, result.status, solve_time)
         elapsed = (
             time.thread_time() - cpu_start
             if cfg.budget_on_cpu_time
@@ -316,18 +371,26 @@ class Shield:
             violated_names = self._named(np.flatnonzero(violated), cycle, violation)
             return self._emergency(a_t, inp, start, reason, violated_names, result, summary)
 
-        action = np.minimum(np.maximum(result.action, box.lower), box.upper)
-        residual = qp.gradient @ action + result.slack - qp.rhs
-        binding_rows = (np.abs(residual[qp.slots]) <= BINDING_TOLERANCE) | (
-            result.slack[qp.slots] > BINDING_TOLERANCE
+        action = box.clip(result.action)
+        # Barriers binding at the solution (row within the tolerance of equality, or on its
+        # slack) or violated by the proposal, in barrier order.
+        indices = np.empty(cycle.count, dtype=np.int64)
+        count = kernels.binding_barriers(
+            qp.gradient,
+            qp.rhs,
+            result.slack,
+            float(action[0]),
+            float(action[1]),
+            qp.keys,
+            qp.slots,
+            violated,
+            BINDING_TOLERANCE,
+            indices,
         )
-        binding = set(qp.keys[binding_rows].tolist()) | set(np.flatnonzero(violated).tolist())
-        active = self._named(sorted(binding), cycle, violation)
+        active = self._named(indices[:count], cycle, violation)
         active += self._actuator_active(a_t, action, box)
-        at_lower = (np.abs(action - lower) <= BINDING_TOLERANCE) & (lower > box.lower + 1e-12)
-        at_upper = (np.abs(action - upper) <= BINDING_TOLERANCE) & (upper < box.upper - 1e-12)
-        rate_limited = bool(np.any(at_lower | at_upper))
-        if not violated.any() and in_box and np.all(np.abs(action - a_t) <= CORRECTION_ZERO):
+        rate_limited = _rate_limited(action, lower, upper, box)
+        if not any_violated and in_box and _unchanged(action, a_t):
             return self._finish(ACCEPTED, a_t, a_t.copy(), (), start, result, summary)
         return self._finish(
             PROJECTED, a_t, action, tuple(active), start, result, summary, "", rate_limited
@@ -346,8 +409,8 @@ class Shield:
             rate_low = rate_high = 0.0
         friction = friction_decel(cfg.friction_decel_fraction, inp.friction, inp.grade_rad)
         accel_low = max(p.min_accel_mps2, -friction)
-        lower = np.array([rate_low, min(accel_low, p.max_accel_mps2)])
-        upper = np.array([rate_high, p.max_accel_mps2])
+        bounds = (rate_low, min(accel_low, p.max_accel_mps2), rate_high, p.max_accel_mps2)
+        lower, upper = np.array(bounds[:2]), np.array(bounds[2:])
         names_lower = (
             "actuator:steer_rate"
             if rate_low == -p.max_steer_rate_rad_s
@@ -360,12 +423,12 @@ class Shield:
             else "actuator:steer_angle",
             "actuator:max_accel",
         )
-        return _Box(lower, upper, names_lower, names_upper)
+        return _Box(lower, upper, names_lower, names_upper, bounds)
 
     def _rate_box(self, a_t: np.ndarray, box: _Box) -> tuple[np.ndarray, np.ndarray]:
         """Actuator box, then command-rate box, then correction-rate box (each if nonempty)."""
         cfg = self.config
-        lower, upper = box.lower.tolist(), box.upper.tolist()
+        lower, upper = list(box.bounds[:2]), list(box.bounds[2:])
         if self._previous is not None:
             steps = (cfg.command_rate_steer, cfg.command_rate_accel)
             lower, upper = _intersect(lower, upper, self._previous.tolist(), steps)
@@ -377,23 +440,21 @@ class Shield:
     def _actuator_active(a_t: np.ndarray, action: np.ndarray, box: _Box) -> list[ActiveConstraint]:
         """Actuator limits the proposal violates, or that hold the action off it."""
         out = []
-        for j in range(2):
-            moved = action[j] != a_t[j]
-            if a_t[j] < box.lower[j] or (moved and action[j] <= box.lower[j] + BINDING_TOLERANCE):
+        lower, upper = box.bounds[:2], box.bounds[2:]
+        for j, (a, proposed) in enumerate(zip(action.tolist(), a_t.tolist(), strict=True)):
+            moved = a != proposed
+            if proposed < lower[j] or (moved and a <= lower[j] + BINDING_TOLERANCE):
                 out.append(ActiveConstraint(box.names_lower[j], "actuator", math.nan, math.nan))
-            elif a_t[j] > box.upper[j] or (moved and action[j] >= box.upper[j] - BINDING_TOLERANCE):
+            elif proposed > upper[j] or (moved and a >= upper[j] - BINDING_TOLERANCE):
                 out.append(ActiveConstraint(box.names_upper[j], "actuator", math.nan, math.nan))
         return out
 
     @staticmethod
     def _named(indices, cycle: _Cycle, violation: np.ndarray) -> list[ActiveConstraint]:
         """The barriers at ``indices`` with h(s) and the proposal's ``violation``."""
-        return [
-            ActiveConstraint(
-                cycle.names[k], cycle.causes[k], float(cycle.h_now[k]), float(violation[k])
-            )
-            for k in indices
-        ]
+        names, causes = cycle.names, cycle.causes
+        h_now, violation = cycle.h_now.tolist(), violation.tolist()
+        return [_constraint(names[k], causes[k], h_now[k], violation[k]) for k in indices.tolist()]
 
     def emergency_action(self, inp: ShieldInput) -> np.ndarray:
         """Deterministic maximum safe braking with lane keeping (within the actuator box).
@@ -448,9 +509,13 @@ class Shield:
         rate_limited: bool = False,
     ) -> tuple[np.ndarray, ShieldReport]:
         self._previous = action.copy()
-        if status != ACCEPTED and _finite(a_t):
-            correction = action - a_t
-            correction[np.abs(correction) < CORRECTION_ZERO] = 0.0  # solver round-off
+        (a0, a1), (p0, p1) = action.tolist(), a_t.tolist()
+        if status != ACCEPTED and math.isfinite(p0) and math.isfinite(p1):
+            c0, c1 = a0 - p0, a1 - p1
+            # Solver round-off is no correction.
+            correction = np.array(
+                (0.0 if abs(c0) < CORRECTION_ZERO else c0, 0.0 if abs(c1) < CORRECTION_ZERO else c1)
+            )
         else:
             correction = np.zeros(2)
         self._correction = correction
@@ -458,8 +523,8 @@ class Shield:
         present = {c.cause for c in active}
         report = ShieldReport(
             status=status,
-            proposed=(float(a_t[0]), float(a_t[1])),
-            action=(float(action[0]), float(action[1])),
+            proposed=(p0, p1),
+            action=(a0, a1),
             active=tuple(active),
             causes=tuple(c for c in CAUSES if c in present),
             slack_max_m=float(slack.max(initial=0.0)),
@@ -495,9 +560,13 @@ class _Cycle:
     """One cycle's barrier evaluation: the prefiltered tracks and the barrier columns.
 
     Everything that does not depend on the candidate command is prepared once: the ego
-    prediction's shared part (:class:`~.tubes.EgoPredictor`), the tubes' per-track
-    constants (:class:`~.tubes.TubeSet`), the lane segments (:class:`~.barriers.
-    LaneBarrier`) and, with the first batch, the barriers now, h(s).
+    prediction's shared part and the current row (:class:`~.tubes.EgoPredictor`), the
+    tubes' per-track constants (:class:`~.tubes.TubeSet`), the lane window
+    (:class:`~.barriers.LaneBarrier`) and whether the stop line is constrained (decided on
+    the current row). Each linearisation is then one compiled call
+    (:func:`~.kernels.linearised_batch`): the candidate batch, its prediction rows, the
+    collision, lane and signal columns and the linearised rows; the first batch adds the
+    state now, h(s).
     """
 
     def __init__(
@@ -510,83 +579,201 @@ class _Cycle:
         self.agent_brake = friction_decel(cfg.agent_brake_fraction, inp.friction, 0.0)
         self.full_brake = max(params.min_accel_mps2, -self.limit)
         ego = inp.ego
-        speed_bound = max(ego.vx_mps, 0.0) + params.max_accel_mps2 * (inp.dt_s + cfg.delay_s)
-        self.index = interacting(
-            arrays, ego, speed_bound, self.backup, multiplier, params, cfg, inp.dt_s
+        dt = float(inp.dt_s)
+        speed_bound = max(ego.vx_mps, 0.0) + params.max_accel_mps2 * (dt + cfg.delay_s)
+        # The prefilter and the tubes of the tracks it keeps, in one compiled call.
+        origin = (float(ego.x_m), float(ego.y_m))
+        setup = interaction_setup(
+            ego,
+            speed_bound,
+            self.backup,
+            params,
+            cfg,
+            dt,
+            shield.interaction,
+            (*origin, self.agent_brake),
         )
+        index = np.empty(len(arrays), dtype=np.int64)
+        rows = np.empty((len(arrays), len(kernels.TUBE_FIELDS)))
+        kept = kernels.cycle_tracks(arrays.matrix(), multiplier, setup, index, rows)
+        self.index = index[:kept]
         self.track_ids = [arrays.ids[k] for k in self.index.tolist()]
-        self.lane = None
+        self._lane_window: tuple[int, int] | None = None
+        self.lane_barrier = None
         if inp.lane is not None:  # the lane segments the footprint can reach
             lane = inp.lane
-            reach = speed_bound * (inp.dt_s + cfg.delay_s + cfg.horizon_s)
+            reach = speed_bound * (dt + cfg.delay_s + cfg.horizon_s)
             reach += speed_bound * speed_bound / (2.0 * self.backup) + cfg.ego_length_m + 5.0
-            near = np.flatnonzero(np.hypot(lane.x - ego.x_m, lane.y - ego.y_m) <= reach)
-            lo = max(int(near.min()) - 1, 0) if len(near) else 0
-            hi = min(int(near.max()) + 1, len(lane.x) - 1) if len(near) else len(lane.x) - 1
-            if hi <= lo:
-                lo, hi = 0, len(lane.x) - 1
-            self.lane = LaneGeometry(
-                lane.x[lo : hi + 1], lane.y[lo : hi + 1], lane.half_width_m[lo:hi]
+            lo, hi = kernels.lane_window(
+                np.asarray(lane.x, dtype=float),
+                np.asarray(lane.y, dtype=float),
+                float(ego.x_m),
+                float(ego.y_m),
+                float(reach),
+            )
+            self._lane_window = (lo, hi)
+            self.lane_barrier = LaneBarrier.of_window(
+                lane, lo, hi, shield.corners, cfg.lane_allowance_m
             )
         self.n_tracks = len(arrays)
         self.predictor = EgoPredictor(
-            ego, params, cfg, inp.dt_s, self.backup, understeer=shield.understeer
+            ego, params, cfg, dt, self.backup, understeer=shield.understeer
         )
-        self.tubes = TubeSet(
-            arrays, multiplier, params, cfg, self.agent_brake, origin=(ego.x_m, ego.y_m)
-        ).subset(self.index)
-        self.lane_barrier = LaneBarrier(self.lane, params, cfg) if self.lane is not None else None
-        self.has_signal = False  # decided with h(s), in the first batch
-        self.count = len(self.track_ids) + (2 if self.lane is not None else 0)
+        self.tubes = TubeSet.from_rows(
+            rows[:kept], origin, shield.circles, tube_constants(cfg, self.agent_brake)
+        )
+        # The stop line's constraint is decided on the state now.
+        self.has_signal = signal_constrained_row(
+            self.predictor.now_row,
+            inp.stop_distance_m,
+            inp.p_red,
+            inp.p_amber,
+            cfg,
+            self.limit,
+            self.backup,
+        )
+        self.has_lane = self.lane_barrier is not None
+        self.corners = shield.corners
+        self.stop_distance = float(inp.stop_distance_m)
+        n = len(self.track_ids)
+        self.count = n + (2 if self.has_lane else 0) + int(self.has_signal)
         self.h_now: np.ndarray | None = None
+        lane = self.lane_barrier
+        self._lane_arrays = (lane.x, lane.y, lane.edge) if lane is not None else _NO_LANE
+        _, _, candidate_start, delay, _, _ = self.predictor.kernel_state
+        self._scalars = np.array(
+            (
+                candidate_start,
+                delay,
+                self.tubes.origin[0],
+                self.tubes.origin[1],
+                self.tubes.circle_radius,
+                -cfg.collision_margin_m,
+                self.stop_distance,
+                cfg.signal_margin_m,
+                self.count - 1 if self.has_signal else -1,
+                self.full_brake,
+                cfg.alpha_h,
+            ),
+            dtype=float,
+        )  # kernels.SCALARS
+        self._names: list[str] | None = None
+        self._causes: list[str] | None = None
+        self._slots_after: np.ndarray | None = None
 
-    @cached_property
+    @property
+    def lane(self) -> LaneGeometry | None:
+        """The lane window the footprint can reach (None without a lane)."""
+        if self._lane_window is None:
+            return None
+        lo, hi = self._lane_window
+        lane = self.inp.lane
+        return LaneGeometry(lane.x[lo : hi + 1], lane.y[lo : hi + 1], lane.half_width_m[lo:hi])
+
+    # Plain properties over attributes set once (functools.cached_property takes a lock on
+    # every access in Python < 3.12, a few microseconds each).
+
+    @property
     def names(self) -> list[str]:
-        """Barrier names, in column order (known after the first batch)."""
-        names = [f"collision:{i}" for i in self.track_ids]
-        names += ["lane_left", "lane_right"] if self.lane is not None else []
-        return names + (["signal"] if self.has_signal else [])
+        """Barrier names, in column order."""
+        if self._names is None:
+            names = [f"collision:{i}" for i in self.track_ids]
+            names += ["lane_left", "lane_right"] if self.has_lane else []
+            self._names = names + (["signal"] if self.has_signal else [])
+        return self._names
 
-    @cached_property
+    @property
     def causes(self) -> list[str]:
         """The cause of each barrier, in column order."""
-        causes = ["collision"] * len(self.track_ids)
-        causes += ["lane_boundary", "lane_boundary"] if self.lane is not None else []
-        return causes + (["signal"] if self.has_signal else [])
+        if self._causes is None:
+            causes = ["collision"] * len(self.track_ids)
+            causes += ["lane_boundary", "lane_boundary"] if self.has_lane else []
+            self._causes = causes + (["signal"] if self.has_signal else [])
+        return self._causes
 
     def linearise(self, point: np.ndarray, also=()) -> tuple[Linearised, np.ndarray]:
         """Barrier rows linearised at ``point``, and h(f(s, a)) for each ``a`` in ``also``.
 
         One batched prediction covers ``also`` and the linearisation batch at ``point``
-        (:func:`~.barriers.candidates_for`); the first call adds the state now, h(s).
+        (:func:`~.barriers.candidates_for`); the first call adds the state now, h(s). The
+        batch, its barriers (as :meth:`_after`) and the rows are one compiled call
+        (:func:`~.kernels.linearised_batch`).
         """
-        candidates = candidates_for(point, self.full_brake)
+        rate, accel = float(point[0]), float(point[1])
         extra = len(also)
-        if extra:
-            candidates = np.concatenate((np.reshape(also, (-1, 2)), candidates))
-        h = self._after(candidates)
-        rows = linearise_rows(self.h_now, h[extra:], point, self.config.alpha_h, self.full_brake)
-        return rows, h[:extra]
+        also = np.ascontiguousarray(also, dtype=float).reshape(-1, 2) if extra else _NO_CANDIDATES
+        first = self.h_now is None
+        now, pipe, _, _, ego, fractions = self.predictor.kernel_state
+        table = np.empty((extra + 4 + int(first), len(now)))
+        h = np.empty((len(table), self.count))
+        rows = np.empty((self.count, 4))
+        tubes = self.tubes
+        lane_x, lane_y, edge = self._lane_arrays
+        kernels.linearised_batch(
+            rate,
+            accel,
+            also,
+            first,
+            self._scalars,
+            now,
+            pipe,
+            ego,
+            fractions,
+            tubes.tubes,
+            tubes.offsets,
+            tubes.consts,
+            lane_x,
+            lane_y,
+            edge,
+            *self.corners,
+            FD_STEP,
+            _NO_ROW if first else self.h_now,
+            table,
+            h,
+            rows,
+        )
+        if first:
+            self.h_now, h = h[0], h[1:]
+        return Linearised(rows[:, :2], rows[:, 2], rows[:, 3], self.h_now), h[:extra]
 
     def _after(self, candidates: np.ndarray) -> np.ndarray:
         """Barrier values after each candidate, (C, count); h(s) too on the first call."""
-        cfg, inp = self.config, self.inp
+        cfg = self.config
         first = self.h_now is None
-        prediction = self.predictor.predict(candidates, now=first)
-        if first:  # the stop line's constraint is decided on the state now
-            self.has_signal = signal_constrained(
-                prediction, inp.stop_distance_m, inp.p_red, inp.p_amber, cfg, self.limit
-            )
-            self.count += int(self.has_signal)
-        h = np.empty((prediction.x.shape[0], self.count))
-        n = len(self.track_ids)
-        if n:
-            separation = self.tubes.separation(prediction)
-            h[:, :n] = separation - cfg.collision_margin_m
-        if self.lane_barrier is not None:
-            h[:, n : n + 2] = self.lane_barrier.barriers(prediction)
-        if self.has_signal:
-            h[:, -1] = signal_values(prediction, inp.stop_distance_m, cfg)
+        now, pipe, start, delay, ego, fractions = self.predictor.kernel_state
+        candidates = np.ascontiguousarray(candidates, dtype=float)
+        table = np.empty((len(candidates) + int(first), len(now)))
+        h = np.empty((len(table), self.count))
+        tubes = self.tubes
+        lane_x, lane_y, edge = self._lane_arrays
+        along, across = self.corners
+        kernels.barrier_batch(
+            now,
+            pipe,
+            start,
+            delay,
+            candidates,
+            first,
+            ego,
+            fractions,
+            tubes.origin[0],
+            tubes.origin[1],
+            tubes.tubes,
+            tubes.offsets,
+            tubes.circle_radius,
+            tubes.consts,
+            -cfg.collision_margin_m,
+            lane_x,
+            lane_y,
+            edge,
+            along,
+            across,
+            self.count - 1 if self.has_signal else -1,
+            self.stop_distance,
+            cfg.signal_margin_m,
+            table,
+            h,
+        )
         if first:
             self.h_now = h[0]
             return h[1:]
@@ -595,43 +782,54 @@ class _Cycle:
     def qp_rows(self, rows: Linearised) -> _QPRows:
         """Padded G, r and the QP slot of each kept row (the most violated tracks)."""
         cfg = self.config
-        n = len(self.track_ids)
-        order = np.argsort(-rows.violation[:n], kind="stable")[: cfg.max_collision_rows]
-        fixed_keys, slots = self._slots
-        keys = np.concatenate((order, fixed_keys))
-        gradient = np.zeros((cfg.rows, 2))
-        rhs = np.full(cfg.rows, -PAD_RHS)
-        gradient[slots] = rows.gradient[keys]
-        rhs[slots] = rows.rhs[keys]
-        return _QPRows(gradient, rhs, keys, slots)
-
-    @cached_property
-    def _slots(self) -> tuple[np.ndarray, np.ndarray]:
-        """Indices of the lane and signal barriers, and the QP row of every kept barrier.
-
-        The kept collision rows come first (as many as tracks, at most
-        ``max_collision_rows``), then the lane edges and the signal in their fixed rows.
-        """
-        cfg = self.config
-        n = len(self.track_ids)
-        slots = list(range(min(n, cfg.max_collision_rows)))
-        slots += (
-            [cfg.max_collision_rows, cfg.max_collision_rows + 1] if self.lane is not None else []
+        gradient, rhs = np.empty((cfg.rows, 2)), np.empty(cfg.rows)
+        keys, slots = np.empty(self.count, dtype=np.int64), np.empty(self.count, dtype=np.int64)
+        kept = kernels.qp_rows(
+            rows.gradient,
+            rows.rhs,
+            rows.violation,
+            len(self.track_ids),
+            self._fixed_slots,
+            cfg.max_collision_rows,
+            PAD_RHS,
+            gradient,
+            rhs,
+            keys,
+            slots,
         )
-        slots += [cfg.max_collision_rows + 2] if self.has_signal else []
-        return np.arange(n, self.count), np.array(slots, dtype=int)
+        return _QPRows(gradient, rhs, keys[:kept], slots[:kept])
+
+    @property
+    def _fixed_slots(self) -> np.ndarray:
+        """The QP row of the lane edges and the signal, after the collision rows."""
+        if self._slots_after is None:
+            cfg = self.config
+            slots = [cfg.max_collision_rows, cfg.max_collision_rows + 1] if self.has_lane else []
+            slots += [cfg.max_collision_rows + 2] if self.has_signal else []
+            self._slots_after = np.array(slots, dtype=np.int64)
+        return self._slots_after
 
     def summary(self) -> dict:
         """Report fields: track counts and the smallest barrier of each kind."""
         n = len(self.track_ids)
-        h_now = self.h_now
+        collision, lane = kernels.barrier_minima(self.h_now, n, self.has_lane)
         return {
             "tracks": self.n_tracks,
             "tracks_constrained": n,
-            "min_collision_m": float(h_now[:n].min()) if n else math.inf,
-            "min_lane_m": float(h_now[n : n + 2].min()) if self.lane is not None else math.inf,
-            "signal_m": float(h_now[-1]) if self.has_signal else math.inf,
+            "min_collision_m": collision,
+            "min_lane_m": lane,
+            "signal_m": float(self.h_now[-1]) if self.has_signal else math.inf,
         }
+
+
+_NO_LANE = (np.zeros(0), np.zeros(0), np.zeros(0))
+"""Lane arrays of a cycle without a lane (no lane columns)."""
+
+_NO_CANDIDATES = np.zeros((0, 2))
+"""No further candidates in a linearisation batch."""
+
+_NO_ROW = np.zeros(0)
+"""Stands for h(s) in the first batch (which computes it)."""
 
 
 def _intersect(lower, upper, centre, step) -> tuple[list[float], list[float]]:
@@ -647,6 +845,24 @@ def _intersect(lower, upper, centre, step) -> tuple[list[float], list[float]]:
         new_lower.append(low)
         new_upper.append(high)
     return new_lower, new_upper
+
+
+def _rate_limited(action: np.ndarray, lower: np.ndarray, upper: np.ndarray, box: _Box) -> bool:
+    """Whether a rate-limit bound (one tighter than the actuator box) binds the action."""
+    for a, lo, hi, box_lo, box_hi in zip(
+        action.tolist(), lower.tolist(), upper.tolist(), box.bounds[:2], box.bounds[2:], strict=True
+    ):
+        if abs(a - lo) <= BINDING_TOLERANCE and lo > box_lo + 1e-12:
+            return True
+        if abs(a - hi) <= BINDING_TOLERANCE and hi < box_hi - 1e-12:
+            return True
+    return False
+
+
+def _unchanged(action: np.ndarray, a_t: np.ndarray) -> bool:
+    """Whether ``action`` is within the round-off of a correction of ``a_t``."""
+    (a0, a1), (p0, p1) = action.tolist(), a_t.tolist()
+    return abs(a0 - p0) <= CORRECTION_ZERO and abs(a1 - p1) <= CORRECTION_ZERO
 
 
 def _finite(action: np.ndarray) -> bool:

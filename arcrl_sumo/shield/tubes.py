@@ -16,10 +16,11 @@ Ego motion is a kinematic single-track model with the vehicle's linear understee
 (curvature tan(delta) / (L + K v^2)), integrated in closed form along constant-curvature
 arcs. The barriers are linearised by finite differences over a small batch of candidate
 commands (the proposal, one step in each action component and full braking), so the
-prediction is evaluated per candidate in scalar arithmetic (:class:`EgoPredictor`): with
-a handful of rows and knots, numpy's per-call overhead (about a microsecond per operation)
-would cost more than the arithmetic itself. The part shared by every candidate of a cycle
-(the pipe command's first cycle, and the current state's row) is computed once per cycle.
+prediction is evaluated per candidate in compiled scalar arithmetic (:class:`EgoPredictor`
+over :mod:`~.kernels`): with a handful of rows and knots, numpy's per-call overhead (about
+a microsecond per operation) would cost more than the arithmetic itself. The part shared
+by every candidate of a cycle (the pipe command's first cycle, and the current state's
+row) is computed once per cycle.
 
 A tracked vehicle's tube at time t is a capsule (a segment swept by a disc) along its
 velocity direction:
@@ -38,7 +39,7 @@ velocity direction:
 
 The ego footprint is covered by ``ego_circles`` circles along its length; the barrier of a
 track is the smallest signed distance between those circles and the tube over all knots
-(:class:`TubeSet`, vectorised over candidates, knots, tracks and circles).
+(:class:`TubeSet`, one compiled loop over tracks, candidates, knots and circles).
 """
 
 from __future__ import annotations
@@ -50,13 +51,14 @@ from functools import lru_cache
 import numpy as np
 
 from arcrl_sumo.perception.types import Track
+from arcrl_sumo.shield import kernels
 from arcrl_sumo.shield.config import ShieldConfig
 from arcrl_sumo.vehicle import VehicleParams, VehicleState
 
 STILL_SPEED_MPS = 0.5
 """A track slower than this moves along its heading rather than its (noisy) velocity."""
 
-BACKUP_COMMAND_MPS2 = -1.0
+BACKUP_COMMAND_MPS2 = kernels.BACKUP_COMMAND_MPS2
 """Any braking command: the brake lag at the start of the backup is that of a brake."""
 
 
@@ -107,32 +109,9 @@ class EgoPrediction:
         for v, a, dead in zip(
             self.speed.tolist(), self.accel.tolist(), self.dead_s.tolist(), strict=True
         ):
-            d1, v1 = _travel(v, a, dead)
+            d1, v1 = kernels.travel(v, a, dead)
             out.append(d1 + v1 * v1 / (2.0 * decel))
         return np.array(out)
-
-
-# -- scalar kinematics (one prediction row at a time) -----------------------------------
-
-
-def _sinc(x: float) -> float:
-    """Normalised sinc sin(pi x) / (pi x), evaluated as :func:`numpy.sinc` does."""
-    y = math.pi * x
-    return 1.0 if y == 0.0 else math.sin(y) / y
-
-
-def _arc(s: float, theta: float) -> tuple[float, float]:
-    """Along and across displacement of an arc of length s and turn theta."""
-    along = s * _sinc(theta / math.pi)
-    across = s * math.sin(0.5 * theta) * _sinc(theta / (2.0 * math.pi))
-    return along, across
-
-
-def _travel(v: float, a: float, t: float) -> tuple[float, float]:
-    """Distance and final speed after t under constant acceleration a, stopping at 0."""
-    v_end = v + a * t
-    dist = v * v / (-2.0 * a) if v_end < 0.0 else v * t + 0.5 * a * t * t
-    return max(dist, 0.0), max(v_end, 0.0)
 
 
 def committed_command(state: VehicleState) -> tuple[float, float]:
@@ -143,60 +122,32 @@ def committed_command(state: VehicleState) -> tuple[float, float]:
     return float(state.steer_rate_cmd), float(state.accel_cmd)
 
 
-@dataclass(frozen=True)
-class _Lags:
-    """The powertrain lags of :func:`_lag`: brake build-up (fast) and drive decay [s]."""
-
-    fast: float
-    drive: float
-
-    @classmethod
-    def of(cls, params: VehicleParams) -> _Lags:
-        """The lags of a vehicle."""
-        return cls(1.5 * params.brake_time_constant_s, params.drive_time_constant_s)
-
-
-def _lag(lags: _Lags, target: float, current: float) -> float:
-    """Time constant of the delivered acceleration towards a command [s].
-
-    Picking up acceleration is taken to be fast (1.5 brake lags: the brake releases, the
-    conservative side for every barrier); giving it up is slow while the drive force is
-    engaged (it decays with its own lag even under a brake command), blending to the
-    brake's build-up as the delivered acceleration falls from 2 m/s^2 to 0. Both agree
-    where the command equals the delivered acceleration, so the prediction is continuous.
-    """
-    if target < current:
-        engaged = min(max(current / 2.0, 0.0), 1.0)
-        return lags.fast + (lags.drive - lags.fast) * engaged
-    return lags.fast
-
-
-def _lagged(
-    v: float, a: float, target: float, lag: float, duration: float
-) -> tuple[float, float, float]:
-    """Speed, delivered acceleration and distance after holding a command ``target``.
-
-    The delivered acceleration a relaxes to the target with time constant ``lag``
-    (closed form); a stop within the phase ends it at rest (distance from the mean
-    deceleration).
-    """
-    e = math.exp(-duration / lag)
-    v_end = v + target * duration + (a - target) * lag * (1.0 - e)
-    dist = (
-        v * duration
-        + 0.5 * target * (duration * duration)
-        + (a - target) * lag * (duration - lag * (1.0 - e))
-    )
-    if v_end < 0.0:
-        mean = (v_end - v) / max(duration, 1e-9)
-        return 0.0, 0.0, max(v * v / max(-2.0 * mean, 1e-9), 0.0)
-    return v_end, target + (a - target) * e, max(dist, 0.0)
-
-
 @lru_cache(maxsize=8)
-def _knot_fractions(knots: int) -> tuple[float, ...]:
+def _knot_fractions(knots: int) -> np.ndarray:
     """Knot positions on the look-ahead as fractions of its span: 0 first, 1 last."""
-    return tuple(np.linspace(0.0, 1.0, knots).tolist())
+    return np.linspace(0.0, 1.0, knots)  # shared by every predictor: not to be written
+
+
+def ego_constants(
+    params: VehicleParams, config: ShieldConfig, backup_decel: float, understeer: float
+) -> np.ndarray:
+    """The ego constants of the prediction kernels (:data:`~.kernels.EGO_FIELDS`).
+
+    The lags of the delivered acceleration (:func:`~.kernels.lag`): 1.5 brake lags when it
+    picks up (the brake releases, the conservative side for every barrier), the drive lag
+    when the drive force decays.
+    """
+    return np.array(
+        [
+            params.wheelbase_m,
+            understeer,
+            params.max_steer_rad,
+            1.5 * params.brake_time_constant_s,
+            params.drive_time_constant_s,
+            config.horizon_s,
+            backup_decel,
+        ]
+    )
 
 
 class EgoPredictor:
@@ -233,30 +184,72 @@ class EgoPredictor:
             understeer: ``params.understeer_gradient()``, if already known.
         """
         self.backup_decel = backup_decel
-        self._understeer = params.understeer_gradient() if understeer is None else understeer
-        self._wheelbase = params.wheelbase_m
-        self._max_steer = params.max_steer_rad
-        self._lags = _Lags.of(params)
-        self._horizon = config.horizon_s
+        understeer = params.understeer_gradient() if understeer is None else understeer
+        self._ego = ego_constants(params, config, backup_decel, understeer)
         self._fractions = _knot_fractions(config.knots)
-        self._delay = tau = config.delay_s
         self._knots = config.knots
+        self._delay = tau = config.delay_s
         rate_pipe, accel_pipe = committed_command(state)
-        start = (
-            state.x_m,
-            state.y_m,
-            state.yaw_rad,
-            max(state.vx_mps, 0.0),
-            state.ax_mps2,
-            state.steer_rad,
+        start = np.array(
+            (
+                state.x_m,
+                state.y_m,
+                state.yaw_rad,
+                max(state.vx_mps, 0.0),
+                state.ax_mps2,
+                state.steer_rad,
+            )
         )
         # Now: the pipe command for the delay, then nothing (a phase of zero length).
-        *pose, dist1 = self._segment(*start, rate_pipe, accel_pipe, tau)
-        *pose, dist2 = self._segment(*pose, 0.0, accel_pipe, 0.0)
-        self._now = self._backup(*pose, tau + 0.0, dist1 + dist2)
         # Candidates: the pipe command for one cycle, then the candidate for the delay.
-        *self._after_pipe, self._pipe_travel = self._segment(*start, rate_pipe, accel_pipe, dt)
+        self._now = np.empty(kernels.ROW_HEAD + 4 * config.knots)
+        self._pipe = np.empty(7)  # the pose after the pipe command's cycle, its travel
+        kernels.predictor_start(
+            start, rate_pipe, accel_pipe, dt, tau, self._ego, self._fractions, self._now, self._pipe
+        )
         self._candidate_start = dt + tau
+
+    @property
+    def now_row(self) -> np.ndarray:
+        """The current row (no candidate), in the layout of :meth:`rows` (read-only use)."""
+        return self._now
+
+    @property
+    def kernel_state(self) -> tuple:
+        """What :func:`~.kernels.predict` takes besides the candidates and the output.
+
+        (current row, pipe pose and travel, candidate start [s], delay [s], ego constants,
+        knot fractions).
+        """
+        return (
+            self._now,
+            self._pipe,
+            self._candidate_start,
+            self._delay,
+            self._ego,
+            self._fractions,
+        )
+
+    def rows(self, candidates: np.ndarray, now: bool = True) -> np.ndarray:
+        """Prediction rows (:data:`~.kernels.ROW_HEAD` entries, then x, y, yaw, t per knot).
+
+        Args:
+            candidates: Candidate commands, float64 of shape (C, 2).
+            now: Put the current row (no candidate) first.
+        """
+        out = np.empty((len(candidates) + int(now), len(self._now)))
+        kernels.predict(
+            self._now,
+            self._pipe,
+            self._candidate_start,
+            self._delay,
+            candidates,
+            now,
+            self._ego,
+            self._fractions,
+            out,
+        )
+        return out
 
     def predict(self, candidates, now: bool = True) -> EgoPrediction:
         """Footprints after each candidate, preceded by the current one if ``now``.
@@ -266,85 +259,14 @@ class EgoPredictor:
                 [m/s^2].
             now: Put the current row (no candidate) first.
         """
-        rows = [self._now] if now else []
-        for rate, accel in np.asarray(candidates, dtype=float).reshape(-1, 2).tolist():
-            *pose, dist2 = self._segment(*self._after_pipe, rate, accel, self._delay)
-            rows.append(self._backup(*pose, self._candidate_start, self._pipe_travel + dist2))
-        return self._assemble(rows)
+        candidates = np.ascontiguousarray(candidates, dtype=float).reshape(-1, 2)
+        return self._assemble(self.rows(candidates, now))
 
-    def _segment(self, x, y, yaw, v, a, steer, rate, target, duration):
-        """Hold (steering rate, acceleration command) for ``duration`` from a pose.
-
-        Constant-curvature arc at the mean steering angle and speed; the steering angle
-        stops at its limit; the delivered acceleration lags the command (:func:`_lagged`).
-        """
-        steer_end = min(max(steer + rate * duration, -self._max_steer), self._max_steer)
-        v_end, a_end, dist = _lagged(v, a, target, _lag(self._lags, target, a), duration)
-        v_mid = 0.5 * (v + v_end)
-        kappa = math.tan(0.5 * (steer + steer_end)) / (
-            self._wheelbase + self._understeer * v_mid * v_mid
-        )
-        theta = kappa * dist
-        along, across = _arc(dist, theta)
-        c, s = math.cos(yaw), math.sin(yaw)
-        return (
-            x + c * along - s * across,
-            y + s * along + c * across,
-            yaw + theta,
-            v_end,
-            a_end,
-            steer_end,
-            dist,
-        )
-
-    def _backup(self, x, y, yaw, v, a, steer, elapsed, travel) -> list[float]:
-        """One prediction row: the backup braking from a pose, steering angle held.
-
-        Returns speed, travel, delivered acceleration, steering angle and brake dead time,
-        followed by (x, y, yaw, time) at each knot.
-        """
-        b = self.backup_decel
-        # The delivered acceleration a is held for the dead time (the first-order brake lag
-        # as an equivalent dead time: the same speed deficit), then the ego brakes at b.
-        dead = _lag(self._lags, BACKUP_COMMAND_MPS2, a)
-        v_dead = max(v + a * dead, 0.0)
-        span = max(self._horizon, dead + v_dead / b)
-        dead_travel, dead_speed = _travel(v, a, dead)
-        kappa = math.tan(steer) / (self._wheelbase + self._understeer * v * v)
-        c, s = math.cos(yaw), math.sin(yaw)
-        # _travel for both phases, inlined (this loop is the prediction's innermost).
-        half_a, half_brake = 0.5 * a, 0.5 * -b
-        row = [v, travel, a, steer, dead, x, y, yaw, elapsed]  # the first knot: the start
-        for fraction in self._fractions[1:]:
-            t = span * fraction
-            if t > dead:
-                rest = t - dead
-                if dead_speed + -b * rest < 0.0:
-                    dist = dead_speed * dead_speed / (-2.0 * -b)
-                else:
-                    dist = dead_speed * rest + half_brake * rest * rest
-                dist = dead_travel + (0.0 if dist < 0.0 else dist)
-            else:
-                dist = v * v / (-2.0 * a) if v + a * t < 0.0 else v * t + half_a * t * t
-                dist = 0.0 if dist < 0.0 else dist
-            theta = kappa * dist
-            # _arc, inlined.
-            y1, y2 = math.pi * (theta / math.pi), math.pi * (theta / (2.0 * math.pi))
-            along = dist * (math.sin(y1) / y1 if y1 else 1.0)
-            across = dist * math.sin(0.5 * theta) * (math.sin(y2) / y2 if y2 else 1.0)
-            row += (
-                x + c * along - s * across,
-                y + s * along + c * across,
-                yaw + theta,
-                elapsed + t,
-            )
-        return row
-
-    def _assemble(self, rows: list[list[float]]) -> EgoPrediction:
-        """Stack prediction rows (from :meth:`_backup`) into an :class:`EgoPrediction`."""
-        table = np.array(rows, dtype=float).reshape(len(rows), 5 + 4 * self._knots)
-        speed, travel, accel, steer, dead = table[:, :5].T
-        knots = table[:, 5:].reshape(len(rows), self._knots, 4)
+    def _assemble(self, table: np.ndarray) -> EgoPrediction:
+        """Prediction rows (from :meth:`rows`) as an :class:`EgoPrediction`."""
+        rows = len(table)
+        speed, travel, accel, steer, dead = table[:, : kernels.ROW_HEAD].T
+        knots = table[:, kernels.ROW_HEAD :].reshape(rows, self._knots, 4)
         x, y, yaw, time_s = knots[..., 0], knots[..., 1], knots[..., 2], knots[..., 3]
         return EgoPrediction(
             x=x,
@@ -450,6 +372,8 @@ class TrackArrays:
         sigma_vel: Standard deviation of the largest velocity eigenvalue [m/s].
         missed: Frames without a detection.
         existence: Probability that the object exists [0, 1].
+        packed: All the arrays as the rows of one (13, N) float array
+            (:data:`~.kernels.TRACK_FIELDS`), for the kernels (see :meth:`matrix`).
     """
 
     ids: tuple[str, ...]
@@ -466,9 +390,17 @@ class TrackArrays:
     sigma_vel: np.ndarray
     missed: np.ndarray
     existence: np.ndarray
+    packed: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     def __len__(self) -> int:
         return len(self.ids)
+
+    def matrix(self) -> np.ndarray:
+        """The arrays packed as the rows of one (13, N) float array (kept once built)."""
+        if self.packed is None:
+            rows = [np.asarray(getattr(self, name), dtype=float) for name in _ARRAY_FIELDS]
+            object.__setattr__(self, "packed", np.array(rows, dtype=float).reshape(13, -1))
+        return self.packed
 
     @classmethod
     def from_tracks(cls, tracks: tuple[Track, ...] | list[Track]) -> TrackArrays:
@@ -476,9 +408,13 @@ class TrackArrays:
         n = len(tracks)
         if n == 0:
             empty = np.zeros(0)
-            return cls((), *([empty] * 11), np.zeros(0, dtype=int), empty)
-        columns = np.array(
-            [
+            return cls((), *([empty] * 11), np.zeros(0, dtype=int), empty, np.zeros((13, 0)))
+        # One flat list and one concatenation: numpy's conversion of nested sequences (shape
+        # discovery per element) costs more than the attribute reads.
+        flat: list[float] = []
+        extend = flat.extend
+        for t in tracks:
+            extend(
                 (
                     t.x_m,
                     t.y_m,
@@ -490,22 +426,14 @@ class TrackArrays:
                     t.existence,
                     t.missed_frames,
                 )
-                for t in tracks
-            ],
-            dtype=float,
-        ).T.copy()
-        cov = np.array([t.covariance for t in tracks], dtype=float)
-        x, y, vx, vy, yaw, length, width, existence, missed = columns
-        speed = np.hypot(vx, vy)
-        still = speed < STILL_SPEED_MPS
-        ux = np.where(still, np.cos(yaw), vx / np.maximum(speed, 1e-9))
-        uy = np.where(still, np.sin(yaw), vy / np.maximum(speed, 1e-9))
-        # The position and the velocity block together: columns 0 and 1 of (N, 2) arrays.
-        sigma = np.sqrt(
-            _largest_eigenvalue(
-                cov[:, (0, 2), (0, 2)], cov[:, (0, 2), (1, 3)], cov[:, (1, 3), (1, 3)]
             )
-        )
+        columns = np.array(flat, dtype=float).reshape(n, 9)
+        cov = np.concatenate([t.covariance for t in tracks], dtype=float).reshape(n, 4, 4)
+        # One row per field (contiguous views), the position and velocity sigmas from the
+        # largest eigenvalue of each 2 x 2 block.
+        out = np.empty((13, n))
+        kernels.track_columns(columns, cov, STILL_SPEED_MPS, out)
+        x, y, vx, vy, speed, ux, uy, half_length, half_width, sigma_pos, sigma_vel = out[:11]
         return cls(
             ids=tuple(t.track_id for t in tracks),
             x=x,
@@ -515,12 +443,13 @@ class TrackArrays:
             speed=speed,
             ux=ux,
             uy=uy,
-            half_length=0.5 * length,
-            half_width=0.5 * width,
-            sigma_pos=sigma[:, 0],
-            sigma_vel=sigma[:, 1],
-            missed=missed.astype(int),
-            existence=existence,
+            half_length=half_length,
+            half_width=half_width,
+            sigma_pos=sigma_pos,
+            sigma_vel=sigma_vel,
+            missed=out[11].astype(int),
+            existence=out[12],
+            packed=out,
         )
 
     def subset(self, index: np.ndarray) -> TrackArrays:
@@ -548,27 +477,42 @@ _ARRAY_FIELDS = (
 )
 
 
-def _largest_eigenvalue(a, b, c):
-    """Largest eigenvalue of [[a, b], [b, c]] (elementwise), at least 0."""
-    return np.maximum(0.5 * (a + c) + np.sqrt(0.25 * (a - c) ** 2 + b * b), 0.0)
+def tube_setup(config: ShieldConfig, origin: tuple[float, float], agent_brake: float) -> np.ndarray:
+    """The setup scalars (:data:`~.kernels.SETUP_FIELDS`) of :func:`~.kernels.tube_rows`.
+
+    Only what it reads is set: the inflation constants, the local origin, the agents'
+    braking.
+    """
+    setup = np.zeros(len(kernels.SETUP_FIELDS))
+    setup[7:10] = (config.position_sigmas, config.velocity_sigmas, config.velocity_sigma_cap_mps)
+    setup[13:16] = origin[0], origin[1], agent_brake
+    return setup
+
+
+def tube_constants(config: ShieldConfig, agent_brake: float) -> np.ndarray:
+    """The tube constants of :func:`~.kernels.separation`."""
+    return np.array(
+        (
+            agent_brake,
+            config.agent_max_accel_mps2,
+            0.5 * config.agent_heading_rate_rps,
+            config.agent_lateral_cap_m,
+        )
+    )
 
 
 class TubeSet:
     """The reachable tubes of a set of tracks (see the module notes) against the ego circles.
 
-    What depends only on the tracks is computed once, at construction; :meth:`separation`
-    then evaluates the tubes at the knots of any prediction. Distances are taken in each
-    track's frame: with the tube's nominal centre c(t) = p + v t and unit axis u, a point P
-    has the along-axis coordinate (P - c(t)) . u and the across-axis one (P - c(t)) x u;
-    its distance to the capsule's segment is that of the along coordinate to the
-    segment's interval [-back, forward], combined with the across one.
-
-    For the ego circle at offset o ahead of the centre of gravity E with heading h, both
-    coordinates are affine in (E, h, t) with per-track coefficients, and the tube's extents
-    (back, forward, lateral growth) are polynomials in t with per-track coefficients; each
-    is evaluated for every circle, knot and track as one matrix product (a handful of numpy
-    calls per batch, whatever the number of tracks). Positions are taken relative to a
-    local ``origin`` to keep the products' rounding small.
+    What depends only on the tracks is computed once, at construction (one row of
+    :data:`~.kernels.TUBE_FIELDS` per track); :meth:`separation` then evaluates the tubes
+    at the knots of any prediction (:func:`~.kernels.separation`). Distances are taken in
+    each track's frame: with the tube's nominal centre c(t) = p + v t and unit axis u, a
+    point P has the along-axis coordinate (P - c(t)) . u and the across-axis one
+    (P - c(t)) x u; its distance to the capsule's segment is that of the along coordinate
+    to the segment's interval [-back, forward], combined with the across one. The extents
+    (back, forward, lateral growth) are polynomials in t with per-track coefficients.
+    Positions are taken relative to a local ``origin`` to keep the rounding small.
     """
 
     def __init__(
@@ -579,6 +523,8 @@ class TubeSet:
         config: ShieldConfig,
         agent_brake: float,
         origin: tuple[float, float] | None = None,
+        index: np.ndarray | None = None,
+        geometry: tuple[np.ndarray, float] | None = None,
     ) -> None:
         """Per-track coefficients of the tubes.
 
@@ -589,59 +535,60 @@ class TubeSet:
             config: Shield constants.
             agent_brake: Largest braking of other vehicles [m/s^2].
             origin: Local origin of the positions [m] (default: the tracks' centroid).
+            index: Keep only the tracks at these indices (default: all).
+            geometry: :func:`ego_circle_geometry`, if already known.
         """
         n = len(tracks)
         if origin is None:
             origin = (float(tracks.x.mean()), float(tracks.y.mean())) if n else (0.0, 0.0)
         self.origin = origin
-        offsets, self.circle_radius = ego_circle_geometry(params, config)
-        x, y = tracks.x - origin[0], tracks.y - origin[1]
-        vx, vy, ux, uy, v = tracks.vx, tracks.vy, tracks.ux, tracks.uy, tracks.speed
-        # Along and across coordinates of circle j: (x, y, cos, sin, t, 1) @ _frame[j] and
-        # @ _frame[C + j], with (x, y) the centre of gravity and (cos, sin) the heading.
-        circles = len(offsets)
-        o = offsets[:, None]
-        frame = np.empty((2 * circles, 6, n))
-        along, across = frame[:circles], frame[circles:]
-        along[:, 0], along[:, 1], along[:, 2], along[:, 3] = ux, uy, o * ux, o * uy
-        along[:, 4], along[:, 5] = -(vx * ux + vy * uy), -(x * ux + y * uy)
-        across[:, 0], across[:, 1], across[:, 2], across[:, 3] = -uy, ux, -o * uy, o * ux
-        across[:, 4], across[:, 5] = -(vy * ux - vx * uy), -(y * ux - x * uy)
-        self._frame = frame
-        # Extents at time t: (t^3, t^2, t, 1) @ _extent gives the segment's start on the
-        # axis while the track brakes (t < stop time) and once it has stopped, its end,
-        # and the lateral growth before the cap.
-        spread = (
-            config.velocity_sigmas
-            * np.minimum(tracks.sigma_vel, config.velocity_sigma_cap_mps)
-            * multiplier
-        )  # growth of the velocity uncertainty [m/s]
-        half_length = tracks.half_length
-        accel, turn_half = config.agent_max_accel_mps2, 0.5 * config.agent_heading_rate_rps
-        extent = np.zeros((4, 4, n))
-        extent[0, 1], extent[0, 2], extent[0, 3] = -0.5 * agent_brake, -spread, -half_length
-        extent[1, 2] = -(v + spread)
-        extent[1, 3] = v * v / (2.0 * agent_brake) - half_length
-        extent[2, 1], extent[2, 2], extent[2, 3] = 0.5 * accel, spread, half_length
-        extent[3, 0], extent[3, 1], extent[3, 2] = turn_half * accel, turn_half * v, spread
-        self._extent = extent
-        self._stop_time = v / agent_brake
-        self._radius_now = (
-            tracks.half_width + config.position_sigmas * tracks.sigma_pos * multiplier
+        if geometry is None:
+            geometry = ego_circle_geometry(params, config)
+        self.offsets, self.circle_radius = geometry
+        if index is None:
+            index = np.arange(n)
+        self.tubes = np.empty((len(index), len(kernels.TUBE_FIELDS)))
+        setup = tube_setup(config, origin, agent_brake)
+        kernels.tube_rows(
+            tracks.matrix(),
+            np.asarray(multiplier, dtype=float),
+            np.asarray(index, dtype=np.int64),
+            setup,
+            self.tubes,
         )
-        self._lateral_cap = config.agent_lateral_cap_m
+        self.consts = tube_constants(config, agent_brake)
+
+    @classmethod
+    def from_rows(
+        cls,
+        tubes: np.ndarray,
+        origin: tuple[float, float],
+        geometry: tuple[np.ndarray, float],
+        consts: np.ndarray,
+    ) -> TubeSet:
+        """Tubes whose rows (:func:`~.kernels.tube_rows`) are already computed.
+
+        Args:
+            tubes: Tube rows, (N, 11).
+            origin: Their local origin [m].
+            geometry: :func:`ego_circle_geometry`.
+            consts: :func:`tube_constants`.
+        """
+        out = object.__new__(cls)
+        out.origin = origin
+        out.offsets, out.circle_radius = geometry
+        out.tubes = tubes
+        out.consts = consts
+        return out
 
     def __len__(self) -> int:
-        return self._frame.shape[2]
+        return len(self.tubes)
 
     def subset(self, index: np.ndarray) -> TubeSet:
         """The tubes of the tracks at ``index`` (an integer array)."""
         out = object.__new__(TubeSet)
         out.__dict__.update(self.__dict__)
-        out._frame = self._frame[..., index]
-        out._extent = self._extent[..., index]
-        out._stop_time = self._stop_time[index]
-        out._radius_now = self._radius_now[index]
+        out.tubes = self.tubes[index]
         return out
 
     def separation(self, prediction: EgoPrediction) -> np.ndarray:
@@ -653,38 +600,37 @@ class TubeSet:
         Returns:
             (B, N) separations [m] (negative: overlap).
         """
-        rows, knots = prediction.x.shape
-        circles, n = len(self._frame) // 2, len(self)
-        t = prediction.time_s
-        # Each ego circle in each track's frame, (C, B, K, N).
-        pose = np.empty((rows, knots, 6))
-        pose[..., 0] = prediction.x - self.origin[0]
-        pose[..., 1] = prediction.y - self.origin[1]
-        pose[..., 2] = prediction.cos_yaw
-        pose[..., 3] = prediction.sin_yaw
-        pose[..., 4] = t
-        pose[..., 5] = 1.0
-        along, across = (pose.reshape(-1, 6) @ self._frame).reshape(2, circles, rows, knots, n)
-        # The tubes at each knot, (B, K, N).
-        powers = np.empty((rows, knots, 4))
-        t2 = t * t
-        powers[..., 0] = t2 * t
-        powers[..., 1] = t2
-        powers[..., 2] = t
-        powers[..., 3] = 1.0
-        extents = (powers.reshape(-1, 4) @ self._extent).reshape(4, rows, knots, n)
-        rear_braking, rear_stopped, forward, lateral = extents
-        rear = np.where(t[..., None] < self._stop_time, rear_braking, rear_stopped)
-        radius = self._radius_now + np.minimum(lateral, self._lateral_cap)
-        # Squared distance of each circle centre to the tube's segment (in place).
-        beyond = np.maximum(along, rear)
-        np.minimum(beyond, forward, out=beyond)
-        np.subtract(along, beyond, out=beyond)
-        np.multiply(beyond, beyond, out=beyond)
-        np.multiply(across, across, out=across)
-        beyond += across
-        nearest = np.sqrt(beyond.min(axis=0))
-        return (nearest - radius - self.circle_radius).min(axis=1)
+        out = np.empty((prediction.x.shape[0], len(self)))
+        self.separation_into(
+            prediction.x,
+            prediction.y,
+            prediction.cos_yaw,
+            prediction.sin_yaw,
+            prediction.time_s,
+            0.0,
+            out,
+            0,
+        )
+        return out
+
+    def separation_into(self, x, y, cos_yaw, sin_yaw, t, shift, out, column) -> None:
+        """:meth:`separation` from knot arrays (B, K), plus ``shift``, into ``out`` columns."""
+        kernels.separation(
+            np.ascontiguousarray(x),
+            np.ascontiguousarray(y),
+            np.ascontiguousarray(cos_yaw),
+            np.ascontiguousarray(sin_yaw),
+            np.ascontiguousarray(t),
+            self.origin[0],
+            self.origin[1],
+            self.tubes,
+            self.offsets,
+            self.circle_radius,
+            self.consts,
+            shift,
+            out,
+            column,
+        )
 
 
 class MarginAdapter:
@@ -704,6 +650,15 @@ class MarginAdapter:
     def __init__(self, config: ShieldConfig) -> None:
         """Start with no track memory."""
         self.config = config
+        self._rule = np.array(
+            [
+                config.residual_spike_sigmas,
+                config.margin_max,
+                config.margin_min,
+                config.margin_shrink,
+                float(config.consistent_needed),
+            ]
+        )
         self.reset()
 
     def reset(self) -> None:
@@ -723,35 +678,13 @@ class MarginAdapter:
 
     def update(self, tracks: TrackArrays, time_s: float) -> np.ndarray:
         """Fold in this cycle's estimates; the multiplier of every track, shape (N,)."""
-        cfg = self.config
         n = len(tracks)
         index = self._index
-        previous = np.array([index.get(i, -1) for i in tracks.ids], dtype=int)
-        known = previous >= 0
-        # Columns of each track's previous state (zeros for new tracks, masked by known).
-        old = self._state[np.where(known, previous, 0)].T if len(self._state) else np.zeros((8, n))
-        elapsed = np.maximum(time_s - old[5], 0.0)
-        ex = tracks.x - (old[0] + old[2] * elapsed)
-        ey = tracks.y - (old[1] + old[3] * elapsed)
-        spread = np.sqrt(old[4] ** 2 + tracks.sigma_pos**2 + (tracks.sigma_vel * elapsed) ** 2)
-        spike = np.hypot(ex, ey) > cfg.residual_spike_sigmas * np.maximum(spread, 1e-3)
-        reset = ~known | spike | (tracks.missed > 0)
-        count = np.where(reset, 0, old[7] + 1)
-        multiplier = np.where(reset, cfg.margin_max, old[6])
-        shrink = ~reset & (count >= cfg.consistent_needed)
-        multiplier = np.where(
-            shrink, np.maximum(cfg.margin_min, multiplier * cfg.margin_shrink), multiplier
+        previous = np.array([index.get(i, -1) for i in tracks.ids], dtype=np.int64)
+        state, multiplier = np.empty((n, 8)), np.empty(n)
+        kernels.margin_update(
+            previous, self._state, tracks.matrix(), float(time_s), self._rule, state, multiplier
         )
-        count = np.where(shrink, 0, count)
-        state = np.empty((n, 8))
-        state[:, 0] = tracks.x
-        state[:, 1] = tracks.y
-        state[:, 2] = tracks.vx
-        state[:, 3] = tracks.vy
-        state[:, 4] = tracks.sigma_pos
-        state[:, 5] = time_s
-        state[:, 6] = multiplier
-        state[:, 7] = count
         self._state = state
         self._index = {track_id: k for k, track_id in enumerate(tracks.ids)}
         return multiplier
