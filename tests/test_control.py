@@ -103,3 +103,66 @@ def test_simulate_cli_prints_one_json_row_per_episode():
             "travel_time_s",
         } <= set(row)
         assert row["network"] == "x4_signal_fixed_1x1"
+
+
+class _StraightPath:
+    """A reference path along the x axis with one junction between s = 10 and 25 m."""
+
+    def __init__(self, stop):
+        self.stops = [stop]
+
+    def point_at(self, s):
+        return (s, 0.0, 0.0)
+
+
+def _crossing_world(speeds, front_s=2.0):
+    """The ego at 10 m/s along +x; a car at x = 18 m, 20 m short of the ego's path,
+    driving towards it (+y) at each of ``speeds`` in turn (one world per step)."""
+    from types import SimpleNamespace
+
+    from arcrl_sumo.sim.cosim import Agent
+    from arcrl_sumo.vehicle import VehicleState
+
+    ego = VehicleState(x_m=front_s - 3.75, vx_mps=10.0)
+    return [
+        SimpleNamespace(
+            ego=ego,
+            front_s_m=front_s,
+            agents=(Agent("car", 18.0, -20.0, np.pi / 2, speed, 4.5, 1.8, "car"),),
+        )
+        for speed in speeds
+    ]
+
+
+def test_expert_with_right_of_way_brakes_only_for_a_car_that_does_not_give_way():
+    from arcrl_sumo.sim.roadmap import StopPoint
+
+    stop = StopPoint(10.0, "J", "", -1, False, False, 25.0)
+    expert = make("expert")
+    expert._path = _StraightPath(stop)
+    # Steady speed 2.2 s from the path: it will not stop; the conflict band starts 14 m ahead.
+    for world in _crossing_world([8.0, 8.0]):
+        expert._track_accelerations(world)
+    conflict = expert._first_conflict(world, stop, 10.0, 13.0, committed=True)
+    assert conflict == pytest.approx(14.0, abs=1.0)
+    # The same car braking hard (it can stop at 3 m/s^2 before the path): it gives way.
+    for world in _crossing_world([9.0, 8.0]):
+        expert._track_accelerations(world)
+    assert expert._accels["car"] < -0.5
+    assert expert._first_conflict(world, stop, 10.0, 13.0, committed=True) is None
+    # Yielding (no right of way), the braking car still counts: it might not stop.
+    assert expert._first_conflict(world, stop, 10.0, 13.0) == pytest.approx(conflict)
+
+
+def test_expert_keeps_checking_conflicts_inside_the_junction():
+    from arcrl_sumo.sim.roadmap import StopPoint
+
+    stop = StopPoint(10.0, "J", "", -1, True, False, 25.0)
+    expert = make("expert")
+    expert._path = _StraightPath(stop)
+    (inside,) = _crossing_world([8.0], front_s=12.0)
+    (before,) = _crossing_world([8.0], front_s=5.0)
+    (beyond,) = _crossing_world([8.0], front_s=30.0)
+    assert expert._current_junction(inside) is stop
+    assert expert._current_junction(before) is None
+    assert expert._current_junction(beyond) is None

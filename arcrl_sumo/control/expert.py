@@ -3,7 +3,14 @@
 Longitudinal: the intelligent driver model behind the leader or a virtual leader at the
 stop line (red, amber it can stop for, a stop sign not yet served, a yield with conflicting
 traffic, no room beyond the junction). Lateral: a Stanley controller at the front with a
-curvature feed-forward.
+curvature feed-forward, tracking a line shifted outwards in tight turns so that the rear
+does not cut the corner.
+
+Gap acceptance goes on inside a junction until the ego could no longer stop before the
+conflict point (vehicles too far away to see from the stop line arrive while it crosses);
+at a permissive signal it drives in and waits before the first conflict, as drivers turning
+left do. With right of way it still brakes for a vehicle that is not giving way (one that
+cannot stop before the conflict point, or is not slowing down on its way there).
 
 It tracks the path, follows leaders and obeys signals from the observation (through
 :func:`arcrl_sumo.env.decode`); its gap acceptance at yield points reads the tracked agents'
@@ -19,6 +26,7 @@ import numpy as np
 
 from arcrl_sumo.control.base import Controller, register
 from arcrl_sumo.env import PREVIEW_M, decode
+from arcrl_sumo.sim.cosim import FRONT_OVERHANG_M
 from arcrl_sumo.vehicle import VehicleParams
 
 PREVIEW = np.array(PREVIEW_M)
@@ -28,6 +36,24 @@ ALIGNED_RAD = 0.15
 
 SIDE_CLEARANCE_M = 1.0
 """Lateral clearance kept to a vehicle alongside [m]."""
+
+OFFTRACK_MAX_M = 0.5
+"""Largest outward shift of the tracked line in a tight turn [m]."""
+
+CONFLICT_HOLD_M = 2.0
+"""Inside a junction the expert waits this far before a conflict point [m]."""
+
+WAIT_INSIDE_M = 8.0
+"""At a permissive signal, a first conflict this far beyond the stop line leaves room to
+wait inside the junction (as drivers turning left do) [m]."""
+
+HOLD_DECEL_MPS2 = 6.0
+"""Inside a junction, a conflict point still counts only if the ego can stop before it at
+this deceleration; nearer than that the ego is committed and drives on [m/s^2]."""
+
+AGENT_YIELD_DECEL_MPS2 = 3.0
+"""A vehicle that cannot stop before a conflict point at this deceleration, or is not
+slowing on its way there, is taken not to yield to the ego's right of way [m/s^2]."""
 
 
 @register("expert")
@@ -78,6 +104,9 @@ class ExpertController(Controller):
         self._last_stop = math.inf
         self._amber_s = 0.0
         self._waited_s = 0.0
+        self._yield_junction = ""
+        self._speeds: dict[str, float] = {}
+        self._accels: dict[str, float] = {}
 
     def reset(self, episode) -> None:
         """Forget the previous episode's waiting state."""
@@ -87,6 +116,9 @@ class ExpertController(Controller):
         self._last_stop = math.inf
         self._amber_s = 0.0
         self._waited_s = 0.0
+        self._yield_junction = ""
+        self._speeds = {}
+        self._accels = {}
 
     def act(self, observation: np.ndarray, info: dict) -> np.ndarray:
         """IDM acceleration and pure-pursuit steering rate."""
@@ -113,6 +145,16 @@ class ExpertController(Controller):
                 offset -= math.copysign(min(SIDE_CLEARANCE_M - clearance, 1.0), d)
                 alongside_v = min(alongside_v, float(v_s))
         offset = min(max(offset, -1.0), 1.0)
+        # Off-tracking: tracking with the front bumper on the lane centre, the rear axle
+        # runs a smaller radius (by about D^2 kappa / 2, D rear axle to front bumper) and
+        # the inner rear corner cuts tight corners. Tracking half of that outwards centres
+        # the body on the lane.
+        spans = np.hypot(np.diff(points[:3, 0]), np.diff(points[:3, 1]))
+        if spans.min() > 0.5:
+            first, second = np.arctan2(np.diff(points[:3, 1]), np.diff(points[:3, 0]))
+            kappa = math.remainder(second - first, 2.0 * math.pi) / (0.5 * spans.sum())
+            reach = self.params.wheelbase_m + FRONT_OVERHANG_M
+            offset -= min(max(0.25 * reach * reach * kappa, -OFFTRACK_MAX_M), OFFTRACK_MAX_M)
 
         # Lateral: Stanley at the front with a curvature feed-forward taken far enough ahead
         # to cover the actuation delay and the steering-rate limit.
@@ -190,15 +232,33 @@ class ExpertController(Controller):
             else:
                 hold_at = min(hold_at, stop_distance - 1.5)
         yielding = (must_yield or stop_sign or clearing) and not math.isfinite(hold_at)
-        # Gap acceptance at the line; once across it the ego is committed.
-        if (
-            yielding
-            and stop_distance < 40.0
-            and world is not None
-            and self._path is not None
-            and self._first_conflict(world, world.signal.stop, v, desired) is not None
-        ):
-            hold_at = stop_distance - 1.5
+        if world is not None:
+            self._track_accelerations(world)
+        ahead_stop = world.signal.stop if world is not None else None
+        # Gap acceptance at the line: wait there, or, at a permissive signal whose first
+        # conflict lies well inside the junction, drive in and wait before that point.
+        if yielding and stop_distance < 40.0 and ahead_stop is not None and self._path:
+            self._yield_junction = ahead_stop.junction_id
+            conflict = self._first_conflict(world, ahead_stop, v, desired)
+            if conflict is not None:
+                inside = signalised and conflict - stop_distance > WAIT_INSIDE_M
+                hold_at = conflict - CONFLICT_HOLD_M if inside else stop_distance - 1.5
+        elif not math.isfinite(hold_at) and stop_distance < 50.0 and ahead_stop and self._path:
+            # Right of way is ours: still brake for a vehicle that is not giving it.
+            conflict = self._first_conflict(world, ahead_stop, v, desired, committed=True)
+            if conflict is not None:
+                hold_at = conflict - CONFLICT_HOLD_M
+        # Inside the junction: keep checking until too close to stop before the conflict
+        # point (vehicles beyond the view at the line arrive while the ego crosses).
+        current = self._current_junction(world)
+        in_junction_hold = math.inf
+        if current is not None:
+            committed = current.junction_id != self._yield_junction
+            conflict = self._first_conflict(world, current, v, desired, committed=committed)
+            if conflict is not None and v * v / (2.0 * HOLD_DECEL_MPS2) < conflict:
+                # Wait before the point; already nearer, stop short of it all the same.
+                room = conflict - CONFLICT_HOLD_M
+                in_junction_hold = room if room > 0.3 else max(conflict - 0.3, 0.0)
         # Do not block the box: enter a junction only with room for the ego beyond it.
         if not math.isfinite(hold_at) and stop_distance < 30.0 and math.isfinite(gap):
             room = gap - (stop_distance + junction_length) - 4.8
@@ -208,11 +268,18 @@ class ExpertController(Controller):
             line_gap = max(hold_at, 0.0) + self.min_gap_m
             if line_gap < gap:
                 gap, leader_v = line_gap, 0.0
+        if math.isfinite(in_junction_hold) and in_junction_hold + self.min_gap_m < gap:
+            gap, leader_v = in_junction_hold + self.min_gap_m, 0.0
+            hold_at = min(hold_at, in_junction_hold)
         if v < 0.3 and math.isfinite(hold_at):
             self._waited_s += 0.05
         elif v > 2.0:
             self._waited_s = 0.0
         accel = self._idm(v, desired, gap, leader_v)
+        if math.isfinite(in_junction_hold):
+            # IDM closes in on a standing obstacle gently at low speed; inside the junction
+            # brake at least as hard as stopping at the hold point takes.
+            accel = min(accel, -v * v / (2.0 * max(in_junction_hold, 0.1)))
         self._diag = {
             "desired_speed": desired,
             "gap": gap if math.isfinite(gap) else -1.0,
@@ -232,11 +299,41 @@ class ExpertController(Controller):
             cached = self._points[stop.junction_id] = np.array(rows)
         return cached
 
-    def _first_conflict(self, world, stop, v: float, v_max: float) -> float | None:
+    def _current_junction(self, world):
+        """The stop point of the junction the front bumper is in, or None."""
+        if world is None or self._path is None:
+            return None
+        front_s = world.front_s_m
+        for stop in self._path.stops:
+            if stop.s_m < front_s < stop.junction_s_m:
+                return stop
+            if stop.s_m >= front_s:
+                break
+        return None
+
+    def _track_accelerations(self, world) -> None:
+        """Smoothed acceleration of each vehicle in view, from its speed last step."""
+        speeds, accels = {}, {}
+        for agent in world.agents:
+            previous = self._speeds.get(agent.vehicle_id)
+            if previous is not None:
+                rate = (agent.speed - previous) / 0.05
+                accels[agent.vehicle_id] = 0.8 * self._accels.get(agent.vehicle_id, rate) + (
+                    0.2 * rate
+                )
+            speeds[agent.vehicle_id] = agent.speed
+        self._speeds, self._accels = speeds, accels
+
+    def _first_conflict(
+        self, world, stop, v: float, v_max: float, committed: bool = False
+    ) -> float | None:
         """Distance ahead to the first conflict point on the ego's path through a junction.
 
         A conflict point is where a moving vehicle would arrive before the ego had cleared
-        it (with the accepted gap); None when every vehicle leaves enough time.
+        it (with the accepted gap); None when every vehicle leaves enough time. With
+        ``committed`` (the ego has right of way) only vehicles that will not give it count:
+        those that cannot stop before the point at :data:`AGENT_YIELD_DECEL_MPS2`, or that
+        are not slowing down within 3 s of it.
 
         Each vehicle is extrapolated along its heading; its conflict point is the first
         point of the ego's junction path that its swept width covers. The ego's times come
@@ -269,11 +366,18 @@ class ExpertController(Controller):
             if abs(rel) < 0.4 and behind and k == 0:
                 continue  # a follower on the ego's own lane
             distance = float(ahead[k, 2]) - front_s
-            arrive = max(float(along[k]) - 0.5 * agent.length, 0.0) / agent.speed
+            to_point = max(float(along[k]) - 0.5 * agent.length, 0.0)
+            arrive = to_point / agent.speed
             leave = (float(along[k]) + 0.5 * agent.length + reach) / agent.speed
+            if committed:
+                stopping = agent.speed * agent.speed / (2.0 * AGENT_YIELD_DECEL_MPS2)
+                slowing = self._accels.get(agent.vehicle_id, 0.0) < -0.5
+                if stopping < to_point - reach - 0.5 and (slowing or arrive > 3.0):
+                    continue  # it can still give way, and is doing so (or is far)
             ego_arrive = _travel_time(v, a, max(distance, 0.0), v_max)
             ego_clear = _travel_time(v, a, max(distance, 0.0) + 4.8 + 1.0, v_max)
-            if arrive < ego_clear + self.accepted_gap_s and leave > ego_arrive - 0.5:
+            margin = 0.5 if committed else self.accepted_gap_s
+            if arrive < ego_clear + margin and leave > ego_arrive - 0.5:
                 first = min(first, distance)
         return first if math.isfinite(first) else None
 
