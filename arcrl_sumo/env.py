@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
+from functools import lru_cache
 
 import gymnasium as gym
 import numpy as np
@@ -29,6 +30,7 @@ from arcrl_sumo.perception import (
     SignalEstimate,
     Track,
 )
+from arcrl_sumo.perception.types import TruthPerception
 from arcrl_sumo.sim.cosim import (
     CONTEXT_RADIUS_M,
     EGO_LENGTH_M,
@@ -37,6 +39,8 @@ from arcrl_sumo.sim.cosim import (
     EpisodeSetup,
     World,
 )
+from arcrl_sumo.sim.kernels import fill_observation, frenet_rows, leader_ttc
+from arcrl_sumo.sim.roadmap import field_names, new_frozen
 from arcrl_sumo.sim.session import STEP_LENGTH_S
 from arcrl_sumo.vehicle import VehicleParams
 
@@ -57,6 +61,9 @@ TTC_EXPOSURE_S = 1.5
 
 JERK_LIMIT_MPS3 = 8.0
 """Jerk above this (longitudinal or lateral) is excessive (cost) [m/s^3]."""
+
+FRENET_WINDOW = 8
+"""Path segments searched on each side of the ego's for an agent's Frenet position."""
 
 AGENT_FIELDS = (
     "s_m", "d_m", "v_s_mps", "v_d_mps", "heading_rad", "length_m", "width_m",
@@ -96,6 +103,13 @@ def _layout() -> dict[str, slice]:
 OBSERVATION_LAYOUT = _layout()
 """Slices of the observation vector by group; ``_names`` lists every entry's name."""
 OBSERVATION_SIZE = OBSERVATION_LAYOUT["_size"].stop
+
+_HEAD = slice(OBSERVATION_LAYOUT["ego"].start, OBSERVATION_LAYOUT["path"].start + 2)
+"""Ego group and the path's lateral offset and heading error (contiguous)."""
+_TAIL = slice(OBSERVATION_LAYOUT["lane"].start, OBSERVATION_LAYOUT["perception"].stop)
+"""Lane, stop, route and perception groups (contiguous, in this order)."""
+_AGENTS = OBSERVATION_LAYOUT["agents"]
+assert _TAIL.stop == _AGENTS.start and _HEAD.stop + 2 * len(PREVIEW_M) == _TAIL.start
 
 
 def decode(observation: np.ndarray) -> dict[str, np.ndarray]:
@@ -229,7 +243,7 @@ class DriveEnv(gym.Env):
         self.observation_space = gym.spaces.Box(
             -np.inf, np.inf, shape=(OBSERVATION_SIZE,), dtype=np.float32
         )
-        self._preview = np.asarray(PREVIEW_M)
+        self._preview = np.asarray(PREVIEW_M, dtype=np.float64)
         self._index = 0
         self.episode: EpisodeInfo | None = None
         self.world: World | None = None
@@ -260,7 +274,8 @@ class DriveEnv(gym.Env):
             self.fusion.set_settings(self._sensors_before)
         self.world = self.sim.reset(self.episode.setup)
         self.perception = self._perceive(self.world)
-        self._agents_frenet = self._frenet(self.world, self.perception.tracks)
+        self._agents_frenet = self._perceived_rows(self.world)
+        self._truth_rows = None
         self._energy0 = self.world.ego.energy_j
         self._start_s = self.world.front_s_m
         self._prev_s = self.world.front_s_m
@@ -279,7 +294,8 @@ class DriveEnv(gym.Env):
         if self.fusion is not None and world.step == self._sensor_shift_step:
             self.fusion.set_settings(self._sensors_after)
         self.perception = self._perceive(world)
-        self._agents_frenet = self._frenet(world, self.perception.tracks)
+        self._agents_frenet = self._perceived_rows(world)
+        self._truth_rows = None
         ev = world.events
         costs, ttc = self._costs(world)
         rewards = self._rewards(world)
@@ -307,57 +323,73 @@ class DriveEnv(gym.Env):
     # -- observation -------------------------------------------------------------------
 
     def _observation(self, world: World) -> np.ndarray:
-        obs = np.zeros(OBSERVATION_SIZE, dtype=np.float32)
         ego, proj, path = world.ego, world.projection, self.sim.path
-        lay = OBSERVATION_LAYOUT
-        obs[lay["ego"]] = (
-            ego.vx_mps,
-            ego.vy_mps,
-            ego.yaw_rate_rps,
-            ego.ax_mps2,
-            ego.ay_mps2,
-            ego.steer_rad,
-            world.speed_limit_mps,
-            world.grade_rad,
-        )
-        cos_y, sin_y = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
-        s = world.front_s_m + self._preview
-        dx = np.interp(s, path.s_array, path.x_array) - ego.x_m
-        dy = np.interp(s, path.s_array, path.y_array) - ego.y_m
-        preview = obs[lay["path"]]
-        preview[0], preview[1] = proj.lateral_m, proj.heading_error_rad
-        preview[2::2] = cos_y * dx + sin_y * dy
-        preview[3::2] = -sin_y * dx + cos_y * dy
         seen = self.perception
         lane = seen.lane
-        obs[lay["lane"]] = (lane.left_m, lane.right_m, lane.confidence, lane.std_m)
         signal, light = world.signal, seen.signal
         stop = signal.stop
         # Map facts (from the route): is there a signal, must the route's movement yield
         # (a permissive "g" link is a map fact of the signal program), a stop sign.
         permissive = signal.state == "g"
-        obs[lay["stop"]] = (
-            min(signal.distance_m, STOP_HORIZON_M),
-            1.0 if stop is not None and stop.tls_id else 0.0,
-            light.p_red,
-            light.p_amber,
-            light.p_green,
-            1.0
-            if stop is not None and ((stop.must_yield and not stop.tls_id) or permissive)
-            else 0.0,
-            1.0 if stop is not None and stop.stop_sign else 0.0,
-            (stop.junction_s_m - stop.s_m) if stop is not None else 0.0,
-        )
         remaining = max(path.length_m - world.front_s_m, 0.0)
         limit = self.episode.setup.time_limit_s
-        obs[lay["route"]] = (remaining / 1000.0, world.time_s / limit)
-        obs[lay["perception"]] = (
-            seen.detection_range_m,
-            1.0 if seen.camera_frame_lost else 0.0,
-            light.confidence,
-            float(len(seen.tracks)),
+        values = np.array(
+            (
+                ego.vx_mps,
+                ego.vy_mps,
+                ego.yaw_rate_rps,
+                ego.ax_mps2,
+                ego.ay_mps2,
+                ego.steer_rad,
+                world.speed_limit_mps,
+                world.grade_rad,
+                proj.lateral_m,
+                proj.heading_error_rad,
+                lane.left_m,
+                lane.right_m,
+                lane.confidence,
+                lane.std_m,
+                min(signal.distance_m, STOP_HORIZON_M),
+                1.0 if stop is not None and stop.tls_id else 0.0,
+                light.p_red,
+                light.p_amber,
+                light.p_green,
+                1.0
+                if stop is not None and ((stop.must_yield and not stop.tls_id) or permissive)
+                else 0.0,
+                1.0 if stop is not None and stop.stop_sign else 0.0,
+                (stop.junction_s_m - stop.s_m) if stop is not None else 0.0,
+                remaining / 1000.0,
+                world.time_s / limit,
+                seen.detection_range_m,
+                1.0 if seen.camera_frame_lost else 0.0,
+                light.confidence,
+                # One Frenet row per track: the count without building lazy truth tracks.
+                float(len(self._agents_frenet)),
+            ),
+            dtype=np.float64,
         )
-        obs[lay["agents"]] = self._agent_block()
+        obs = np.zeros(OBSERVATION_SIZE, dtype=np.float32)
+        # One compiled pass over the groups (they are contiguous in the layout): ego and
+        # path offsets, preview points, lane to perception, agent rows.
+        fill_observation(
+            obs,
+            values,
+            _HEAD.stop,
+            self._preview,
+            path.s_array,
+            path.x_array,
+            path.y_array,
+            world.front_s_m,
+            ego.x_m,
+            ego.y_m,
+            math.cos(ego.yaw_rad),
+            math.sin(ego.yaw_rad),
+            self._agents_frenet,
+            _AGENTS.start,
+            len(AGENT_FIELDS),
+            MAX_AGENTS,
+        )
         return obs
 
     def _perceive(self, world: World) -> Perception:
@@ -411,14 +443,78 @@ class DriveEnv(gym.Env):
             "traffic_speed_factor_mean": float(np.mean(factor)) if factor else None,
         }
 
-    def _frenet(self, world: World, tracks: tuple[Track, ...]):
-        """Each track relative to the ego: (s, d, v_s, v_d, heading, length, width, std, p)."""
+    def _perceived_rows(self, world: World) -> np.ndarray:
+        """Frenet rows of this cycle's perceived tracks (see :meth:`_frenet`).
+
+        In ``truth`` mode the tracks are the agents themselves, so the rows come straight
+        from ``world.agents`` (the numbers :func:`~arcrl_sumo.perception.truth_tracks` gives)
+        and the lazy truth tracks are not built.
+        """
+        if self.fusion is None:
+            return self._agent_rows(world)
+        return self._frenet(world, self.perception.tracks)
+
+    def _frenet(self, world: World, tracks: tuple[Track, ...]) -> np.ndarray:
+        """Each track relative to the ego, nearest first, as an (n, 9) array.
+
+        Rows are (s, d, v_s, v_d, heading, length, width, std, p): the first nine agent
+        fields of the observation.
+        """
+        objects = np.array(
+            [
+                (
+                    t.x_m,
+                    t.y_m,
+                    t.vx_mps,
+                    t.vy_mps,
+                    t.yaw_rad,
+                    t.length_m,
+                    t.width_m,
+                    t.position_std_m,
+                    t.existence,
+                )
+                for t in tracks
+            ],
+            dtype=np.float64,
+        ).reshape(len(tracks), 9)
+        return self._frenet_rows(world, objects, polar=False)
+
+    def _agent_rows(self, world: World) -> np.ndarray:
+        """Ground-truth Frenet rows of ``world.agents`` (as tracks with zero uncertainty)."""
+        objects = world.agent_table
+        if objects is None:  # a World built by hand
+            agents = world.agents
+            # Agent fields 1..6: x, y, yaw, speed, length, width (the kernel's polar layout).
+            objects = np.array([a[1:7] for a in agents], dtype=np.float64).reshape(-1, 6)
+        return self._frenet_rows(world, objects, polar=True)
+
+    def _frenet_rows(self, world: World, objects: np.ndarray, polar: bool) -> np.ndarray:
+        path, proj = self.sim.path, world.projection
+        rows = np.empty((objects.shape[0], 9))
+        frenet_rows(
+            path.x_array,
+            path.y_array,
+            path.s_array,
+            path.heading_array,
+            objects,
+            polar,
+            proj.segment,
+            FRENET_WINDOW,
+            world.front_s_m - 0.5 * EGO_LENGTH_M,
+            proj.lateral_m,
+            world.ego.yaw_rad,
+            rows,
+        )
+        return rows
+
+    def frenet_reference(self, world: World, tracks: tuple[Track, ...]) -> list[tuple]:
+        """Plain-Python form of the Frenet rows (the tests' reference for the kernel)."""
         path, proj, ego = self.sim.path, world.projection, world.ego
         rows = []
         origin_s = world.front_s_m - 0.5 * EGO_LENGTH_M
         two_pi = 2.0 * math.pi
         for track in tracks:
-            s, lateral, segment = path.locate(track.x_m, track.y_m, proj.segment, 8)
+            s, lateral, segment = path.locate(track.x_m, track.y_m, proj.segment, FRENET_WINDOW)
             heading = path.heading[segment]
             cos_h, sin_h = math.cos(heading), math.sin(heading)
             rows.append(
@@ -437,32 +533,18 @@ class DriveEnv(gym.Env):
         rows.sort(key=lambda r: r[0] * r[0] + r[1] * r[1])
         return rows
 
-    def _agent_block(self) -> np.ndarray:
-        block = np.zeros((MAX_AGENTS, len(AGENT_FIELDS)), dtype=np.float32)
-        for k, row in enumerate(self._agents_frenet[:MAX_AGENTS]):
-            block[k, :9] = row
-            block[k, 9] = 1.0
-        return block.ravel()
-
     # -- reward, costs, metrics ----------------------------------------------------------
 
     def _leader_ttc(self, world: World) -> float:
-        ego_v = world.ego.vx_mps
-        best = math.inf
-        for s, d, v_s, _, _, length, width in self._truth_frenet(world):
-            if s <= 0.0 or abs(d) > 0.5 * (EGO_WIDTH_M + width):
-                continue
-            gap = s - 0.5 * (EGO_LENGTH_M + length)
-            closing = ego_v - v_s
-            if closing > 1e-6:
-                best = min(best, max(gap, 0.0) / closing)
-        return best
+        return leader_ttc(self._truth_frenet(world), world.ego.vx_mps, EGO_LENGTH_M, EGO_WIDTH_M)
 
-    def _truth_frenet(self, world: World):
-        """Ground-truth (s, d, v_s, v_d, heading, length, width) of the agents (for costs)."""
+    def _truth_frenet(self, world: World) -> np.ndarray:
+        """Ground-truth Frenet rows of the agents (for costs; columns as :meth:`_frenet`)."""
         if self.fusion is None:
-            return [row[:7] for row in self._agents_frenet]
-        return [row[:7] for row in self._frenet(world, _truth_tracks(world.agents))]
+            return self._agents_frenet
+        if self._truth_rows is None:
+            self._truth_rows = self._agent_rows(world)
+        return self._truth_rows
 
     def _jerks(self, world: World) -> tuple[float, float]:
         ax, ay = world.ego.ax_mps2, world.ego.ay_mps2
@@ -501,9 +583,10 @@ class DriveEnv(gym.Env):
 
     def _update_metrics(self, world: World, ttc: float) -> None:
         m, ev = self.metrics, world.events
-        new = set(ev.collision_with) - self._contacts
-        m.collisions += len(new)
-        self._contacts |= set(ev.collision_with)
+        if ev.collision_with:  # (most steps: nothing to count)
+            new = set(ev.collision_with) - self._contacts
+            m.collisions += len(new)
+            self._contacts |= set(ev.collision_with)
         if ev.road_departure and not self._departed:
             m.road_departures += 1
         self._departed = ev.road_departure
@@ -559,41 +642,25 @@ def _scenario_source(family, network: str | None) -> EpisodeSource:
     return episode_source(family, network)
 
 
-def _truth_tracks(agents) -> tuple[Track, ...]:
-    """Ground-truth agents as tracks (no uncertainty), nearest first is not required."""
-    zero = np.zeros((4, 4))
-    return tuple(
-        Track(
-            a.vehicle_id,
-            a.x,
-            a.y,
-            a.speed * math.cos(a.yaw),
-            a.speed * math.sin(a.yaw),
-            a.yaw,
-            a.length,
-            a.width,
-            zero,
-        )
-        for a in agents
-    )
-
-
 def _truth_perception(world: World, half_width: float, signal_truth) -> Perception:
     """Ground truth through the perception interface (``perception="truth"``)."""
     lateral = world.projection.lateral_m
-    if signal_truth is None:
-        signal = NO_SIGNAL
-    else:
-        state = signal_truth[0]
-        red = 1.0 if state in ("r", "u", "s") else 0.0
-        amber = 1.0 if state in ("y", "Y") else 0.0
-        signal = SignalEstimate(red, amber, 1.0 - red - amber, 1.0, True)
-    return Perception(
-        tracks=_truth_tracks(world.agents),
-        lane=LaneEstimate(half_width - lateral, half_width + lateral, 1.0, 0.0),
-        signal=signal,
-        detection_range_m=CONTEXT_RADIUS_M,
+    signal = NO_SIGNAL if signal_truth is None else _truth_signal(signal_truth[0])
+    lane = (half_width - lateral, half_width + lateral, 1.0, 0.0)
+    return TruthPerception.of(
+        world.agents, new_frozen(LaneEstimate, _LANE_FIELDS, lane), signal, CONTEXT_RADIUS_M
     )
+
+
+_LANE_FIELDS = field_names(LaneEstimate)
+
+
+@lru_cache(maxsize=64)
+def _truth_signal(state: str) -> SignalEstimate:
+    """The certain estimate of a signal state (immutable, so shared between steps)."""
+    red = 1.0 if state in ("r", "u", "s") else 0.0
+    amber = 1.0 if state in ("y", "Y") else 0.0
+    return SignalEstimate(red, amber, 1.0 - red - amber, 1.0, True)
 
 
 def _sensor_plan(episode: EpisodeInfo) -> tuple[SensorSettings, SensorSettings, int | None]:

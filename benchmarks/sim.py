@@ -80,6 +80,8 @@ def _case(network: str, index: int, perception: str) -> dict:
         raw_vehicles.append(api.vehicle.getIDCount())
     env.close()
     env_mean, raw_mean = statistics.fmean(env_times), statistics.fmean(raw_times)
+    # Medians as well: the machines are shared, and a few preempted steps move the means.
+    env_median, raw_median = statistics.median(env_times), statistics.median(raw_times)
     return {
         "network": network,
         "perception": perception,
@@ -89,6 +91,7 @@ def _case(network: str, index: int, perception: str) -> dict:
         "raw_sumo_step_us": round(1e6 * raw_mean, 1),
         "overhead_us": round(1e6 * (env_mean - raw_mean), 1),
         "env_over_raw": round(env_mean / raw_mean, 2),
+        "median_over_raw": round(env_median / raw_median, 2),
         "env_steps_per_s": round(1.0 / env_mean),
         "raw_steps_per_s": round(1.0 / raw_mean),
     }
@@ -99,6 +102,7 @@ def run() -> dict:
         "name": "sim",
         "notes": f"mean over {STEPS} steps after {WARM_STEPS} warm-up steps; nominal-urban eval "
         f"episodes at {RATE_VEH_H:.0f} veh/h per approach, demand {LOOKAHEAD_M:.0f} m ahead, "
-        f"{WARMUP_S:.0f} s warm-up; expert controller time excluded",
+        f"{WARMUP_S:.0f} s warm-up; expert controller time excluded; median_over_raw is the "
+        "ratio of the medians (robust to preempted steps); target env_over_raw <= 2",
         "rows": [_case(*case) for case in CASES],
     }

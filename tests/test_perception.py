@@ -551,3 +551,38 @@ def test_settings_from_samples():
     with pytest.raises(ValueError, match="camera_luminance"):
         SensorSettings.from_samples(SensorSample(0.1, 1.5, 0.3, 0.4), weather)
     assert NOMINAL.camera_dropout == 0.0 and NOMINAL.visibility_m >= 1000.0
+
+
+def test_fast_track_construction_equals_the_dataclass():
+    from dataclasses import asdict
+
+    from arcrl_sumo.perception import Track
+    from arcrl_sumo.perception.types import new_track
+
+    values = ("a", 1.0, 2.0, 3.0, -1.0, 0.5, 4.5, 1.8, np.eye(4) * 0.3, 0.9, 2)
+    fast, plain = new_track(values), Track(*values)
+    assert fast == plain and repr(fast) == repr(plain)
+    assert fast.position_std_m == plain.position_std_m
+    assert list(asdict(fast)) == list(asdict(plain))
+    with pytest.raises(AttributeError):  # still frozen
+        fast.x_m = 0.0
+
+
+def test_truth_perception_builds_its_tracks_on_first_use():
+    from dataclasses import fields
+    from dataclasses import replace as replace_fields
+
+    from arcrl_sumo.perception import LaneEstimate, Perception, TruthPerception, truth_tracks
+
+    agents = (car("a", 10.0, 1.0, 0.2, 8.0), car("b", -5.0, 0.0, 3.0, 2.0, length=12.0))
+    lane = LaneEstimate(1.7, 1.8, 1.0, 0.0)
+    lazy = TruthPerception.of(agents, lane, NO_SIGNAL, 70.0)
+    assert "tracks" not in lazy.__dict__  # nothing built yet
+    eager = Perception(truth_tracks(agents), lane, NO_SIGNAL, 70.0)
+    assert isinstance(lazy, Perception)
+    assert repr(lazy) == repr(eager).replace("Perception(", "TruthPerception(", 1)
+    assert lazy.tracks == eager.tracks and lazy.tracks is lazy.tracks  # built once
+    track = lazy.tracks[0]
+    assert track.vx_mps == 8.0 * math.cos(0.2) and track.position_std_m == 0.0
+    assert [f.name for f in fields(lazy)] == [f.name for f in fields(Perception)]
+    assert replace_fields(lazy, detection_range_m=50.0).tracks == eager.tracks

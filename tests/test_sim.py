@@ -306,3 +306,145 @@ def test_reference_paths_follow_the_lanes_without_jumps():
                 turn_out = abs(math.remainder(path.heading[k + 1] - path.heading[k], 2 * math.pi))
                 # a short sideways segment between two turns would be a jump between lanes
                 assert not (short and turn_in > 1.0 and turn_out > 1.0), (name, route.edges)
+
+
+# -- compiled geometry kernels against the plain-Python references -------------------------
+
+
+def _paths():
+    from arcrl_sumo.networks.routes import Range, sample_routes
+    from arcrl_sumo.sim.roadmap import ReferencePath, load_net
+
+    path_file = str(library_net("towns", "multilane_arterials"))
+    net = load_net(path_file)
+    return [
+        ReferencePath(net, r.edges)
+        for r in sample_routes(path_file, 3, 1, Range(1.8, 7.4), Range(0, 99))
+    ]
+
+
+def _near_path(path, rng, spread=6.0):
+    """A random point near the path (sometimes far off it) and a segment hint."""
+    s = rng.uniform(0.0, path.length_m)
+    x, y, heading = path.point_at(s)
+    scale = spread if rng.random() < 0.9 else 60.0
+    hint = int(np.searchsorted(path.s_array, s)) + int(rng.integers(-3, 4))
+    hint = min(max(hint, 0), len(path.x) - 2)
+    return x + rng.normal(0.0, scale), y + rng.normal(0.0, scale), heading, hint
+
+
+def test_compiled_path_search_and_projection_match_the_python_reference():
+    from arcrl_sumo.sim.kernels import search
+
+    rng = np.random.default_rng(1)
+    for path in _paths():
+        for _ in range(400):
+            x, y, heading, hint = _near_path(path, rng)
+            yaw = heading + rng.normal(0.0, 0.5)
+            start, stop = max(0, hint - 8), min(len(path.x) - 1, hint + 8)
+            assert search(path.x_array, path.y_array, x, y, start, stop) == (
+                path.search_reference(x, y, start, stop)
+            )
+            window = int(rng.integers(1, 40))
+            projected = path.project(x, y, yaw, hint, window)
+            assert repr(projected) == repr(path.project_reference(x, y, yaw, hint, window))
+
+
+def test_compiled_frenet_rows_match_the_python_reference():
+    from arcrl_sumo.sim.kernels import frenet_rows, leader_ttc
+
+    rng = np.random.default_rng(2)
+    for path in _paths():
+        for _ in range(60):
+            hint = _near_path(path, rng, spread=1.0)[3]
+            ego_yaw = rng.uniform(-4.0, 4.0)
+            origin_s, origin_d = rng.uniform(0.0, path.length_m), rng.normal(0.0, 1.0)
+            n = int(rng.integers(0, 15))
+            objects = np.array(
+                [
+                    (
+                        *_near_path(path, rng, 10.0)[:2],
+                        rng.uniform(-4.0, 4.0),  # yaw
+                        rng.uniform(0.0, 20.0),  # speed
+                        rng.uniform(4.0, 12.0),  # length
+                        rng.uniform(1.6, 2.6),  # width
+                    )
+                    for _ in range(n)
+                ]
+            ).reshape(n, 6)
+            objects[: n // 3, :2] = objects[0, :2] if n else 0.0  # ties keep their order
+            rows = np.empty((n, 9))
+            frenet_rows(
+                path.x_array,
+                path.y_array,
+                path.s_array,
+                path.heading_array,
+                objects,
+                True,
+                hint,
+                8,
+                origin_s,
+                origin_d,
+                ego_yaw,
+                rows,
+            )
+            expected = []
+            last = len(path.x) - 1
+            for x, y, yaw, speed, length, width in objects.tolist():
+                _, k, t = path.search_reference(x, y, max(0, hint - 8), min(last, hint + 8))
+                h = path.heading[k]
+                lateral = -math.sin(h) * (x - path.x[k]) + math.cos(h) * (y - path.y[k])
+                s = path.s[k] + t * (path.s[k + 1] - path.s[k])
+                vx, vy = speed * math.cos(yaw), speed * math.sin(yaw)
+                expected.append(
+                    (
+                        s - origin_s,
+                        lateral - origin_d,
+                        math.cos(h) * vx + math.sin(h) * vy,
+                        -math.sin(h) * vx + math.cos(h) * vy,
+                        math.remainder(yaw - ego_yaw, 2.0 * math.pi),
+                        length,
+                        width,
+                        0.0,
+                        1.0,
+                    )
+                )
+            expected.sort(key=lambda r: r[0] * r[0] + r[1] * r[1])
+            assert [tuple(r) for r in rows.tolist()] == expected
+            best = math.inf
+            for s, d, v_s, _, _, length, width, _, _ in expected:
+                if s <= 0.0 or abs(d) > 0.5 * (1.85 + width):
+                    continue
+                closing = 8.0 - v_s
+                if closing > 1e-6:
+                    best = min(best, max(s - 0.5 * (4.8 + length), 0.0) / closing)
+            assert leader_ttc(rows, 8.0, 4.8, 1.85) == best
+
+
+def test_compiled_scalar_helpers_match_python_and_numpy():
+    from arcrl_sumo.sim.events import Box, boxes_overlap
+    from arcrl_sumo.sim.kernels import interp, overlapping, remainder
+
+    rng = np.random.default_rng(3)
+    values = rng.normal(0.0, 10.0, 5000) * np.exp(rng.normal(0.0, 2.0, 5000))
+    multiples = np.round(rng.normal(0.0, 5.0, 200)) * math.pi  # the halfway cases
+    for v in [*values.tolist(), *multiples.tolist(), 0.0, -0.0]:
+        assert repr(remainder(v, 2.0 * math.pi)) == repr(math.remainder(v, 2.0 * math.pi))
+    xp = np.cumsum(rng.uniform(0.05, 20.0, 300)) - 1.0
+    fp = rng.normal(0.0, 500.0, 300)
+    x = np.concatenate([rng.uniform(-30.0, xp[-1] + 30.0, 2000), xp[::7]])
+    assert [interp(v, xp, fp) for v in x.tolist()] == np.interp(x, xp, fp).tolist()
+    lows, highs = (-12, -12, -4, 0, 3, 1.5), (12, 12, 4, 9, 14, 2.8)  # x y yaw v length width
+    objects = np.column_stack(
+        [rng.uniform(lo, hi, 500) for lo, hi in zip(lows, highs, strict=True)]
+    )
+    hits = np.empty(len(objects), dtype=np.int64)
+    for ego in (Box(0.3, -0.2, 0.4, 4.8, 1.85), Box(-2.0, 1.0, -2.9, 12.0, 2.5)):
+        count = overlapping(objects, ego.x, ego.y, ego.yaw, ego.length, ego.width, hits)
+        expected = [
+            k
+            for k, (x, y, yaw, _, length, width) in enumerate(objects.tolist())
+            if boxes_overlap(ego, Box(x, y, yaw, length, width))
+        ]
+        assert 10 < len(expected) < 400  # both verdicts are exercised
+        assert hits[:count].tolist() == expected

@@ -290,3 +290,94 @@ def test_same_actions_same_trajectory():
         model.reset(VehicleState(vx_mps=8.0))
         runs.append([model.step(a, DT, mu=0.6, grade=0.03) for a in actions])
     assert runs[0] == runs[1]
+
+
+# -- compiled kernels against the plain-Python references ----------------------------------
+
+
+def _random_state(rng) -> VehicleState:
+    state = VehicleState(
+        time_s=rng.uniform(0.0, 100.0),
+        x_m=rng.uniform(-500.0, 500.0),
+        y_m=rng.uniform(-500.0, 500.0),
+        yaw_rad=rng.uniform(-4.0, 4.0),
+        vx_mps=rng.choice([0.0, rng.uniform(0.0, 3.0), rng.uniform(0.0, 40.0)]),
+        vy_mps=rng.gauss(0.0, 1.0),
+        yaw_rate_rps=rng.gauss(0.0, 0.5),
+        steer_rad=rng.uniform(-0.5, 0.5),
+        drive_force_n=rng.uniform(0.0, 6000.0),
+        brake_force_n=rng.choice([0.0, rng.uniform(0.0, 20_000.0)]),
+        ax_mps2=rng.gauss(0.0, 3.0),
+        ay_mps2=rng.gauss(0.0, 3.0),
+        front_lateral_force_n=rng.gauss(0.0, 3000.0),
+        energy_j=rng.uniform(0.0, 1e6),
+        distance_m=rng.uniform(0.0, 1e4),
+        steer_rate_cmd=rng.gauss(0.0, 0.3),
+        accel_cmd=rng.uniform(-11.0, 4.0),
+    )
+    if rng.random() < 0.7:  # a command still in the transport delay, released mid-cycle
+        release = state.time_s + rng.choice([0.0, 0.01, 0.03, 0.05])
+        state = replace(state, pending=((release, rng.gauss(0.0, 0.3), rng.uniform(-11, 4)),))
+    return state
+
+
+def test_compiled_cycle_is_bitwise_the_python_reference_on_random_inputs():
+    import random
+
+    from arcrl_sumo.vehicle.model import advance, advance_reference
+
+    rng = random.Random(7)
+    variants = [
+        PARAMS,
+        replace(PARAMS, abs_enabled=False),
+        replace(PARAMS, substeps=7, actuation_delay_s=0.12),
+    ]
+    for _ in range(1500):
+        params = rng.choice(variants)
+        compiled = reference = _random_state(rng)
+        action = (rng.uniform(-1.0, 1.0), rng.uniform(-15.0, 6.0))
+        mu = rng.choice([1.0, 0.3, rng.uniform(0.1, 1.2)])
+        grade = rng.choice([0.0, rng.uniform(-0.1, 0.1)])
+        for _ in range(3):
+            compiled = advance(params, compiled, action, DT, mu, grade)
+            reference = advance_reference(params, reference, action, DT, mu, grade)
+        # repr compares every float digit for digit and the types (bool stays bool)
+        assert repr(compiled) == repr(reference)
+
+
+def test_compiled_tyre_forces_are_bitwise_the_python_reference():
+    import random
+
+    from arcrl_sumo.vehicle.kernels import axle_forces_kernel, pack_tyre
+
+    rng = random.Random(3)
+    for tyre, fz_nominal in ((PARAMS.front_tyre, 4500.0), (PARAMS.rear_tyre, 3400.0)):
+        packed = pack_tyre(tyre)
+        for _ in range(3000):
+            args = (
+                rng.choice([rng.uniform(-3e4, 1e4), rng.uniform(-500.0, 500.0)]),
+                rng.gauss(0.0, 0.15),
+                rng.uniform(500.0, 9000.0),
+                rng.uniform(0.1, 1.2),
+            )
+            abs_on, fraction = rng.random() < 0.5, rng.choice([1.0, 0.6])
+            expected = axle_forces(*args, tyre, abs_on, fraction, fz_nominal)
+            got = axle_forces_kernel(*args, packed, abs_on, fraction, fz_nominal)
+            assert repr(tuple(got)) == repr(tuple(expected))
+
+
+def test_compiled_hypot_is_bitwise_cpythons():
+    import numpy as np
+
+    from arcrl_sumo.vehicle.kernels import hypot
+
+    rng = np.random.default_rng(0)
+    x = rng.normal(0.0, 3.0, 20_000) * np.exp(rng.normal(0.0, 3.0, 20_000))
+    y = np.concatenate([x[:5000] * rng.uniform(0.9, 1.1, 5000), rng.normal(0.0, 1e3, 15_000)])
+    special = [0.0, -0.0, 5e-324, 1e-310, 1e308, math.inf, -math.inf]
+    for a, b in [
+        *zip(x.tolist(), y.tolist(), strict=True),
+        *zip(special, special[::-1], strict=True),
+    ]:
+        assert hypot(a, b) == math.hypot(a, b)
+    assert math.isnan(hypot(math.nan, 1.0))

@@ -37,6 +37,8 @@ from arcrl_sumo.perception.types import (
     Perception,
     SignalEstimate,
     Track,
+    TruthPerception,
+    truth_tracks,
 )
 
 __all__ = [
@@ -61,6 +63,7 @@ __all__ = [
     "SignalFilter",
     "Track",
     "Tracker",
+    "TruthPerception",
     "camera_detection_probability",
     "effective_detection_range",
     "geometry",
@@ -68,4 +71,5 @@ __all__ = [
     "lidar_dropout_probability",
     "signal_class",
     "signal_error_probability",
+    "truth_tracks",
 ]

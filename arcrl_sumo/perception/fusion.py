@@ -49,6 +49,7 @@ from arcrl_sumo.perception.types import (
     Perception,
     SignalEstimate,
     Track,
+    new_track,
 )
 
 ACCEL_NOISE_STD_MPS2 = 3.0
@@ -254,19 +255,23 @@ class Tracker:
             speed = math.hypot(vx, vy)
             if speed > max(HEADING_MIN_SPEED_MPS, 2.0 * math.sqrt(var_v[i])):
                 yaw = math.atan2(vy, vx)
+            # new_track: Track(...) without the frozen dataclass's per-field setattr (a
+            # few us per track, every cycle).
             out.append(
-                Track(
-                    self._ids[i],
-                    x,
-                    y,
-                    vx,
-                    vy,
-                    yaw,
-                    length,
-                    width,
-                    cov[i],
-                    existence[i],
-                    missed[i],
+                new_track(
+                    (
+                        self._ids[i],
+                        x,
+                        y,
+                        vx,
+                        vy,
+                        yaw,
+                        length,
+                        width,
+                        cov[i],
+                        existence[i],
+                        missed[i],
+                    )
                 )
             )
         return tuple(out)

@@ -9,7 +9,9 @@ east); the environment converts to the ego-centred Frenet frame.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from collections.abc import Sequence
+from dataclasses import dataclass, field, fields
+from functools import cached_property
 
 import numpy as np
 
@@ -63,6 +65,21 @@ class Track:
         c = float(self.covariance[1, 1])
         half = 0.5 * (a - c)
         return math.sqrt(max(0.5 * (a + c) + math.sqrt(half * half + b * b), 0.0))
+
+
+_TRACK_FIELDS = tuple(f.name for f in fields(Track))
+
+
+def new_track(values: tuple) -> Track:
+    """A Track from all its field values in declaration order (``Track(*values)``).
+
+    Ground-truth perception builds a dozen tracks per control cycle; this skips the frozen
+    dataclass's per-field ``object.__setattr__`` (Track has no post-init step), a few
+    microseconds each.
+    """
+    track = object.__new__(Track)
+    track.__dict__.update(zip(_TRACK_FIELDS, values, strict=True))
+    return track
 
 
 @dataclass(frozen=True)
@@ -122,3 +139,60 @@ class Perception:
     signal: SignalEstimate
     detection_range_m: float
     camera_frame_lost: bool = False
+
+
+def truth_tracks(agents: Sequence) -> tuple[Track, ...]:
+    """Ground-truth agents (``arcrl_sumo.sim.cosim.Agent``) as tracks without uncertainty."""
+    zero = np.zeros((4, 4))
+    return tuple(
+        new_track(
+            (
+                a.vehicle_id,
+                a.x,
+                a.y,
+                a.speed * math.cos(a.yaw),
+                a.speed * math.sin(a.yaw),
+                a.yaw,
+                a.length,
+                a.width,
+                zero,
+                1.0,
+                0,
+            )
+        )
+        for a in agents
+    )
+
+
+class TruthPerception(Perception):
+    """Ground truth through the :class:`Perception` interface, its tracks built on first use.
+
+    A policy sees the truth through the observation, which the environment computes from
+    the agents directly; the dozen Track objects per control cycle are only built when
+    someone reads ``tracks`` (a controller, the shield, the step log). Otherwise it is a
+    Perception: same fields, repr and ``dataclasses`` behaviour.
+    """
+
+    @cached_property
+    def tracks(self) -> tuple[Track, ...]:  # type: ignore[override]
+        """The agents as tracks (see :func:`truth_tracks`)."""
+        return truth_tracks(self.__dict__["_agents"])
+
+    @classmethod
+    def of(
+        cls,
+        agents: Sequence,
+        lane: LaneEstimate,
+        signal: SignalEstimate,
+        detection_range_m: float,
+    ) -> TruthPerception:
+        """The ground-truth perception of ``agents`` (tracks deferred)."""
+        perception = object.__new__(cls)
+        perception.__dict__.update(
+            lane=lane,
+            signal=signal,
+            detection_range_m=detection_range_m,
+            camera_frame_lost=False,
+            _agents=agents,
+        )
+        return perception

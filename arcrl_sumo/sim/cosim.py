@@ -16,11 +16,22 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import NamedTuple
 
+import numpy as np
 from traci import constants as tc
 
 from arcrl_sumo.networks.graph import load_graph
-from arcrl_sumo.sim.events import Box, boxes_overlap, sumo_pose_to_centre
-from arcrl_sumo.sim.roadmap import PathProjection, ReferencePath, StopPoint, drivable_area, load_net
+from arcrl_sumo.sim.events import Box
+from arcrl_sumo.sim.kernels import overlapping
+from arcrl_sumo.sim.kernels import warm_up as warm_up_kernels
+from arcrl_sumo.sim.roadmap import (
+    PathProjection,
+    ReferencePath,
+    StopPoint,
+    drivable_area,
+    field_names,
+    load_net,
+    new_frozen,
+)
 from arcrl_sumo.sim.session import STEP_LENGTH_S, SumoError, SumoSession
 from arcrl_sumo.sim.traffic import (
     EGO_TYPE,
@@ -179,6 +190,8 @@ class World:
         step: Control steps since the ego entered.
         friction: Tyre-road friction of the ego this step [-].
         shifted: The mid-episode shift has happened (at or before this step).
+        agent_table: The agents' (x, y, yaw, speed, length, width) as an (n, 6) array, row
+            k for ``agents[k]`` (None where a World is built by hand).
     """
 
     time_s: float
@@ -193,6 +206,13 @@ class World:
     step: int = 0
     friction: float = 1.0
     shifted: bool = False
+    agent_table: np.ndarray | None = field(default=None, compare=False, repr=False)
+
+
+_WORLD_FIELDS = field_names(World)
+_NO_AGENTS = np.zeros((0, 6))
+_SIGNAL_FIELDS = field_names(SignalAhead)
+_EVENT_FIELDS = field_names(StepEvents)
 
 
 class CoSimulation:
@@ -201,11 +221,13 @@ class CoSimulation:
     def __init__(self, vehicle_params: VehicleParams | None = None, gui: bool = False) -> None:
         """Create the co-simulation (SUMO starts at :meth:`reset`)."""
         self.session = SumoSession(gui=gui)
+        warm_up_kernels()  # JIT/cache loading here, not inside the first control cycles
         self.params = vehicle_params or VehicleParams()
         self.model = VehicleModel(self.params)
         self.api = None
         self._tmp = tempfile.TemporaryDirectory(prefix="arcrl_sumo_")
         self._type_dims: dict[str, tuple[float, float]] = {}
+        self._lane_split: dict[str, tuple[str, int]] = {}  # lane id -> (edge id, index)
         self._projected: tuple[VehicleState, PathProjection] | None = None
         self.setup: EpisodeSetup | None = None
         self.path: ReferencePath | None = None
@@ -236,6 +258,10 @@ class CoSimulation:
             self.traffic.step(None)
             self.session.step()
         self._insert_ego()
+        # Longest vehicle of any vType loaded: a front bumper farther than the radius plus
+        # half of it (and a centimetre for round-off) cannot have its centre in the radius.
+        longest = max(api.vehicletype.getLength(t) for t in api.vehicletype.getIDList())
+        self._far_front_m2 = (CONTEXT_RADIUS_M + 0.5 * longest + 0.01) ** 2
         self._t0 = api.simulation.getTime()
         self._progress_t, self._progress_s = self._t0, -math.inf
         self._segment = 0
@@ -344,11 +370,16 @@ class CoSimulation:
             state.y_m + reach * math.sin(state.yaw_rad),
         )
 
-    def _project_front(self, state: VehicleState) -> PathProjection:
-        """Projection of the ego's front bumper (computed once per state)."""
+    def _project_front(
+        self, state: VehicleState, front: tuple[float, float] | None = None
+    ) -> PathProjection:
+        """Projection of the ego's front bumper (computed once per state).
+
+        ``front`` is the bumper position when the caller has it already.
+        """
         if self._projected is not None and self._projected[0] is state:
             return self._projected[1]
-        x, y = self._front_xy(state)
+        x, y = front or self._front_xy(state)
         # The front moves under 2 m per cycle: a short window ahead suffices.
         projection = self.path.project(x, y, state.yaw_rad, self._segment, window=12)
         self._projected = (state, projection)
@@ -356,12 +387,14 @@ class CoSimulation:
 
     def _push_ego(self, state: VehicleState) -> None:
         api = self.api
-        x, y = self._front_xy(state)
-        projection = self._project_front(state)
-        lane_id = projection.lane_id
-        edge_id, lane_index = lane_id.rsplit("_", 1)
+        front = x, y = self._front_xy(state)
+        projection = self._project_front(state, front)
+        lane = self._lane_split.get(projection.lane_id)
+        if lane is None:
+            edge_id, lane_index = projection.lane_id.rsplit("_", 1)
+            lane = self._lane_split[projection.lane_id] = (edge_id, int(lane_index))
         angle = (90.0 - math.degrees(state.yaw_rad)) % 360.0
-        api.vehicle.moveToXY(EGO_ID, edge_id, int(lane_index), x, y, angle, keepRoute=3)
+        api.vehicle.moveToXY(EGO_ID, lane[0], lane[1], x, y, angle, keepRoute=3)
         api.vehicle.setPreviousSpeed(EGO_ID, state.speed_mps)
 
     def _sumo_collisions(self) -> set[str]:
@@ -382,23 +415,41 @@ class CoSimulation:
             )
         return dims
 
-    def _agents(self, ego_x: float, ego_y: float) -> tuple[Agent, ...]:
+    def _agents(self, ego_x: float, ego_y: float) -> tuple[tuple[Agent, ...], np.ndarray]:
+        """The agents within the context radius, as tuples and as an array.
+
+        Returns:
+            The agents sorted by id, and their (x, y, yaw, speed, length, width) as an
+            (n, 6) array for the compiled geometry (events, Frenet rows).
+        """
         results = self.api.vehicle.getContextSubscriptionResults(EGO_ID) or {}
-        agents = []
+        agents, table = [], []
         limit = CONTEXT_RADIUS_M * CONTEXT_RADIUS_M
         dims = self._type_dims
-        for vid in sorted(results):
+        # Hot loop (a dozen vehicles per step): sumo_pose_to_centre inlined with its exact
+        # operation order, and the tuples built without the NamedTuple's Python __new__.
+        cos, sin, radians, new = math.cos, math.sin, math.radians, tuple.__new__
+        far = self._far_front_m2
+        for vid, values in sorted(results.items()):  # ids are unique: sorted by id
             if vid == EGO_ID:
                 continue
-            values = results[vid]
+            fx, fy = values[_POSITION]
+            # A front bumper this far has its centre beyond the radius whatever the vehicle
+            # (a third of the context ring): skip the pose arithmetic below.
+            dx, dy = fx - ego_x, fy - ego_y
+            if dx * dx + dy * dy > far:
+                continue
             type_id = values[_TYPE]
             size = dims.get(type_id) or self._dims(type_id)
-            fx, fy = values[_POSITION]
-            x, y, yaw = sumo_pose_to_centre(fx, fy, values[_ANGLE], size[0])
+            yaw = radians(90.0 - values[_ANGLE])
+            half = 0.5 * size[0]
+            x, y = fx - half * cos(yaw), fy - half * sin(yaw)
             if (x - ego_x) ** 2 + (y - ego_y) ** 2 > limit:
                 continue
-            agents.append(Agent(vid, x, y, yaw, values[_SPEED], size[0], size[1], type_id))
-        return tuple(agents)
+            speed = values[_SPEED]
+            agents.append(new(Agent, (vid, x, y, yaw, speed, size[0], size[1], type_id)))
+            table.append((x, y, yaw, speed, size[0], size[1]))
+        return tuple(agents), np.array(table, dtype=np.float64).reshape(len(table), 6)
 
     # -- world -------------------------------------------------------------------------
 
@@ -414,27 +465,39 @@ class CoSimulation:
         self._segment = projection.segment
         self._front_s = projection.s_m
         time_s = self.api.simulation.getTime() - self._t0
-        agents = self._agents(state.x_m, state.y_m) if events is None or not events.error else ()
+        if events is None or not events.error:
+            agents, table = self._agents(state.x_m, state.y_m)
+        else:
+            agents, table = (), _NO_AGENTS
         stop = path.next_stop(projection.s_m)
         signal_state = self._link_state(stop) if stop is not None else ""
-        signal = SignalAhead(
-            (stop.s_m - projection.s_m) if stop is not None else math.inf, signal_state, stop
+        signal = new_frozen(
+            SignalAhead,
+            _SIGNAL_FIELDS,
+            ((stop.s_m - projection.s_m) if stop is not None else math.inf, signal_state, stop),
         )
         if events is None:
-            events = self._events(state, projection, agents, previous_front, sumo_hits or set())
-        return World(
-            time_s=time_s,
-            ego=state,
-            projection=projection,
-            front_s_m=projection.s_m,
-            speed_limit_mps=path.speed_limit_at(projection.segment),
-            grade_rad=path.grade_at(projection.segment),
-            agents=agents,
-            signal=signal,
-            events=events,
-            step=self.steps,
-            friction=self.friction,
-            shifted=self.shifted,
+            events = self._events(
+                state, projection, agents, table, previous_front, sumo_hits or set()
+            )
+        return new_frozen(
+            World,
+            _WORLD_FIELDS,
+            (
+                time_s,
+                state,
+                projection,
+                projection.s_m,
+                path.speed_limit_at(projection.segment),
+                path.grade_at(projection.segment),
+                agents,
+                signal,
+                events,
+                self.steps,
+                self.friction,
+                self.shifted,
+                table,
+            ),
         )
 
     def _link_state(self, stop: StopPoint) -> str:
@@ -446,7 +509,7 @@ class CoSimulation:
         except Exception:  # SUMO gone after an error: no signal information
             return ""
 
-    def _events(self, state, projection, agents, previous_front, sumo_hits) -> StepEvents:
+    def _events(self, state, projection, agents, table, previous_front, sumo_hits) -> StepEvents:
         reach = _cg_to_centre(self.params)
         ego_box = Box(
             state.x_m + reach * math.cos(state.yaw_rad),
@@ -456,11 +519,15 @@ class CoSimulation:
             EGO_WIDTH_M,
         )
         contacts = set(sumo_hits)
-        for agent in agents:
-            if boxes_overlap(ego_box, Box(agent.x, agent.y, agent.yaw, agent.length, agent.width)):
-                contacts.add(agent.vehicle_id)
-        worst = max(self.area.outside_m(x, y) for x, y in ego_box.corners())
-        centre_out = self.area.outside_m(ego_box.x, ego_box.y)
+        # boxes_overlap against every agent, compiled (same arithmetic, same verdicts).
+        ego_x, ego_y = ego_box.x, ego_box.y
+        hits = np.empty(len(agents), dtype=np.int64)
+        count = overlapping(table, ego_x, ego_y, state.yaw_rad, EGO_LENGTH_M, EGO_WIDTH_M, hits)
+        for k in hits[:count].tolist():
+            contacts.add(agents[k].vehicle_id)
+        outside = self.area.outside_m
+        worst = max([outside(x, y) for x, y in ego_box.corners()])
+        centre_out = outside(ego_x, ego_y)
         departure = centre_out > SEAM_TOLERANCE_M or worst > DEPARTURE_TOLERANCE_M
         # Stop lines the front crossed this step (the stops are sorted along the path).
         red = False
@@ -475,13 +542,18 @@ class CoSimulation:
         stalled = self.api.simulation.getTime() - self._progress_t
         waiting = self.api.vehicle.getWaitingTime(EGO_ID)
         completed = projection.s_m >= self.path.length_m - 2.0 and abs(projection.lateral_m) < 3.0
-        return StepEvents(
-            collision_with=tuple(sorted(contacts)),
-            road_departure_m=worst,
-            road_departure=departure,
-            red_light=red,
-            completed=completed,
-            stuck=stalled >= STUCK_AFTER_S or waiting >= STUCK_WAITING_S,
+        return new_frozen(
+            StepEvents,
+            _EVENT_FIELDS,
+            (
+                tuple(sorted(contacts)),
+                worst,
+                departure,
+                red,
+                completed,
+                stalled >= STUCK_AFTER_S or waiting >= STUCK_WAITING_S,
+                "",
+            ),
         )
 
 

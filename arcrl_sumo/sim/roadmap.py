@@ -11,11 +11,14 @@ import bisect
 import itertools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from functools import lru_cache
 
 import numpy as np
 import sumolib
+
+from arcrl_sumo.sim.kernels import project as project_kernel
+from arcrl_sumo.sim.kernels import search
 
 CELL_M = 40.0
 """Grid cell size of the drivable-area index [m]."""
@@ -66,6 +69,26 @@ class PathProjection:
     heading_error_rad: float
     segment: int
     lane_id: str
+
+
+def field_names(cls: type) -> tuple[str, ...]:
+    """The dataclass's field names in declaration order (for :func:`new_frozen`)."""
+    return tuple(f.name for f in fields(cls))
+
+
+def new_frozen(cls: type, names: tuple[str, ...], values: tuple):
+    """``cls(*values)`` for a frozen dataclass without post-init, ~0.1 us per field faster.
+
+    The per-step records (projections, events, world snapshots) are built many times per
+    control cycle; a frozen dataclass's ``__init__`` sets each field through
+    ``object.__setattr__``, this fills the instance dictionary at once (same object).
+    """
+    record = object.__new__(cls)
+    record.__dict__.update(zip(names, values, strict=True))
+    return record
+
+
+_PROJECTION_FIELDS = field_names(PathProjection)
 
 
 class ReferencePath:
@@ -142,6 +165,7 @@ class ReferencePath:
         self.heading = [
             math.atan2(ys[k + 1] - ys[k], xs[k + 1] - xs[k]) for k in range(len(xs) - 1)
         ] or [0.0]
+        self.heading_array = np.array(self.heading)
         # Turn at each vertex (between segment k-1 and k): the heading is blended over
         # HEADING_BLEND_M on both sides of a vertex, so it is continuous along the polyline
         # (junction arcs have only a few vertices) and exact along straight segments.
@@ -154,6 +178,7 @@ class ReferencePath:
             ]
             + [0.0]
         )
+        self.vertex_turn_array = np.array(self.vertex_turn)
         self.stops: list[StopPoint] = []
         for index, junction, tls, link, must_yield, stop in stops:
             # Points are labelled by the lane whose shape added them; the junction ends at
@@ -196,10 +221,40 @@ class ReferencePath:
             search_all: Search the whole path when the window finds nothing within 25 m
                 (the ego after a jump); off for other vehicles, which may be far from it.
         """
+        s, lateral, error, segment = project_kernel(
+            self.x_array,
+            self.y_array,
+            self.s_array,
+            self.heading_array,
+            self.vertex_turn_array,
+            x,
+            y,
+            yaw,
+            hint,
+            window,
+            search_all,
+            HEADING_BLEND_M,
+        )
+        return new_frozen(
+            PathProjection,
+            _PROJECTION_FIELDS,
+            (s, lateral, error, segment, self.lane_ids[segment + 1]),
+        )
+
+    def project_reference(
+        self,
+        x: float,
+        y: float,
+        yaw: float,
+        hint: int = 0,
+        window: int = 40,
+        search_all: bool = True,
+    ) -> PathProjection:
+        """Plain-Python form of :meth:`project` (the tests' reference for the kernel)."""
         count = len(self.x) - 1
-        best = self._search(x, y, max(0, hint - 2), min(count, hint + window))
-        if search_all and best[0] > 25.0:  # lost the path: search everywhere
-            best = self._search(x, y, 0, count)
+        best = self.search_reference(x, y, max(0, hint - 2), min(count, hint + window))
+        if search_all and best[0] > 25.0:
+            best = self.search_reference(x, y, 0, count)
         _, segment, t = best
         x0, y0 = self.x[segment], self.y[segment]
         heading = self.heading[segment]
@@ -216,8 +271,13 @@ class ReferencePath:
         sides of ``hint`` (vehicles behind the ego as well as ahead), no full-path search, no
         heading error.
         """
-        _, segment, t = self._search(
-            x, y, max(0, hint - window), min(len(self.x) - 1, hint + window)
+        _, segment, t = search(
+            self.x_array,
+            self.y_array,
+            x,
+            y,
+            max(0, hint - window),
+            min(len(self.x) - 1, hint + window),
         )
         heading = self.heading[segment]
         lateral = -math.sin(heading) * (x - self.x[segment]) + math.cos(heading) * (
@@ -238,7 +298,15 @@ class ReferencePath:
             heading += 0.5 * self.vertex_turn[segment + 1] * (1.0 - to_end / blend)
         return heading
 
-    def _search(self, x: float, y: float, start: int, stop: int) -> tuple[float, int, float]:
+    def search_reference(
+        self, x: float, y: float, start: int, stop: int
+    ) -> tuple[float, int, float]:
+        """Plain-Python form of :func:`arcrl_sumo.sim.kernels.search` (the tests' reference).
+
+        Returns:
+            (distance [m], segment, parameter along it) of the closest point of segments
+            ``start`` to ``stop - 1``.
+        """
         best_d2, best_k, best_t = math.inf, start, 0.0
         xs, ys = self.x, self.y
         for k in range(start, stop):  # hot loop: plain arithmetic, no min/max calls

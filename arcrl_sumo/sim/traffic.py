@@ -279,13 +279,16 @@ class TrafficManager:
         position = 0.0 if ego_s is None else ego_s
         if self._approaches:
             probability = self.plan.urban_rate_veh_h / 3600.0 * self.step_s
+            lookahead = self.plan.lookahead_m
+            random = self.rng.random  # one draw per active approach edge: a hot loop
             for stop_s, share, incoming in self._approaches:
-                if stop_s - position > self.plan.lookahead_m:
+                if stop_s - position > lookahead:
                     break
                 if position - stop_s > LOOKBEHIND_M:
                     continue
+                arrival = probability * share
                 for edge, room in incoming:
-                    if self.rng.random() >= probability * share:
+                    if random() >= arrival:
                         continue
                     if self.api.edge.getLastStepHaltingNumber(edge) > QUEUE_SHARE_MAX * room:
                         continue  # upstream metering: the approach is full

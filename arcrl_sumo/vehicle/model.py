@@ -31,9 +31,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from typing import NamedTuple
 
+import numpy as np
+
+from arcrl_sumo.vehicle.kernels import advance_kernel, pack_params
 from arcrl_sumo.vehicle.params import AIR_DENSITY, GRAVITY, VehicleParams
 from arcrl_sumo.vehicle.tyre import axle_forces
 
@@ -124,7 +127,7 @@ def resistance_force(params: VehicleParams, vx: float, grade_rad: float) -> floa
     return drag + rolling + weight * math.sin(grade_rad)
 
 
-def advance(
+def advance_reference(
     params: VehicleParams,
     state: VehicleState,
     action: VehicleAction | Sequence[float],
@@ -132,7 +135,11 @@ def advance(
     mu: float,
     grade_rad: float = 0.0,
 ) -> VehicleState:
-    """One control cycle of ``dt`` seconds from ``state`` (pure: nothing is mutated).
+    """One control cycle of ``dt`` seconds from ``state``, in plain Python (the reference).
+
+    :func:`advance` runs the same arithmetic compiled and must return bitwise the same
+    state; this readable form is what the equations above describe and what the tests
+    compare the kernel against.
 
     Args:
         params: Vehicle parameters.
@@ -310,6 +317,125 @@ def advance(
     )
 
 
+_PACKED: dict[int, tuple[VehicleParams, tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
+"""Packed kernel arrays per parameter object (keyed by id; the object is kept alive in the
+entry, so an id is never reused while its entry exists). Hashing the frozen dataclass every
+cycle would cost more than the packing saves."""
+
+
+def _packed(params: VehicleParams) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    entry = _PACKED.get(id(params))
+    if entry is None or entry[0] is not params:
+        if len(_PACKED) > 64:  # parameter sweeps: keep the cache small
+            _PACKED.clear()
+        entry = _PACKED[id(params)] = (params, pack_params(params))
+    return entry[1]
+
+
+def advance(
+    params: VehicleParams,
+    state: VehicleState,
+    action: VehicleAction | Sequence[float],
+    dt: float,
+    mu: float,
+    grade_rad: float = 0.0,
+) -> VehicleState:
+    """One control cycle of ``dt`` seconds from ``state`` (pure: nothing is mutated).
+
+    The substeps run in a compiled kernel (:mod:`arcrl_sumo.vehicle.kernels`), bitwise equal
+    to :func:`advance_reference`.
+
+    Args:
+        params: Vehicle parameters.
+        state: State at the start of the cycle.
+        action: (steering rate [rad/s], acceleration [m/s^2]); clipped to the limits.
+        dt: Cycle length [s] (0.05 at 20 Hz).
+        mu: Tyre-road friction coefficient [-].
+        grade_rad: Road slope along the heading [rad], positive uphill.
+
+    Returns:
+        The state at the end of the cycle.
+    """
+    if not dt > 0.0:
+        raise ValueError(f"dt must be > 0, got {dt}")
+    if not mu > 0.0:
+        raise ValueError(f"mu must be > 0, got {mu}")
+    steer_rate_in = float(action[0])
+    accel_in = float(action[1])
+    if not (math.isfinite(steer_rate_in) and math.isfinite(accel_in)):
+        raise ValueError(f"action must be finite, got {tuple(action)}")
+    p = params
+    rate_limit = p.max_steer_rate_rad_s
+    steer_rate_in = min(max(steer_rate_in, -rate_limit), rate_limit)
+    accel_in = min(max(accel_in, p.min_accel_mps2), p.max_accel_mps2)
+    t = state.time_s
+    pending = (*state.pending, (t + p.actuation_delay_s, steer_rate_in, accel_in))
+    vehicle, front, rear = _packed(p)
+    s = state
+    out = advance_kernel(
+        vehicle,
+        front,
+        rear,
+        np.array(pending, dtype=np.float64),
+        np.array(
+            (
+                t,
+                s.x_m,
+                s.y_m,
+                s.yaw_rad,
+                s.vx_mps,
+                s.vy_mps,
+                s.yaw_rate_rps,
+                s.steer_rad,
+                s.drive_force_n,
+                s.brake_force_n,
+                s.ax_mps2,
+                s.ay_mps2,
+                s.front_lateral_force_n,
+                s.energy_j,
+                s.distance_m,
+                s.steer_rate_cmd,
+                s.accel_cmd,
+            ),
+            dtype=np.float64,
+        ),
+        float(dt),
+        float(mu),
+        float(grade_rad),
+    )
+    # The kernel returns the state fields x_m .. accel_cmd in declaration order, then the
+    # number of commands released from the delay line.
+    return _new_state(
+        (
+            t + dt,
+            out[0],
+            out[1],
+            math.remainder(out[2], 2.0 * math.pi),
+            *out[3:21],
+            pending[out[21] :],
+        )
+    )
+
+
+_STATE_FIELDS = tuple(f.name for f in fields(VehicleState))
+
+
+def _new_state(values: tuple) -> VehicleState:
+    """A VehicleState from all field values in declaration order.
+
+    Equivalent to ``VehicleState(*values)`` (no field has a post-init step) without the
+    frozen dataclass's per-field ``object.__setattr__``, which costs ~6 us per state.
+    """
+    state = object.__new__(VehicleState)
+    state.__dict__.update(zip(_STATE_FIELDS, values, strict=True))
+    return state
+
+
+def warm_up(params: VehicleParams | None = None) -> None:
+    """Compile (or load from numba's disk cache) the kernels now, not in the first step."""
+    advance(params or VehicleParams(), VehicleState(vx_mps=10.0), (0.1, -1.0), 0.05, 1.0)
+
+
 class VehicleModel:
     """The ego vehicle: holds a :class:`VehicleState` and steps it.
 
@@ -323,6 +449,7 @@ class VehicleModel:
         """Create a model (default: the documented mid-size car)."""
         self.params = params or VehicleParams()
         self.state = VehicleState()
+        warm_up(self.params)
 
     def reset(self, state: VehicleState | None = None, **overrides: float) -> VehicleState:
         """Start from ``state`` (default: at rest at the origin) with field overrides.

@@ -1,0 +1,437 @@
+"""Compiled (numba) kernels of the ego model: one control cycle with its tyre forces.
+
+These are line-for-line ports of :func:`arcrl_sumo.vehicle.model.advance_reference` and
+:func:`arcrl_sumo.vehicle.tyre.axle_forces`, which stay the readable references (the tests
+check that both give bitwise the same numbers on random inputs). Every expression keeps the
+reference's operation order: numba compiles without fast-math, so LLVM neither reorders
+nor fuses floating-point operations, and ``math.sin``, ``atan`` and the rest call the same
+C library as CPython. The one exception is ``math.hypot``: CPython computes it with its own
+correctly-rounded algorithm, not the C library's, so :func:`hypot` re-implements it.
+
+Parameters travel as flat float64 arrays (:func:`pack_params`, :func:`pack_tyre`), built
+once per parameter object: unboxing one array is cheaper than thirty scalar arguments.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from arcrl_sumo.vehicle.params import AIR_DENSITY, GRAVITY, TyreParams, VehicleParams
+
+_SPLIT = 134217729.0
+"""2**27 + 1: Veltkamp's splitting constant for exact products of doubles."""
+
+_DBL_MIN = 2.2250738585072014e-308
+_HALF_PI = 0.5 * math.pi
+
+# Indices into the packed vehicle parameters (see pack_params).
+(
+    _MASS,
+    _IZ,
+    _LF,
+    _LR,
+    _HCG,
+    _CD,
+    _AREA,
+    _ROLL,
+    _TAU_DRIVE,
+    _TAU_BRAKE,
+    _MAX_STEER,
+    _MAX_DRIVE,
+    _MAX_POWER,
+    _MAX_BRAKE,
+    _FRONT_SHARE,
+    _ABS,
+    _REAR_ABS,
+    _COMPLIANCE,
+    _V_KIN,
+    _V_DYN,
+    _MAX_REGEN,
+    _REGEN_EFF,
+    _DRIVE_EFF,
+    _SUBSTEPS,
+    _FZ_FRONT,
+    _FZ_REAR,
+) = range(26)
+
+# Indices into a packed tyre (the TyreParams field order).
+(
+    _T_CORNERING,
+    _T_LONGITUDINAL,
+    _T_SHAPE_Y,
+    _T_SHAPE_X,
+    _T_CURVE_Y,
+    _T_LOAD_SHAPE,
+    _T_CURVE_X,
+    _T_BX1,
+    _T_BX2,
+    _T_CX1,
+    _T_BY1,
+    _T_BY2,
+    _T_CY1,
+) = range(13)
+
+
+def pack_tyre(tyre: TyreParams) -> np.ndarray:
+    """The tyre coefficients as a float64 array in field order (kernel argument)."""
+    return np.array(
+        [
+            tyre.cornering_stiffness_per_load,
+            tyre.longitudinal_stiffness_per_load,
+            tyre.shape_lateral,
+            tyre.shape_longitudinal,
+            tyre.curvature_lateral,
+            tyre.stiffness_load_shape,
+            tyre.curvature_longitudinal,
+            tyre.combined_bx1,
+            tyre.combined_bx2,
+            tyre.combined_cx1,
+            tyre.combined_by1,
+            tyre.combined_by2,
+            tyre.combined_cy1,
+        ],
+        dtype=np.float64,
+    )
+
+
+def pack_params(params: VehicleParams) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(vehicle, front tyre, rear tyre) parameters as float64 arrays (kernel arguments)."""
+    p = params
+    fz_front, fz_rear = p.static_axle_loads()
+    vehicle = np.array(
+        [
+            p.mass_kg,
+            p.yaw_inertia_kgm2,
+            p.cg_to_front_m,
+            p.cg_to_rear_m,
+            p.cg_height_m,
+            p.drag_coefficient,
+            p.frontal_area_m2,
+            p.rolling_resistance,
+            p.drive_time_constant_s,
+            p.brake_time_constant_s,
+            p.max_steer_rad,
+            p.max_drive_force_n,
+            p.max_power_w,
+            p.max_brake_force_n,
+            p.brake_front_share,
+            1.0 if p.abs_enabled else 0.0,
+            p.rear_abs_slip_fraction,
+            p.steer_compliance_rad_per_n,
+            p.kinematic_below_mps,
+            p.dynamic_above_mps,
+            p.max_regen_power_w,
+            p.regen_efficiency,
+            p.drivetrain_efficiency,
+            float(p.substeps),
+            fz_front,
+            fz_rear,
+        ],
+        dtype=np.float64,
+    )
+    return vehicle, pack_tyre(p.front_tyre), pack_tyre(p.rear_tyre)
+
+
+@njit(cache=True, inline="always")
+def _two_product(x: float, y: float) -> tuple[float, float]:
+    """X * y as an unevaluated sum hi + lo, exactly (Dekker)."""
+    c = _SPLIT * x
+    x_hi = c - (c - x)
+    x_lo = x - x_hi
+    c = _SPLIT * y
+    y_hi = c - (c - y)
+    y_lo = y - y_hi
+    hi = x * y
+    lo = ((x_hi * y_hi - hi) + x_hi * y_lo + x_lo * y_hi) + x_lo * y_lo
+    return hi, lo
+
+
+@njit(cache=True)
+def _hypot_scaled(x: float, y: float, largest: float) -> float:
+    # Scale by a power of two into [0.5, 1), square and sum exactly in double-length
+    # arithmetic, then one differential correction of the square root: the result is what
+    # CPython's math.hypot returns (its vector_norm), not what the C library's hypot does.
+    _, exponent = math.frexp(largest)
+    scale = math.ldexp(1.0, -exponent)
+    total, frac1, frac2 = 1.0, 0.0, 0.0
+    v = x * scale
+    hi, lo = _two_product(v, v)
+    s = total + hi
+    frac2 += (total - s) + hi
+    total = s
+    frac1 += lo
+    v = y * scale
+    hi, lo = _two_product(v, v)
+    s = total + hi
+    frac2 += (total - s) + hi
+    total = s
+    frac1 += lo
+    h = math.sqrt(total - 1.0 + (frac1 + frac2))
+    hi, lo = _two_product(-h, h)
+    s = total + hi
+    frac2 += (total - s) + hi
+    total = s
+    frac1 += lo
+    v = total - 1.0 + (frac1 + frac2)
+    h += v / (2.0 * h)
+    return h / scale
+
+
+@njit(cache=True)
+def hypot(x: float, y: float) -> float:
+    """sqrt(x**2 + y**2), bitwise equal to CPython's ``math.hypot(x, y)``."""
+    x, y = abs(x), abs(y)
+    largest = max(x, y)
+    if math.isinf(largest):
+        return largest
+    if math.isnan(x) or math.isnan(y):
+        return math.nan
+    if largest == 0.0:
+        return largest
+    _, exponent = math.frexp(largest)
+    if exponent < -1023:  # subnormal: 2**-exponent would overflow, rescale first
+        return _DBL_MIN * _hypot_scaled(x / _DBL_MIN, y / _DBL_MIN, largest / _DBL_MIN)
+    return _hypot_scaled(x, y, largest)
+
+
+@njit(cache=True, inline="always")
+def _weight_x(alpha: float, kappa: float, tyre: np.ndarray) -> float:
+    b = tyre[_T_BX1] * math.cos(math.atan(tyre[_T_BX2] * kappa))
+    return math.cos(tyre[_T_CX1] * math.atan(b * alpha))
+
+
+@njit(cache=True, inline="always")
+def _weight_y(alpha: float, kappa: float, tyre: np.ndarray) -> float:
+    b = tyre[_T_BY1] * math.cos(math.atan(tyre[_T_BY2] * alpha))
+    return math.cos(tyre[_T_CY1] * math.atan(b * kappa))
+
+
+@njit(cache=True)
+def axle_forces_kernel(
+    demand_n: float,
+    alpha: float,
+    fz: float,
+    mu: float,
+    tyre: np.ndarray,
+    abs_enabled: bool,
+    abs_slip_fraction: float,
+    fz_nominal: float,
+) -> tuple[float, float, float, bool, bool]:
+    """:func:`arcrl_sumo.vehicle.tyre.axle_forces` on a packed tyre (``fz_nominal`` > 0).
+
+    Returns:
+        (longitudinal force [N], lateral force [N], slip ratio, limited, locked).
+    """
+    c = tyre[_T_SHAPE_X]
+    b = tyre[_T_LONGITUDINAL] / (c * mu)
+    peak = mu * fz
+    kappa = 0.0
+    limited = False
+    for _ in range(2):
+        share = demand_n / (peak * _weight_x(alpha, kappa, tyre))
+        if -0.999 < share < 0.999:
+            kappa = math.tan(math.asin(share) / c) / b
+            limited = False
+        else:
+            limited = True
+            break
+    if limited and demand_n < 0.0 and not abs_enabled:
+        sliding = -peak * math.sin(c * math.atan(-b))
+        return -sliding * math.cos(alpha), sliding * math.sin(alpha), -1.0, True, True
+    if limited:
+        target = abs_slip_fraction if demand_n < 0.0 else 1.0
+        kappa = math.copysign(target * math.tan(_HALF_PI / c) / b, demand_n)
+    fx = peak * math.sin(c * math.atan(b * kappa)) * _weight_x(alpha, kappa, tyre)
+    # pure_lateral with cornering_stiffness inlined, in the reference's operation order.
+    c_y = tyre[_T_SHAPE_Y]
+    shape = tyre[_T_LOAD_SHAPE]
+    scale = math.sin(2.0 * math.atan(fz / (shape * fz_nominal)))
+    norm = math.sin(2.0 * math.atan(1.0 / shape))
+    stiffness = tyre[_T_CORNERING] * fz_nominal * scale / norm
+    b_y = stiffness / (c_y * mu * fz)
+    e = tyre[_T_CURVE_Y]
+    bx = b_y * alpha
+    pure_y = mu * fz * math.sin(c_y * math.atan(bx - e * (bx - math.atan(bx))))
+    fy = pure_y * _weight_y(alpha, kappa, tyre)
+    resultant = hypot(fx, fy)
+    if resultant > peak:
+        fx, fy = fx * peak / resultant, fy * peak / resultant
+    return fx, fy, kappa, limited, False
+
+
+@njit(cache=True)
+def advance_kernel(
+    p: np.ndarray,
+    front_tyre: np.ndarray,
+    rear_tyre: np.ndarray,
+    pending: np.ndarray,
+    state: np.ndarray,
+    dt: float,
+    mu: float,
+    grade_rad: float,
+):
+    """The substep loop of :func:`arcrl_sumo.vehicle.model.advance_reference`.
+
+    Args:
+        p: Packed vehicle parameters (:func:`pack_params`).
+        front_tyre: Packed front tyre.
+        rear_tyre: Packed rear tyre.
+        pending: (n, 3) commands in the transport delay, the new one last: (release time
+            [s], steering rate [rad/s], acceleration [m/s^2]).
+        state: time, x, y, yaw, vx, vy, yaw rate, steer, drive force, brake force, ax, ay,
+            front lateral force, energy, distance, steering-rate command, acceleration
+            command (the :class:`~arcrl_sumo.vehicle.model.VehicleState` fields).
+        dt: Cycle length [s].
+        mu: Tyre-road friction [-].
+        grade_rad: Road slope [rad].
+
+    Returns:
+        (x, y, yaw (unwrapped), vx, vy, yaw rate, steer, drive force, brake force, ax, ay,
+        front lateral force, front slip, rear slip, ABS active, locked, traction limited,
+        energy, distance, steering-rate command, acceleration command, commands released).
+    """
+    substeps = int(p[_SUBSTEPS])
+    h = dt / substeps
+    t = state[0]
+    rate_cmd, accel_cmd = state[15], state[16]
+
+    m, iz = p[_MASS], p[_IZ]
+    lf, lr = p[_LF], p[_LR]
+    length = lf + lr
+    hcg = p[_HCG]
+    weight = m * GRAVITY
+    cos_g, sin_g = math.cos(grade_rad), math.sin(grade_rad)
+    drag_k = 0.5 * AIR_DENSITY * p[_CD] * p[_AREA]
+    roll_force = p[_ROLL] * weight * cos_g
+    decay_drive = math.exp(-h / p[_TAU_DRIVE])
+    decay_brake = math.exp(-h / p[_TAU_BRAKE])
+    fz_front_static, fz_rear_static = p[_FZ_FRONT], p[_FZ_REAR]
+    v_kin, v_dyn = p[_V_KIN], p[_V_DYN]
+    max_steer = p[_MAX_STEER]
+    abs_enabled = p[_ABS] != 0.0
+    share_f = p[_FRONT_SHARE]
+
+    x, y, yaw = state[1], state[2], state[3]
+    vx, vy, r = state[4], state[5], state[6]
+    steer = state[7]
+    f_drive, f_brake = state[8], state[9]
+    ax, ay = state[10], state[11]
+    fy_front = state[12]
+    energy, distance = state[13], state[14]
+    abs_active = locked = tcs = False
+    kappa_f = kappa_r = 0.0
+    released = 0
+    count = pending.shape[0]
+
+    for k in range(substeps):
+        now = t + k * h
+        while released < count and pending[released, 0] <= now + 1e-9:
+            rate_cmd, accel_cmd = pending[released, 1], pending[released, 2]
+            released += 1
+
+        steer = min(max(steer + rate_cmd * h, -max_steer), max_steer)
+
+        resist = drag_k * vx * vx + (roll_force if vx > 0.01 else 0.0) + weight * sin_g
+        demand = m * accel_cmd + resist
+        if demand >= 0.0:
+            drive_limit = min(p[_MAX_DRIVE], p[_MAX_POWER] / max(vx, 1.0))
+            drive_target, brake_target = min(demand, drive_limit), 0.0
+        else:
+            drive_target, brake_target = 0.0, min(-demand, p[_MAX_BRAKE])
+        f_drive = drive_target + (f_drive - drive_target) * decay_drive
+        f_brake = brake_target + (f_brake - brake_target) * decay_brake
+
+        transfer = m * ax * hcg / length
+        fz_f = max(weight * cos_g * lr / length - transfer, 0.05 * weight)
+        fz_r = max(weight * cos_g * lf / length + transfer, 0.05 * weight)
+
+        u = vx if vx > 0.5 else 0.5
+        steer_eff = steer - p[_COMPLIANCE] * fy_front
+        alpha_f = steer_eff - math.atan2(vy + lf * r, u)
+        alpha_r = -math.atan2(vy - lr * r, u)
+        fx_f, fy_f, kappa_f, limited_f, locked_f = axle_forces_kernel(
+            f_drive - share_f * f_brake,
+            alpha_f,
+            fz_f,
+            mu,
+            front_tyre,
+            abs_enabled,
+            1.0,
+            fz_front_static,
+        )
+        fx_r, fy_r, kappa_r, limited_r, locked_r = axle_forces_kernel(
+            -(1.0 - share_f) * f_brake,
+            alpha_r,
+            fz_r,
+            mu,
+            rear_tyre,
+            abs_enabled,
+            p[_REAR_ABS],
+            fz_rear_static,
+        )
+        fy_front = fy_f
+        braking = f_brake > f_drive
+        abs_active |= braking and abs_enabled and (limited_f or limited_r)
+        locked |= locked_f or locked_r
+        tcs |= not braking and limited_f
+
+        cos_d, sin_d = math.cos(steer_eff), math.sin(steer_eff)
+        drag = drag_k * vx * vx
+        rolling = roll_force if vx > 0.01 else 0.0
+        force_x = fx_f * cos_d - fy_f * sin_d + fx_r - drag - rolling - weight * sin_g
+        force_y = fx_f * sin_d + fy_f * cos_d + fy_r
+        moment = lf * (fx_f * sin_d + fy_f * cos_d) - lr * fy_r
+
+        ax = force_x / m
+        ay = force_y / m
+        vx_new = vx + (ax + r * vy) * h
+        vy_dyn = vy + (ay - r * vx) * h
+        r_dyn = r + moment / iz * h
+        if vx_new <= 0.0:
+            vx_new, vy_dyn, r_dyn = 0.0, 0.0, 0.0
+            ax = -vx / h
+        weight_dyn = min(max((vx_new - v_kin) / (v_dyn - v_kin), 0.0), 1.0)
+        if weight_dyn < 1.0:
+            r_kin = vx_new * math.tan(steer_eff) / length
+            vy_kin = r_kin * lr
+            vy_dyn = weight_dyn * vy_dyn + (1.0 - weight_dyn) * vy_kin
+            r_dyn = weight_dyn * r_dyn + (1.0 - weight_dyn) * r_kin
+
+        drive_power = f_drive * vx
+        regen_power = min(f_brake * vx, p[_MAX_REGEN]) * p[_REGEN_EFF]
+        energy += (drive_power / p[_DRIVE_EFF] - regen_power) * h
+
+        vx, vy, r = vx_new, vy_dyn, r_dyn
+        yaw += r * h
+        cos_y, sin_y = math.cos(yaw), math.sin(yaw)
+        x += (vx * cos_y - vy * sin_y) * h
+        y += (vx * sin_y + vy * cos_y) * h
+        distance += hypot(vx, vy) * h
+
+    return (
+        x,
+        y,
+        yaw,
+        vx,
+        vy,
+        r,
+        steer,
+        f_drive,
+        f_brake,
+        ax,
+        ay,
+        fy_front,
+        kappa_f,
+        kappa_r,
+        abs_active,
+        locked,
+        tcs,
+        energy,
+        distance,
+        rate_cmd,
+        accel_cmd,
+        released,
+    )
