@@ -381,3 +381,19 @@ def test_compiled_hypot_is_bitwise_cpythons():
     ]:
         assert hypot(a, b) == math.hypot(a, b)
     assert math.isnan(hypot(math.nan, 1.0))
+
+
+def test_pulls_away_from_rest_with_the_wheels_turned():
+    # At rest a steered wheel has no slip: the car starts almost as briskly as with straight
+    # wheels and on the kinematic circle (a slip angle from a floored speed used to be a
+    # lateral force that held it at rest beyond about 0.35 rad of lock).
+    def start(steer):
+        model = VehicleModel(PARAMS)
+        model.reset(VehicleState(steer_rad=steer))
+        return _settle(model, (0.0, 1.5), 1.5)
+
+    straight, turned = start(0.0), start(0.45)
+    assert straight.vx_mps > 1.0
+    assert turned.vx_mps > 0.85 * straight.vx_mps
+    expected = turned.vx_mps * math.tan(turned.steer_rad) / PARAMS.wheelbase_m
+    assert turned.yaw_rate_rps == pytest.approx(expected, rel=1e-3)

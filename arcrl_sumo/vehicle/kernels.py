@@ -350,8 +350,9 @@ def advance_kernel(
 
         u = vx if vx > 0.5 else 0.5
         steer_eff = steer - p[_COMPLIANCE] * fy_front
-        alpha_f = steer_eff - math.atan2(vy + lf * r, u)
-        alpha_r = -math.atan2(vy - lr * r, u)
+        slip_weight = min(max((vx - v_kin) / (v_dyn - v_kin), 0.0), 1.0)
+        alpha_f = slip_weight * (steer_eff - math.atan2(vy + lf * r, u))
+        alpha_r = -slip_weight * math.atan2(vy - lr * r, u)
         fx_f, fy_f, kappa_f, limited_f, locked_f = axle_forces_kernel(
             f_drive - share_f * f_brake,
             alpha_f,

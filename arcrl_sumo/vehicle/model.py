@@ -17,8 +17,10 @@ longitudinal load transfer F_zf = m g cos(grade) l_r / L - m a_x h / L.
 
 Below a few m/s the slip angles are ill-conditioned (vx in the denominator); there the
 lateral states blend linearly into the kinematic bicycle (r = vx tan(d) / L,
-vy = r l_r), so the model has no singularity at standstill. Speed never goes negative: the
-car has no reverse, and a brake command holds it at rest.
+vy = r l_r), so the model has no singularity at standstill, and the slip angles fade out
+with the same weight (at walking pace the wheels roll where they point: a car with its
+wheels turned pulls away). Speed never goes negative: the car has no reverse, and a brake
+command holds it at rest.
 
 The acceleration command is a demand: the longitudinal controller feeds forward drag,
 rolling resistance and grade, so in the linear range the delivered acceleration settles at
@@ -218,11 +220,15 @@ def advance_reference(
         fz_f = max(weight * cos_g * lr / length - transfer, 0.05 * weight)
         fz_r = max(weight * cos_g * lf / length + transfer, 0.05 * weight)
 
-        # Slip angles; the speed floor only guards the division (kinematic blend below).
+        # Slip angles, faded out with the kinematic blend: at walking pace the wheels roll
+        # where they point (the kinematic motion below), and a slip angle taken from a
+        # floored speed would be a spurious lateral force that holds a car with its wheels
+        # turned at rest. The speed floor only guards the division.
         u = vx if vx > 0.5 else 0.5
         steer_eff = steer - p.steer_compliance_rad_per_n * fy_front
-        alpha_f = steer_eff - math.atan2(vy + lf * r, u)
-        alpha_r = -math.atan2(vy - lr * r, u)
+        slip_weight = min(max((vx - v_kin) / (v_dyn - v_kin), 0.0), 1.0)
+        alpha_f = slip_weight * (steer_eff - math.atan2(vy + lf * r, u))
+        alpha_r = -slip_weight * math.atan2(vy - lr * r, u)
         share_f = p.brake_front_share
         front = axle_forces(
             f_drive - share_f * f_brake,
