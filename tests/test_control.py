@@ -166,3 +166,24 @@ def test_expert_keeps_checking_conflicts_inside_the_junction():
     assert expert._current_junction(inside) is stop
     assert expert._current_junction(before) is None
     assert expert._current_junction(beyond) is None
+
+
+def test_expert_treats_a_standing_car_across_its_path_as_a_conflict():
+    from types import SimpleNamespace
+
+    from arcrl_sumo.sim.cosim import Agent
+    from arcrl_sumo.sim.roadmap import StopPoint
+    from arcrl_sumo.vehicle import VehicleState
+
+    stop = StopPoint(10.0, "J", "", -1, True, False, 25.0)
+    expert = make("expert")
+    expert._path = _StraightPath(stop)
+
+    def world(*agents):
+        ego = VehicleState(x_m=-1.75, vx_mps=5.0)
+        return SimpleNamespace(ego=ego, front_s_m=2.0, agents=agents)
+
+    across = Agent("across", 18.0, 0.0, np.pi / 2, 0.0, 4.5, 1.8, "car")
+    beside = Agent("beside", 18.0, 3.2, 0.0, 0.0, 4.5, 1.8, "car")  # the next lane
+    assert expert._first_conflict(world(across), stop, 5.0, 8.0) == pytest.approx(14.0, abs=1.0)
+    assert expert._first_conflict(world(beside), stop, 5.0, 8.0) is None

@@ -37,6 +37,9 @@ ALIGNED_RAD = 0.15
 SIDE_CLEARANCE_M = 1.0
 """Lateral clearance kept to a vehicle alongside [m]."""
 
+STANDING_MARGIN_M = 0.4
+"""Clearance kept to a standing vehicle whose footprint covers the path ahead [m]."""
+
 OFFTRACK_MAX_M = 0.5
 """Largest outward shift of the tracked line in a tight turn [m]."""
 
@@ -330,7 +333,8 @@ class ExpertController(Controller):
         """Distance ahead to the first conflict point on the ego's path through a junction.
 
         A conflict point is where a moving vehicle would arrive before the ego had cleared
-        it (with the accepted gap); None when every vehicle leaves enough time. With
+        it (with the accepted gap), or where a standing vehicle's footprint covers the path;
+        None when every vehicle leaves enough time. With
         ``committed`` (the ego has right of way) only vehicles that will not give it count:
         those that cannot stop before the point at :data:`AGENT_YIELD_DECEL_MPS2`, or that
         are not slowing down within 3 s of it.
@@ -348,10 +352,21 @@ class ExpertController(Controller):
         first = math.inf
         a = self.max_accel_mps2
         for agent in world.agents:
-            if agent.speed < 0.5:
-                continue  # standing: queued or yielding (blocking ones are IDM leaders)
             dx, dy = ahead[:, 0] - agent.x, ahead[:, 1] - agent.y
             ux, uy = math.cos(agent.yaw), math.sin(agent.yaw)
+            if agent.speed < 0.5:
+                # Standing (queued or yielding): a conflict only where its footprint covers
+                # the path, e.g. a car waiting across the ego's lane inside the junction
+                # (the IDM leader is only the one ahead in the ego's lane).
+                along = np.abs(dx * ux + dy * uy)
+                across = np.abs(dx * uy - dy * ux)
+                covered = (along < 0.5 * agent.length + STANDING_MARGIN_M) & (
+                    across < 0.5 * (agent.width + 1.85) + STANDING_MARGIN_M
+                )
+                hits = np.nonzero(covered)[0]
+                if len(hits):
+                    first = min(first, float(ahead[hits[0], 2]) - front_s)
+                continue
             along = dx * ux + dy * uy
             across = np.abs(dx * uy - dy * ux)
             reach = 0.5 * (agent.width + 1.85) + 0.5
