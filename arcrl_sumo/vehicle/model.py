@@ -129,6 +129,21 @@ def resistance_force(params: VehicleParams, vx: float, grade_rad: float) -> floa
     return drag + rolling + weight * math.sin(grade_rad)
 
 
+def _checked_inputs(params: VehicleParams, action, dt: float, mu: float) -> tuple[float, float]:
+    """The action clipped to the actuator limits, after checking dt, mu and finiteness."""
+    if not dt > 0.0:
+        raise ValueError(f"dt must be > 0, got {dt}")
+    if not mu > 0.0:
+        raise ValueError(f"mu must be > 0, got {mu}")
+    steer_rate_in = float(action[0])
+    accel_in = float(action[1])
+    if not (math.isfinite(steer_rate_in) and math.isfinite(accel_in)):
+        raise ValueError(f"action must be finite, got {tuple(action)}")
+    rate_limit = params.max_steer_rate_rad_s
+    steer_rate_in = min(max(steer_rate_in, -rate_limit), rate_limit)
+    return steer_rate_in, min(max(accel_in, params.min_accel_mps2), params.max_accel_mps2)
+
+
 def advance_reference(
     params: VehicleParams,
     state: VehicleState,
@@ -154,18 +169,8 @@ def advance_reference(
     Returns:
         The state at the end of the cycle.
     """
-    if not dt > 0.0:
-        raise ValueError(f"dt must be > 0, got {dt}")
-    if not mu > 0.0:
-        raise ValueError(f"mu must be > 0, got {mu}")
-    steer_rate_in = float(action[0])
-    accel_in = float(action[1])
-    if not (math.isfinite(steer_rate_in) and math.isfinite(accel_in)):
-        raise ValueError(f"action must be finite, got {tuple(action)}")
+    steer_rate_in, accel_in = _checked_inputs(params, action, dt, mu)
     p = params
-    rate_limit = p.max_steer_rate_rad_s
-    steer_rate_in = min(max(steer_rate_in, -rate_limit), rate_limit)
-    accel_in = min(max(accel_in, p.min_accel_mps2), p.max_accel_mps2)
 
     h = dt / p.substeps
     t = state.time_s
@@ -362,18 +367,8 @@ def advance(
     Returns:
         The state at the end of the cycle.
     """
-    if not dt > 0.0:
-        raise ValueError(f"dt must be > 0, got {dt}")
-    if not mu > 0.0:
-        raise ValueError(f"mu must be > 0, got {mu}")
-    steer_rate_in = float(action[0])
-    accel_in = float(action[1])
-    if not (math.isfinite(steer_rate_in) and math.isfinite(accel_in)):
-        raise ValueError(f"action must be finite, got {tuple(action)}")
+    steer_rate_in, accel_in = _checked_inputs(params, action, dt, mu)
     p = params
-    rate_limit = p.max_steer_rate_rad_s
-    steer_rate_in = min(max(steer_rate_in, -rate_limit), rate_limit)
-    accel_in = min(max(accel_in, p.min_accel_mps2), p.max_accel_mps2)
     t = state.time_s
     pending = (*state.pending, (t + p.actuation_delay_s, steer_rate_in, accel_in))
     vehicle, front, rear = _packed(p)
