@@ -334,10 +334,10 @@ class ExpertController(Controller):
 
         A conflict point is where a moving vehicle would arrive before the ego had cleared
         it (with the accepted gap), or where a standing vehicle's footprint covers the path;
-        None when every vehicle leaves enough time. With
-        ``committed`` (the ego has right of way) only vehicles that will not give it count:
-        those that cannot stop before the point at :data:`AGENT_YIELD_DECEL_MPS2`, or that
-        are not slowing down within 3 s of it.
+        None when every vehicle leaves enough time. With ``committed`` (the ego has right of
+        way) only vehicles that will not give it count: those that cannot stop before the
+        point at :data:`AGENT_YIELD_DECEL_MPS2`, or that are not slowing down within 3 s of
+        it.
 
         Each vehicle is extrapolated along its heading; its conflict point is the first
         point of the ego's junction path that its swept width covers. The ego's times come
