@@ -531,6 +531,19 @@ def _random_tracks(rng, ego: VehicleState, count: int) -> tuple[Track, ...]:
     return tuple(tracks)
 
 
+def _scenario_with_traffic(scenario: dict, rng, most: int) -> ShieldInput:
+    """The scenario's input with up to ``most - 1`` random tracks added."""
+    inp = _scenario_input(scenario)
+    return ShieldInput(
+        ego=inp.ego,
+        friction=inp.friction,
+        tracks=inp.tracks + _random_tracks(rng, inp.ego, int(rng.integers(0, most))),
+        lane=inp.lane,
+        stop_distance_m=inp.stop_distance_m,
+        p_red=inp.p_red,
+    )
+
+
 @settings(max_examples=80, deadline=None)
 @given(st.integers(0, 2**32 - 1))
 def test_the_ego_prediction_matches_the_reference(seed):
@@ -586,15 +599,7 @@ def test_collision_and_lane_barriers_match_the_reference(seed):
 def test_a_shield_cycle_evaluates_the_reference_barriers(scenario, proposal, seed):
     """h(s) and h(f(s, a)) on a cycle's linearisation batch, against the reference."""
     rng = np.random.default_rng(seed)
-    inp = _scenario_input(scenario)
-    inp = ShieldInput(
-        ego=inp.ego,
-        friction=inp.friction,
-        tracks=inp.tracks + _random_tracks(rng, inp.ego, int(rng.integers(0, 12))),
-        lane=inp.lane,
-        stop_distance_m=inp.stop_distance_m,
-        p_red=inp.p_red,
-    )
+    inp = _scenario_with_traffic(scenario, rng, 12)
     arrays = TrackArrays.from_tracks(inp.tracks)
     multiplier = FAST.margins.update(arrays, 0.0)
     cycle = _Cycle(FAST, inp, arrays, multiplier)
@@ -775,15 +780,7 @@ def test_track_margin_and_prefilter_kernels_match_numpy(seed):
 def test_the_compiled_linearisation_and_qp_rows_match_numpy(scenario, proposal, seed):
     """A cycle's fused linearisation, QP rows and binding rows against the numpy steps."""
     rng = np.random.default_rng(seed)
-    inp = _scenario_input(scenario)
-    inp = ShieldInput(
-        ego=inp.ego,
-        friction=inp.friction,
-        tracks=inp.tracks + _random_tracks(rng, inp.ego, int(rng.integers(0, 30))),
-        lane=inp.lane,
-        stop_distance_m=inp.stop_distance_m,
-        p_red=inp.p_red,
-    )
+    inp = _scenario_with_traffic(scenario, rng, 30)
     arrays = TrackArrays.from_tracks(inp.tracks)
     multiplier = FAST.margins.update(arrays, 0.0)
     cycle = _Cycle(FAST, inp, arrays, multiplier)
