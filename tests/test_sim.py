@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import gymnasium as gym
 import numpy as np
 import pytest
+import sumolib
 from gymnasium.utils.env_checker import check_env
 from helpers import fixed_source, library_net, quiet_setup
 
@@ -306,6 +308,36 @@ def test_reference_paths_follow_the_lanes_without_jumps():
                 turn_out = abs(math.remainder(path.heading[k + 1] - path.heading[k], 2 * math.pi))
                 # a short sideways segment between two turns would be a jump between lanes
                 assert not (short and turn_in > 1.0 and turn_out > 1.0), (name, route.edges)
+
+
+def test_route_lane_changes_are_short_and_end_on_the_lane_centres():
+    from arcrl_sumo.networks.routes import Range, sample_routes
+    from arcrl_sumo.sim.roadmap import LANE_CHANGE_M, ReferencePath, load_net
+
+    path_file = str(library_net("towns", "multilane_arterials"))
+    net = load_net(path_file)
+    changes = 0
+    for route in sample_routes(path_file, 8, 3, Range(1.8, 7.4), Range(0, 99)):
+        path = ReferencePath(net, route.edges)
+        for change in path.lane_changes:
+            changes += 1
+            assert 0.0 < change.s_end_m - change.s_start_m <= LANE_CHANGE_M * change.lanes + 0.5
+            source, target = net.getLane(change.from_lane), net.getLane(change.to_lane)
+            width = 0.5 * (source.getWidth() + target.getWidth())
+
+            def off(lane, s, path=path):
+                x, y, _ = path.point_at(s)
+                return sumolib.geomhelper.distancePointToPolygon((x, y), lane.getShape())
+
+            assert off(source, change.s_start_m - 1.0) < 0.05  # on the entry lane before
+            assert off(target, change.s_end_m + 1.0) < 0.05  # on the driven lane after
+            middle = 0.5 * (change.s_start_m + change.s_end_m)
+            assert off(source, middle) == pytest.approx(0.5 * width * change.lanes, abs=0.3)
+            # Sideways progress is monotone: never back towards the entry lane.
+            s_values = np.linspace(change.s_start_m, change.s_end_m, 20)
+            offsets = [off(source, s) for s in s_values]
+            assert all(b >= a - 0.02 for a, b in itertools.pairwise(offsets))
+    assert changes >= 3  # the sample exercises lane changes
 
 
 # -- compiled geometry kernels against the plain-Python references -------------------------

@@ -26,6 +26,19 @@ CELL_M = 40.0
 HEADING_BLEND_M = 1.5
 """Distance on each side of a path vertex over which its turn is blended [m]."""
 
+LANE_CHANGE_M = 40.0
+"""Length along the edge of a route's change by one lane [m] (at most 60% of the edge).
+
+SUMO maps the ego onto one lane: while its body straddles two, the vehicles of the other lane
+do not see it. A short change (about 3 s at urban speed) keeps that time short."""
+
+LANE_CHANGE_START_M = 15.0
+"""A route's lane change starts this far into the edge (at most 20% of it), away from the
+end of the edge where queues stand [m]."""
+
+LANE_CHANGE_STEP_M = 1.0
+"""Point spacing of the path through a lane change [m]."""
+
 
 @dataclass(frozen=True)
 class StopPoint:
@@ -49,6 +62,29 @@ class StopPoint:
     must_yield: bool
     stop_sign: bool
     junction_s_m: float
+
+
+@dataclass(frozen=True)
+class LaneChange:
+    """A change of lane the route requires along an edge (the path blends across).
+
+    Attributes:
+        s_start_m: Arc length where the path starts to leave the entry lane [m].
+        s_end_m: Arc length where it runs on the centre of the target lane [m].
+        side: +1 to the left, -1 to the right.
+        lanes: Lanes crossed.
+        offset_m: Distance between the two lanes' centre lines [m].
+        from_lane: SUMO lane entered.
+        to_lane: SUMO lane driven on from the end of the change.
+    """
+
+    s_start_m: float
+    s_end_m: float
+    side: int
+    lanes: int
+    offset_m: float
+    from_lane: str
+    to_lane: str
 
 
 @dataclass(frozen=True)
@@ -96,7 +132,8 @@ class ReferencePath:
 
     The lane on each edge is chosen by dynamic programming over the connections so that the
     path changes lanes as rarely as possible; where a change is unavoidable it is blended
-    smoothly along the edge.
+    smoothly over a short stretch early on the edge (:data:`LANE_CHANGE_M`,
+    :data:`LANE_CHANGE_START_M`), recorded in :attr:`lane_changes`.
     """
 
     def __init__(self, net: sumolib.net.Net, edges: Sequence[str]) -> None:
@@ -110,10 +147,15 @@ class ReferencePath:
         speed: list[float] = []
         widths: list[float] = []
         stops: list[tuple[int, str, str, int, bool, bool]] = []
+        changes: list[tuple[int, float, float, float, object, object]] = []
 
-        def add(shape, lane_id: str, lane) -> None:
+        def add(shape, lane_id: str, lane) -> int:
             # Points closer than 5 cm to the last one (a lane's start is the previous
             # lane's end) are skipped; each point is labelled by the lane that added it.
+            # Returns the index of the shape's first point.
+            first = len(xs)
+            if xs and math.hypot(shape[0][0] - xs[-1], shape[0][1] - ys[-1]) < 0.05:
+                first -= 1
             for x, y, z in shape:
                 if xs and math.hypot(x - xs[-1], y - ys[-1]) < 0.05:
                     continue
@@ -123,11 +165,15 @@ class ReferencePath:
                 lane_ids.append(lane_id)
                 speed.append(lane.getSpeed())
                 widths.append(lane.getWidth())
+            return first
 
         for k, edge_id in enumerate(self.edges):
             lane, entry_lane = lanes[k]
             edge = net.getEdge(edge_id)
-            add(_edge_lane_shape(edge, entry_lane, lane), lane.getID(), lane)
+            shape, window = _edge_lane_shape(entry_lane, lane)
+            first = add(shape, lane.getID(), lane)
+            if window is not None:
+                changes.append((first, *window, entry_lane, lane))
             if k + 1 == len(self.edges):
                 break
             connection = _connection(
@@ -190,6 +236,18 @@ class ReferencePath:
                 StopPoint(self.s[index], junction, tls, link, must_yield, stop, self.s[last])
             )
         self._stop_s = [p.s_m for p in self.stops]
+        self.lane_changes = [
+            LaneChange(
+                self.s[first] + start,
+                self.s[first] + end,
+                1 if lane.getIndex() > entry_lane.getIndex() else -1,
+                abs(lane.getIndex() - entry_lane.getIndex()),
+                offset,
+                entry_lane.getID(),
+                lane.getID(),
+            )
+            for first, start, end, offset, entry_lane, lane in changes
+        ]
 
     def __eq__(self, other: object) -> bool:
         """Paths are equal when they follow the same points (same route on the same net)."""
@@ -415,35 +473,60 @@ def _choose_lanes(net, edges: Sequence[str]):
     ]
 
 
-def _edge_lane_shape(edge, entry_lane, lane) -> list[tuple[float, float, float]]:
-    """Shape along an edge, blending from the entry lane to the driven lane if they differ."""
+def _edge_lane_shape(entry_lane, lane):
+    """Shape along an edge, changing from the entry lane to the driven lane if they differ.
+
+    Returns the points and, for a change, its (start, end) arc lengths along the shape and
+    the distance between the two lane centres. The change is a smoothstep blend over
+    :data:`LANE_CHANGE_M` per lane crossed, starting :data:`LANE_CHANGE_START_M` into the
+    edge (both shortened on a short edge); before it the points are the entry lane's, after
+    it the driven lane's.
+    """
     target = _shape3(lane)
     if entry_lane.getIndex() == lane.getIndex():
-        return target
+        return target, None
     source = _shape3(entry_lane)
-    count = max(len(target), 12)
-    a, b = _resample(source, count), _resample(target, count)
+    a_lengths, b_lengths = _arc_lengths(source), _arc_lengths(target)
+    total = b_lengths[-1]
+    crossed = abs(lane.getIndex() - entry_lane.getIndex())
+    length = min(LANE_CHANGE_M * crossed, 0.6 * total)
+    start = min(LANE_CHANGE_START_M, 0.2 * total)
+    f0, f1 = start / total, (start + length) / total
+    steps = max(int(length / LANE_CHANGE_STEP_M), 8)
+    blend = [f0 + (f1 - f0) * k / steps for k in range(steps + 1)]
+    f1 = blend[-1]
+    fractions = (
+        [f / a_lengths[-1] for f in a_lengths if f / a_lengths[-1] < f0]
+        + blend
+        + [f / total for f in b_lengths if f / total > f1]
+    )
     out = []
-    for k in range(count):
-        w = min(max((k / (count - 1) - 0.2) / 0.6, 0.0), 1.0)
-        w = w * w * (3.0 - 2.0 * w)  # smoothstep lane change between 20% and 80%
-        out.append(tuple(a[k][i] + w * (b[k][i] - a[k][i]) for i in range(3)))
-    return out
+    for f in fractions:
+        a, b = _at_fraction(source, a_lengths, f), _at_fraction(target, b_lengths, f)
+        w = min(max((f - f0) / (f1 - f0), 0.0), 1.0)
+        w = w * w * (3.0 - 2.0 * w)  # smoothstep: no lateral jump in heading or position
+        out.append(tuple(a[i] + w * (b[i] - a[i]) for i in range(3)))
+    lengths = _arc_lengths(out)
+    k0 = fractions.index(f0)
+    middle = 0.5 * (f0 + f1)
+    a, b = _at_fraction(source, a_lengths, middle), _at_fraction(target, b_lengths, middle)
+    return out, (lengths[k0], lengths[k0 + steps], math.hypot(b[0] - a[0], b[1] - a[1]))
 
 
-def _resample(points: list[tuple[float, ...]], count: int) -> list[tuple[float, ...]]:
+def _arc_lengths(points) -> list[float]:
     cumulative = [0.0]
     for a, b in itertools.pairwise(points):
         cumulative.append(cumulative[-1] + math.hypot(b[0] - a[0], b[1] - a[1]))
-    total = cumulative[-1]
-    out = []
-    for k in range(count):
-        target = total * k / (count - 1)
-        j = min(max(bisect.bisect_right(cumulative, target) - 1, 0), len(points) - 2)
-        span = cumulative[j + 1] - cumulative[j]
-        t = 0.0 if span == 0.0 else (target - cumulative[j]) / span
-        out.append(tuple(a + t * (b - a) for a, b in zip(points[j], points[j + 1], strict=True)))
-    return out
+    return cumulative
+
+
+def _at_fraction(points, cumulative: list[float], fraction: float) -> tuple[float, ...]:
+    """The point at ``fraction`` of a polyline's length (linear between vertices)."""
+    target = cumulative[-1] * fraction
+    j = min(max(bisect.bisect_right(cumulative, target) - 1, 0), len(points) - 2)
+    span = cumulative[j + 1] - cumulative[j]
+    t = 0.0 if span == 0.0 else (target - cumulative[j]) / span
+    return tuple(a + t * (b - a) for a, b in zip(points[j], points[j + 1], strict=True))
 
 
 class DrivableArea:
