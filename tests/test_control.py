@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import importlib.metadata
+import itertools
+import math
 import textwrap
 
 import numpy as np
@@ -166,6 +168,117 @@ def test_expert_keeps_checking_conflicts_inside_the_junction():
     assert expert._current_junction(inside) is stop
     assert expert._current_junction(before) is None
     assert expert._current_junction(beyond) is None
+
+
+def _lane_change_world(front_s, *agents):
+    """The ego at 10 m/s along +x, front bumper at ``front_s``; agents (x, y, speed)."""
+    from types import SimpleNamespace
+
+    from arcrl_sumo.sim.cosim import Agent
+    from arcrl_sumo.vehicle import VehicleState
+
+    ego = VehicleState(x_m=front_s - 3.75, vx_mps=10.0)
+    cars = tuple(
+        Agent(f"car{k}", x, y, 0.0, v, 4.5, 1.8, "car") for k, (x, y, v) in enumerate(agents)
+    )
+    return SimpleNamespace(ego=ego, front_s_m=front_s, agents=cars)
+
+
+def _lane_change_expert():
+    from types import SimpleNamespace
+
+    from arcrl_sumo.sim.roadmap import LaneChange, StopPoint
+
+    expert = make("expert")
+    # The route moves one lane (3.2 m) to the left between s = 30 and 70 m; the edge ends at
+    # a junction at s = 150 m.
+    change = LaneChange(30.0, 70.0, 1, 1, 3.2, "e_0", "e_1")
+    stop = StopPoint(150.0, "J", "", -1, False, False, 165.0)
+    expert._path = SimpleNamespace(lane_changes=[change], stops=[stop], length_m=500.0)
+    return expert, change
+
+
+def test_expert_changes_lanes_only_into_a_gap():
+    expert, change = _lane_change_expert()
+    ego_x = 10.0 - 3.75
+
+    def clear(*agents):
+        return expert._target_lane_clear(_lane_change_world(10.0, *agents), change, 10.0)
+
+    assert not clear((ego_x, 3.2, 10.0))  # alongside in the target lane
+    assert clear((ego_x - 30.0, 3.2, 10.0))  # behind, keeping its distance
+    assert not clear((ego_x - 30.0, 3.2, 20.0))  # behind, closing in fast
+    assert clear((ego_x + 20.0, 3.2, 10.0))  # ahead: a leader later
+    assert clear((ego_x, -3.2, 10.0))  # alongside on the other side
+    assert clear((ego_x - 20.0, 0.0, 10.0))  # a follower in the entry lane keeping its gap
+    assert not clear((ego_x - 20.0, 0.0, 16.0))  # one closing in: it loses sight of the ego
+
+
+def test_expert_keeps_to_its_lane_until_the_gap_then_moves_across():
+    expert, _ = _lane_change_expert()
+    none = np.zeros((0, 10))
+    # Without a gap (a car alongside in the target lane) halfway along the path's blend
+    # (1.6 m across), the offset holds the ego on the entry lane; past the blend it waits
+    # before the junction.
+    for front_s, shifted, wait in [(50.0, 1.6, math.inf), (100.0, 3.2, 40.0)]:
+        world = _lane_change_world(front_s, (front_s - 3.75, 3.2, 10.0))
+        offset, _, hold = expert._lane_change(world, 10.0, none)
+        assert offset == pytest.approx(-shifted, abs=1e-9)
+        assert hold == pytest.approx(wait)
+    # Clear: it starts across, the offset moving from the entry lane to the target lane
+    # over 3 s at 10 m/s (30 m travelled), then follows the path.
+    offsets, slopes = [], []
+    for k in range(13):
+        front_s = 50.0 + 3.0 * k
+        expert._odometer = front_s
+        offset, slope, hold = expert._lane_change(_lane_change_world(front_s), 10.0, none)
+        assert hold == math.inf
+        offsets.append(offset)
+        slopes.append(slope)
+    shift = [o + 3.2 * _smoothstep((50.0 + 3.0 * k - 30.0) / 40.0) for k, o in enumerate(offsets)]
+    assert shift[0] == pytest.approx(0.0, abs=1e-9)  # still on the entry lane
+    assert all(b >= a for a, b in itertools.pairwise(shift))  # moving across, never back
+    assert shift[10] == pytest.approx(3.2)  # across after 30 m
+    assert offsets[-1] == 0.0  # across and past the blend: on the path
+    # The slope handed to the steering is the offset's derivative along the path.
+    for k in range(1, 9):
+        central = (offsets[k + 1] - offsets[k - 1]) / 6.0
+        assert slopes[k] == pytest.approx(central, abs=0.02)
+
+
+def _smoothstep(u):
+    u = min(max(u, 0.0), 1.0)
+    return u * u * (3.0 - 2.0 * u)
+
+
+def test_expert_extrapolates_a_turning_car_along_its_circle():
+    from types import SimpleNamespace
+
+    from arcrl_sumo.sim.cosim import Agent
+    from arcrl_sumo.sim.roadmap import StopPoint
+    from arcrl_sumo.vehicle import VehicleState
+
+    stop = StopPoint(10.0, "J", "", -1, True, False, 25.0)
+    expert = make("expert")
+    expert._path = _StraightPath(stop)
+    ego = VehicleState(x_m=2.0 - 3.75, vx_mps=5.0)
+    # A car 15 m to the side of the ego's path heading -x at 8 m/s, turning left on a 15 m
+    # radius about (35, 0): it crosses the path at x = 20 m after a quarter turn. Straight
+    # on, it would never meet the path.
+    rate = 8.0 / 15.0
+
+    def world(yaw):  # on the circle, heading along it (counter-clockwise)
+        x, y = 35.0 + 15.0 * math.sin(yaw), -15.0 * math.cos(yaw)
+        car = Agent("car", x, y, yaw, 8.0, 4.5, 1.8, "car")
+        return SimpleNamespace(ego=ego, front_s_m=2.0, agents=(car,))
+
+    first, second = world(math.pi - rate * 0.05), world(math.pi)
+    assert expert._first_conflict(second, stop, 5.0, 8.0) is None  # no yaw rate seen yet
+    expert._track_accelerations(first)
+    expert._track_accelerations(second)
+    assert expert._turns["car"] == pytest.approx(rate)
+    # The circle comes within the swept width (2.3 m) of the path from x = 17.7 m.
+    assert expert._first_conflict(second, stop, 5.0, 8.0) == pytest.approx(16.0, abs=1.0)
 
 
 def test_expert_treats_a_standing_car_across_its_path_as_a_conflict():

@@ -10,12 +10,18 @@ Gap acceptance goes on inside a junction until the ego could no longer stop befo
 conflict point (vehicles too far away to see from the stop line arrive while it crosses);
 at a permissive signal it drives in and waits before the first conflict, as drivers turning
 left do. With right of way it still brakes for a vehicle that is not giving way (one that
-cannot stop before the conflict point, or is not slowing down on its way there).
+cannot stop before the conflict point, or is not slowing down on its way there). Already in
+a crossing vehicle's way inside a junction, it clears it briskly.
+
+SUMO maps the ego onto one lane, so while it straddles two the vehicles of the other lane do
+not see it. For the route's lane changes the expert therefore keeps to the entry lane until
+the target lane has a gap (and no follower closes in fast), then moves across within a few
+seconds; without a gap it waits before the end of the edge.
 
 It tracks the path, follows leaders and obeys signals from the observation (through
-:func:`arcrl_sumo.env.decode`); its gap acceptance at yield points reads the tracked agents'
-positions from ``info["world"]`` (a privileged demonstrator, as is usual for behavioural
-cloning). It is the sanity check that scenarios are solvable.
+:func:`arcrl_sumo.env.decode`); its gap acceptance (yield points, lane changes) reads the
+tracked agents' positions from ``info["world"]`` (a privileged demonstrator, as is usual
+for behavioural cloning). It is the sanity check that scenarios are solvable.
 """
 
 from __future__ import annotations
@@ -50,9 +56,36 @@ WAIT_INSIDE_M = 8.0
 """At a permissive signal, a first conflict this far beyond the stop line leaves room to
 wait inside the junction (as drivers turning left do) [m]."""
 
+TURNING_RAD_S = 0.1
+"""A vehicle turning faster than this is extrapolated along its circle [rad/s]."""
+
+HURRY_ACCEL_MPS2 = 2.5
+"""Acceleration with which the expert clears the way of a crossing vehicle it is already in
+front of inside a junction (rather than creeping on at the IDM's) [m/s^2]."""
+
 HOLD_DECEL_MPS2 = 6.0
 """Inside a junction, a conflict point still counts only if the ego can stop before it at
 this deceleration; nearer than that the ego is committed and drives on [m/s^2]."""
+
+LANE_CHANGE_GAP_S = 1.0
+"""Time gap kept to a vehicle behind in the target lane when changing in front of it [s]."""
+
+LANE_CHANGE_TIME_S = 3.0
+"""A lane change the expert starts takes this long at its speed then, within
+:data:`LANE_CHANGE_MIN_M` and :data:`LANE_CHANGE_MAX_M` per lane [s]."""
+
+LANE_CHANGE_MIN_M = 20.0
+"""Shortest distance over which the expert moves across one lane [m]."""
+
+LANE_CHANGE_MAX_M = 40.0
+"""Longest distance over which the expert moves across one lane [m]."""
+
+LANE_CHANGE_ABORT = 0.3
+"""Before this fraction of its move across, the expert goes back if the gap closes [-]."""
+
+LANE_CHANGE_WAIT_M = 10.0
+"""Without a gap, the expert waits this far before the end of the edge (the junction is
+entered from the route's lane only) [m]."""
 
 AGENT_YIELD_DECEL_MPS2 = 3.0
 """A vehicle that cannot stop before a conflict point at this deceleration, or is not
@@ -110,6 +143,12 @@ class ExpertController(Controller):
         self._yield_junction = ""
         self._speeds: dict[str, float] = {}
         self._accels: dict[str, float] = {}
+        self._yaws: dict[str, float] = {}
+        self._turns: dict[str, float] = {}
+        self._odometer = 0.0
+        self._change: tuple[float, float, float] | None = None
+        self._changes_done: set[float] = set()
+        self._hurry = False
 
     def reset(self, episode) -> None:
         """Forget the previous episode's waiting state."""
@@ -122,6 +161,11 @@ class ExpertController(Controller):
         self._yield_junction = ""
         self._speeds = {}
         self._accels = {}
+        self._yaws = {}
+        self._turns = {}
+        self._odometer = 0.0
+        self._change = None
+        self._changes_done = set()
 
     def act(self, observation: np.ndarray, info: dict) -> np.ndarray:
         """IDM acceleration and pure-pursuit steering rate."""
@@ -133,12 +177,22 @@ class ExpertController(Controller):
         steer = float(ego[5])
         limit = float(ego[6])
         points = path[2:].reshape(-1, 2)
+        world = info.get("world") if info else None
+        self._odometer += v * 0.05
 
-        # Side clearance: where the path moves into the next lane (the route's lane change)
-        # while a vehicle is alongside there, hold the lateral clearance and drop back
-        # behind it instead of squeezing into it.
+        # The route's lane changes: the expert stays in the entry lane until the target lane
+        # has a gap, then moves across over a few seconds (not over the path's blend).
+        change_offset, change_slope, change_hold = 0.0, 0.0, math.inf
+        if world is not None and self._path is not None:
+            change_offset, change_slope, change_hold = self._lane_change(world, v, agents)
+
+        # Side clearance: where the path runs close to a vehicle alongside, hold the lateral
+        # clearance and drop back behind it instead of squeezing past (the expert's own lane
+        # changes start only into a gap, see above).
         offset, alongside_v = 0.0, math.inf
         for s, d, v_s, _, heading, length, width, _, existence, mask in agents:
+            if change_offset != 0.0:
+                break  # a lane change of its own starts only into a gap
             if mask < 0.5 or existence < 0.3 or abs(heading) > 0.5 or abs(d) < 0.5:
                 continue
             if abs(s) > 0.5 * (4.8 + length) + 1.0:
@@ -147,7 +201,7 @@ class ExpertController(Controller):
             if clearance < SIDE_CLEARANCE_M:
                 offset -= math.copysign(min(SIDE_CLEARANCE_M - clearance, 1.0), d)
                 alongside_v = min(alongside_v, float(v_s))
-        offset = min(max(offset, -1.0), 1.0)
+        offset = min(max(offset, -1.0), 1.0) + change_offset
         # Off-tracking: tracking with the front bumper on the lane centre, the rear axle
         # runs a smaller radius (by about D^2 kappa / 2, D rear axle to front bumper) and
         # the inner rear corner cuts tight corners. Tracking half of that outwards centres
@@ -161,7 +215,9 @@ class ExpertController(Controller):
 
         # Lateral: Stanley at the front with a curvature feed-forward taken far enough ahead
         # to cover the actuation delay and the steering-rate limit.
-        lateral, heading_error = float(path[0]) - offset, float(path[1])
+        # (The lane-change offset moves sideways: its slope is the heading to track.)
+        lateral = float(path[0]) - offset
+        heading_error = float(path[1]) - math.atan(change_slope)
         wheelbase = self.params.wheelbase_m
         lead = self.lead_s * v + 0.5
         curvature = self._curvature(points, lead, self.window_m)
@@ -209,6 +265,7 @@ class ExpertController(Controller):
                 continue  # crossing traffic is a conflict at the junction, not a leader
             if candidate < gap:
                 gap, leader_v = candidate, float(v_s)
+        leader_gap = gap
 
         # Stop line: red, amber we can stop for, a stop sign not yet served, or a yield
         # with conflicting traffic; a virtual stationary leader before the line.
@@ -219,7 +276,6 @@ class ExpertController(Controller):
         if stop_distance > self._last_stop + 5.0:  # a new junction
             self._stopped_at_sign = False
         self._last_stop = stop_distance
-        world = info.get("world") if info else None
         # Waiting at the line for a permissive turn, the first second of amber means the
         # oncoming traffic stops: clear the junction then, as drivers do (later, stay).
         self._amber_s = self._amber_s + 0.05 if p_amber > 0.5 else 0.0
@@ -254,10 +310,12 @@ class ExpertController(Controller):
         # Inside the junction: keep checking until too close to stop before the conflict
         # point (vehicles beyond the view at the line arrive while the ego crosses).
         current = self._current_junction(world)
-        in_junction_hold = math.inf
+        in_junction_hold, hurry = math.inf, False
         if current is not None:
             committed = current.junction_id != self._yield_junction
+            self._hurry = False
             conflict = self._first_conflict(world, current, v, desired, committed=committed)
+            hurry = self._hurry
             if conflict is not None and v * v / (2.0 * HOLD_DECEL_MPS2) < conflict:
                 # Wait before the point; already nearer, stop short of it all the same.
                 room = conflict - CONFLICT_HOLD_M
@@ -271,6 +329,8 @@ class ExpertController(Controller):
             line_gap = max(hold_at, 0.0) + self.min_gap_m
             if line_gap < gap:
                 gap, leader_v = line_gap, 0.0
+        if change_hold + self.min_gap_m < gap:  # no gap yet for the route's lane change
+            gap, leader_v = change_hold + self.min_gap_m, 0.0
         if math.isfinite(in_junction_hold) and in_junction_hold + self.min_gap_m < gap:
             gap, leader_v = in_junction_hold + self.min_gap_m, 0.0
             hold_at = min(hold_at, in_junction_hold)
@@ -279,15 +339,23 @@ class ExpertController(Controller):
         elif v > 2.0:
             self._waited_s = 0.0
         accel = self._idm(v, desired, gap, leader_v)
+        if hurry and not math.isfinite(in_junction_hold) and leader_gap > 8.0:
+            accel = max(accel, HURRY_ACCEL_MPS2)
         if math.isfinite(in_junction_hold):
             # IDM closes in on a standing obstacle gently at low speed; inside the junction
             # brake at least as hard as stopping at the hold point takes.
             accel = min(accel, -v * v / (2.0 * max(in_junction_hold, 0.1)))
+        finite = _finite_or_minus_one
         self._diag = {
             "desired_speed": desired,
-            "gap": gap if math.isfinite(gap) else -1.0,
+            "gap": finite(gap),
             "hold": float(math.isfinite(hold_at)),
             "steer_target": target,
+            "leader_gap": finite(leader_gap),
+            "line_hold": finite(hold_at),
+            "junction_hold": finite(in_junction_hold),
+            "change_hold": finite(change_hold),
+            "change_offset": change_offset,
         }
         return np.array([rate, accel], dtype=np.float32)
 
@@ -314,18 +382,121 @@ class ExpertController(Controller):
                 break
         return None
 
-    def _track_accelerations(self, world) -> None:
-        """Smoothed acceleration of each vehicle in view, from its speed last step."""
-        speeds, accels = {}, {}
+    def _lane_change(self, world, v: float, agents: np.ndarray) -> tuple[float, float, float]:
+        """The line to track through the route's lane change, and where to wait for a gap.
+
+        Returns (offset of the line from the path [m, + left], its slope along the path
+        [-], distance ahead to wait at [m] or inf). SUMO maps the ego onto one lane, so
+        vehicles in the other lane do not see it while it straddles two: the expert keeps
+        to the entry lane (offset against the path's blend) until
+        :meth:`_target_lane_clear`, then moves across over :data:`LANE_CHANGE_TIME_S` at
+        its speed; without a gap it waits before the end of the edge. The offset is 0 once
+        across.
+        """
+        front_s = world.front_s_m
+        for change in self._path.lane_changes:
+            if change.s_start_m in self._changes_done:
+                continue
+            if change.s_start_m - front_s > 60.0:
+                break
+            end = self._edge_end(change)
+            if front_s > end:
+                self._changes_done.add(change.s_start_m)
+                continue
+            length = change.s_end_m - change.s_start_m
+            u = min(max((front_s - change.s_start_m) / length, 0.0), 1.0)
+            path_shift = change.offset_m * u * u * (3.0 - 2.0 * u)  # the path's blend
+            path_slope = change.offset_m * 6.0 * u * (1.0 - u) / length
+            active = self._change is not None and self._change[0] == change.s_start_m
+            q = 0.0
+            if active:
+                q = min((self._odometer - self._change[1]) / self._change[2], 1.0)
+                if q < LANE_CHANGE_ABORT and not self._target_lane_clear(world, change, v):
+                    self._change, active = None, False  # the gap closed: back into the lane
+            if not active:
+                free = not any(
+                    m > 0.5 and 0.0 < a_s < 20.0 and abs(a_d) < 1.5 for a_s, a_d, *_, m in agents
+                )  # nothing close ahead: a start from rest moves on
+                if (
+                    front_s > change.s_start_m - 5.0
+                    and (v > 2.0 or free)
+                    and self._target_lane_clear(world, change, v)
+                ):
+                    distance = LANE_CHANGE_TIME_S * max(v, 2.0)
+                    distance = min(max(distance, LANE_CHANGE_MIN_M), LANE_CHANGE_MAX_M)
+                    self._change = (change.s_start_m, self._odometer, distance * change.lanes)
+                    active = True
+                else:
+                    hold = end - LANE_CHANGE_WAIT_M - front_s
+                    hold = max(hold, 0.0) if hold < 60.0 else math.inf
+                    return -change.side * path_shift, -change.side * path_slope, hold
+            q = max(q, 0.0)
+            if q >= 1.0 and u >= 1.0:
+                self._changes_done.add(change.s_start_m)
+                self._change = None
+                return 0.0, 0.0, math.inf
+            shift = change.offset_m * q * q * (3.0 - 2.0 * q)
+            slope = change.offset_m * 6.0 * q * (1.0 - q) / self._change[2]
+            return change.side * (shift - path_shift), change.side * (slope - path_slope), math.inf
+        return 0.0, 0.0, math.inf
+
+    def _edge_end(self, change) -> float:
+        """Arc length where the edge of a lane change ends (its junction's stop line) [m]."""
+        for stop in self._path.stops:
+            if stop.s_m > change.s_start_m:
+                return stop.s_m
+        return self._path.length_m
+
+    def _target_lane_clear(self, world, change, v: float) -> bool:
+        """Whether the ego can move across now.
+
+        No vehicle in the lanes moved into is alongside, or behind and closing in too fast
+        to keep :data:`LANE_CHANGE_GAP_S` by the time the ego is halfway across; and no
+        follower in the entry lane closes in that fast by the time it is across (from
+        halfway the follower's lane no longer holds the ego for SUMO).
+        """
+        ego = world.ego
+        c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
+        across = min(max(LANE_CHANGE_TIME_S * max(v, 2.0), LANE_CHANGE_MIN_M), LANE_CHANGE_MAX_M)
+        across *= change.lanes
+        # Times to halfway and all the way across, the ego speeding up at the IDM maximum.
+        a = self.max_accel_mps2
+        half_s = _travel_time(v, a, 0.5 * across, max(v, 8.0))
+        full_s = _travel_time(v, a, across, max(v, 8.0))
+        reach = change.offset_m + 1.6  # the target lane's far side, from the entry lane
         for agent in world.agents:
-            previous = self._speeds.get(agent.vehicle_id)
+            if abs(math.remainder(agent.yaw - ego.yaw_rad, 2.0 * math.pi)) > 0.5:
+                continue
+            dx, dy = agent.x - ego.x_m, agent.y - ego.y_m
+            ahead, left = dx * c + dy * s, (dy * c - dx * s) * change.side
+            if ahead > 0.5 * (4.8 + agent.length) + 2.0:
+                continue  # ahead: a leader
+            if 1.8 < left < reach:
+                horizon, covered = half_s, 0.5 * across  # in a lane moved into
+            elif abs(left) < 1.6 and ahead < 0.0 and agent.speed > v + 0.5:
+                horizon, covered = full_s, across  # a follower in the entry lane, closing in
+            else:
+                continue
+            gap = -ahead - 0.5 * (4.8 + agent.length)  # its front to the ego's rear
+            closed = agent.speed * horizon - covered
+            if gap - closed < 2.0 + LANE_CHANGE_GAP_S * agent.speed:
+                return False
+        return True
+
+    def _track_accelerations(self, world) -> None:
+        """Smoothed acceleration and yaw rate of each vehicle in view, from last step."""
+        speeds, accels, yaws, turns = {}, {}, {}, {}
+        for agent in world.agents:
+            key = agent.vehicle_id
+            previous = self._speeds.get(key)
             if previous is not None:
                 rate = (agent.speed - previous) / 0.05
-                accels[agent.vehicle_id] = 0.8 * self._accels.get(agent.vehicle_id, rate) + (
-                    0.2 * rate
-                )
-            speeds[agent.vehicle_id] = agent.speed
-        self._speeds, self._accels = speeds, accels
+                accels[key] = 0.8 * self._accels.get(key, rate) + 0.2 * rate
+                turn = math.remainder(agent.yaw - self._yaws[key], 2.0 * math.pi) / 0.05
+                turns[key] = 0.8 * self._turns.get(key, turn) + 0.2 * turn
+            speeds[key] = agent.speed
+            yaws[key] = agent.yaw
+        self._speeds, self._accels, self._yaws, self._turns = speeds, accels, yaws, turns
 
     def _first_conflict(
         self, world, stop, v: float, v_max: float, committed: bool = False
@@ -339,8 +510,9 @@ class ExpertController(Controller):
         point at :data:`AGENT_YIELD_DECEL_MPS2`, or that are not slowing down within 3 s of
         it.
 
-        Each vehicle is extrapolated along its heading; its conflict point is the first
-        point of the ego's junction path that its swept width covers. The ego's times come
+        Each vehicle is extrapolated along its heading, or along its circle when it turns
+        (from its yaw rate); its conflict point is the first point of the ego's junction
+        path that its swept width covers. The ego's times come
         from accelerating at the IDM maximum from its speed up to ``v_max``.
         """
         points = self._junction_points(stop)
@@ -367,8 +539,26 @@ class ExpertController(Controller):
                 if len(hits):
                     first = min(first, float(ahead[hits[0], 2]) - front_s)
                 continue
-            along = dx * ux + dy * uy
-            across = np.abs(dx * uy - dy * ux)
+            turn = self._turns.get(agent.vehicle_id, 0.0)
+            if abs(turn) > TURNING_RAD_S:
+                # Turning (in a junction): extrapolated along its circle, not its heading.
+                radius = agent.speed / turn  # signed, + to the left
+                cx, cy = agent.x - radius * uy, agent.y + radius * ux
+                qx, qy = ahead[:, 0] - cx, ahead[:, 1] - cy
+                swept = (
+                    np.remainder(
+                        (np.arctan2(qy, qx) - math.atan2(agent.y - cy, agent.x - cx))
+                        * math.copysign(1.0, radius)
+                        + math.pi,
+                        2.0 * math.pi,
+                    )
+                    - math.pi
+                )  # angle travelled to each point, within half a turn
+                along = abs(radius) * swept
+                across = np.abs(np.hypot(qx, qy) - abs(radius))
+            else:
+                along = dx * ux + dy * uy
+                across = np.abs(dx * uy - dy * ux)
             reach = 0.5 * (agent.width + 1.85) + 0.5
             hits = np.nonzero((across < reach) & (along > -0.5 * agent.length))[0]
             if len(hits) == 0:
@@ -394,6 +584,8 @@ class ExpertController(Controller):
             margin = 0.5 if committed else self.accepted_gap_s
             if arrive < ego_clear + margin and leave > ego_arrive - 0.5:
                 first = min(first, distance)
+                if k == 0 and distance <= 0.0 and abs(math.sin(rel)) > 0.5:
+                    self._hurry = True  # already across its way: clear it, do not creep
         return first if math.isfinite(first) else None
 
     @staticmethod
@@ -429,8 +621,19 @@ class ExpertController(Controller):
         return float(np.clip(accel, self.params.min_accel_mps2, self.params.max_accel_mps2))
 
     def diagnostics(self) -> dict[str, float]:
-        """Desired speed, gap to the (virtual) leader, hold flag, steering target."""
+        """Why the expert does what it does this step.
+
+        Desired speed [m/s]; gap to the (virtual) leader [m]; hold flag; steering target
+        [rad]; the gap to the vehicle ahead alone [m]; the distances ahead it holds at, for
+        a stop line (or gap acceptance before it), for a conflict inside the junction, and
+        for a gap before the route's lane change [m]; the lane-change offset of the tracked
+        line [m]. Distances are -1 where there is none.
+        """
         return dict(self._diag)
+
+
+def _finite_or_minus_one(value: float) -> float:
+    return value if math.isfinite(value) else -1.0
 
 
 def _travel_time(v: float, a: float, distance: float, v_max: float) -> float:
