@@ -422,9 +422,8 @@ class ExpertController(Controller):
                     and (v > 2.0 or free)
                     and self._target_lane_clear(world, change, v)
                 ):
-                    distance = LANE_CHANGE_TIME_S * max(v, 2.0)
-                    distance = min(max(distance, LANE_CHANGE_MIN_M), LANE_CHANGE_MAX_M)
-                    self._change = (change.s_start_m, self._odometer, distance * change.lanes)
+                    across = _lane_change_distance(v, change.lanes)
+                    self._change = (change.s_start_m, self._odometer, across)
                     active = True
                 else:
                     hold = end - LANE_CHANGE_WAIT_M - front_s
@@ -457,8 +456,7 @@ class ExpertController(Controller):
         """
         ego = world.ego
         c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
-        across = min(max(LANE_CHANGE_TIME_S * max(v, 2.0), LANE_CHANGE_MIN_M), LANE_CHANGE_MAX_M)
-        across *= change.lanes
+        across = _lane_change_distance(v, change.lanes)
         # Times to halfway and all the way across, the ego speeding up at the IDM maximum.
         a = self.max_accel_mps2
         half_s = _travel_time(v, a, 0.5 * across, max(v, 8.0))
@@ -630,6 +628,12 @@ class ExpertController(Controller):
         line [m]. Distances are -1 where there is none.
         """
         return dict(self._diag)
+
+
+def _lane_change_distance(v: float, lanes: int) -> float:
+    """Distance over which the expert moves across ``lanes`` lanes from speed ``v`` [m]."""
+    per_lane = min(max(LANE_CHANGE_TIME_S * max(v, 2.0), LANE_CHANGE_MIN_M), LANE_CHANGE_MAX_M)
+    return per_lane * lanes
 
 
 def _finite_or_minus_one(value: float) -> float:
