@@ -429,7 +429,6 @@ class ExpertController(Controller):
                     hold = end - LANE_CHANGE_WAIT_M - front_s
                     hold = max(hold, 0.0) if hold < 60.0 else math.inf
                     return -change.side * path_shift, -change.side * path_slope, hold
-            q = max(q, 0.0)
             if q >= 1.0 and u >= 1.0:
                 self._changes_done.add(change.s_start_m)
                 self._change = None

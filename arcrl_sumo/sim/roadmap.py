@@ -202,9 +202,7 @@ class ReferencePath:
         self.lane_ids = lane_ids
         self.speed_limit = speed
         self.width = widths
-        self.s = [0.0]
-        for k in range(1, len(xs)):
-            self.s.append(self.s[-1] + math.hypot(xs[k] - xs[k - 1], ys[k] - ys[k - 1]))
+        self.s = _arc_lengths(list(zip(xs, ys, strict=True)))
         self.length_m = self.s[-1]
         # Array copies for vectorised lookups (the preview in the observation).
         self.s_array, self.x_array, self.y_array = np.array(self.s), np.array(xs), np.array(ys)
