@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 
@@ -59,6 +60,32 @@ def test_expert_completes_a_town_route_in_traffic(expert):
         env.close()
     assert info["metrics"].outcome == "completed", info["metrics"].as_dict()
     assert info["episode"].spec.category == "towns"
+
+
+def test_sumo_holds_a_moving_window_of_the_ego_route(expert):
+    # moveToXY matches the ego against every lane of the route SUMO holds: SUMO gets the
+    # route from the ego's edge to 400 m beyond (at least 3 edges), moved on edge by edge.
+    env = DriveEnv(family="nominal-urban", network="grid_regular", split="eval")
+    try:
+        obs, info = env.reset(seed=1)
+        expert.reset(info["episode"])
+        edges, graph, api = env.sim.setup.route_edges, env.sim.graph, env.sim.api
+        seen = set()
+        for step in range(8000):
+            obs, _, terminated, truncated, info = env.step(expert.act(obs, info))
+            if terminated or truncated or len(seen) == 3:
+                break
+            if step % 10:
+                continue
+            held = api.vehicle.getRoute(EGO_ID)[api.vehicle.getRouteIndex(EGO_ID) :]
+            start = edges.index(held[0])
+            assert tuple(held) == edges[start : start + len(held)]
+            ahead = sum(graph.length_m[graph.index[e]] for e in held[1:-1])
+            assert start + len(held) == len(edges) or (ahead < 400.0 and len(held) >= 3)
+            seen.add(start)
+    finally:
+        env.close()
+    assert len(edges) > 10 and len(seen) == 3  # a long route; the window moved on twice
 
 
 def test_expert_merges_from_an_onramp_in_dense_traffic(expert):
@@ -133,6 +160,50 @@ def test_sumo_follower_slows_behind_the_braking_ego():
     finally:
         env.close()
     assert after < before - 3.0  # it braked for the ego (which it does not overtake)
+    assert info["metrics"].collisions == 0
+
+
+def test_follower_in_a_lane_the_ego_straddles_into_brakes_for_it():
+    # SUMO places the ego on the lane nearest its front bumper: 1.45 m left of its lane's
+    # centre, that is still its own lane, while its left side reaches 0.3 m into the body
+    # of a car coming up in the left lane. That car brakes for it (as its car-following
+    # would behind the ego) instead of driving into its side.
+    net, edges = _straight_route()
+    env = DriveEnv(
+        episode_source=fixed_source(
+            quiet_setup(net, edges, start_offset_m=60.0, start_speed_mps=5.0)
+        ),
+        perception="truth",
+    )
+    try:
+        env.reset(seed=0)
+        api, model = env.sim.api, env.sim.model
+        state = model.state
+        left = 1.45
+        model.reset(
+            dataclasses.replace(
+                state,
+                x_m=state.x_m - left * math.sin(state.yaw_rad),
+                y_m=state.y_m + left * math.cos(state.yaw_rad),
+            )
+        )
+        api.vehicle.add(
+            "fast", "ego_route", typeID="car__nominal__0", depart="now", departLane="1",
+            departPos="20", departSpeed="12",
+        )  # fmt: skip
+        api.vehicle.setLaneChangeMode("fast", 0)
+        lanes, speeds, gaps = set(), [], []
+        for _ in range(200):
+            _, _, terminated, _, info = env.step((0.0, 0.0))
+            assert not terminated, info["events"]
+            lanes.add((api.vehicle.getLaneIndex(EGO_ID), api.vehicle.getLaneIndex("fast")))
+            speeds.append(api.vehicle.getSpeed("fast"))
+            gaps.append(api.vehicle.getLanePosition(EGO_ID) - api.vehicle.getLanePosition("fast"))
+    finally:
+        env.close()
+    assert lanes == {(0, 1)}  # SUMO kept each on its own lane throughout
+    assert speeds[0] > 11.0 and max(speeds[-20:]) < 6.0  # it slowed to the ego's speed
+    assert min(gaps) > 4.5 + 2.0  # and stayed behind it (4.5 m long, SUMO's minGap 2.5)
     assert info["metrics"].collisions == 0
 
 
@@ -480,3 +551,43 @@ def test_compiled_scalar_helpers_match_python_and_numpy():
         ]
         assert 10 < len(expected) < 400  # both verdicts are exercised
         assert hits[:count].tolist() == expected
+
+
+def test_compiled_follower_gaps_match_the_python_reference_and_a_hand_case():
+    from arcrl_sumo.sim.events import Box, follower_gap
+    from arcrl_sumo.sim.kernels import follower_gaps, remainder
+
+    # By hand: a car 1.7 m to the left of the ego's centre line, 20 m behind it, heading
+    # the same way; its band (0.9 + 0.3 m) reaches down to 0.5 m left, into the ego's left
+    # half (0.925 m), so the nearest part of the ego in its lane is on the ego's rear:
+    # 20 - 2.4 - 2.25 m ahead of the car's front.
+    ego = Box(0.0, 0.0, 0.0, 4.8, 1.85)
+    car = np.array([[-20.0, 1.7, 0.0, 10.0, 4.5, 1.8]])
+    out, gaps = np.empty(1, dtype=np.int64), np.empty(1)
+    assert follower_gaps(car, *ego, 0.3, 0.6, 1.0, out, gaps) == 1
+    assert gaps[0] == pytest.approx(20.0 - 2.4 - 2.25)
+    assert follower_gap(ego, -20.0, 1.7, 0.0, 4.5, 1.2) == pytest.approx(gaps[0])
+    car[0, 1] = 2.9  # its band ends 1.7 m left: clear of the ego (0.925 m)
+    assert follower_gaps(car, *ego, 0.3, 0.6, 1.0, out, gaps) == 0
+    car[0, 1] = 0.5  # on the ego's lane: SUMO shows it the ego itself
+    assert follower_gaps(car, *ego, 0.3, 0.6, 1.0, out, gaps) == 0
+
+    rng = np.random.default_rng(5)
+    lows, highs = (-40, -5, -0.8, 0, 3, 1.5), (10, 5, 0.8, 9, 14, 2.8)  # x y yaw v length width
+    objects = np.column_stack(
+        [rng.uniform(lo, hi, 800) for lo, hi in zip(lows, highs, strict=True)]
+    )
+    out, gaps = np.empty(len(objects), dtype=np.int64), np.empty(len(objects))
+    for ego in (Box(0.3, -0.2, 0.2, 4.8, 1.85), Box(-2.0, 1.0, -0.5, 4.8, 1.85)):
+        count = follower_gaps(objects, *ego, 0.3, 0.6, 1.0, out, gaps)
+        expected = []
+        for k, (x, y, yaw, _, length, width) in enumerate(objects.tolist()):
+            if abs(remainder(yaw - ego.yaw, 2.0 * math.pi)) > 0.6:
+                continue
+            if abs((ego.y - y) * math.cos(yaw) - (ego.x - x) * math.sin(yaw)) < 1.0:
+                continue
+            gap = follower_gap(ego, x, y, yaw, length, 0.5 * width + 0.3)
+            if math.isfinite(gap):
+                expected.append((k, gap))
+        assert 20 < len(expected) < 400  # both verdicts are exercised
+        assert list(zip(out[:count].tolist(), gaps[:count].tolist(), strict=True)) == expected

@@ -21,7 +21,7 @@ from traci import constants as tc
 
 from arcrl_sumo.networks.graph import load_graph
 from arcrl_sumo.sim.events import Box
-from arcrl_sumo.sim.kernels import overlapping
+from arcrl_sumo.sim.kernels import follower_gaps, overlapping
 from arcrl_sumo.sim.kernels import warm_up as warm_up_kernels
 from arcrl_sumo.sim.roadmap import (
     PathProjection,
@@ -71,6 +71,26 @@ STUCK_AFTER_S = 120.0
 STUCK_WAITING_S = 140.0
 """SUMO's waiting clock of the ego (time below 0.1 m/s) that also counts as stuck [s]; below
 SUMO's teleport threshold (session.py), so SUMO never teleports the ego."""
+
+FOLLOWER_MARGIN_M = 0.3
+"""A vehicle's lane band for :meth:`CoSimulation._give_way`: half its width and this [m]."""
+
+FOLLOWER_HEADING_RAD = 0.35
+"""Vehicles heading within this of the ego can be its followers [rad]."""
+
+FOLLOWER_GAP_MAX_M = 30.0
+"""Followers farther behind are left alone: a vehicle's lane band is taken straight along its
+heading, which holds over a short gap only (and farther away the ego does not constrain
+it) [m]."""
+
+SAME_LANE_M = 1.0
+"""A vehicle whose centre line passes this near the ego's centre has the ego on its own
+lane, where SUMO shows it the ego [m]."""
+
+ROUTE_WINDOW_M = 400.0
+"""SUMO holds the ego's route from its current edge this far ahead (at least 3 edges), and
+gets the next window as the ego enters each edge: ``moveToXY`` matches the position against
+every lane of the route, so a whole 5 km route costs tens of microseconds per step [m]."""
 
 _POSITION, _ANGLE, _SPEED, _TYPE = tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_TYPE
 _VARIABLES = (_POSITION, _ANGLE, _SPEED, _TYPE)
@@ -253,6 +273,9 @@ class CoSimulation:
             api, net, self.graph, self.path, setup.traffic, variants, STEP_LENGTH_S
         )
         self._type_dims = {}
+        self._min_gaps: dict[str, float] = {}
+        self._yielding: set[str] = set()
+        self._ego_decel = api.vehicletype.getDecel(EGO_TYPE)
         self.traffic.populate_highway()
         for _ in range(round(setup.warmup_s / STEP_LENGTH_S)):
             self.traffic.step(None)
@@ -288,7 +311,8 @@ class CoSimulation:
         front = min(setup.start_offset_m, max(edge_length - 1.0, EGO_LENGTH_M))
         limit = path.speed_limit_at(0)
         speed = 0.5 * limit if setup.start_speed_mps is None else setup.start_speed_mps
-        api.route.add("ego_route", list(setup.route_edges))
+        self._window_start, self._window_edge = 0, first
+        api.route.add("ego_route", self._route_window(0))
         upstream = [
             (e.getID(), e.getLength())
             for e in self.net.getEdge(first).getIncoming()
@@ -346,8 +370,10 @@ class CoSimulation:
             if self.steps == setup.shift_at_step:
                 self._shift()
             self._push_ego(state)
+            self._give_way(state)
             self.traffic.step(previous_front)
             self.session.step()
+            self._advance_route()
             sumo_hits = self._sumo_collisions()
             if EGO_ID in api.simulation.getStartingTeleportIDList():
                 raise SumoError("SUMO teleported the ego")
@@ -396,6 +422,86 @@ class CoSimulation:
         angle = (90.0 - math.degrees(state.yaw_rad)) % 360.0
         api.vehicle.moveToXY(EGO_ID, lane[0], lane[1], x, y, angle, keepRoute=3)
         api.vehicle.setPreviousSpeed(EGO_ID, state.speed_mps)
+
+    def _give_way(self, state: VehicleState) -> None:
+        """Followers in a lane the ego straddles into brake for it as SUMO would.
+
+        SUMO places the ego on one lane (the one nearest its front bumper), so the
+        vehicles of a lane the ego's box reaches into, or still reaches back into, do not
+        see it and drive into its side. A vehicle that has part of the ego's box ahead in
+        its lane band (:func:`~arcrl_sumo.sim.kernels.follower_gaps`), and is not on the
+        ego's lane already, gets the speed its own car-following model gives behind the
+        ego at that gap (``getFollowSpeed``) while that is below its speed; then SUMO
+        takes it back.
+        """
+        api = self.api
+        agents, table = self._seen
+        yielding = set()
+        if agents:
+            reach = _cg_to_centre(self.params)
+            yaw = state.yaw_rad
+            index, gaps = np.empty(len(agents), dtype=np.int64), np.empty(len(agents))
+            count = follower_gaps(
+                table,
+                state.x_m + reach * math.cos(yaw),
+                state.y_m + reach * math.sin(yaw),
+                yaw,
+                EGO_LENGTH_M,
+                EGO_WIDTH_M,
+                FOLLOWER_MARGIN_M,
+                FOLLOWER_HEADING_RAD,
+                SAME_LANE_M,
+                index,
+                gaps,
+            )
+            for k in range(count):
+                if gaps[k] > FOLLOWER_GAP_MAX_M:
+                    continue
+                agent = agents[index[k]]
+                vid = agent.vehicle_id
+                gap = float(gaps[k]) - self._min_gap(agent.vehicle_type)
+                ahead_speed = max(state.speed_mps * math.cos(agent.yaw - yaw), 0.0)
+                speed = api.vehicle.getFollowSpeed(
+                    vid, agent.speed, max(gap, 0.0), ahead_speed, self._ego_decel
+                )
+                if speed < agent.speed + (0.3 if vid in self._yielding else 0.0):
+                    api.vehicle.setSpeed(vid, max(speed, 0.0))
+                    yielding.add(vid)
+        for vid in self._yielding - yielding:
+            if vid in api.vehicle.getIDList():
+                api.vehicle.setSpeed(vid, -1.0)  # back to its own car-following
+        self._yielding = yielding
+
+    def _min_gap(self, type_id: str) -> float:
+        gap = self._min_gaps.get(type_id)
+        if gap is None:
+            gap = self._min_gaps[type_id] = self.api.vehicletype.getMinGap(type_id)
+        return gap
+
+    def _route_window(self, start: int) -> list[str]:
+        """The route edges SUMO holds for the ego with its front on edge ``start``."""
+        edges, index, length = self.setup.route_edges, self.graph.index, self.graph.length_m
+        end, ahead = start + 1, 0.0
+        while end < len(edges) and (ahead < ROUTE_WINDOW_M or end - start < 3):
+            ahead += length[index[edges[end]]]
+            end += 1
+        return list(edges[start:end])
+
+    def _advance_route(self) -> None:
+        """Move SUMO's route window on once the ego is on the next edge of its route."""
+        edge = self._lane_split[self._projected[1].lane_id][0]
+        if edge == self._window_edge or edge[0] == ":":
+            return
+        self._window_edge = edge  # looked up once per edge entered
+        try:
+            start = self.setup.route_edges.index(edge, self._window_start + 1)
+        except ValueError:
+            return  # not ahead on the route (the drivable-area check owns off-route)
+        if self.api.vehicle.getRoadID(EGO_ID) == edge:
+            self._window_start = start
+            self.api.vehicle.setRoute(EGO_ID, self._route_window(start))
+        else:
+            self._window_edge = ""  # SUMO has not mapped it there yet: look again next step
 
     def _sumo_collisions(self) -> set[str]:
         hits = set()
@@ -447,9 +553,10 @@ class CoSimulation:
             if (x - ego_x) ** 2 + (y - ego_y) ** 2 > limit:
                 continue
             speed = values[_SPEED]
-            agents.append(new(Agent, (vid, x, y, yaw, speed, size[0], size[1], type_id)))
-            table.append((x, y, yaw, speed, size[0], size[1]))
-        return tuple(agents), np.array(table, dtype=np.float64).reshape(len(table), 6)
+            length, width = size
+            agents.append(new(Agent, (vid, x, y, yaw, speed, length, width, type_id)))
+            table += (x, y, yaw, speed, length, width)  # flat: numpy converts it faster
+        return tuple(agents), np.array(table, dtype=np.float64).reshape(len(agents), 6)
 
     # -- world -------------------------------------------------------------------------
 
@@ -464,11 +571,13 @@ class CoSimulation:
         projection = self._project_front(state)
         self._segment = projection.segment
         self._front_s = projection.s_m
-        time_s = self.api.simulation.getTime() - self._t0
+        now = self.api.simulation.getTime()
+        time_s = now - self._t0
         if events is None or not events.error:
             agents, table = self._agents(state.x_m, state.y_m)
         else:
             agents, table = (), _NO_AGENTS
+        self._seen = (agents, table)
         stop = path.next_stop(projection.s_m)
         signal_state = self._link_state(stop) if stop is not None else ""
         signal = new_frozen(
@@ -478,7 +587,7 @@ class CoSimulation:
         )
         if events is None:
             events = self._events(
-                state, projection, agents, table, previous_front, sumo_hits or set()
+                state, projection, agents, table, previous_front, sumo_hits or set(), now
             )
         return new_frozen(
             World,
@@ -509,7 +618,9 @@ class CoSimulation:
         except Exception:  # SUMO gone after an error: no signal information
             return ""
 
-    def _events(self, state, projection, agents, table, previous_front, sumo_hits) -> StepEvents:
+    def _events(
+        self, state, projection, agents, table, previous_front, sumo_hits, now
+    ) -> StepEvents:
         reach = _cg_to_centre(self.params)
         ego_box = Box(
             state.x_m + reach * math.cos(state.yaw_rad),
@@ -538,8 +649,8 @@ class CoSimulation:
         # Stuck: no progress for a long time (queues at an overloaded signal move a little
         # every cycle), or SUMO's waiting clock close to its teleport threshold.
         if projection.s_m > self._progress_s + 1.0:
-            self._progress_s, self._progress_t = projection.s_m, self.api.simulation.getTime()
-        stalled = self.api.simulation.getTime() - self._progress_t
+            self._progress_s, self._progress_t = projection.s_m, now
+        stalled = now - self._progress_t
         waiting = self.api.vehicle.getWaitingTime(EGO_ID)
         completed = projection.s_m >= self.path.length_m - 2.0 and abs(projection.lateral_m) < 3.0
         return new_frozen(

@@ -1,10 +1,12 @@
 """Compiled (numba) kernels of the per-step geometry and the observation vector.
 
-Path search and projection, agents' Frenet rows, contact boxes, the leader's time to
-collision, and the observation's assembly. Each is a line-for-line port of plain Python
+Path search and projection, agents' Frenet rows, contact boxes, the ego in the way of
+followers that SUMO does not show it to, the leader's time to collision, and the
+observation's assembly. Each is a line-for-line port of plain Python
 that stays next to its caller as the reference
 (:meth:`~arcrl_sumo.sim.roadmap.ReferencePath.search_reference` and ``project_reference``,
-:meth:`arcrl_sumo.env.DriveEnv.frenet_reference`, :func:`arcrl_sumo.sim.events.boxes_overlap`,
+:meth:`arcrl_sumo.env.DriveEnv.frenet_reference`, :func:`arcrl_sumo.sim.events.boxes_overlap`
+and ``follower_gap``,
 ``np.interp``); the tests check that both give bitwise the same numbers. numba compiles
 without fast-math, so the operations run in the reference's order with the same C library
 functions; ``math.remainder``, which numba lacks, is re-implemented exactly
@@ -176,6 +178,81 @@ def overlapping(
                 break
         if touching:
             out[count] = i
+            count += 1
+    return count
+
+
+@njit(cache=True)
+def follower_gaps(
+    objects: np.ndarray,
+    x: float,
+    y: float,
+    yaw: float,
+    length: float,
+    width: float,
+    margin: float,
+    max_heading: float,
+    same_lane: float,
+    out: np.ndarray,
+    gaps: np.ndarray,
+) -> int:
+    """The objects that have the box (x, y, yaw, length, width) ahead in their lane.
+
+    :func:`~arcrl_sumo.sim.events.follower_gap` over the objects heading within
+    ``max_heading`` of the box whose centre lines pass farther than ``same_lane`` from
+    the box centre, with their lane band half their width plus ``margin``; same
+    arithmetic.
+
+    Args:
+        objects: Rows of (x, y, yaw, speed, length, width).
+        x: Box centre easting [m].
+        y: Box centre northing [m].
+        yaw: Box heading [rad].
+        length: Box length [m].
+        width: Box width [m].
+        margin: Added to each object's half width [m].
+        max_heading: Largest heading difference of a follower [rad].
+        same_lane: Objects whose centre line passes nearer the box centre are skipped [m].
+        out: int64 array of at least ``len(objects)``; receives the followers' indices.
+        gaps: float array of at least ``len(objects)``; receives their gaps [m].
+
+    Returns:
+        How many objects have the box ahead (``out[:count]``, ``gaps[:count]``).
+    """
+    count = 0
+    corners = _corners(x, y, yaw, length, width)
+    for i in range(objects.shape[0]):
+        if abs(remainder(objects[i, 2] - yaw, 2.0 * math.pi)) > max_heading:
+            continue
+        ox, oy = objects[i, 0], objects[i, 1]
+        ux, uy = math.cos(objects[i, 2]), math.sin(objects[i, 2])
+        if abs((y - oy) * ux - (x - ox) * uy) < same_lane:
+            continue
+        band = 0.5 * objects[i, 5] + margin
+        nearest = math.inf
+        for k in range(4):
+            j = (k + 1) % 4
+            a0 = (corners[k, 0] - ox) * ux + (corners[k, 1] - oy) * uy
+            l0 = (corners[k, 1] - oy) * ux - (corners[k, 0] - ox) * uy
+            a1 = (corners[j, 0] - ox) * ux + (corners[j, 1] - oy) * uy
+            l1 = (corners[j, 1] - oy) * ux - (corners[j, 0] - ox) * uy
+            t0, t1 = 0.0, 1.0
+            dl = l1 - l0
+            if dl == 0.0:
+                if abs(l0) > band:
+                    continue
+            else:
+                lo, hi = (-band - l0) / dl, (band - l0) / dl
+                if lo > hi:
+                    lo, hi = hi, lo
+                t0, t1 = max(t0, lo), min(t1, hi)
+                if t0 > t1:
+                    continue
+            nearest = min(nearest, a0 + t0 * (a1 - a0), a0 + t1 * (a1 - a0))
+        gap = nearest - 0.5 * objects[i, 4]
+        if gap > 0.0 and gap < math.inf:
+            out[count] = i
+            gaps[count] = gap
             count += 1
     return count
 
@@ -376,6 +453,9 @@ def warm_up() -> None:
     project(xs, ys, s, heading, turn, 1.0, 1.0, 0.0, 0, 2, True, 1.5)
     agents = np.array([[5.0, 1.0, 0.0, 3.0, 4.5, 1.8]])
     overlapping(agents, 4.0, 0.0, 0.0, 4.8, 1.85, np.empty(1, dtype=np.int64))
+    follower_gaps(
+        agents, 4.0, 0.0, 0.0, 4.8, 1.85, 0.3, 0.6, 1.0, np.empty(1, dtype=np.int64), np.empty(1)
+    )
     rows = np.empty((1, 9))
     frenet_rows(xs, ys, s, heading, agents, True, 0, 8, 0.0, 0.0, 0.0, rows)
     tracks = np.array([[5.0, 1.0, 3.0, 0.0, 0.0, 4.5, 1.8, 0.1, 0.9]])

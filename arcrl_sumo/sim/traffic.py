@@ -13,6 +13,7 @@ variants drawn from the profile's distributions, and each vehicle takes one at r
 
 from __future__ import annotations
 
+import itertools
 import random
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -181,6 +182,7 @@ class TrafficManager:
         # Junction approaches along the route: (s of the stop line, approach edge ids).
         # (s of the stop line, share of the demand, approach edges with their queue room)
         self._approaches: list[tuple[float, float, list[tuple[str, float]]]] = []
+        self._first_active = 0  # the approaches before it are behind the ego for good
         if plan.urban_rate_veh_h:
             for stop in path.stops:
                 node = net.getNode(stop.junction_id)
@@ -281,11 +283,13 @@ class TrafficManager:
             probability = self.plan.urban_rate_veh_h / 3600.0 * self.step_s
             lookahead = self.plan.lookahead_m
             random = self.rng.random  # one draw per active approach edge: a hot loop
-            for stop_s, share, incoming in self._approaches:
+            approaches, first = self._approaches, self._first_active
+            while first < len(approaches) and position - approaches[first][0] > LOOKBEHIND_M:
+                first += 1  # passed for good (the stop lines are sorted along the route)
+            self._first_active = first
+            for stop_s, share, incoming in itertools.islice(approaches, first, None):
                 if stop_s - position > lookahead:
                     break
-                if position - stop_s > LOOKBEHIND_M:
-                    continue
                 arrival = probability * share
                 for edge, room in incoming:
                     if random() >= arrival:
