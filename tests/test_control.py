@@ -205,13 +205,19 @@ def test_expert_changes_lanes_only_into_a_gap():
     def clear(*agents):
         return expert._target_lane_clear(_lane_change_world(10.0, *agents), change, 10.0)
 
+    # The ego (10 m/s) reaches into the target lane's band 0.389 of its 30 m across, 1.17 s
+    # on; a car behind there must then be 2 m + 1 s + its braking distance to 10 m/s at
+    # 3 m/s^2 back (front to the ego's rear; the ego's centre is 4.65 m from a car's).
     assert not clear((ego_x, 3.2, 10.0))  # alongside in the target lane
-    assert clear((ego_x - 30.0, 3.2, 10.0))  # behind, keeping its distance
-    assert not clear((ego_x - 30.0, 3.2, 20.0))  # behind, closing in fast
+    assert clear((ego_x - 30.0, 3.2, 10.0))  # behind at the ego's speed: 25.4 m >= 12 m
+    assert not clear((ego_x - 7.65, 3.2, 10.0))  # the same 3 m behind
+    assert not clear((ego_x - 30.0, 3.2, 20.0))  # closing in fast: 13.7 m < 72 m
+    assert clear((ego_x - 7.65, 3.2, 0.0))  # standing in a queue: 14.7 m >= 2 m
     assert clear((ego_x + 20.0, 3.2, 10.0))  # ahead: a leader later
     assert clear((ego_x, -3.2, 10.0))  # alongside on the other side
-    assert clear((ego_x - 20.0, 0.0, 10.0))  # a follower in the entry lane keeping its gap
-    assert not clear((ego_x - 20.0, 0.0, 16.0))  # one closing in: it loses sight of the ego
+    # A follower in the entry lane keeps seeing the ego's rear in its lane (the
+    # co-simulation shows it to it), closing in or not.
+    assert clear((ego_x - 20.0, 0.0, 16.0))
 
 
 def test_expert_keeps_to_its_lane_until_the_gap_then_moves_across():
@@ -300,3 +306,34 @@ def test_expert_treats_a_standing_car_across_its_path_as_a_conflict():
     beside = Agent("beside", 18.0, 3.2, 0.0, 0.0, 4.5, 1.8, "car")  # the next lane
     assert expert._first_conflict(world(across), stop, 5.0, 8.0) == pytest.approx(14.0, abs=1.0)
     assert expert._first_conflict(world(beside), stop, 5.0, 8.0) is None
+    # Standing across the path's side with its end 0.2 m short of the ego's left side
+    # (half the ego's width counts along the car as well as across it).
+    end = Agent("end", 18.0, 2.25 + 0.925 + 0.2, np.pi / 2, 0.0, 4.5, 1.8, "car")
+    assert expert._first_conflict(world(end), stop, 5.0, 8.0) == pytest.approx(14.0, abs=1.0)
+
+
+def test_expert_inside_a_junction_stays_for_head_on_traffic_and_clears_a_side_crossing():
+    from types import SimpleNamespace
+
+    from arcrl_sumo.sim.cosim import Agent
+    from arcrl_sumo.sim.roadmap import StopPoint
+    from arcrl_sumo.vehicle import VehicleState
+
+    stop = StopPoint(10.0, "J", "", -1, True, False, 25.0)
+    expert = make("expert")
+    expert._path = _StraightPath(stop)
+
+    def conflicts(car):  # the ego's front at s = 12 m inside the junction, at 2 m/s
+        ego = VehicleState(x_m=12.0 - 3.75, vx_mps=2.0)
+        world = SimpleNamespace(ego=ego, front_s_m=12.0, agents=(car,))
+        return expert._conflicts(world, stop, 2.0, 8.0)
+
+    # Coming head-on with the ego's front already in its way: driving on closes in on it.
+    distance, hurry, blocked = conflicts(Agent("on", 20.0, 0.5, np.pi, 3.0, 4.5, 1.8, "car"))
+    assert distance <= 0.0 and blocked and not hurry
+    # Crossing from the right towards the ego's side, 2 m behind its front: clear its way.
+    distance, hurry, blocked = conflicts(Agent("side", 10.0, -6.0, np.pi / 2, 5.0, 4.5, 1.8, "c"))
+    assert distance <= 0.0 and hurry and not blocked
+    # The same crossing 1.5 m ahead of the ego's front: driving on runs into it.
+    distance, hurry, blocked = conflicts(Agent("ahead", 13.5, -6.0, np.pi / 2, 5.0, 4.5, 1.8, "c"))
+    assert distance <= 0.0 and blocked and not hurry

@@ -11,12 +11,13 @@ conflict point (vehicles too far away to see from the stop line arrive while it 
 at a permissive signal it drives in and waits before the first conflict, as drivers turning
 left do. With right of way it still brakes for a vehicle that is not giving way (one that
 cannot stop before the conflict point, or is not slowing down on its way there). Already in
-a crossing vehicle's way inside a junction, it clears it briskly.
+the way of a vehicle crossing from the side inside a junction, it clears it briskly; in the
+way of one coming head-on or crossing ahead of its front, it stays where it is.
 
-SUMO maps the ego onto one lane, so while it straddles two the vehicles of the other lane do
-not see it. For the route's lane changes the expert therefore keeps to the entry lane until
-the target lane has a gap (and no follower closes in fast), then moves across within a few
-seconds; without a gap it waits before the end of the edge.
+For the route's lane changes the expert keeps to the entry lane until the target lane has a
+gap, then moves across within a few seconds; without a gap it waits before the end of the
+edge. A gap is room behind for a vehicle of the target lane to brake to the ego's speed
+once the ego reaches into its lane (from then on the co-simulation has it follow the ego).
 
 It tracks the path, follows leaders and obeys signals from the observation (through
 :func:`arcrl_sumo.env.decode`); its gap acceptance (yield points, lane changes) reads the
@@ -32,7 +33,7 @@ import numpy as np
 
 from arcrl_sumo.control.base import Controller, register
 from arcrl_sumo.env import PREVIEW_M, decode
-from arcrl_sumo.sim.cosim import FRONT_OVERHANG_M
+from arcrl_sumo.sim.cosim import FOLLOWER_MARGIN_M, FRONT_OVERHANG_M
 from arcrl_sumo.vehicle import VehicleParams
 
 PREVIEW = np.array(PREVIEW_M)
@@ -63,12 +64,19 @@ HURRY_ACCEL_MPS2 = 2.5
 """Acceleration with which the expert clears the way of a crossing vehicle it is already in
 front of inside a junction (rather than creeping on at the IDM's) [m/s^2]."""
 
+HEAD_ON_RAD = 2.2
+"""A vehicle heading more than this away from the ego's heading comes head-on [rad]."""
+
 HOLD_DECEL_MPS2 = 6.0
 """Inside a junction, a conflict point still counts only if the ego can stop before it at
 this deceleration; nearer than that the ego is committed and drives on [m/s^2]."""
 
 LANE_CHANGE_GAP_S = 1.0
 """Time gap kept to a vehicle behind in the target lane when changing in front of it [s]."""
+
+LANE_CHANGE_BRAKE_MPS2 = 3.0
+"""A vehicle behind in the target lane may have to brake this hard to the ego's speed when
+it sees the ego reach into its lane [m/s^2]."""
 
 LANE_CHANGE_TIME_S = 3.0
 """A lane change the expert starts takes this long at its speed then, within
@@ -148,7 +156,6 @@ class ExpertController(Controller):
         self._odometer = 0.0
         self._change: tuple[float, float, float] | None = None
         self._changes_done: set[float] = set()
-        self._hurry = False
 
     def reset(self, episode) -> None:
         """Forget the previous episode's waiting state."""
@@ -313,13 +320,15 @@ class ExpertController(Controller):
         in_junction_hold, hurry = math.inf, False
         if current is not None:
             committed = current.junction_id != self._yield_junction
-            self._hurry = False
-            conflict = self._first_conflict(world, current, v, desired, committed=committed)
-            hurry = self._hurry
+            conflict, hurry, blocked = self._conflicts(
+                world, current, v, desired, committed=committed
+            )
             if conflict is not None and v * v / (2.0 * HOLD_DECEL_MPS2) < conflict:
                 # Wait before the point; already nearer, stop short of it all the same.
                 room = conflict - CONFLICT_HOLD_M
                 in_junction_hold = room if room > 0.3 else max(conflict - 0.3, 0.0)
+            elif blocked:
+                in_junction_hold, hurry = 0.0, False  # stay: driving on closes in on it
         # Do not block the box: enter a junction only with room for the ego beyond it.
         if not math.isfinite(hold_at) and stop_distance < 30.0 and math.isfinite(gap):
             room = gap - (stop_distance + junction_length) - 4.8
@@ -362,12 +371,23 @@ class ExpertController(Controller):
     # -- gap acceptance ------------------------------------------------------------------
 
     def _junction_points(self, stop) -> np.ndarray:
-        """(x, y, s) every metre of the ego's path through a junction and 6 m beyond."""
+        """(x, y, s, sweep) every metre of the ego's path through a junction and 6 m beyond.
+
+        Sweep: how far the body's inner side runs inside the front bumper's path in the
+        turn there, beyond what the outward shift of the tracked line makes up for (a
+        quarter of D^2 kappa, D rear axle to front bumper, at most
+        :data:`OFFTRACK_MAX_M`) [m].
+        """
         cached = self._points.get(stop.junction_id)
         if cached is None:
             s_values = np.arange(stop.s_m - 2.0, stop.junction_s_m + 6.0, 1.0)
-            rows = [(*self._path.point_at(s)[:2], s) for s in s_values]
-            cached = self._points[stop.junction_id] = np.array(rows)
+            poses = np.array([self._path.point_at(s) for s in s_values]).reshape(-1, 3)
+            headings = np.pad(np.unwrap(poses[:, 2]), 2, mode="edge")
+            kappa = np.abs(headings[4:] - headings[:-4]) / 4.0  # over 4 m: points 1 m apart
+            reach = self.params.wheelbase_m + FRONT_OVERHANG_M
+            sweep = np.minimum(0.25 * reach * reach * kappa, OFFTRACK_MAX_M)
+            cached = np.column_stack([poses[:, :2], s_values, sweep])
+            self._points[stop.junction_id] = cached
         return cached
 
     def _current_junction(self, world):
@@ -386,12 +406,10 @@ class ExpertController(Controller):
         """The line to track through the route's lane change, and where to wait for a gap.
 
         Returns (offset of the line from the path [m, + left], its slope along the path
-        [-], distance ahead to wait at [m] or inf). SUMO maps the ego onto one lane, so
-        vehicles in the other lane do not see it while it straddles two: the expert keeps
-        to the entry lane (offset against the path's blend) until
-        :meth:`_target_lane_clear`, then moves across over :data:`LANE_CHANGE_TIME_S` at
-        its speed; without a gap it waits before the end of the edge. The offset is 0 once
-        across.
+        [-], distance ahead to wait at [m] or inf). The expert keeps to the entry lane
+        (offset against the path's blend) until :meth:`_target_lane_clear`, then moves
+        across over :data:`LANE_CHANGE_TIME_S` at its speed; without a gap it waits before
+        the end of the edge. The offset is 0 once across.
         """
         front_s = world.front_s_m
         for change in self._path.lane_changes:
@@ -448,18 +466,19 @@ class ExpertController(Controller):
     def _target_lane_clear(self, world, change, v: float) -> bool:
         """Whether the ego can move across now.
 
-        No vehicle in the lanes moved into is alongside, or behind and closing in too fast
-        to keep :data:`LANE_CHANGE_GAP_S` by the time the ego is halfway across; and no
-        follower in the entry lane closes in that fast by the time it is across (from
-        halfway the follower's lane no longer holds the ego for SUMO).
+        The vehicles of a lane moved into follow the ego once its side reaches into their
+        lane (the co-simulation has them do so, see :meth:`CoSimulation._give_way
+        <arcrl_sumo.sim.cosim.CoSimulation._give_way>`). No such vehicle may be alongside;
+        one behind must still be that far back when the ego's side reaches it (the ego
+        speeding up at the IDM maximum, the vehicle keeping its speed) that it can follow
+        at :data:`LANE_CHANGE_GAP_S` after braking to the ego's speed at
+        :data:`LANE_CHANGE_BRAKE_MPS2`, with 2 m to spare. (The entry lane's follower keeps
+        seeing the ego's rear in its lane the same way.)
         """
         ego = world.ego
         c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
         across = _lane_change_distance(v, change.lanes)
-        # Times to halfway and all the way across, the ego speeding up at the IDM maximum.
-        a = self.max_accel_mps2
-        half_s = _travel_time(v, a, 0.5 * across, max(v, 8.0))
-        full_s = _travel_time(v, a, across, max(v, 8.0))
+        a, v_max = self.max_accel_mps2, max(v, 8.0)
         reach = change.offset_m + 1.6  # the target lane's far side, from the entry lane
         for agent in world.agents:
             if abs(math.remainder(agent.yaw - ego.yaw_rad, 2.0 * math.pi)) > 0.5:
@@ -468,15 +487,20 @@ class ExpertController(Controller):
             ahead, left = dx * c + dy * s, (dy * c - dx * s) * change.side
             if ahead > 0.5 * (4.8 + agent.length) + 2.0:
                 continue  # ahead: a leader
-            if 1.8 < left < reach:
-                horizon, covered = half_s, 0.5 * across  # in a lane moved into
-            elif abs(left) < 1.6 and ahead < 0.0 and agent.speed > v + 0.5:
-                horizon, covered = full_s, across  # a follower in the entry lane, closing in
-            else:
-                continue
-            gap = -ahead - 0.5 * (4.8 + agent.length)  # its front to the ego's rear
-            closed = agent.speed * horizon - covered
-            if gap - closed < 2.0 + LANE_CHANGE_GAP_S * agent.speed:
+            if not 1.8 < left < reach:
+                continue  # not in a lane moved into
+            # Where the ego's side reaches into its lane band: the fraction of the offset,
+            # then of the distance along (the offset is a smoothstep of it).
+            shift = left - 0.5 * agent.width - FOLLOWER_MARGIN_M - 0.5 * 1.85
+            fraction = min(max(shift / change.offset_m, 0.0), 1.0)
+            u = 0.5 - math.sin(math.asin(1.0 - 2.0 * fraction) / 3.0)
+            covered = u * across
+            t = _travel_time(v, a, covered, v_max)
+            v_ego = min(v + a * t, v_max)
+            gap = -ahead - 0.5 * (4.8 + agent.length) + covered - agent.speed * t
+            closing = max(agent.speed * agent.speed - v_ego * v_ego, 0.0)
+            need = 2.0 + LANE_CHANGE_GAP_S * agent.speed + closing / (2.0 * LANE_CHANGE_BRAKE_MPS2)
+            if gap < need:
                 return False
         return True
 
@@ -500,6 +524,22 @@ class ExpertController(Controller):
     ) -> float | None:
         """Distance ahead to the first conflict point on the ego's path through a junction.
 
+        The first element of :meth:`_conflicts`.
+        """
+        return self._conflicts(world, stop, v, v_max, committed)[0]
+
+    def _conflicts(
+        self, world, stop, v: float, v_max: float, committed: bool = False
+    ) -> tuple[float | None, bool, bool]:
+        """Conflict points on the ego's path through a junction.
+
+        Returns (distance ahead to the first conflict point [m] or None, hurry, blocked).
+        Hurry: the ego is already across the way of a vehicle crossing from the side (clear
+        it briskly rather than creep on). Blocked: the ego's front is already within the way
+        of a vehicle coming head-on or crossing ahead of the front bumper, or within the
+        footprint of a standing one, where driving on only closes in on it (the ego stays
+        instead of taking itself as committed).
+
         A conflict point is where a moving vehicle would arrive before the ego had cleared
         it (with the accepted gap), or where a standing vehicle's footprint covers the path;
         None when every vehicle leaves enough time. With ``committed`` (the ego has right of
@@ -516,9 +556,11 @@ class ExpertController(Controller):
         front_s = world.front_s_m
         ahead = points[points[:, 2] > front_s - 1.0]
         if len(ahead) == 0:
-            return None
+            return None, False, False
         ego = world.ego
-        first = math.inf
+        first, hurry, blocked = math.inf, False, False
+        front_reach = self.params.cg_to_front_m + FRONT_OVERHANG_M  # CG to front bumper
+        cos_ego, sin_ego = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
         a = self.max_accel_mps2
         for agent in world.agents:
             dx, dy = ahead[:, 0] - agent.x, ahead[:, 1] - agent.y
@@ -527,14 +569,19 @@ class ExpertController(Controller):
                 # Standing (queued or yielding): a conflict only where its footprint covers
                 # the path, e.g. a car waiting across the ego's lane inside the junction
                 # (the IDM leader is only the one ahead in the ego's lane).
+                # The ego's front at each point reaches half its width to every side, and
+                # its inner side runs inside the point's path in a turn (the sweep).
                 along = np.abs(dx * ux + dy * uy)
                 across = np.abs(dx * uy - dy * ux)
-                covered = (along < 0.5 * agent.length + STANDING_MARGIN_M) & (
-                    across < 0.5 * (agent.width + 1.85) + STANDING_MARGIN_M
+                margin = 0.5 * 1.85 + STANDING_MARGIN_M + ahead[:, 3]
+                covered = (along < 0.5 * agent.length + margin) & (
+                    across < 0.5 * agent.width + margin
                 )
                 hits = np.nonzero(covered)[0]
                 if len(hits):
-                    first = min(first, float(ahead[hits[0], 2]) - front_s)
+                    distance = float(ahead[hits[0], 2]) - front_s
+                    first = min(first, distance)
+                    blocked |= distance <= 0.0
                 continue
             turn = self._turns.get(agent.vehicle_id, 0.0)
             if abs(turn) > TURNING_RAD_S:
@@ -562,9 +609,9 @@ class ExpertController(Controller):
                 continue
             k = int(hits[0])
             rel = math.remainder(agent.yaw - ego.yaw_rad, 2.0 * math.pi)
-            behind = (agent.x - ego.x_m) * math.cos(ego.yaw_rad) + (agent.y - ego.y_m) * math.sin(
-                ego.yaw_rad
-            ) < 0.0
+            # Its centre ahead of the ego's centre of gravity [m].
+            along_ego = (agent.x - ego.x_m) * cos_ego + (agent.y - ego.y_m) * sin_ego
+            behind = along_ego < 0.0
             if abs(rel) < 0.4 and behind and k == 0:
                 continue  # a follower on the ego's own lane
             distance = float(ahead[k, 2]) - front_s
@@ -581,9 +628,12 @@ class ExpertController(Controller):
             margin = 0.5 if committed else self.accepted_gap_s
             if arrive < ego_clear + margin and leave > ego_arrive - 0.5:
                 first = min(first, distance)
-                if k == 0 and distance <= 0.0 and abs(math.sin(rel)) > 0.5:
-                    self._hurry = True  # already across its way: clear it, do not creep
-        return first if math.isfinite(first) else None
+                if k == 0 and distance <= 0.0:
+                    if abs(rel) > HEAD_ON_RAD or along_ego > front_reach:
+                        blocked = True  # head-on, or crossing ahead of the ego's front: stay
+                    elif abs(math.sin(rel)) > 0.5:
+                        hurry = True  # already across its way: clear it, do not creep
+        return (first if math.isfinite(first) else None), hurry, blocked
 
     @staticmethod
     def _curvature(points: np.ndarray, distance: float, window: float) -> float:
