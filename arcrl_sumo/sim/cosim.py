@@ -467,8 +467,10 @@ class CoSimulation:
                 if speed < agent.speed + (0.3 if vid in self._yielding else 0.0):
                     api.vehicle.setSpeed(vid, max(speed, 0.0))
                     yielding.add(vid)
-        for vid in self._yielding - yielding:
-            if vid in api.vehicle.getIDList():
+        released = self._yielding - yielding
+        if released:
+            present = set(api.vehicle.getIDList())  # some may have left the network
+            for vid in sorted(released & present):
                 api.vehicle.setSpeed(vid, -1.0)  # back to its own car-following
         self._yielding = yielding
 
