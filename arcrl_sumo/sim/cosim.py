@@ -438,16 +438,11 @@ class CoSimulation:
         agents, table = self._seen
         yielding = set()
         if agents:
-            reach = _cg_to_centre(self.params)
             yaw = state.yaw_rad
             index, gaps = np.empty(len(agents), dtype=np.int64), np.empty(len(agents))
             count = follower_gaps(
                 table,
-                state.x_m + reach * math.cos(yaw),
-                state.y_m + reach * math.sin(yaw),
-                yaw,
-                EGO_LENGTH_M,
-                EGO_WIDTH_M,
+                *self._ego_box(state),
                 FOLLOWER_MARGIN_M,
                 FOLLOWER_HEADING_RAD,
                 SAME_LANE_M,
@@ -473,6 +468,17 @@ class CoSimulation:
             for vid in sorted(released & present):
                 api.vehicle.setSpeed(vid, -1.0)  # back to its own car-following
         self._yielding = yielding
+
+    def _ego_box(self, state: VehicleState) -> Box:
+        """The ego's footprint (centred between its bumpers) in ``state``."""
+        reach = _cg_to_centre(self.params)
+        return Box(
+            state.x_m + reach * math.cos(state.yaw_rad),
+            state.y_m + reach * math.sin(state.yaw_rad),
+            state.yaw_rad,
+            EGO_LENGTH_M,
+            EGO_WIDTH_M,
+        )
 
     def _min_gap(self, type_id: str) -> float:
         gap = self._min_gaps.get(type_id)
@@ -623,14 +629,7 @@ class CoSimulation:
     def _events(
         self, state, projection, agents, table, previous_front, sumo_hits, now
     ) -> StepEvents:
-        reach = _cg_to_centre(self.params)
-        ego_box = Box(
-            state.x_m + reach * math.cos(state.yaw_rad),
-            state.y_m + reach * math.sin(state.yaw_rad),
-            state.yaw_rad,
-            EGO_LENGTH_M,
-            EGO_WIDTH_M,
-        )
+        ego_box = self._ego_box(state)
         contacts = set(sumo_hits)
         # boxes_overlap against every agent, compiled (same arithmetic, same verdicts).
         ego_x, ego_y = ego_box.x, ego_box.y
