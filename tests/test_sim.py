@@ -207,6 +207,68 @@ def test_follower_in_a_lane_the_ego_straddles_into_brakes_for_it():
     assert info["metrics"].collisions == 0
 
 
+def _stand_in_the_junction(env, front_past_line_m: float):
+    """Drive the ego (straight, minor road) to stand ``front_past_line_m`` past its line."""
+    stop = env.sim.path.stops[0]
+    target = stop.s_m + front_past_line_m
+    for _ in range(400):
+        world = env.world
+        left = target - world.front_s_m
+        v = world.ego.vx_mps
+        if v < 0.05 and left < 0.5:
+            return
+        accel = -v * v / (2.0 * max(left, 0.05)) if left < 12.0 else 0.0
+        _, _, terminated, _, info = env.step((0.0, accel))
+        assert not terminated, info["events"]
+    raise AssertionError("the ego did not come to stand")
+
+
+@pytest.mark.parametrize("give_way", [True, False])
+def test_vehicle_with_right_of_way_stops_for_the_ego_standing_in_its_way(give_way, monkeypatch):
+    # The ego, turning left off the minor road, stands 12 m past its stop line across the
+    # major road's eastbound lanes. A car with right of way comes along the major road.
+    # SUMO alone lets it drive into the ego (the remote-controlled ego stands before its
+    # own crossing point, where a SUMO vehicle waiting to turn would be out of the way);
+    # the co-simulation has it stop behind the ego's conflict zone.
+    from arcrl_sumo.sim.cosim import CoSimulation
+
+    if not give_way:
+        monkeypatch.setattr(CoSimulation, "_junction_give_way", lambda self, agents, t: None)
+    net = library_net("intersections", "x4_priority_2x1")
+    env = DriveEnv(
+        episode_source=fixed_source(
+            quiet_setup(net, ("C_L3_C", "C_C_L2"), start_offset_m=150.0, start_speed_mps=6.0)
+        ),
+        perception="truth",
+    )
+    try:
+        env.reset(seed=0)
+        _stand_in_the_junction(env, 12.0)
+        api = env.sim.api
+        api.route.add("major", ["C_L2_C", "C_C_L0"])
+        start = api.lane.getLength("C_L2_C_0") - 70.0
+        api.vehicle.add(
+            "major", "major", typeID="car__nominal__0", depart="now", departLane="0",
+            departPos=str(start), departSpeed="12",
+        )  # fmt: skip
+        api.vehicle.setLaneChangeMode("major", 0)
+        env.sim.traffic.routes["major"] = ("C_L2_C", "C_C_L0")
+        outcome = None
+        for _ in range(300):
+            _, _, terminated, truncated, info = env.step((0.0, 0.0))
+            if terminated or truncated:
+                outcome = info["metrics"].outcome
+                break
+        speed = api.vehicle.getSpeed("major") if outcome is None else None
+    finally:
+        env.close()
+    if give_way:
+        # 15 s later it has stopped short of the ego and waits there.
+        assert outcome is None and speed < 0.1
+    else:
+        assert outcome == "collision"  # SUMO alone drives into the ego
+
+
 def test_forced_collision_is_detected():
     net, edges = _straight_route()
     # Ground-truth perception: the cost is computed from the truth, so the observed TTC

@@ -9,6 +9,7 @@ back: nearby vehicles, the signal ahead, and this step's events.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import tempfile
 from collections.abc import Mapping, Sequence
@@ -20,6 +21,7 @@ import numpy as np
 from traci import constants as tc
 
 from arcrl_sumo.networks.graph import load_graph
+from arcrl_sumo.sim import conflicts
 from arcrl_sumo.sim.events import Box
 from arcrl_sumo.sim.kernels import follower_gaps, overlapping
 from arcrl_sumo.sim.kernels import warm_up as warm_up_kernels
@@ -87,13 +89,17 @@ SAME_LANE_M = 1.0
 """A vehicle whose centre line passes this near the ego's centre has the ego on its own
 lane, where SUMO shows it the ego [m]."""
 
+JUNCTION_GAP_MAX_M = 40.0
+"""A vehicle at most this far from a conflict zone the ego occupies brakes for it [m]."""
+
 ROUTE_WINDOW_M = 400.0
 """SUMO holds the ego's route from its current edge this far ahead (at least 3 edges), and
 gets the next window as the ego enters each edge: ``moveToXY`` matches the position against
 every lane of the route, so a whole 5 km route costs tens of microseconds per step [m]."""
 
 _POSITION, _ANGLE, _SPEED, _TYPE = tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, tc.VAR_TYPE
-_VARIABLES = (_POSITION, _ANGLE, _SPEED, _TYPE)
+_LANE, _LANE_POSITION = tc.VAR_LANE_ID, tc.VAR_LANEPOSITION
+_VARIABLES = (_POSITION, _ANGLE, _SPEED, _TYPE, _LANE, _LANE_POSITION)
 
 
 @dataclass(frozen=True)
@@ -143,6 +149,8 @@ class Agent(NamedTuple):
         length: Length [m].
         width: Width [m].
         vehicle_type: SUMO vType id.
+        lane_id: SUMO lane (or internal lane) it is on; "" where unknown.
+        lane_position_m: Its front bumper's position along that lane [m].
     """
 
     vehicle_id: str
@@ -153,6 +161,8 @@ class Agent(NamedTuple):
     length: float
     width: float
     vehicle_type: str
+    lane_id: str = ""
+    lane_position_m: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -212,6 +222,11 @@ class World:
         shifted: The mid-episode shift has happened (at or before this step).
         agent_table: The agents' (x, y, yaw, speed, length, width) as an (n, 6) array, row
             k for ``agents[k]`` (None where a World is built by hand).
+        routes: The route of each background vehicle by id (SUMO edges; None where a World
+            is built by hand): ground truth a privileged expert may read.
+        signal_states: SUMO's red-yellow-green string, one char a link, of the traffic
+            lights at the next stop and at the junction the front is in, by light id (None
+            where a World is built by hand).
     """
 
     time_s: float
@@ -227,6 +242,8 @@ class World:
     friction: float = 1.0
     shifted: bool = False
     agent_table: np.ndarray | None = field(default=None, compare=False, repr=False)
+    routes: Mapping[str, tuple[str, ...]] | None = field(default=None, compare=False, repr=False)
+    signal_states: Mapping[str, str] | None = None
 
 
 _WORLD_FIELDS = field_names(World)
@@ -275,6 +292,7 @@ class CoSimulation:
         self._type_dims = {}
         self._min_gaps: dict[str, float] = {}
         self._yielding: set[str] = set()
+        self._junctions: dict[str, conflicts.JunctionConflicts] = {}
         self._ego_decel = api.vehicletype.getDecel(EGO_TYPE)
         self.traffic.populate_highway()
         for _ in range(round(setup.warmup_s / STEP_LENGTH_S)):
@@ -424,19 +442,25 @@ class CoSimulation:
         api.vehicle.setPreviousSpeed(EGO_ID, state.speed_mps)
 
     def _give_way(self, state: VehicleState) -> None:
-        """Followers in a lane the ego straddles into brake for it as SUMO would.
+        """Vehicles that would drive into the ego where SUMO does not see it brake for it.
 
-        SUMO places the ego on one lane (the one nearest its front bumper), so the
-        vehicles of a lane the ego's box reaches into, or still reaches back into, do not
-        see it and drive into its side. A vehicle that has part of the ego's box ahead in
-        its lane band (:func:`~arcrl_sumo.sim.kernels.follower_gaps`), and is not on the
-        ego's lane already, gets the speed its own car-following model gives behind the
-        ego at that gap (``getFollowSpeed``) while that is below its speed; then SUMO
-        takes it back.
+        SUMO places the ego on one lane (the one nearest its front bumper), so the vehicles
+        of a lane the ego's box reaches into, or still reaches back into, do not see it and
+        drive into its side. A vehicle that has part of the ego's box ahead in its lane band
+        (:func:`~arcrl_sumo.sim.kernels.follower_gaps`), and is not on the ego's lane
+        already, gets the speed its own car-following model gives behind the ego at that
+        gap (``getFollowSpeed``) while that is below its speed; then SUMO takes it back.
+
+        Inside a junction, SUMO's vehicles brake for one in their way through it only when
+        that one is registered as passing; the remote-controlled ego standing in the
+        junction is not, and vehicles with right of way drive into it. So a vehicle on a
+        movement whose conflict zone the ego's body occupies
+        (:mod:`arcrl_sumo.sim.conflicts`) follows the zone's entry as a standing leader
+        the same way, as SUMO's own vehicles do behind one in their way.
         """
         api = self.api
         agents, table = self._seen
-        yielding = set()
+        targets: dict[str, tuple[float, float]] = {}
         if agents:
             yaw = state.yaw_rad
             index, gaps = np.empty(len(agents), dtype=np.int64), np.empty(len(agents))
@@ -453,21 +477,59 @@ class CoSimulation:
                 if gaps[k] > FOLLOWER_GAP_MAX_M:
                     continue
                 agent = agents[index[k]]
-                vid = agent.vehicle_id
                 gap = float(gaps[k]) - self._min_gap(agent.vehicle_type)
                 ahead_speed = max(state.speed_mps * math.cos(agent.yaw - yaw), 0.0)
-                speed = api.vehicle.getFollowSpeed(
-                    vid, agent.speed, max(gap, 0.0), ahead_speed, self._ego_decel
-                )
-                if speed < agent.speed + (0.3 if vid in self._yielding else 0.0):
-                    api.vehicle.setSpeed(vid, max(speed, 0.0))
-                    yielding.add(vid)
+                self._follow(targets, agent, gap, ahead_speed)
+            self._junction_give_way(agents, targets)
+        yielding = set()
+        for vid, (speed, current) in targets.items():
+            if speed < current + (0.3 if vid in self._yielding else 0.0):
+                api.vehicle.setSpeed(vid, max(speed, 0.0))
+                yielding.add(vid)
         released = self._yielding - yielding
         if released:
             present = set(api.vehicle.getIDList())  # some may have left the network
             for vid in sorted(released & present):
                 api.vehicle.setSpeed(vid, -1.0)  # back to its own car-following
         self._yielding = yielding
+
+    def _follow(self, targets: dict, agent: Agent, gap: float, ahead: float) -> None:
+        """Note the speed ``agent``'s model gives behind a leader ``gap`` ahead at ``ahead``.
+
+        ``targets`` maps a vehicle id to (the lowest such speed, its speed now).
+        """
+        speed = self.api.vehicle.getFollowSpeed(
+            agent.vehicle_id, agent.speed, max(gap, 0.0), ahead, self._ego_decel
+        )
+        previous = targets.get(agent.vehicle_id)
+        if previous is not None:
+            speed = min(speed, previous[0])
+        targets[agent.vehicle_id] = (speed, agent.speed)
+
+    def _junction_give_way(self, agents, targets: dict) -> None:
+        """Vehicles heading into a conflict zone the ego occupies treat it as a leader."""
+        front = self._front_s
+        stop = self.path.junction_at(front) or self.path.junction_at(front - EGO_LENGTH_M)
+        if stop is None:
+            return
+        junction = self._junctions.get(stop.junction_id)
+        if junction is None:
+            junction = conflicts.for_path(self.setup.network_path, self.path, stop)
+            self._junctions[stop.junction_id] = junction
+        rear = front - EGO_LENGTH_M
+        occupied = {id(z) for z in junction.zones if z.ego_in_m <= front and rear <= z.ego_out_m}
+        if not occupied:
+            return
+        routes = self.traffic.routes
+        for agent in agents:
+            if not agent.lane_id or not junction.knows(agent.lane_id):
+                continue
+            onward = conflicts.next_edge(routes.get(agent.vehicle_id), agent.lane_id)
+            for zone, f in junction.of(agent.lane_id, agent.lane_position_m, onward):
+                if id(zone) in occupied and f < zone.foe_in_m:
+                    gap = zone.foe_in_m - f - self._min_gap(agent.vehicle_type)
+                    if gap < JUNCTION_GAP_MAX_M:
+                        self._follow(targets, agent, gap, 0.0)
 
     def _ego_box(self, state: VehicleState) -> Box:
         """The ego's footprint (centred between its bumpers) in ``state``."""
@@ -562,7 +624,10 @@ class CoSimulation:
                 continue
             speed = values[_SPEED]
             length, width = size
-            agents.append(new(Agent, (vid, x, y, yaw, speed, length, width, type_id)))
+            lane, position = values[_LANE], values[_LANE_POSITION]
+            agents.append(
+                new(Agent, (vid, x, y, yaw, speed, length, width, type_id, lane, position))
+            )
             table += (x, y, yaw, speed, length, width)  # flat: numpy converts it faster
         return tuple(agents), np.array(table, dtype=np.float64).reshape(len(agents), 6)
 
@@ -587,7 +652,8 @@ class CoSimulation:
             agents, table = (), _NO_AGENTS
         self._seen = (agents, table)
         stop = path.next_stop(projection.s_m)
-        signal_state = self._link_state(stop) if stop is not None else ""
+        states = self._signal_states(stop, projection.s_m)
+        signal_state = _link_char(states, stop) if stop is not None else ""
         signal = new_frozen(
             SignalAhead,
             _SIGNAL_FIELDS,
@@ -614,6 +680,8 @@ class CoSimulation:
                 self.friction,
                 self.shifted,
                 table,
+                self.traffic.routes,
+                states,
             ),
         )
 
@@ -625,6 +693,22 @@ class CoSimulation:
             return self.api.trafficlight.getRedYellowGreenState(stop.tls_id)[stop.link_index]
         except Exception:  # SUMO gone after an error: no signal information
             return ""
+
+    def _signal_states(self, stop: StopPoint | None, s: float) -> dict[str, str]:
+        """Signal states of the lights at the next stop and the junction the front is in.
+
+        By traffic light id, SUMO's red-yellow-green string (one char a link); a light that
+        cannot be read (SUMO gone after an error) is left out.
+        """
+        states = {}
+        for point in (stop, self.path.junction_at(s)):
+            if point is not None and point.tls_id and point.tls_id not in states:
+                # (SUMO gone after an error: no signal information.)
+                with contextlib.suppress(Exception):
+                    states[point.tls_id] = self.api.trafficlight.getRedYellowGreenState(
+                        point.tls_id
+                    )
+        return states
 
     def _events(
         self, state, projection, agents, table, previous_front, sumo_hits, now
@@ -667,6 +751,12 @@ class CoSimulation:
                 "",
             ),
         )
+
+
+def _link_char(states: Mapping[str, str], stop: StopPoint) -> str:
+    """The signal state of the route's link at a stop ("" if unsignalised or unknown)."""
+    state = states.get(stop.tls_id) if stop.tls_id else None
+    return state[stop.link_index] if state else ""
 
 
 def _cg_to_centre(params: VehicleParams) -> float:

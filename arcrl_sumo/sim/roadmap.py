@@ -10,6 +10,7 @@ from __future__ import annotations
 import bisect
 import itertools
 import math
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from functools import lru_cache
@@ -412,6 +413,13 @@ class ReferencePath:
         k = bisect.bisect_left(self._stop_s, s)
         return self.stops[k] if k < len(self.stops) else None
 
+    def junction_at(self, s: float) -> StopPoint | None:
+        """The stop point of the junction that arc length ``s`` lies in, or None."""
+        k = bisect.bisect_left(self._stop_s, s) - 1
+        if k >= 0 and s < self.stops[k].junction_s_m:
+            return self.stops[k]
+        return None
+
 
 def _shape3(lane) -> list[tuple[float, float, float]]:
     return [(p[0], p[1], p[2] if len(p) > 2 else 0.0) for p in lane.getShape3D()]
@@ -615,7 +623,16 @@ def _inside(polygon: list[tuple[float, float]], x: float, y: float) -> bool:
 
 @lru_cache(maxsize=4)
 def load_net(path: str) -> sumolib.net.Net:
-    """A sumolib network with internal lanes and signal programs (cached per process)."""
+    """A sumolib network with internal lanes and signal programs.
+
+    Cached per process while the file is unchanged: the object is shared, not to be
+    modified.
+    """
+    return _load_net(str(path), os.stat(path).st_mtime_ns)
+
+
+@lru_cache(maxsize=4)
+def _load_net(path: str, mtime_ns: int) -> sumolib.net.Net:
     return sumolib.net.readNet(path, withInternal=True, withPrograms=True)
 
 

@@ -167,6 +167,8 @@ class TrafficManager:
         self.rng = random.Random(plan.seed)
         self.step_s = step_s
         self.count = 0
+        self.routes: dict[str, tuple[str, ...]] = {}
+        """The route of every vehicle inserted, by id (for a privileged expert to read)."""
         self._routes: dict[tuple[str, ...], str] = {}
         self._downstream_cache: dict[str, tuple[str, ...]] = {}
         self._by_class_profile: dict[tuple[str, str], list[str]] = {}
@@ -250,6 +252,7 @@ class TrafficManager:
     def _add(self, edges: tuple[str, ...], **depart: str) -> None:
         vehicle_id = f"bg{self.count}"
         self.count += 1
+        self.routes[vehicle_id] = edges
         self.api.vehicle.add(
             vehicle_id, self._route_id(edges), typeID=self._vtype(), depart="now", **depart
         )
