@@ -6,13 +6,19 @@ traffic, no room beyond the junction). Lateral: a Stanley controller at the fron
 curvature feed-forward, tracking a line shifted outwards in tight turns so that the rear
 does not cut the corner.
 
-Gap acceptance goes on inside a junction until the ego could no longer stop before the
-conflict point (vehicles too far away to see from the stop line arrive while it crosses);
-at a permissive signal it drives in and waits before the first conflict, as drivers turning
-left do. With right of way it still brakes for a vehicle that is not giving way (one that
-cannot stop before the conflict point, or is not slowing down on its way there). Already in
-the way of a vehicle crossing from the side inside a junction, it clears it briskly; in the
-way of one coming head-on or crossing ahead of its front, it stays where it is.
+Gap acceptance knows each vehicle's way through the junction: from its lane and route, the
+movement it takes and where that meets the ego's path (:mod:`arcrl_sumo.sim.conflicts`),
+and so when it gets there; a red light for that movement keeps it away. A vehicle whose
+lane is not known is extrapolated along its heading (or its circle when turning). Gap
+acceptance goes on inside a junction until the ego could no longer stop before the
+conflict (vehicles too far away to see from the stop line arrive while it crosses); at a
+permissive signal it drives in to SUMO's own waiting point for the turn (an internal
+junction) where the conflict lies beyond it, as drivers turning left do, and clears the
+junction when its signal ends. With right of way it still brakes for a vehicle that is not
+giving way (one that cannot stop before the conflict point, or is not slowing down on its
+way there). Already in the way of a vehicle crossing from the side inside a junction, it
+clears it briskly; in the way of one coming head-on or crossing ahead of its front, it
+stays where it is.
 
 For the route's lane changes the expert keeps to the entry lane until the target lane has a
 gap, then moves across within a few seconds; without a gap it waits before the end of the
@@ -33,7 +39,8 @@ import numpy as np
 
 from arcrl_sumo.control.base import Controller, register
 from arcrl_sumo.env import PREVIEW_M, decode
-from arcrl_sumo.sim.cosim import FOLLOWER_MARGIN_M, FRONT_OVERHANG_M
+from arcrl_sumo.sim import conflicts
+from arcrl_sumo.sim.cosim import EGO_LENGTH_M, FOLLOWER_MARGIN_M, FRONT_OVERHANG_M
 from arcrl_sumo.vehicle import VehicleParams
 
 PREVIEW = np.array(PREVIEW_M)
@@ -156,6 +163,8 @@ class ExpertController(Controller):
         self._odometer = 0.0
         self._change: tuple[float, float, float] | None = None
         self._changes_done: set[float] = set()
+        self._network: str | None = None
+        self._junctions: dict[str, conflicts.JunctionConflicts] = {}
 
     def reset(self, episode) -> None:
         """Forget the previous episode's waiting state."""
@@ -173,6 +182,9 @@ class ExpertController(Controller):
         self._odometer = 0.0
         self._change = None
         self._changes_done = set()
+        setup = getattr(episode, "setup", None)
+        self._network = getattr(setup, "network_path", None)
+        self._junctions = {}
 
     def act(self, observation: np.ndarray, info: dict) -> np.ndarray:
         """IDM acceleration and pure-pursuit steering rate."""
@@ -307,8 +319,17 @@ class ExpertController(Controller):
             self._yield_junction = ahead_stop.junction_id
             conflict = self._first_conflict(world, ahead_stop, v, desired)
             if conflict is not None:
-                inside = signalised and conflict - stop_distance > WAIT_INSIDE_M
-                hold_at = conflict - CONFLICT_HOLD_M if inside else stop_distance - 1.5
+                known = self._junction(ahead_stop)
+                if known is not None:
+                    wait = known.wait_m
+                    # Inside only where SUMO splits the ego's way to wait for oncoming
+                    # traffic (an internal junction), with the conflict beyond it.
+                    wait_at = math.inf if wait is None else wait - world.front_s_m
+                    inside = signalised and conflict > wait_at + 0.5
+                    hold_at = wait_at - 0.5 if inside else stop_distance - 1.5
+                else:
+                    inside = signalised and conflict - stop_distance > WAIT_INSIDE_M
+                    hold_at = conflict - CONFLICT_HOLD_M if inside else stop_distance - 1.5
         elif not math.isfinite(hold_at) and stop_distance < 50.0 and ahead_stop and self._path:
             # Right of way is ours: still brake for a vehicle that is not giving it.
             conflict = self._first_conflict(world, ahead_stop, v, desired, committed=True)
@@ -319,14 +340,25 @@ class ExpertController(Controller):
         current = self._current_junction(world)
         in_junction_hold, hurry = math.inf, False
         if current is not None:
-            committed = current.junction_id != self._yield_junction
+            # Its own signal no longer green (waiting inside for a permissive turn): the
+            # others stop, the ego clears the junction briskly.
+            phase_over = False
+            if current.tls_id:
+                state = (getattr(world, "signal_states", None) or {}).get(current.tls_id, "")
+                phase_over = bool(state) and state[current.link_index] in "yru"
+            committed = current.junction_id != self._yield_junction or phase_over
             conflict, hurry, blocked = self._conflicts(
                 world, current, v, desired, committed=committed
             )
+            hurry |= phase_over and not blocked
             if conflict is not None and v * v / (2.0 * HOLD_DECEL_MPS2) < conflict:
                 # Wait before the point; already nearer, stop short of it all the same.
                 room = conflict - CONFLICT_HOLD_M
                 in_junction_hold = room if room > 0.3 else max(conflict - 0.3, 0.0)
+                known = self._junction(current)
+                wait = known.wait_m if known is not None else None
+                if wait is not None and 0.5 < wait - world.front_s_m < in_junction_hold + 0.5:
+                    in_junction_hold = wait - world.front_s_m - 0.5  # SUMO's waiting point
             elif blocked:
                 in_junction_hold, hurry = 0.0, False  # stay: driving on closes in on it
         # Do not block the box: enter a junction only with room for the ego beyond it.
@@ -349,7 +381,8 @@ class ExpertController(Controller):
             self._waited_s = 0.0
         accel = self._idm(v, desired, gap, leader_v)
         if hurry and not math.isfinite(in_junction_hold) and leader_gap > 8.0:
-            accel = max(accel, HURRY_ACCEL_MPS2)
+            # Briskly, but not beyond the speed the turn allows.
+            accel = max(accel, min(HURRY_ACCEL_MPS2, 2.0 * (desired - v)))
         if math.isfinite(in_junction_hold):
             # IDM closes in on a standing obstacle gently at low speed; inside the junction
             # brake at least as hard as stopping at the hold point takes.
@@ -388,6 +421,16 @@ class ExpertController(Controller):
             sweep = np.minimum(0.25 * reach * reach * kappa, OFFTRACK_MAX_M)
             cached = np.column_stack([poses[:, :2], s_values, sweep])
             self._points[stop.junction_id] = cached
+        return cached
+
+    def _junction(self, stop) -> conflicts.JunctionConflicts | None:
+        """The conflict zones of a junction on the route (None without the network file)."""
+        if self._network is None:
+            return None
+        cached = self._junctions.get(stop.junction_id)
+        if cached is None:
+            cached = conflicts.for_path(self._network, self._path, stop)
+            self._junctions[stop.junction_id] = cached
         return cached
 
     def _current_junction(self, world):
@@ -547,10 +590,13 @@ class ExpertController(Controller):
         point at :data:`AGENT_YIELD_DECEL_MPS2`, or that are not slowing down within 3 s of
         it.
 
-        Each vehicle is extrapolated along its heading, or along its circle when it turns
-        (from its yaw rate); its conflict point is the first point of the ego's junction
-        path that its swept width covers. The ego's times come
-        from accelerating at the IDM maximum from its speed up to ``v_max``.
+        A vehicle on an approach or internal lane of the junction is placed on its movement
+        (from its lane and route); its conflict points are where the movement's zones
+        begin on the ego's path (:meth:`_zone_conflict`). Any other vehicle is extrapolated
+        along its heading, or along its circle when it turns (from its yaw rate); its
+        conflict point is the first point of the ego's junction path that its swept width
+        covers. The ego's times come from accelerating at the IDM maximum from its speed up
+        to ``v_max``.
         """
         points = self._junction_points(stop)
         front_s = world.front_s_m
@@ -562,6 +608,8 @@ class ExpertController(Controller):
         front_reach = self.params.cg_to_front_m + FRONT_OVERHANG_M  # CG to front bumper
         cos_ego, sin_ego = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
         a = self.max_accel_mps2
+        junction = self._junction(stop)
+        routes = getattr(world, "routes", None) or {}
         for agent in world.agents:
             dx, dy = ahead[:, 0] - agent.x, ahead[:, 1] - agent.y
             ux, uy = math.cos(agent.yaw), math.sin(agent.yaw)
@@ -582,6 +630,27 @@ class ExpertController(Controller):
                     distance = float(ahead[hits[0], 2]) - front_s
                     first = min(first, distance)
                     blocked |= distance <= 0.0
+                if self._accels.get(agent.vehicle_id, 0.0) < 0.3:
+                    continue  # and not starting off
+            if junction is not None and agent.lane_id and junction.knows(agent.lane_id):
+                # On a lane of the junction's movements: its own way through the junction
+                # (from its lane and route) tells where and when it meets the ego's path.
+                next_edge = conflicts.next_edge(routes.get(agent.vehicle_id), agent.lane_id)
+                for zone, f in junction.of(agent.lane_id, agent.lane_position_m, next_edge):
+                    found = self._zone_conflict(world, agent, zone, f, v, v_max, committed)
+                    if found is None:
+                        continue
+                    distance, in_zone = found
+                    first = min(first, distance)
+                    if in_zone:
+                        rel = math.remainder(agent.yaw - ego.yaw_rad, 2.0 * math.pi)
+                        along_ego = (agent.x - ego.x_m) * cos_ego + (agent.y - ego.y_m) * sin_ego
+                        if abs(rel) > HEAD_ON_RAD or along_ego > front_reach:
+                            blocked = True  # head-on, or crossing ahead of the ego's front
+                        elif abs(math.sin(rel)) > 0.5:
+                            hurry = True  # already across its way: clear it
+                continue
+            if agent.speed < 0.5:
                 continue
             turn = self._turns.get(agent.vehicle_id, 0.0)
             if abs(turn) > TURNING_RAD_S:
@@ -635,6 +704,56 @@ class ExpertController(Controller):
                         hurry = True  # already across its way: clear it, do not creep
         return (first if math.isfinite(first) else None), hurry, blocked
 
+    def _zone_conflict(
+        self, world, agent, zone, f: float, v: float, v_max: float, committed: bool
+    ) -> tuple[float, bool] | None:
+        """Whether a vehicle on a movement through the junction conflicts in one zone.
+
+        Args:
+            world: This step's world.
+            agent: The vehicle.
+            zone: The zone of its movement.
+            f: Its front's distance along the movement from the stop line [m].
+            v: The ego's speed [m/s].
+            v_max: The ego's speed limit for the crossing [m/s].
+            committed: The ego has right of way.
+
+        Returns:
+            None, or (distance from the ego's front to the zone [m], the ego's front is in
+            the zone already). Its times come from its speed and (if speeding up) tracked
+            acceleration; with ``committed`` only a vehicle that will not give way counts
+            (as in :meth:`_conflicts`).
+        """
+        to_in = zone.foe_in_m - f
+        to_out = zone.foe_out_m - f + agent.length
+        distance = zone.ego_in_m - world.front_s_m
+        ego_out = zone.ego_out_m - world.front_s_m + EGO_LENGTH_M
+        if to_out <= 0.0 or ego_out <= 0.0:
+            return None  # it, or the ego, is through the zone
+        movement = zone.movement
+        if movement.tls_id and f < 0.0:
+            states = getattr(world, "signal_states", None) or {}
+            state = states.get(movement.tls_id, "")
+            stopping = agent.speed * agent.speed / (2.0 * AGENT_YIELD_DECEL_MPS2)
+            if state and state[movement.link_index] in "ru" and f + stopping < -0.5:
+                return None  # red for it, and it can stop at its line
+        speed = max(agent.speed, 0.5)
+        accel = max(self._accels.get(agent.vehicle_id, 0.0), 0.0)
+        arrive = _time_to(speed, accel, to_in)
+        leave = _time_to(speed, 0.0, to_out)  # not sooner for speeding up: it may not
+        if committed:
+            stopping = agent.speed * agent.speed / (2.0 * AGENT_YIELD_DECEL_MPS2)
+            slowing = self._accels.get(agent.vehicle_id, 0.0) < -0.5
+            if stopping < to_in - 0.5 and (slowing or arrive > 3.0):
+                return None  # it can still give way, and is doing so (or is far)
+        a = self.max_accel_mps2
+        ego_arrive = _travel_time(v, a, max(distance, 0.0), v_max)
+        ego_clear = _travel_time(v, a, ego_out, v_max)
+        margin = 0.5 if committed else self.accepted_gap_s
+        if arrive < ego_clear + margin and leave > ego_arrive - 0.5:
+            return distance, distance <= 0.0
+        return None
+
     @staticmethod
     def _curvature(points: np.ndarray, distance: float, window: float) -> float:
         """Path curvature [1/m] around ``distance`` ahead of the front bumper.
@@ -683,6 +802,15 @@ def _lane_change_distance(v: float, lanes: int) -> float:
     """Distance over which the expert moves across ``lanes`` lanes from speed ``v`` [m]."""
     per_lane = min(max(LANE_CHANGE_TIME_S * max(v, 2.0), LANE_CHANGE_MIN_M), LANE_CHANGE_MAX_M)
     return per_lane * lanes
+
+
+def _time_to(speed: float, accel: float, distance: float) -> float:
+    """Time to cover ``distance`` at ``speed`` speeding up at ``accel`` (0 if behind) [s]."""
+    if distance <= 0.0:
+        return 0.0
+    if accel < 0.05:
+        return distance / speed
+    return (-speed + math.sqrt(speed * speed + 2.0 * accel * distance)) / accel
 
 
 def _finite_or_minus_one(value: float) -> float:
