@@ -164,7 +164,6 @@ class ExpertController(Controller):
         self._change: tuple[float, float, float] | None = None
         self._changes_done: set[float] = set()
         self._network: str | None = None
-        self._junctions: dict[str, conflicts.JunctionConflicts] = {}
 
     def reset(self, episode) -> None:
         """Forget the previous episode's waiting state."""
@@ -184,7 +183,6 @@ class ExpertController(Controller):
         self._changes_done = set()
         setup = getattr(episode, "setup", None)
         self._network = getattr(setup, "network_path", None)
-        self._junctions = {}
 
     def act(self, observation: np.ndarray, info: dict) -> np.ndarray:
         """IDM acceleration and pure-pursuit steering rate."""
@@ -427,11 +425,7 @@ class ExpertController(Controller):
         """The conflict zones of a junction on the route (None without the network file)."""
         if self._network is None:
             return None
-        cached = self._junctions.get(stop.junction_id)
-        if cached is None:
-            cached = conflicts.for_path(self._network, self._path, stop)
-            self._junctions[stop.junction_id] = cached
-        return cached
+        return conflicts.for_path(self._network, self._path, stop)
 
     def _current_junction(self, world):
         """The stop point of the junction the front bumper is in, or None."""

@@ -288,11 +288,27 @@ class JunctionConflicts:
         ]
 
 
+_FOR_PATH: dict[tuple, JunctionConflicts] = {}
+_FOR_PATH_MAX = 256
+
+
 def for_path(network_path: str, path: ReferencePath, stop: StopPoint) -> JunctionConflicts:
     """The conflict zones of the junction at ``stop`` with the path through it.
 
-    The path is compared from 2 m before the stop line to 6 m beyond the junction.
+    The path is compared from 2 m before the stop line to 6 m beyond the junction. Cached
+    per process by network, route and stop (the co-simulation and the expert ask for the
+    same junctions).
     """
+    key = (network_path, path.edges, stop.junction_id, stop.s_m)
+    cached = _FOR_PATH.get(key)
+    if cached is None:
+        if len(_FOR_PATH) >= _FOR_PATH_MAX:
+            _FOR_PATH.clear()
+        cached = _FOR_PATH[key] = _for_path(network_path, path, stop)
+    return cached
+
+
+def _for_path(network_path: str, path: ReferencePath, stop: StopPoint) -> JunctionConflicts:
     first = bisect.bisect_left(path.s, stop.s_m - 1e-6)  # the approach lane's last point
     last = bisect.bisect_left(path.s, stop.junction_s_m - 1e-6)  # the junction's last
     wait = None

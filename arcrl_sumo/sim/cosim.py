@@ -292,7 +292,6 @@ class CoSimulation:
         self._type_dims = {}
         self._min_gaps: dict[str, float] = {}
         self._yielding: set[str] = set()
-        self._junctions: dict[str, conflicts.JunctionConflicts] = {}
         self._ego_decel = api.vehicletype.getDecel(EGO_TYPE)
         self.traffic.populate_highway()
         for _ in range(round(setup.warmup_s / STEP_LENGTH_S)):
@@ -512,10 +511,7 @@ class CoSimulation:
         stop = self.path.junction_at(front) or self.path.junction_at(front - EGO_LENGTH_M)
         if stop is None:
             return
-        junction = self._junctions.get(stop.junction_id)
-        if junction is None:
-            junction = conflicts.for_path(self.setup.network_path, self.path, stop)
-            self._junctions[stop.junction_id] = junction
+        junction = conflicts.for_path(self.setup.network_path, self.path, stop)
         rear = front - EGO_LENGTH_M
         occupied = {id(z) for z in junction.zones if z.ego_in_m <= front and rear <= z.ego_out_m}
         if not occupied:
