@@ -116,6 +116,9 @@ class _StraightPath:
     def point_at(self, s):
         return (s, 0.0, 0.0)
 
+    def junction_at(self, s):
+        return next((p for p in self.stops if p.s_m < s < p.junction_s_m), None)
+
 
 def _crossing_world(speeds, front_s=2.0):
     """The ego at 10 m/s along +x; a car at x = 18 m, 20 m short of the ego's path,

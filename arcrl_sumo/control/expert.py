@@ -431,13 +431,7 @@ class ExpertController(Controller):
         """The stop point of the junction the front bumper is in, or None."""
         if world is None or self._path is None:
             return None
-        front_s = world.front_s_m
-        for stop in self._path.stops:
-            if stop.s_m < front_s < stop.junction_s_m:
-                return stop
-            if stop.s_m >= front_s:
-                break
-        return None
+        return self._path.junction_at(world.front_s_m)
 
     def _lane_change(self, world, v: float, agents: np.ndarray) -> tuple[float, float, float]:
         """The line to track through the route's lane change, and where to wait for a gap.
@@ -601,7 +595,6 @@ class ExpertController(Controller):
         first, hurry, blocked = math.inf, False, False
         front_reach = self.params.cg_to_front_m + FRONT_OVERHANG_M  # CG to front bumper
         cos_ego, sin_ego = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
-        a = self.max_accel_mps2
         junction = self._junction(stop)
         routes = getattr(world, "routes", None) or {}
         for agent in world.agents:
@@ -639,10 +632,8 @@ class ExpertController(Controller):
                     if in_zone:
                         rel = math.remainder(agent.yaw - ego.yaw_rad, 2.0 * math.pi)
                         along_ego = (agent.x - ego.x_m) * cos_ego + (agent.y - ego.y_m) * sin_ego
-                        if abs(rel) > HEAD_ON_RAD or along_ego > front_reach:
-                            blocked = True  # head-on, or crossing ahead of the ego's front
-                        elif abs(math.sin(rel)) > 0.5:
-                            hurry = True  # already across its way: clear it
+                        stay, clear = _stay_or_clear(rel, along_ego > front_reach)
+                        blocked, hurry = blocked or stay, hurry or clear
                 continue
             if agent.speed < 0.5:
                 continue
@@ -681,21 +672,14 @@ class ExpertController(Controller):
             to_point = max(float(along[k]) - 0.5 * agent.length, 0.0)
             arrive = to_point / agent.speed
             leave = (float(along[k]) + 0.5 * agent.length + reach) / agent.speed
-            if committed:
-                stopping = agent.speed * agent.speed / (2.0 * AGENT_YIELD_DECEL_MPS2)
-                slowing = self._accels.get(agent.vehicle_id, 0.0) < -0.5
-                if stopping < to_point - reach - 0.5 and (slowing or arrive > 3.0):
-                    continue  # it can still give way, and is doing so (or is far)
-            ego_arrive = _travel_time(v, a, max(distance, 0.0), v_max)
-            ego_clear = _travel_time(v, a, max(distance, 0.0) + 4.8 + 1.0, v_max)
-            margin = 0.5 if committed else self.accepted_gap_s
-            if arrive < ego_clear + margin and leave > ego_arrive - 0.5:
+            if committed and self._gives_way(agent, to_point - reach - 0.5, arrive):
+                continue
+            ego_out = max(distance, 0.0) + 4.8 + 1.0
+            if self._meets(v, v_max, distance, ego_out, arrive, leave, committed):
                 first = min(first, distance)
                 if k == 0 and distance <= 0.0:
-                    if abs(rel) > HEAD_ON_RAD or along_ego > front_reach:
-                        blocked = True  # head-on, or crossing ahead of the ego's front: stay
-                    elif abs(math.sin(rel)) > 0.5:
-                        hurry = True  # already across its way: clear it, do not creep
+                    stay, clear = _stay_or_clear(rel, along_ego > front_reach)
+                    blocked, hurry = blocked or stay, hurry or clear
         return (first if math.isfinite(first) else None), hurry, blocked
 
     def _zone_conflict(
@@ -735,18 +719,43 @@ class ExpertController(Controller):
         accel = max(self._accels.get(agent.vehicle_id, 0.0), 0.0)
         arrive = _time_to(speed, accel, to_in)
         leave = _time_to(speed, 0.0, to_out)  # not sooner for speeding up: it may not
-        if committed:
-            stopping = agent.speed * agent.speed / (2.0 * AGENT_YIELD_DECEL_MPS2)
-            slowing = self._accels.get(agent.vehicle_id, 0.0) < -0.5
-            if stopping < to_in - 0.5 and (slowing or arrive > 3.0):
-                return None  # it can still give way, and is doing so (or is far)
+        if committed and self._gives_way(agent, to_in - 0.5, arrive):
+            return None
+        if self._meets(v, v_max, distance, ego_out, arrive, leave, committed):
+            return distance, distance <= 0.0
+        return None
+
+    def _gives_way(self, agent, room: float, arrive: float) -> bool:
+        """Whether a vehicle gives the ego's right of way.
+
+        It can still stop within ``room`` [m] at :data:`AGENT_YIELD_DECEL_MPS2`, and is
+        slowing down or arrives in more than 3 s (``arrive`` [s]).
+        """
+        stopping = agent.speed * agent.speed / (2.0 * AGENT_YIELD_DECEL_MPS2)
+        slowing = self._accels.get(agent.vehicle_id, 0.0) < -0.5
+        return stopping < room and (slowing or arrive > 3.0)
+
+    def _meets(
+        self,
+        v: float,
+        v_max: float,
+        distance: float,
+        ego_out: float,
+        arrive: float,
+        leave: float,
+        committed: bool,
+    ) -> bool:
+        """Whether a vehicle at a conflict from ``arrive`` to ``leave`` [s] meets the ego.
+
+        The conflict is ``distance`` ahead of the ego's front, which has cleared it after
+        ``ego_out`` [m] (accelerating at the IDM maximum up to ``v_max``); the accepted gap
+        is 0.5 s with right of way.
+        """
         a = self.max_accel_mps2
         ego_arrive = _travel_time(v, a, max(distance, 0.0), v_max)
         ego_clear = _travel_time(v, a, ego_out, v_max)
         margin = 0.5 if committed else self.accepted_gap_s
-        if arrive < ego_clear + margin and leave > ego_arrive - 0.5:
-            return distance, distance <= 0.0
-        return None
+        return arrive < ego_clear + margin and leave > ego_arrive - 0.5
 
     @staticmethod
     def _curvature(points: np.ndarray, distance: float, window: float) -> float:
@@ -796,6 +805,17 @@ def _lane_change_distance(v: float, lanes: int) -> float:
     """Distance over which the expert moves across ``lanes`` lanes from speed ``v`` [m]."""
     per_lane = min(max(LANE_CHANGE_TIME_S * max(v, 2.0), LANE_CHANGE_MIN_M), LANE_CHANGE_MAX_M)
     return per_lane * lanes
+
+
+def _stay_or_clear(rel: float, ahead_of_front: bool) -> tuple[bool, bool]:
+    """(stay, clear briskly) for the ego already in the way of a vehicle inside a junction.
+
+    Stay for one coming head-on (more than :data:`HEAD_ON_RAD` from the ego's heading) or
+    crossing ahead of the ego's front; clear its way briskly for one crossing from the side.
+    """
+    if abs(rel) > HEAD_ON_RAD or ahead_of_front:
+        return True, False
+    return False, abs(math.sin(rel)) > 0.5
 
 
 def _time_to(speed: float, accel: float, distance: float) -> float:
