@@ -313,6 +313,24 @@ def test_expert_treats_a_standing_car_across_its_path_as_a_conflict():
     # (half the ego's width counts along the car as well as across it).
     end = Agent("end", 18.0, 2.25 + 0.925 + 0.2, np.pi / 2, 0.0, 4.5, 1.8, "car")
     assert expert._first_conflict(world(end), stop, 5.0, 8.0) == pytest.approx(14.0, abs=1.0)
+    # Side by side (waiting head-on to turn across), 0.3 m from the ego's side: passed
+    # with 0.15 m to spare; across the path the same 0.3 m is too close (0.4 m).
+    close = 0.9 + 0.925 + 0.3
+    passing = Agent("passing", 18.0, close, np.pi, 0.0, 4.5, 1.8, "car")
+    assert expert._first_conflict(world(passing), stop, 5.0, 8.0) is None
+    side = Agent("side", 18.0, 2.25 + 0.925 + 0.3, np.pi / 2, 0.0, 4.5, 1.8, "car")
+    assert expert._first_conflict(world(side), stop, 5.0, 8.0) == pytest.approx(14.0, abs=1.0)
+    # A footprint the front has passed (it covers the path only behind the front bumper)
+    # falls behind as the ego drives on; one that reaches ahead of it blocks.
+    # (The ego's front at 14.5 m, inside the junction; the footprint reaches 2.2 m along
+    # the path either side of the car's centre; the path's points are 1 m apart.)
+    inside = VehicleState(x_m=14.5 - 3.75, vx_mps=0.0)
+    passed = Agent("passed", 12.3, 0.0, np.pi / 2, 0.0, 4.5, 1.8, "car")  # covers s = 14
+    stand = SimpleNamespace(ego=inside, front_s_m=14.5, agents=(passed,))
+    assert expert._conflicts(stand, stop, 0.0, 8.0) == (None, False, False)
+    reaching = Agent("reaching", 13.0, 0.0, np.pi / 2, 0.0, 4.5, 1.8, "car")  # and s = 15
+    stand = SimpleNamespace(ego=inside, front_s_m=14.5, agents=(reaching,))
+    assert expert._conflicts(stand, stop, 0.0, 8.0) == (pytest.approx(-0.5), False, True)
 
 
 def test_expert_inside_a_junction_stays_for_head_on_traffic_and_clears_a_side_crossing():

@@ -54,6 +54,13 @@ SIDE_CLEARANCE_M = 1.0
 STANDING_MARGIN_M = 0.4
 """Clearance kept to a standing vehicle whose footprint covers the path ahead [m]."""
 
+PASSING_MARGIN_M = 0.15
+"""Clearance kept when passing a standing vehicle side by side (parallel to the path, as
+one waiting to turn in the junction's opposite lane) [m]."""
+
+PARALLEL_RAD = 0.3
+"""A vehicle heading within this of the path (either way) is side by side with it [rad]."""
+
 OFFTRACK_MAX_M = 0.5
 """Largest outward shift of the tracked line in a tight turn [m]."""
 
@@ -402,7 +409,10 @@ class ExpertController(Controller):
     # -- gap acceptance ------------------------------------------------------------------
 
     def _junction_points(self, stop) -> np.ndarray:
-        """(x, y, s, sweep) every metre of the ego's path through a junction and 6 m beyond.
+        """(x, y, s, sweep, heading) every metre of the ego's path through a junction and on.
+
+        The points run from 2 m before the stop line to 6 m beyond the junction; heading is
+        the path's [rad].
 
         Sweep: how far the body's inner side runs inside the front bumper's path in the
         turn there, beyond what the outward shift of the tracked line makes up for (a
@@ -417,7 +427,7 @@ class ExpertController(Controller):
             kappa = np.abs(headings[4:] - headings[:-4]) / 4.0  # over 4 m: points 1 m apart
             reach = self.params.wheelbase_m + FRONT_OVERHANG_M
             sweep = np.minimum(0.25 * reach * reach * kappa, OFFTRACK_MAX_M)
-            cached = np.column_stack([poses[:, :2], s_values, sweep])
+            cached = np.column_stack([poses[:, :2], s_values, sweep, poses[:, 2]])
             self._points[stop.junction_id] = cached
         return cached
 
@@ -606,14 +616,19 @@ class ExpertController(Controller):
                 # (the IDM leader is only the one ahead in the ego's lane).
                 # The ego's front at each point reaches half its width to every side, and
                 # its inner side runs inside the point's path in a turn (the sweep).
+                # Side by side (parallel to the path there) it is passed closer. Only a
+                # footprint that covers the path ahead of the front counts: one the front
+                # has already passed falls behind as the ego drives on.
                 along = np.abs(dx * ux + dy * uy)
                 across = np.abs(dx * uy - dy * ux)
-                margin = 0.5 * 1.85 + STANDING_MARGIN_M + ahead[:, 3]
+                parallel = np.abs(np.sin(ahead[:, 4] - agent.yaw)) < math.sin(PARALLEL_RAD)
+                clearance = np.where(parallel, PASSING_MARGIN_M, STANDING_MARGIN_M)
+                margin = 0.5 * 1.85 + clearance + ahead[:, 3]
                 covered = (along < 0.5 * agent.length + margin) & (
                     across < 0.5 * agent.width + margin
                 )
                 hits = np.nonzero(covered)[0]
-                if len(hits):
+                if len(hits) and ahead[hits[-1], 2] >= front_s:
                     distance = float(ahead[hits[0], 2]) - front_s
                     first = min(first, distance)
                     blocked |= distance <= 0.0
