@@ -228,8 +228,8 @@ def test_expert_keeps_to_its_lane_until_the_gap_then_moves_across():
     none = np.zeros((0, 10))
     # Without a gap (a car alongside in the target lane) halfway along the path's blend
     # (1.6 m across), the offset holds the ego on the entry lane; past the blend it waits
-    # before the junction.
-    for front_s, shifted, wait in [(50.0, 1.6, math.inf), (100.0, 3.2, 40.0)]:
+    # 12 m before the junction.
+    for front_s, shifted, wait in [(50.0, 1.6, math.inf), (100.0, 3.2, 38.0)]:
         world = _lane_change_world(front_s, (front_s - 3.75, 3.2, 10.0))
         offset, _, hold = expert._lane_change(world, 10.0, none)
         assert offset == pytest.approx(-shifted, abs=1e-9)

@@ -269,6 +269,84 @@ def test_vehicle_with_right_of_way_stops_for_the_ego_standing_in_its_way(give_wa
         assert outcome == "collision"  # SUMO alone drives into the ego
 
 
+@pytest.mark.parametrize("courtesy", [True, False])
+def test_vehicle_in_the_target_lane_lets_the_waiting_ego_in(courtesy, monkeypatch):
+    # The route turns left at the end of n3_10_n2_10, from its left lane only; the ego
+    # enters in the right lane. The expert, kept from changing, waits 12 m before the end.
+    # A car comes up the left lane: SUMO's vehicles let in one that signals, the ego
+    # signals nothing, so the co-simulation has the car stop behind the ego's rear. Once
+    # the expert may change again, it moves across in front of the car.
+    from arcrl_sumo.control.expert import ExpertController
+    from arcrl_sumo.sim.cosim import CoSimulation
+
+    if not courtesy:
+        monkeypatch.setattr(CoSimulation, "_lane_change_courtesy", lambda self, *a: None)
+    edges = ("n3_11_n3_10", "n3_10_n2_10", "n2_10_n2_9")
+    net = library_net("towns", "mixed_control")
+    env = DriveEnv(
+        episode_source=fixed_source(
+            quiet_setup(net, edges, start_offset_m=190.0, time_limit_s=300.0)
+        ),
+        perception="truth",
+    )
+    expert = ExpertController()
+    closed = monkeypatch.context()
+    with closed as patch:
+        patch.setattr(ExpertController, "_target_lane_clear", lambda self, *a: False)
+        try:
+            observation, info = env.reset(seed=0)
+            api = env.sim.api
+            expert.reset(info["episode"])
+            change = env.sim.path.lane_changes[0]
+            assert (change.from_lane, change.to_lane) == ("n3_10_n2_10_0", "n3_10_n2_10_1")
+            standing = 0
+            for _ in range(2400):
+                observation, _, terminated, _, info = env.step(expert.act(observation, info))
+                assert not terminated, info["events"]
+                standing = standing + 1 if info["world"].ego.vx_mps < 0.05 else 0
+                if standing >= 20 and api.vehicle.getLaneID(EGO_ID) == change.from_lane:
+                    break  # (not at the red light before)
+            assert standing >= 20 and api.vehicle.getLaneID(EGO_ID) == change.from_lane
+            ego_position = api.vehicle.getLanePosition(EGO_ID)  # front bumper
+            assert api.lane.getLength(change.from_lane) - ego_position == pytest.approx(12, abs=1)
+            api.route.add("left", list(edges[1:]))
+            api.vehicle.add(
+                "left", "left", typeID="car__nominal__0", depart="now", departLane="1",
+                departPos=str(ego_position - 60.0), departSpeed="10",
+            )  # fmt: skip
+            api.vehicle.setLaneChangeMode("left", 0)
+            positions = []
+            for _ in range(200):
+                observation, _, terminated, _, info = env.step(expert.act(observation, info))
+                assert not terminated, info["events"]
+                if "left" in api.vehicle.getIDList():
+                    positions.append(api.vehicle.getLanePosition("left"))
+            passed = max(positions) > ego_position or "left" not in api.vehicle.getIDList()
+            car_speed = api.vehicle.getSpeed("left") if not passed else None
+        except BaseException:
+            env.close()
+            raise
+    if not courtesy:
+        env.close()
+        assert passed  # it drove on past the waiting ego
+        return
+    try:
+        # 10 s later it stands behind the ego's rear (4.8 m) with its minGap (2.5 m).
+        assert not passed and car_speed < 0.1
+        assert ego_position - 4.8 - max(positions) == pytest.approx(2.5, abs=0.5)
+        lane = None
+        for _ in range(200):  # the expert may change lanes again: it moves across
+            observation, _, terminated, _, info = env.step(expert.act(observation, info))
+            assert not terminated, info["events"]
+            lane = api.vehicle.getLaneID(EGO_ID)
+            if lane == change.to_lane:
+                break
+        assert lane == change.to_lane
+        assert api.vehicle.getLanePosition("left") < api.vehicle.getLanePosition(EGO_ID)
+    finally:
+        env.close()
+
+
 def test_forced_collision_is_detected():
     net, edges = _straight_route()
     # Ground-truth perception: the cost is computed from the truth, so the observed TTC

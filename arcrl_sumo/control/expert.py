@@ -105,9 +105,16 @@ LANE_CHANGE_MAX_M = 40.0
 LANE_CHANGE_ABORT = 0.3
 """Before this fraction of its move across, the expert goes back if the gap closes [-]."""
 
-LANE_CHANGE_WAIT_M = 10.0
+LANE_CHANGE_WAIT_M = 12.0
 """Without a gap, the expert waits this far before the end of the edge (the junction is
 entered from the route's lane only) [m]."""
+
+LANE_CHANGE_SLOW_MPS = 4.0
+"""Below this speed a lane change that would not end before the edge does is made over the
+room left, down to :data:`LANE_CHANGE_SHORTEST_M` per lane [m/s]."""
+
+LANE_CHANGE_SHORTEST_M = 11.0
+"""Shortest move across one lane, from a standstill (the steering limit allows it) [m]."""
 
 AGENT_YIELD_DECEL_MPS2 = 3.0
 """A vehicle that cannot stop before a conflict point at this deceleration, or is not
@@ -481,7 +488,7 @@ class ExpertController(Controller):
                     and (v > 2.0 or free)
                     and self._target_lane_clear(world, change, v)
                 ):
-                    across = _lane_change_distance(v, change.lanes)
+                    across = _lane_change_distance(v, change.lanes, end - front_s)
                     self._change = (change.s_start_m, self._odometer, across)
                     active = True
                 else:
@@ -518,7 +525,7 @@ class ExpertController(Controller):
         """
         ego = world.ego
         c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
-        across = _lane_change_distance(v, change.lanes)
+        across = _lane_change_distance(v, change.lanes, self._edge_end(change) - world.front_s_m)
         a, v_max = self.max_accel_mps2, max(v, 8.0)
         reach = change.offset_m + 1.6  # the target lane's far side, from the entry lane
         for agent in world.agents:
@@ -816,10 +823,16 @@ class ExpertController(Controller):
         return dict(self._diag)
 
 
-def _lane_change_distance(v: float, lanes: int) -> float:
-    """Distance over which the expert moves across ``lanes`` lanes from speed ``v`` [m]."""
+def _lane_change_distance(v: float, lanes: int, room: float) -> float:
+    """Distance over which the expert moves across ``lanes`` lanes from speed ``v`` [m].
+
+    Slow, with ``room`` [m] left to the end of the edge, it finishes 1 m before that end.
+    """
     per_lane = min(max(LANE_CHANGE_TIME_S * max(v, 2.0), LANE_CHANGE_MIN_M), LANE_CHANGE_MAX_M)
-    return per_lane * lanes
+    across = per_lane * lanes
+    if v < LANE_CHANGE_SLOW_MPS and room - 1.0 < across:
+        across = max(room - 1.0, LANE_CHANGE_SHORTEST_M * lanes)
+    return across
 
 
 def _stay_or_clear(rel: float, ahead_of_front: bool) -> tuple[bool, bool]:

@@ -92,6 +92,16 @@ lane, where SUMO shows it the ego [m]."""
 JUNCTION_GAP_MAX_M = 40.0
 """A vehicle at most this far from a conflict zone the ego occupies brakes for it [m]."""
 
+COURTESY_SPEED_MPS = 3.0
+"""Below this speed, with its route's lane change still to make, the ego is let in [m/s]."""
+
+COURTESY_DECEL_MPS2 = 3.0
+"""The vehicle that lets the ego in must be able to stop behind it at this deceleration
+(a faster one passes and the next one does) [m/s^2]."""
+
+COURTESY_REACH_M = 50.0
+"""Vehicles this far behind the ego's rear at most are asked to let it in [m]."""
+
 ROUTE_WINDOW_M = 400.0
 """SUMO holds the ego's route from its current edge this far ahead (at least 3 edges), and
 gets the next window as the ego enters each edge: ``moveToXY`` matches the position against
@@ -480,6 +490,7 @@ class CoSimulation:
                 ahead_speed = max(state.speed_mps * math.cos(agent.yaw - yaw), 0.0)
                 self._follow(targets, agent, gap, ahead_speed)
             self._junction_give_way(agents, targets)
+            self._lane_change_courtesy(state, agents, targets)
         yielding = set()
         for vid, (speed, current) in targets.items():
             if speed < current + (0.3 if vid in self._yielding else 0.0):
@@ -526,6 +537,55 @@ class CoSimulation:
                     gap = zone.foe_in_m - f - self._min_gap(agent.vehicle_type)
                     if gap < JUNCTION_GAP_MAX_M:
                         self._follow(targets, agent, gap, 0.0)
+
+    def _lane_change_courtesy(self, state: VehicleState, agents, targets: dict) -> None:
+        """A vehicle of the lane the route moves into lets the slow ego in.
+
+        SUMO's vehicles let one in that signals a lane change it has to make (cooperative
+        lane changing); the remote-controlled ego signals nothing, and in a queue or beside
+        a flowing lane it would never find a gap. While the ego is slower than
+        :data:`COURTESY_SPEED_MPS` with the route's lane change not yet made (its front
+        still nearer the entry lane, before the edge ends), the nearest vehicle behind its
+        rear in each lane it moves into that can stop there at
+        :data:`COURTESY_DECEL_MPS2` follows the ego's rear as a standing leader.
+        """
+        if state.speed_mps >= COURTESY_SPEED_MPS:
+            return
+        front, path = self._front_s, self.path
+        for change in path.lane_changes:
+            if change.s_start_m > front:
+                return
+            stop = path.next_stop(change.s_start_m)
+            if front > (stop.s_m if stop is not None else path.length_m):
+                continue  # that edge is behind
+            length = change.s_end_m - change.s_start_m
+            u = min(max((front - change.s_start_m) / length, 0.0), 1.0)
+            blended = change.offset_m * u * u * (3.0 - 2.0 * u)  # the path's shift
+            across = blended + change.side * self._project_front(state).lateral_m
+            if across > change.offset_m - 1.6:
+                return  # in the target lane already
+            edge, first = change.from_lane.rsplit("_", 1)
+            last = int(change.to_lane.rsplit("_", 1)[1])
+            step = 1 if last > int(first) else -1
+            lanes = {f"{edge}_{k}" for k in range(int(first) + step, last + step, step)}
+            c, s = math.cos(state.yaw_rad), math.sin(state.yaw_rad)
+            rear = self.params.cg_to_front_m + FRONT_OVERHANG_M - EGO_LENGTH_M
+            nearest: dict[str, tuple[float, Agent]] = {}
+            for agent in agents:
+                if agent.lane_id not in lanes:
+                    continue
+                behind = rear - ((agent.x - state.x_m) * c + (agent.y - state.y_m) * s)
+                behind -= 0.5 * agent.length  # from its front bumper
+                if not 0.0 < behind < COURTESY_REACH_M:
+                    continue
+                gap = behind - self._min_gap(agent.vehicle_type)
+                if agent.speed * agent.speed > 2.0 * COURTESY_DECEL_MPS2 * max(gap, 0.0):
+                    continue  # too close to stop: it passes
+                if agent.lane_id not in nearest or behind < nearest[agent.lane_id][0]:
+                    nearest[agent.lane_id] = (behind, agent)
+            for behind, agent in nearest.values():
+                self._follow(targets, agent, behind - self._min_gap(agent.vehicle_type), 0.0)
+            return
 
     def _ego_box(self, state: VehicleState) -> Box:
         """The ego's footprint (centred between its bumpers) in ``state``."""
