@@ -92,6 +92,10 @@ lane, where SUMO shows it the ego [m]."""
 JUNCTION_GAP_MAX_M = 40.0
 """A vehicle at most this far from a conflict zone the ego occupies brakes for it [m]."""
 
+HOLD_MARGIN_MPS = 0.3
+"""A vehicle is held at the speed it may have behind the ego while that is below its own
+speed plus this (more than it gains in a step: one standing still is held too) [m/s]."""
+
 COURTESY_SPEED_MPS = 3.0
 """Below this speed, with its route's lane change still to make, the ego is let in [m/s]."""
 
@@ -458,7 +462,9 @@ class CoSimulation:
         drive into its side. A vehicle that has part of the ego's box ahead in its lane band
         (:func:`~arcrl_sumo.sim.kernels.follower_gaps`), and is not on the ego's lane
         already, gets the speed its own car-following model gives behind the ego at that
-        gap (``getFollowSpeed``) while that is below its speed; then SUMO takes it back.
+        gap (``getFollowSpeed``) while that is below its speed plus
+        :data:`HOLD_MARGIN_MPS` (so a vehicle standing behind the ego, as at a light that
+        turns green, stays standing); then SUMO takes it back.
 
         Inside a junction, SUMO's vehicles brake for one in their way through it only when
         that one is registered as passing; the remote-controlled ego standing in the
@@ -493,7 +499,7 @@ class CoSimulation:
             self._lane_change_courtesy(state, agents, targets)
         yielding = set()
         for vid, (speed, current) in targets.items():
-            if speed < current + (0.3 if vid in self._yielding else 0.0):
+            if speed < current + HOLD_MARGIN_MPS:
                 api.vehicle.setSpeed(vid, max(speed, 0.0))
                 yielding.add(vid)
         released = self._yielding - yielding
