@@ -39,7 +39,7 @@ from arcrl_sumo.sim.cosim import (
     EpisodeSetup,
     World,
 )
-from arcrl_sumo.sim.kernels import fill_observation, frenet_rows, leader_ttc
+from arcrl_sumo.sim.kernels import LANE_BAND_M, fill_observation, frenet_rows, leader_ttc
 from arcrl_sumo.sim.roadmap import field_names, new_frozen
 from arcrl_sumo.sim.session import STEP_LENGTH_S
 from arcrl_sumo.vehicle import VehicleParams
@@ -530,7 +530,11 @@ class DriveEnv(gym.Env):
                     track.existence,
                 )
             )
-        rows.sort(key=lambda r: r[0] * r[0] + r[1] * r[1])
+        in_lane = [r for r in rows if abs(r[1]) < LANE_BAND_M]
+        lead = min((r for r in in_lane if r[0] > 0.0), key=lambda r: r[0], default=None)
+        follow = max((r for r in in_lane if r[0] <= 0.0), key=lambda r: r[0], default=None)
+        first = {id(lead): -2.0, id(follow): -1.0}
+        rows.sort(key=lambda r: first.get(id(r), r[0] * r[0] + r[1] * r[1]))
         return rows
 
     # -- reward, costs, metrics ----------------------------------------------------------

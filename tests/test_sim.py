@@ -593,6 +593,51 @@ def test_compiled_path_search_and_projection_match_the_python_reference():
             assert repr(projected) == repr(path.project_reference(x, y, yaw, hint, window))
 
 
+def test_leader_keeps_its_observation_slot_beside_a_queue():
+    # 15 cars stand within 23 m of the ego in the next lane and the two oncoming lanes;
+    # the leader, 30 m ahead in the ego's lane, is farther than all of them. Nearest first
+    # it would get none of the 12 slots; it comes first, the follower second.
+    net, edges = _straight_route()
+    env = DriveEnv(
+        episode_source=fixed_source(
+            quiet_setup(net, edges, start_offset_m=100.0, start_speed_mps=0.0)
+        ),
+        perception="truth",
+    )
+    try:
+        env.reset(seed=0)
+        api = env.sim.api
+        api.route.add("west", ["C_C_L2"])  # the oncoming lanes beside the ego
+        front = api.vehicle.getLanePosition(EGO_ID)
+        cars = [("lead", "ego_route", 0, front + 30.0), ("follow", "ego_route", 0, front - 40.0)]
+        for k in range(5):
+            offset = -14.0 + 8.0 * k
+            cars.append((f"next{k}", "ego_route", 1, front + offset))
+            for lane in (0, 1):  # the oncoming lanes (their positions count from the east)
+                cars.append((f"west{lane}{k}", "west", lane, 208.8 - front - offset + 4.5))
+        for vid, route, lane, position in cars:
+            api.vehicle.add(
+                vid, route, typeID="car__nominal__0", depart="now", departLane=str(lane),
+                departPos=f"{position:.1f}", departSpeed="0",
+            )  # fmt: skip
+            api.vehicle.setSpeed(vid, 0.0)
+        for _ in range(40):  # SUMO inserts one car per lane and step
+            observation, _, _, _, info = env.step((0.0, 0.0))
+        world = info["world"]
+        assert len(world.agents) == len(cars)  # all of them within 70 m
+        rows = decode(observation)["agents"]
+    finally:
+        env.close()
+    assert rows[:, 9].sum() == 12  # every slot taken
+    (lead_s, lead_d), (follow_s, follow_d) = rows[0, :2], rows[1, :2]
+    # (Centre to centre: a car's centre is 2.25 m behind its front, the ego's 2.4 m.)
+    assert lead_s == pytest.approx(30.0 - 2.25 + 2.4, abs=0.1) and abs(lead_d) < 0.3
+    assert follow_s == pytest.approx(-40.0 - 2.25 + 2.4, abs=0.1)
+    assert abs(follow_d) < 0.3
+    others = np.hypot(rows[2:, 0], rows[2:, 1])
+    assert others.max() < 25.0 and all(np.diff(others) >= 0.0)  # then nearest first
+
+
 def test_compiled_frenet_rows_match_the_python_reference():
     from arcrl_sumo.sim.kernels import frenet_rows, leader_ttc
 
@@ -652,7 +697,12 @@ def test_compiled_frenet_rows_match_the_python_reference():
                         1.0,
                     )
                 )
-            expected.sort(key=lambda r: r[0] * r[0] + r[1] * r[1])
+            # Nearest first, but the nearest ahead and behind in the lane band lead.
+            in_lane = [r for r in expected if abs(r[1]) < 1.6]
+            lead = min((r for r in in_lane if r[0] > 0.0), key=lambda r: r[0], default=None)
+            follow = max((r for r in in_lane if r[0] <= 0.0), key=lambda r: r[0], default=None)
+            first = {id(lead): -2.0, id(follow): -1.0}
+            expected.sort(key=lambda r: first.get(id(r), r[0] * r[0] + r[1] * r[1]))
             assert [tuple(r) for r in rows.tolist()] == expected
             best = math.inf
             for s, d, v_s, _, _, length, width, _, _ in expected:

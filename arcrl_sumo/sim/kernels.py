@@ -257,6 +257,10 @@ def follower_gaps(
     return count
 
 
+LANE_BAND_M = 1.6
+"""Objects within this of the ego's lateral position are in its lane band (half a lane) [m]."""
+
+
 @njit(cache=True)
 def frenet_rows(
     xs: np.ndarray,
@@ -289,7 +293,10 @@ def frenet_rows(
         origin_lateral: Lateral offset of the ego [m].
         ego_yaw: Ego heading [rad].
         out: (n, 9) output, filled with rows (s, d, v_s, v_d, heading, length, width,
-            position std, existence) sorted by s**2 + d**2 (stable, as ``list.sort``). The
+            position std, existence) sorted by s**2 + d**2 (stable, as ``list.sort``),
+            except that the nearest object ahead in the ego's lane band (|d| below
+            :data:`LANE_BAND_M`) comes first and the nearest behind in it second: a
+            queue alongside never crowds the leader out of a fixed number of slots. The
             caller allocates it: a kernel returning a new array costs a few us more.
     """
     n = objects.shape[0]
@@ -325,6 +332,18 @@ def frenet_rows(
         rows[i, 7] = std
         rows[i, 8] = existence
         keys[i] = row_s * row_s + row_d * row_d
+    lead, follow = -1, -1
+    for i in range(n):
+        if abs(rows[i, 1]) < LANE_BAND_M:
+            if rows[i, 0] > 0.0:
+                if lead < 0 or rows[i, 0] < rows[lead, 0]:
+                    lead = i
+            elif follow < 0 or rows[i, 0] > rows[follow, 0]:
+                follow = i
+    if lead >= 0:
+        keys[lead] = -2.0
+    if follow >= 0:
+        keys[follow] = -1.0
     # Stable insertion sort (a handful of rows): equal keys keep their input order.
     order = np.arange(n)
     for i in range(1, n):
