@@ -130,3 +130,40 @@ def test_expert_waits_for_a_car_routed_across_but_not_for_one_turning_away(junct
     blind = world(("C_L2_C", "C_C_L3"))
     blind.agents = (blind.agents[0]._replace(lane_id=""),)
     assert expert._first_conflict(blind, stop, 0.0, 13.9) is not None
+
+
+def test_with_right_of_way_the_expert_still_waits_for_a_car_already_inside(junction):
+    path_file, path, stop, _, zones = junction
+    expert = make("expert")
+    expert._path = path
+    expert._network = path_file
+    movement = _zone(zones, "C_L2_C_0", "C_C_L0_0").movement
+    approach = load_net(path_file).getLane("C_L2_C_0").getLength()
+
+    def worlds(lane, position, x):
+        # The ego 10 m before its line at 8 m/s; the eastbound car braking from 4.05 to
+        # 4 m/s in a step (-1 m/s^2), front at ``x``.
+        front = stop.s_m - 10.0
+        ex, ey, _ = path.point_at(front - 3.75)
+        ego = VehicleState(x_m=ex, y_m=ey, yaw_rad=np.pi / 2, vx_mps=8.0)
+        return [
+            SimpleNamespace(
+                ego=ego,
+                front_s_m=front,
+                agents=(Agent("car", x - 2.25, 218.4, 0.0, v, 4.5, 1.8, "car", lane, position),),
+                routes={"car": ("C_L2_C", "C_C_L0")},
+            )
+            for v in (4.05, 4.0)
+        ]
+
+    def conflict(lane, position, x):
+        for world in worlds(lane, position, x):
+            expert._track_accelerations(world)
+        return expert._first_conflict(world, stop, 8.0, 13.9, committed=True)
+
+    # 10 m before its line, slowing, it can stop: it gives the ego its right of way.
+    assert conflict("C_L2_C_0", approach - 10.0, 208.8 - 10.0) is None
+    # 2 m past its line, inside the junction, it does not stop for the ego any more.
+    inside = movement.lanes[0]
+    assert movement.offsets_m[0] == pytest.approx(0.0, abs=0.1)
+    assert conflict(inside, 2.0, 208.8 + 2.0) is not None

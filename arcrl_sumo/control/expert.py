@@ -23,7 +23,8 @@ stays where it is.
 For the route's lane changes the expert keeps to the entry lane until the target lane has a
 gap, then moves across within a few seconds; without a gap it waits before the end of the
 edge. A gap is room behind for a vehicle of the target lane to brake to the ego's speed
-once the ego reaches into its lane (from then on the co-simulation has it follow the ego).
+once the ego reaches into its lane (from then on the co-simulation has it follow the ego;
+while the ego is slow and not yet across, it has one stop behind the ego to let it in).
 
 It tracks the path, follows leaders and obeys signals from the observation (through
 :func:`arcrl_sumo.env.decode`); its gap acceptance (yield points, lane changes) reads the
@@ -80,6 +81,10 @@ front of inside a junction (rather than creeping on at the IDM's) [m/s^2]."""
 
 HEAD_ON_RAD = 2.2
 """A vehicle heading more than this away from the ego's heading comes head-on [rad]."""
+
+INSIDE_STOP_DECEL_MPS2 = 3.0
+"""Inside a junction, already nearer a conflict than :data:`CONFLICT_HOLD_M`, the expert
+stops at this deceleration [m/s^2]."""
 
 HOLD_DECEL_MPS2 = 6.0
 """Inside a junction, a conflict point still counts only if the ego can stop before it at
@@ -364,9 +369,11 @@ class ExpertController(Controller):
             )
             hurry |= phase_over and not blocked
             if conflict is not None and v * v / (2.0 * HOLD_DECEL_MPS2) < conflict:
-                # Wait before the point; already nearer, stop short of it all the same.
+                # Wait before the point; already nearer, stop as soon as that is comfortable
+                # (not creeping on up to it), short of it all the same.
                 room = conflict - CONFLICT_HOLD_M
-                in_junction_hold = room if room > 0.3 else max(conflict - 0.3, 0.0)
+                stopping = v * v / (2.0 * INSIDE_STOP_DECEL_MPS2)
+                in_junction_hold = room if room > 0.3 else min(max(conflict - 0.3, 0.0), stopping)
                 known = self._junction(current)
                 wait = known.wait_m if known is not None else None
                 if wait is not None and 0.5 < wait - world.front_s_m < in_junction_hold + 0.5:
@@ -722,7 +729,7 @@ class ExpertController(Controller):
             None, or (distance from the ego's front to the zone [m], the ego's front is in
             the zone already). Its times come from its speed and (if speeding up) tracked
             acceleration; with ``committed`` only a vehicle that will not give way counts
-            (as in :meth:`_conflicts`).
+            (as in :meth:`_conflicts`), and one past its stop line never gives way.
         """
         to_in = zone.foe_in_m - f
         to_out = zone.foe_out_m - f + agent.length
@@ -741,7 +748,9 @@ class ExpertController(Controller):
         accel = max(self._accels.get(agent.vehicle_id, 0.0), 0.0)
         arrive = _time_to(speed, accel, to_in)
         leave = _time_to(speed, 0.0, to_out)  # not sooner for speeding up: it may not
-        if committed and self._gives_way(agent, to_in - 0.5, arrive):
+        # With right of way only one that will not give it counts; one already past its
+        # line, inside the junction, does not stop for the ego.
+        if committed and f < 0.0 and self._gives_way(agent, to_in - 0.5, arrive):
             return None
         if self._meets(v, v_max, distance, ego_out, arrive, leave, committed):
             return distance, distance <= 0.0
