@@ -347,16 +347,17 @@ def test_vehicle_in_the_target_lane_lets_the_waiting_ego_in(courtesy, monkeypatc
         env.close()
 
 
+def _truth_env(net, edges, **setup) -> DriveEnv:
+    """An environment on a quiet setup of ``edges`` with ground-truth perception."""
+    return DriveEnv(
+        episode_source=fixed_source(quiet_setup(net, edges, **setup)), perception="truth"
+    )
+
+
 def test_forced_collision_is_detected():
-    net, edges = _straight_route()
     # Ground-truth perception: the cost is computed from the truth, so the observed TTC
     # matches it exactly.
-    env = DriveEnv(
-        episode_source=fixed_source(
-            quiet_setup(net, edges, start_offset_m=20.0, start_speed_mps=8.0)
-        ),
-        perception="truth",
-    )
+    env = _truth_env(*_straight_route(), start_offset_m=20.0, start_speed_mps=8.0)
     try:
         env.reset(seed=0)
         api = env.sim.api
@@ -597,13 +598,7 @@ def test_leader_keeps_its_observation_slot_beside_a_queue():
     # 15 cars stand within 23 m of the ego in the next lane and the two oncoming lanes;
     # the leader, 30 m ahead in the ego's lane, is farther than all of them. Nearest first
     # it would get none of the 12 slots; it comes first, the follower second.
-    net, edges = _straight_route()
-    env = DriveEnv(
-        episode_source=fixed_source(
-            quiet_setup(net, edges, start_offset_m=100.0, start_speed_mps=0.0)
-        ),
-        perception="truth",
-    )
+    env = _truth_env(*_straight_route(), start_offset_m=100.0, start_speed_mps=0.0)
     try:
         env.reset(seed=0)
         api = env.sim.api
