@@ -476,10 +476,7 @@ class ExpertController(Controller):
             if front_s > end:
                 self._changes_done.add(change.s_start_m)
                 continue
-            length = change.s_end_m - change.s_start_m
-            u = min(max((front_s - change.s_start_m) / length, 0.0), 1.0)
-            path_shift = change.offset_m * u * u * (3.0 - 2.0 * u)  # the path's blend
-            path_slope = change.offset_m * 6.0 * u * (1.0 - u) / length
+            path_shift, path_slope = change.blend_at(front_s)  # the path's blend
             active = self._change is not None and self._change[0] == change.s_start_m
             q = 0.0
             if active:
@@ -502,7 +499,7 @@ class ExpertController(Controller):
                     hold = end - LANE_CHANGE_WAIT_M - front_s
                     hold = max(hold, 0.0) if hold < 60.0 else math.inf
                     return -change.side * path_shift, -change.side * path_slope, hold
-            if q >= 1.0 and u >= 1.0:
+            if q >= 1.0 and front_s >= change.s_end_m:
                 self._changes_done.add(change.s_start_m)
                 self._change = None
                 return 0.0, 0.0, math.inf

@@ -564,9 +564,7 @@ class CoSimulation:
             stop = path.next_stop(change.s_start_m)
             if front > (stop.s_m if stop is not None else path.length_m):
                 continue  # that edge is behind
-            length = change.s_end_m - change.s_start_m
-            u = min(max((front - change.s_start_m) / length, 0.0), 1.0)
-            blended = change.offset_m * u * u * (3.0 - 2.0 * u)  # the path's shift
+            blended = change.blend_at(front)[0]
             across = blended + change.side * self._project_front(state).lateral_m
             if across > change.offset_m - 1.6:
                 return  # in the target lane already

@@ -87,6 +87,16 @@ class LaneChange:
     from_lane: str
     to_lane: str
 
+    def blend_at(self, s: float) -> tuple[float, float]:
+        """The path's shift from the entry lane towards the target at arc length ``s``.
+
+        Returns (shift [m, >= 0], its slope along the path [-]): the smoothstep blend
+        the path runs across the change.
+        """
+        length = self.s_end_m - self.s_start_m
+        u = min(max((s - self.s_start_m) / length, 0.0), 1.0)
+        return self.offset_m * u * u * (3.0 - 2.0 * u), self.offset_m * 6.0 * u * (1.0 - u) / length
+
 
 @dataclass(frozen=True)
 class PathProjection:
