@@ -574,7 +574,7 @@ class CoSimulation:
             lanes = {f"{edge}_{k}" for k in range(int(first) + step, last + step, step)}
             c, s = math.cos(state.yaw_rad), math.sin(state.yaw_rad)
             rear = self.params.cg_to_front_m + FRONT_OVERHANG_M - EGO_LENGTH_M
-            nearest: dict[str, tuple[float, Agent]] = {}
+            nearest: dict[str, tuple[float, float, Agent]] = {}  # lane: (behind, gap, it)
             for agent in agents:
                 if agent.lane_id not in lanes:
                     continue
@@ -586,9 +586,9 @@ class CoSimulation:
                 if agent.speed * agent.speed > 2.0 * COURTESY_DECEL_MPS2 * max(gap, 0.0):
                     continue  # too close to stop: it passes
                 if agent.lane_id not in nearest or behind < nearest[agent.lane_id][0]:
-                    nearest[agent.lane_id] = (behind, agent)
-            for behind, agent in nearest.values():
-                self._follow(targets, agent, behind - self._min_gap(agent.vehicle_type), 0.0)
+                    nearest[agent.lane_id] = (behind, gap, agent)
+            for _, gap, agent in nearest.values():
+                self._follow(targets, agent, gap, 0.0)
             return
 
     def _ego_box(self, state: VehicleState) -> Box:
