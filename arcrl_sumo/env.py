@@ -62,8 +62,9 @@ TTC_EXPOSURE_S = 1.5
 JERK_LIMIT_MPS3 = 8.0
 """Jerk above this (longitudinal or lateral) is excessive (cost) [m/s^3]."""
 
-FRENET_WINDOW = 8
-"""Path segments searched on each side of the ego's for an agent's Frenet position."""
+FRENET_REACH_M = CONTEXT_RADIUS_M + 20.0
+"""An agent's Frenet position is searched for along this much of the path on each side of
+the ego (beyond the context radius: a path's arc is no shorter than its chord) [m]."""
 
 AGENT_FIELDS = (
     "s_m", "d_m", "v_s_mps", "v_d_mps", "heading_rad", "length_m", "width_m",
@@ -498,8 +499,7 @@ class DriveEnv(gym.Env):
             path.heading_array,
             objects,
             polar,
-            proj.segment,
-            FRENET_WINDOW,
+            FRENET_REACH_M,
             world.front_s_m - 0.5 * EGO_LENGTH_M,
             proj.lateral_m,
             world.ego.yaw_rad,
@@ -514,7 +514,7 @@ class DriveEnv(gym.Env):
         origin_s = world.front_s_m - 0.5 * EGO_LENGTH_M
         two_pi = 2.0 * math.pi
         for track in tracks:
-            s, lateral, segment = path.locate(track.x_m, track.y_m, proj.segment, FRENET_WINDOW)
+            s, lateral, segment = path.locate(track.x_m, track.y_m, origin_s, FRENET_REACH_M)
             heading = path.heading[segment]
             cos_h, sin_h = math.cos(heading), math.sin(heading)
             rows.append(

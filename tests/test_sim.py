@@ -163,6 +163,59 @@ def test_sumo_follower_slows_behind_the_braking_ego():
     assert info["metrics"].collisions == 0
 
 
+def test_follower_whose_way_parts_from_the_egos_stays_behind_it_in_the_junction():
+    # The ego turns left and stands just inside a priority junction, all of it past the
+    # stop line on the turn's internal lane; the car that stood behind it goes straight
+    # on. SUMO does not show it the ego (another internal lane) and lets it up to its stop
+    # line, 1.2 m from the ego's rear corner, and on through the ego once the junction
+    # is clear. Held as a follower, it keeps its standstill gap behind the ego.
+    net = library_net("towns", "mixed_control")
+    edges = ("n14_4_n13_4", "n13_4_n13_3")  # the stop line 244.0 m along the first edge
+    env = _truth_env(net, edges, start_offset_m=241.0, start_speed_mps=0.0)
+    expert = make("expert")  # for its steering
+    try:
+        observation, info = env.reset(seed=0)
+        api = env.sim.api
+        api.route.add("straight", ["n14_4_n13_4", "n13_4_n12_4"])
+        api.vehicle.add(
+            "behind", "straight", typeID="car__nominal__0", depart="now", departLane="0",
+            departPos="180", departSpeed="8",
+        )  # fmt: skip
+        for _ in range(300):  # it comes up behind the standing ego
+            observation, _, _, _, info = env.step((0.0, -1.0))
+        for _ in range(400):  # the ego creeps into the junction and stops there
+            front = info["world"].front_s_m
+            steer = float(expert.act(observation, info)[0])
+            accel = 0.8 if front < 247.4 else -3.0
+            observation, _, terminated, _, info = env.step((steer, accel))
+            assert not terminated, info["events"]
+            if front > 247.4 and info["world"].ego.speed_mps < 0.01:
+                break
+        assert api.vehicle.getLaneID(EGO_ID) == ":n13_4_5_0"
+        assert info["world"].front_s_m - 4.8 > 244.0  # all of it past the line
+        leaders, gaps = set(), []
+        for _ in range(200):
+            _, _, terminated, _, info = env.step((0.0, 0.0))
+            assert not terminated, info["events"]
+            leaders.add((api.vehicle.getLeader("behind", 30.0) or ("",))[0])
+            world = info["world"]
+            car = next(a for a in world.agents if a.vehicle_id == "behind")
+            gaps.append(_gap_to_ego_rear(world.ego, car))
+    finally:
+        env.close()
+    assert leaders == {""}  # SUMO shows it no leader
+    assert min(gaps) > 2.3 and max(gaps[-50:]) < 2.8  # its minGap (2.5 m) behind
+
+
+def _gap_to_ego_rear(ego, car) -> float:
+    """From ``car``'s front bumper along its heading to the nearer rear corner of the ego [m]."""
+    c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
+    rear = 4.8 - 1.2 - 0.95  # the ego's CG to its rear bumper (less CG to front bumper)
+    ux, uy = math.cos(car.yaw), math.sin(car.yaw)
+    corners = [(ego.x_m - rear * c - d * s, ego.y_m - rear * s + d * c) for d in (-0.925, 0.925)]
+    return min((x - car.x) * ux + (y - car.y) * uy for x, y in corners) - 0.5 * car.length
+
+
 def test_follower_in_a_lane_the_ego_straddles_into_brakes_for_it():
     # SUMO places the ego on the lane nearest its front bumper: 1.45 m left of its lane's
     # centre, that is still its own lane, while its left side reaches 0.3 m into the body
@@ -567,9 +620,15 @@ def _paths():
     ]
 
 
-def _near_path(path, rng, spread=6.0):
-    """A random point near the path (sometimes far off it) and a segment hint."""
-    s = rng.uniform(0.0, path.length_m)
+def _near_path(path, rng, spread=6.0, around=None):
+    """A random point near the path (sometimes far off it) and a segment hint.
+
+    ``around``: (arc length, reach) of the stretch of path the point is near [m].
+    """
+    if around is None:
+        s = rng.uniform(0.0, path.length_m)
+    else:
+        s = rng.uniform(max(around[0] - around[1], 0.0), min(around[0] + around[1], path.length_m))
     x, y, heading = path.point_at(s)
     scale = spread if rng.random() < 0.9 else 60.0
     hint = int(np.searchsorted(path.s_array, s)) + int(rng.integers(-3, 4))
@@ -637,16 +696,17 @@ def test_compiled_frenet_rows_match_the_python_reference():
     from arcrl_sumo.sim.kernels import frenet_rows, leader_ttc
 
     rng = np.random.default_rng(2)
+    reach = 90.0
     for path in _paths():
+        last = len(path.x) - 1
         for _ in range(60):
-            hint = _near_path(path, rng, spread=1.0)[3]
             ego_yaw = rng.uniform(-4.0, 4.0)
             origin_s, origin_d = rng.uniform(0.0, path.length_m), rng.normal(0.0, 1.0)
             n = int(rng.integers(0, 15))
             objects = np.array(
                 [
                     (
-                        *_near_path(path, rng, 10.0)[:2],
+                        *_near_path(path, rng, 10.0, around=(origin_s, 1.3 * reach))[:2],
                         rng.uniform(-4.0, 4.0),  # yaw
                         rng.uniform(0.0, 20.0),  # speed
                         rng.uniform(4.0, 12.0),  # length
@@ -664,17 +724,25 @@ def test_compiled_frenet_rows_match_the_python_reference():
                 path.heading_array,
                 objects,
                 True,
-                hint,
-                8,
+                reach,
                 origin_s,
                 origin_d,
                 ego_yaw,
                 rows,
             )
+            # The segments searched: those reaching within ``reach`` of the origin.
+            near = [
+                k
+                for k in range(last)
+                if path.s[k + 1] >= origin_s - reach and path.s[k] <= origin_s + reach
+            ]
+            start, stop = (near[0], near[-1] + 1) if near else (last - 1, last)
             expected = []
-            last = len(path.x) - 1
             for x, y, yaw, speed, length, width in objects.tolist():
-                _, k, t = path.search_reference(x, y, max(0, hint - 8), min(last, hint + 8))
+                _, k, t = path.search_reference(x, y, start, stop)
+                if (k == start and t == 0.0) or (k == stop - 1 and t == 1.0):
+                    dx, dy = path.x[k + 1] - path.x[k], path.y[k + 1] - path.y[k]
+                    t = ((x - path.x[k]) * dx + (y - path.y[k]) * dy) / (dx * dx + dy * dy)
                 h = path.heading[k]
                 lateral = -math.sin(h) * (x - path.x[k]) + math.cos(h) * (y - path.y[k])
                 s = path.s[k] + t * (path.s[k + 1] - path.s[k])
@@ -707,6 +775,49 @@ def test_compiled_frenet_rows_match_the_python_reference():
                 if closing > 1e-6:
                     best = min(best, max(s - 0.5 * (4.8 + length), 0.0) / closing)
             assert leader_ttc(rows, 8.0, 4.8, 1.85) == best
+
+
+def test_an_agent_far_along_a_densely_sampled_path_keeps_its_distance():
+    # A lane change's blend is sampled every metre. Searched over a fixed number of
+    # segments, a car 40 m ahead there was placed at the window's end, 8 m ahead and
+    # beside the lane's centre line: a phantom leader the expert braked at 11 m/s^2 for.
+    from arcrl_sumo.env import FRENET_REACH_M
+    from arcrl_sumo.sim.kernels import frenet_rows
+    from arcrl_sumo.sim.roadmap import ReferencePath, load_net
+
+    edges = ("n3_11_n3_10", "n3_10_n2_10", "n2_10_n2_9")
+    path = ReferencePath(load_net(str(library_net("towns", "mixed_control"))), edges)
+    origin = path.lane_changes[0].s_start_m + 2.0
+    dense = np.count_nonzero(np.abs(path.s_array - origin) < 40.0)
+    assert dense > 30  # the premise: many short segments around the ego
+
+    def row(x, y):
+        rows = np.empty((1, 9))
+        objects = np.array([[x, y, 0.0, 5.0, 4.5, 1.8]])
+        frenet_rows(
+            path.x_array, path.y_array, path.s_array, path.heading_array, objects, True,
+            FRENET_REACH_M, origin, 0.0, 0.0, rows,
+        )  # fmt: skip
+        located = path.locate(x, y, origin, FRENET_REACH_M)
+        assert (located[0] - origin, located[1]) == pytest.approx(rows[0, :2], abs=1e-9)
+        return rows[0]
+
+    for ahead in (-60.0, -25.0, 12.0, 40.0, 65.0):
+        x, y, heading = path.point_at(origin + ahead)
+        s, d = row(x, y)[:2]
+        assert s == pytest.approx(ahead, abs=0.05) and abs(d) < 0.05
+        left = row(x - 3.2 * math.sin(heading), y + 3.2 * math.cos(heading))
+        assert left[0] == pytest.approx(ahead, abs=0.3) and left[1] == pytest.approx(3.2, abs=0.1)
+    # Beyond the end of the route: along the last segment's line, not at the end.
+    x, y, heading = path.point_at(path.length_m)
+    near_end = path.length_m - 30.0
+    rows = np.empty((1, 9))
+    objects = np.array([[x + 20.0 * math.cos(heading), y + 20.0 * math.sin(heading), 0, 0, 4.5, 1.8]])
+    frenet_rows(
+        path.x_array, path.y_array, path.s_array, path.heading_array, objects, True,
+        FRENET_REACH_M, near_end, 0.0, 0.0, rows,
+    )  # fmt: skip
+    assert rows[0, 0] == pytest.approx(50.0, abs=0.05) and abs(rows[0, 1]) < 0.05
 
 
 def test_compiled_scalar_helpers_match_python_and_numpy():

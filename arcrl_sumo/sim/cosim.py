@@ -86,8 +86,8 @@ heading, which holds over a short gap only (and farther away the ego does not co
 it) [m]."""
 
 SAME_LANE_M = 1.0
-"""A vehicle whose centre line passes this near the ego's centre has the ego on its own
-lane, where SUMO shows it the ego [m]."""
+"""A vehicle whose centre line passes this near the ego's centre is right behind it: SUMO
+shows it the ego as its leader, unless their lanes part (then it is held as the others) [m]."""
 
 JUNCTION_GAP_MAX_M = 40.0
 """A vehicle at most this far from a conflict zone the ego occupies brakes for it [m]."""
@@ -460,8 +460,9 @@ class CoSimulation:
         SUMO places the ego on one lane (the one nearest its front bumper), so the vehicles
         of a lane the ego's box reaches into, or still reaches back into, do not see it and
         drive into its side. A vehicle that has part of the ego's box ahead in its lane band
-        (:func:`~arcrl_sumo.sim.kernels.follower_gaps`), and is not on the ego's lane
-        already, gets the speed its own car-following model gives behind the ego at that
+        (:func:`~arcrl_sumo.sim.kernels.follower_gaps`), and does not have the ego as its
+        SUMO leader (right behind the ego, on a lane whose way through a junction parts
+        from the ego's internal lane, it has not), gets the speed its own car-following model gives behind the ego at that
         gap (``getFollowSpeed``) while that is below its speed plus
         :data:`HOLD_MARGIN_MPS` (so a vehicle standing behind the ego, as at a light that
         turns green, stays standing); then SUMO takes it back.
@@ -478,20 +479,22 @@ class CoSimulation:
         targets: dict[str, tuple[float, float]] = {}
         if agents:
             yaw = state.yaw_rad
+            box = self._ego_box(state)
             index, gaps = np.empty(len(agents), dtype=np.int64), np.empty(len(agents))
             count = follower_gaps(
-                table,
-                *self._ego_box(state),
-                FOLLOWER_MARGIN_M,
-                FOLLOWER_HEADING_RAD,
-                SAME_LANE_M,
-                index,
-                gaps,
+                table, *box, FOLLOWER_MARGIN_M, FOLLOWER_HEADING_RAD, -1.0, index, gaps
             )
             for k in range(count):
                 if gaps[k] > FOLLOWER_GAP_MAX_M:
                     continue
                 agent = agents[index[k]]
+                ux, uy = math.cos(agent.yaw), math.sin(agent.yaw)
+                if abs((box.y - agent.y) * ux - (box.x - agent.x) * uy) < SAME_LANE_M:
+                    # Right behind: SUMO shows it the ego as its leader, unless their ways
+                    # part (the ego on another internal lane of the junction ahead).
+                    leader = api.vehicle.getLeader(agent.vehicle_id, FOLLOWER_GAP_MAX_M)
+                    if leader and leader[0] == EGO_ID:
+                        continue
                 gap = float(gaps[k]) - self._min_gap(agent.vehicle_type)
                 ahead_speed = max(state.speed_mps * math.cos(agent.yaw - yaw), 0.0)
                 self._follow(targets, agent, gap, ahead_speed)

@@ -70,6 +70,23 @@ def search(
 
 
 @njit(cache=True)
+def search_window(s: np.ndarray, origin_s: float, reach_m: float) -> tuple[int, int]:
+    """Segments ``start`` to ``stop - 1`` of a polyline that reach within ``reach_m`` of
+    arc length ``origin_s`` (``s``: the vertices' arc lengths) [m]."""
+    start = max(int(np.searchsorted(s, origin_s - reach_m)) - 1, 0)
+    stop = min(int(np.searchsorted(s, origin_s + reach_m, side="right")), s.shape[0] - 1)
+    return start, max(stop, start + 1)
+
+
+@njit(cache=True)
+def _along(xs: np.ndarray, ys: np.ndarray, k: int, x: float, y: float) -> float:
+    """Parameter of (x, y) projected onto segment ``k``'s line, unclamped (0 to 1 on it)."""
+    dx, dy = xs[k + 1] - xs[k], ys[k + 1] - ys[k]
+    norm = dx * dx + dy * dy
+    return ((x - xs[k]) * dx + (y - ys[k]) * dy) / norm if norm > 0.0 else 0.0
+
+
+@njit(cache=True)
 def project(
     xs: np.ndarray,
     ys: np.ndarray,
@@ -269,8 +286,7 @@ def frenet_rows(
     heading: np.ndarray,
     objects: np.ndarray,
     polar: bool,
-    hint: int,
-    window: int,
+    reach_m: float,
     origin_s: float,
     origin_lateral: float,
     ego_yaw: float,
@@ -287,8 +303,9 @@ def frenet_rows(
             velocity is speed along yaw; otherwise (x, y, vx, vy, yaw, length, width,
             position std, existence).
         polar: The layout of ``objects`` (ground-truth agents or fused tracks).
-        hint: Path segment of the ego.
-        window: Segments searched on both sides of ``hint`` (as ``ReferencePath.locate``).
+        reach_m: The path is searched this far along on both sides of ``origin_s``; an
+            object beyond either end of that stretch is placed along the end segment's
+            line (as ``ReferencePath.locate``) [m].
         origin_s: Arc length of the ego's reference point [m].
         origin_lateral: Lateral offset of the ego [m].
         ego_yaw: Ego heading [rad].
@@ -302,9 +319,8 @@ def frenet_rows(
     n = objects.shape[0]
     rows = np.empty((n, 9))
     keys = np.empty(n)
-    last = xs.shape[0] - 1
     two_pi = 2.0 * math.pi
-    start, stop = max(0, hint - window), min(last, hint + window)
+    start, stop = search_window(s, origin_s, reach_m)
     for i in range(n):
         x, y = objects[i, 0], objects[i, 1]
         if polar:
@@ -316,6 +332,8 @@ def frenet_rows(
             length, width = objects[i, 5], objects[i, 6]
             std, existence = objects[i, 7], objects[i, 8]
         _, segment, t = search(xs, ys, x, y, start, stop)
+        if (segment == start and t == 0.0) or (segment == stop - 1 and t == 1.0):
+            t = _along(xs, ys, segment, x, y)  # beyond the stretch: along the end's line
         h = heading[segment]
         lateral = -math.sin(h) * (x - xs[segment]) + math.cos(h) * (y - ys[segment])
         arc = s[segment] + t * (s[segment + 1] - s[segment])
@@ -476,9 +494,9 @@ def warm_up() -> None:
         agents, 4.0, 0.0, 0.0, 4.8, 1.85, 0.3, 0.6, 1.0, np.empty(1, dtype=np.int64), np.empty(1)
     )
     rows = np.empty((1, 9))
-    frenet_rows(xs, ys, s, heading, agents, True, 0, 8, 0.0, 0.0, 0.0, rows)
+    frenet_rows(xs, ys, s, heading, agents, True, 90.0, 0.0, 0.0, 0.0, rows)
     tracks = np.array([[5.0, 1.0, 3.0, 0.0, 0.0, 4.5, 1.8, 0.1, 0.9]])
-    frenet_rows(xs, ys, s, heading, tracks, False, 0, 8, 0.0, 0.0, 0.0, rows)
+    frenet_rows(xs, ys, s, heading, tracks, False, 90.0, 0.0, 0.0, 0.0, rows)
     leader_ttc(rows, 5.0, 4.8, 1.85)
     observation = np.zeros(16, dtype=np.float32)
     fill_observation(

@@ -19,7 +19,7 @@ import numpy as np
 import sumolib
 
 from arcrl_sumo.sim.kernels import project as project_kernel
-from arcrl_sumo.sim.kernels import search
+from arcrl_sumo.sim.kernels import search, search_window
 
 CELL_M = 40.0
 """Grid cell size of the drivable-area index [m]."""
@@ -331,25 +331,25 @@ class ReferencePath:
         error = math.remainder(yaw - self._smooth_heading(segment, t), 2.0 * math.pi)
         return PathProjection(s, lateral, error, segment, self.lane_ids[segment + 1])
 
-    def locate(self, x: float, y: float, hint: int, window: int) -> tuple[float, float, int]:
-        """(arc length [m], lateral offset [m], segment) of the closest point near ``hint``.
+    def locate(self, x: float, y: float, origin_s: float, reach_m: float) -> tuple[float, float, int]:
+        """(arc length [m], lateral offset [m], segment) of the closest point near ``origin_s``.
 
-        The light form of :meth:`project` for other vehicles: ``window`` segments on both
-        sides of ``hint`` (vehicles behind the ego as well as ahead), no full-path search, no
-        heading error.
+        The light form of :meth:`project` for other vehicles: only the segments within
+        ``reach_m`` of arc length ``origin_s`` on both sides (vehicles behind the ego as
+        well as ahead) are searched, and no heading error is worked out. A point beyond
+        either end of that stretch is placed along the end segment's line (so a vehicle
+        past the end of the route keeps its distance instead of standing at the end).
         """
-        _, segment, t = search(
-            self.x_array,
-            self.y_array,
-            x,
-            y,
-            max(0, hint - window),
-            min(len(self.x) - 1, hint + window),
-        )
+        start, stop = search_window(self.s_array, origin_s, reach_m)
+        _, segment, t = search(self.x_array, self.y_array, x, y, start, stop)
+        x0, y0 = self.x[segment], self.y[segment]
+        dx, dy = self.x[segment + 1] - x0, self.y[segment + 1] - y0
+        if ((segment == start and t == 0.0) or (segment == stop - 1 and t == 1.0)) and (
+            dx or dy
+        ):
+            t = ((x - x0) * dx + (y - y0) * dy) / (dx * dx + dy * dy)
         heading = self.heading[segment]
-        lateral = -math.sin(heading) * (x - self.x[segment]) + math.cos(heading) * (
-            y - self.y[segment]
-        )
+        lateral = -math.sin(heading) * (x - x0) + math.cos(heading) * (y - y0)
         return self.s[segment] + t * (self.s[segment + 1] - self.s[segment]), lateral, segment
 
     def _smooth_heading(self, segment: int, t: float) -> float:
