@@ -163,12 +163,14 @@ def test_sumo_follower_slows_behind_the_braking_ego():
     assert info["metrics"].collisions == 0
 
 
-def test_follower_whose_way_parts_from_the_egos_stays_behind_it_in_the_junction():
+@pytest.mark.parametrize("depth", [247.4, 251.0])
+def test_follower_whose_way_parts_from_the_egos_stays_behind_it_in_the_junction(depth):
     # The ego turns left and stands just inside a priority junction, all of it past the
     # stop line on the turn's internal lane; the car that stood behind it goes straight
     # on. SUMO does not show it the ego (another internal lane) and lets it up to its stop
     # line, 1.2 m from the ego's rear corner, and on through the ego once the junction
-    # is clear. Held as a follower, it keeps its standstill gap behind the ego.
+    # is clear. Held as a follower, it keeps its standstill gap behind the ego; also
+    # where the ego has turned 0.55 rad from its heading, farther into the junction.
     net = library_net("towns", "mixed_control")
     edges = ("n14_4_n13_4", "n13_4_n13_3")  # the stop line 244.0 m along the first edge
     env = _truth_env(net, edges, start_offset_m=241.0, start_speed_mps=0.0)
@@ -186,14 +188,14 @@ def test_follower_whose_way_parts_from_the_egos_stays_behind_it_in_the_junction(
         for _ in range(400):  # the ego creeps into the junction and stops there
             front = info["world"].front_s_m
             steer = float(expert.act(observation, info)[0])
-            accel = 0.8 if front < 247.4 else -3.0
+            accel = 0.8 if front < depth else -3.0
             observation, _, terminated, _, info = env.step((steer, accel))
             assert not terminated, info["events"]
-            if front > 247.4 and info["world"].ego.speed_mps < 0.01:
+            if front > depth and info["world"].ego.speed_mps < 0.01:
                 break
         assert api.vehicle.getLaneID(EGO_ID) == ":n13_4_5_0"
         assert info["world"].front_s_m - 4.8 > 244.0  # all of it past the line
-        leaders, gaps = set(), []
+        leaders, gaps, held = set(), [], []
         for _ in range(200):
             _, _, terminated, _, info = env.step((0.0, 0.0))
             assert not terminated, info["events"]
@@ -201,19 +203,23 @@ def test_follower_whose_way_parts_from_the_egos_stays_behind_it_in_the_junction(
             world = info["world"]
             car = next(a for a in world.agents if a.vehicle_id == "behind")
             gaps.append(_gap_to_ego_rear(world.ego, car))
+            held.append("behind" in env.sim._yielding)
+        turned = abs(math.remainder(car.yaw - world.ego.yaw_rad, 2.0 * math.pi))
     finally:
         env.close()
     assert leaders == {""}  # SUMO shows it no leader
+    assert all(held[-50:]) and (turned > 0.5) == (depth > 250.0)
     assert min(gaps) > 2.3 and max(gaps[-50:]) < 2.8  # its minGap (2.5 m) behind
 
 
 def _gap_to_ego_rear(ego, car) -> float:
-    """From ``car``'s front bumper along its heading to the nearer rear corner of the ego [m]."""
+    """From ``car``'s front bumper to the part of the ego ahead in its lane band [m]."""
+    from arcrl_sumo.sim.events import Box, follower_gap
+
+    back = 0.5 * 4.8 - (1.2 + 0.95)  # the box centre behind the CG (CG to front bumper)
     c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
-    rear = 4.8 - 1.2 - 0.95  # the ego's CG to its rear bumper (less CG to front bumper)
-    ux, uy = math.cos(car.yaw), math.sin(car.yaw)
-    corners = [(ego.x_m - rear * c - d * s, ego.y_m - rear * s + d * c) for d in (-0.925, 0.925)]
-    return min((x - car.x) * ux + (y - car.y) * uy for x, y in corners) - 0.5 * car.length
+    box = Box(ego.x_m - back * c, ego.y_m - back * s, ego.yaw_rad, 4.8, 1.85)
+    return follower_gap(box, car.x, car.y, car.yaw, car.length, 0.5 * car.width + 0.3)
 
 
 def test_follower_in_a_lane_the_ego_straddles_into_brakes_for_it():

@@ -77,8 +77,10 @@ SUMO's teleport threshold (session.py), so SUMO never teleports the ego."""
 FOLLOWER_MARGIN_M = 0.3
 """A vehicle's lane band for :meth:`CoSimulation._give_way`: half its width and this [m]."""
 
-FOLLOWER_HEADING_RAD = 0.35
-"""Vehicles heading within this of the ego can be its followers [rad]."""
+FOLLOWER_HEADING_RAD = 0.7
+"""Vehicles heading within this of the ego can be its followers (as one coming straight on
+behind the ego that has turned 25 to 40 degrees into a junction, or is turning out of one
+behind it) [rad]."""
 
 FOLLOWER_GAP_MAX_M = 30.0
 """Followers farther behind are left alone: a vehicle's lane band is taken straight along its
