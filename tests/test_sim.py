@@ -818,7 +818,8 @@ def test_an_agent_far_along_a_densely_sampled_path_keeps_its_distance():
     x, y, heading = path.point_at(path.length_m)
     near_end = path.length_m - 30.0
     rows = np.empty((1, 9))
-    objects = np.array([[x + 20.0 * math.cos(heading), y + 20.0 * math.sin(heading), 0, 0, 4.5, 1.8]])
+    beyond = (x + 20.0 * math.cos(heading), y + 20.0 * math.sin(heading))
+    objects = np.array([[*beyond, 0.0, 0.0, 4.5, 1.8]])
     frenet_rows(
         path.x_array, path.y_array, path.s_array, path.heading_array, objects, True,
         FRENET_REACH_M, near_end, 0.0, 0.0, rows,

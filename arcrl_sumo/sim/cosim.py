@@ -464,8 +464,9 @@ class CoSimulation:
         drive into its side. A vehicle that has part of the ego's box ahead in its lane band
         (:func:`~arcrl_sumo.sim.kernels.follower_gaps`), and does not have the ego as its
         SUMO leader (right behind the ego, on a lane whose way through a junction parts
-        from the ego's internal lane, it has not), gets the speed its own car-following model gives behind the ego at that
-        gap (``getFollowSpeed``) while that is below its speed plus
+        from the ego's internal lane, it has not), gets the speed its own car-following
+        model gives behind the ego at that gap (``getFollowSpeed``) while that is below
+        its speed plus
         :data:`HOLD_MARGIN_MPS` (so a vehicle standing behind the ego, as at a light that
         turns green, stays standing); then SUMO takes it back.
 

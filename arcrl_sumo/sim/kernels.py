@@ -71,8 +71,11 @@ def search(
 
 @njit(cache=True)
 def search_window(s: np.ndarray, origin_s: float, reach_m: float) -> tuple[int, int]:
-    """Segments ``start`` to ``stop - 1`` of a polyline that reach within ``reach_m`` of
-    arc length ``origin_s`` (``s``: the vertices' arc lengths) [m]."""
+    """The polyline's segments within ``reach_m`` of arc length ``origin_s`` [m].
+
+    Returns (start, stop): segments ``start`` to ``stop - 1`` (``s``: the vertices' arc
+    lengths [m]), at least one.
+    """
     start = max(int(np.searchsorted(s, origin_s - reach_m)) - 1, 0)
     stop = min(int(np.searchsorted(s, origin_s + reach_m, side="right")), s.shape[0] - 1)
     return start, max(stop, start + 1)

@@ -331,7 +331,9 @@ class ReferencePath:
         error = math.remainder(yaw - self._smooth_heading(segment, t), 2.0 * math.pi)
         return PathProjection(s, lateral, error, segment, self.lane_ids[segment + 1])
 
-    def locate(self, x: float, y: float, origin_s: float, reach_m: float) -> tuple[float, float, int]:
+    def locate(
+        self, x: float, y: float, origin_s: float, reach_m: float
+    ) -> tuple[float, float, int]:
         """(arc length [m], lateral offset [m], segment) of the closest point near ``origin_s``.
 
         The light form of :meth:`project` for other vehicles: only the segments within
@@ -344,9 +346,7 @@ class ReferencePath:
         _, segment, t = search(self.x_array, self.y_array, x, y, start, stop)
         x0, y0 = self.x[segment], self.y[segment]
         dx, dy = self.x[segment + 1] - x0, self.y[segment + 1] - y0
-        if ((segment == start and t == 0.0) or (segment == stop - 1 and t == 1.0)) and (
-            dx or dy
-        ):
+        if ((segment == start and t == 0.0) or (segment == stop - 1 and t == 1.0)) and (dx or dy):
             t = ((x - x0) * dx + (y - y0) * dy) / (dx * dx + dy * dy)
         heading = self.heading[segment]
         lateral = -math.sin(heading) * (x - x0) + math.cos(heading) * (y - y0)
