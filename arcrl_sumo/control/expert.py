@@ -476,7 +476,8 @@ class ExpertController(Controller):
         across over :data:`LANE_CHANGE_TIME_S` at its speed; without a gap it waits before
         the end of the edge. The offset is 0 once across. A change the gap closes on early
         goes back along a cubic that starts at the ego's shift and slope then and ends on
-        the entry lane (:data:`LANE_CHANGE_RETURN_S`); a new one starts only from there.
+        the entry lane (:data:`LANE_CHANGE_RETURN_S`); once the gap is there again, the
+        change starts over from where the way back has got to.
         """
         front_s = world.front_s_m
         for change in self._path.lane_changes:
@@ -506,14 +507,15 @@ class ExpertController(Controller):
                     m > 0.5 and 0.0 < a_s < 20.0 and abs(a_d) < 1.5 for a_s, a_d, *_, m in agents
                 )  # nothing close ahead: a start from rest moves on
                 if (
-                    self._return is None
-                    and front_s > change.s_start_m - 5.0
+                    front_s > change.s_start_m - 5.0
                     and (v > 2.0 or free)
                     and self._target_lane_clear(world, change, v)
                 ):
                     across = _lane_change_distance(v, change.lanes, end - front_s)
-                    self._change = (change.s_start_m, self._odometer, across)
-                    active = True
+                    # From the entry lane, or from where the way back has got to.
+                    done = _smoothstep_inverse(shift / change.offset_m) * across if shift else 0.0
+                    self._change = (change.s_start_m, self._odometer - done, across)
+                    self._return, active, q = None, True, done / across
                 else:
                     hold = end - LANE_CHANGE_WAIT_M - front_s
                     hold = max(hold, 0.0) if hold < 60.0 else math.inf
@@ -583,9 +585,7 @@ class ExpertController(Controller):
             # Where the ego's side reaches into its lane band: the fraction of the offset,
             # then of the distance along (the offset is a smoothstep of it).
             shift = left - 0.5 * agent.width - FOLLOWER_MARGIN_M - 0.5 * 1.85
-            fraction = min(max(shift / change.offset_m, 0.0), 1.0)
-            u = 0.5 - math.sin(math.asin(1.0 - 2.0 * fraction) / 3.0)
-            covered = u * across
+            covered = _smoothstep_inverse(shift / change.offset_m) * across
             t = _travel_time(v, a, covered, v_max)
             v_ego = min(v + a * t, v_max)
             gap = -ahead - 0.5 * (4.8 + agent.length) + covered - agent.speed * t
@@ -878,6 +878,12 @@ def _lane_change_distance(v: float, lanes: int, room: float) -> float:
     if v < LANE_CHANGE_SLOW_MPS and room - 1.0 < across:
         across = max(room - 1.0, LANE_CHANGE_SHORTEST_M * lanes)
     return across
+
+
+def _smoothstep_inverse(fraction: float) -> float:
+    """The u in [0, 1] where u^2 (3 - 2 u) is ``fraction`` (clamped to [0, 1])."""
+    fraction = min(max(fraction, 0.0), 1.0)
+    return 0.5 - math.sin(math.asin(1.0 - 2.0 * fraction) / 3.0)
 
 
 def _stay_or_clear(rel: float, ahead_of_front: bool) -> tuple[bool, bool]:
