@@ -255,49 +255,6 @@ def test_expert_keeps_to_its_lane_until_the_gap_then_moves_across():
         assert slopes[k] == pytest.approx(central, abs=0.02)
 
 
-def _gap_closing_early(gone_at):
-    """Shift across from the entry lane and slope, per metre from s = 50 m: the ego starts
-    across there (10 m/s, 30 m to move across), and from 7 m on until ``gone_at`` a car
-    closes in fast from behind in the target lane."""
-    expert, _ = _lane_change_expert()
-    none = np.zeros((0, 10))
-    shifts, slopes = [], []
-    for k in range(41):
-        front_s = 50.0 + k
-        expert._odometer = front_s
-        fast = [(front_s - 3.75 - 30.0, 3.2, 20.0)] if 7 <= k < gone_at else []
-        world = _lane_change_world(front_s, *fast)
-        offset, slope, _ = expert._lane_change(world, 10.0, none)
-        shifts.append(offset + 3.2 * _smoothstep((front_s - 30.0) / 40.0))
-        slopes.append(slope)
-    return shifts, slopes
-
-
-def test_expert_goes_back_smoothly_when_the_gap_closes_early():
-    # The gap closes 7 m into the change: the expert goes back to the entry lane from where
-    # it is, with no step in its line (a step back had the steering overshoot into the
-    # oncoming lane on the other side), over 2 s at its speed.
-    shifts, slopes = _gap_closing_early(gone_at=35)
-    at_abort = 3.2 * _smoothstep(7.0 / 30.0)
-    assert shifts[7] == pytest.approx(at_abort, rel=0.05)  # still where it was
-    # No step: per metre at most the steepest slope of a change across (1.5 x 3.2 / 30).
-    assert max(abs(b - a) for a, b in itertools.pairwise(shifts)) < 0.17
-    assert max(shifts[7:28]) < at_abort + 0.3  # its sideways motion eases out, then back
-    assert shifts[26] > 0.0 and shifts[27] == pytest.approx(0.0, abs=1e-9)  # back in 20 m
-    assert all(s == pytest.approx(0.0, abs=1e-9) for s in shifts[27:36])  # no gap: stays
-    assert shifts[40] > shifts[36] > 0.0  # the gap is there: across
-    blend = [3.2 * _smoothstep((49.0 + k - 30.0) / 40.0) for k in range(43)]
-    for k in range(8, 27):  # the slope steered is the line's derivative
-        central = (shifts[k + 1] - shifts[k - 1] - blend[k + 2] + blend[k]) / 2.0
-        assert slopes[k] == pytest.approx(central, abs=0.01)
-    # The gap there again on the way back: across again from where the ego has got to.
-    again, _ = _gap_closing_early(gone_at=20)
-    assert again[:20] == shifts[:20]
-    assert 0.0 < again[20] <= again[19] + 0.17 and again[21] > again[20]
-    assert max(abs(b - a) for a, b in itertools.pairwise(again)) < 0.17
-    assert again[40] > 2.5
-
-
 def _smoothstep(u):
     u = min(max(u, 0.0), 1.0)
     return u * u * (3.0 - 2.0 * u)

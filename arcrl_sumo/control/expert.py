@@ -110,14 +110,6 @@ LANE_CHANGE_MAX_M = 40.0
 LANE_CHANGE_ABORT = 0.3
 """Before this fraction of its move across, the expert goes back if the gap closes [-]."""
 
-LANE_CHANGE_RETURN_S = 2.0
-"""An aborted lane change goes back to the entry lane over this long at the speed then, at
-least :data:`LANE_CHANGE_RETURN_MIN_M` (a step back would have the steering overshoot into
-the lane on the other side) [s]."""
-
-LANE_CHANGE_RETURN_MIN_M = 8.0
-"""Shortest way back from an aborted lane change [m]."""
-
 LANE_CHANGE_WAIT_M = 12.0
 """Without a gap, the expert waits this far before the end of the edge (the junction is
 entered from the route's lane only) [m]."""
@@ -189,7 +181,6 @@ class ExpertController(Controller):
         self._turns: dict[str, float] = {}
         self._odometer = 0.0
         self._change: tuple[float, float, float] | None = None
-        self._return: tuple[float, float, float, float, float] | None = None
         self._changes_done: set[float] = set()
         self._network: str | None = None
 
@@ -208,7 +199,6 @@ class ExpertController(Controller):
         self._turns = {}
         self._odometer = 0.0
         self._change = None
-        self._return = None
         self._changes_done = set()
         setup = getattr(episode, "setup", None)
         self._network = getattr(setup, "network_path", None)
@@ -474,10 +464,7 @@ class ExpertController(Controller):
         [-], distance ahead to wait at [m] or inf). The expert keeps to the entry lane
         (offset against the path's blend) until :meth:`_target_lane_clear`, then moves
         across over :data:`LANE_CHANGE_TIME_S` at its speed; without a gap it waits before
-        the end of the edge. The offset is 0 once across. A change the gap closes on early
-        goes back along a cubic that starts at the ego's shift and slope then and ends on
-        the entry lane (:data:`LANE_CHANGE_RETURN_S`); once the gap is there again, the
-        change starts over from where the way back has got to.
+        the end of the edge. The offset is 0 once across.
         """
         front_s = world.front_s_m
         for change in self._path.lane_changes:
@@ -495,14 +482,8 @@ class ExpertController(Controller):
             if active:
                 q = min((self._odometer - self._change[1]) / self._change[2], 1.0)
                 if q < LANE_CHANGE_ABORT and not self._target_lane_clear(world, change, v):
-                    # The gap closed: back into the lane, from where the ego is.
-                    shift = change.offset_m * q * q * (3.0 - 2.0 * q)
-                    slope = change.offset_m * 6.0 * q * (1.0 - q) / self._change[2]
-                    back = max(LANE_CHANGE_RETURN_S * v, LANE_CHANGE_RETURN_MIN_M)
-                    self._return = (change.s_start_m, self._odometer, shift, slope, back)
-                    self._change, active = None, False
+                    self._change, active = None, False  # the gap closed: back into the lane
             if not active:
-                shift, slope = self._way_back(change)
                 free = not any(
                     m > 0.5 and 0.0 < a_s < 20.0 and abs(a_d) < 1.5 for a_s, a_d, *_, m in agents
                 )  # nothing close ahead: a start from rest moves on
@@ -512,15 +493,12 @@ class ExpertController(Controller):
                     and self._target_lane_clear(world, change, v)
                 ):
                     across = _lane_change_distance(v, change.lanes, end - front_s)
-                    # From the entry lane, or from where the way back has got to.
-                    done = _smoothstep_inverse(shift / change.offset_m) * across if shift else 0.0
-                    self._change = (change.s_start_m, self._odometer - done, across)
-                    self._return, active, q = None, True, done / across
+                    self._change = (change.s_start_m, self._odometer, across)
+                    active = True
                 else:
                     hold = end - LANE_CHANGE_WAIT_M - front_s
                     hold = max(hold, 0.0) if hold < 60.0 else math.inf
-                    offset = change.side * (shift - path_shift)
-                    return offset, change.side * (slope - path_slope), hold
+                    return -change.side * path_shift, -change.side * path_slope, hold
             if q >= 1.0 and front_s >= change.s_end_m:
                 self._changes_done.add(change.s_start_m)
                 self._change = None
@@ -529,25 +507,6 @@ class ExpertController(Controller):
             slope = change.offset_m * 6.0 * q * (1.0 - q) / self._change[2]
             return change.side * (shift - path_shift), change.side * (slope - path_slope), math.inf
         return 0.0, 0.0, math.inf
-
-    def _way_back(self, change) -> tuple[float, float]:
-        """(shift towards the target lane [m], its slope [-]) back from an aborted change.
-
-        A cubic from the shift and slope at the abort to the entry lane's centre, level
-        there; (0, 0) once back.
-        """
-        if self._return is None or self._return[0] != change.s_start_m:
-            self._return = None
-            return 0.0, 0.0
-        _, start, shift, slope, back = self._return
-        u = (self._odometer - start) / back
-        if u >= 1.0:
-            self._return = None
-            return 0.0, 0.0
-        m = slope * back  # the slope in the cubic's parameter
-        value = shift * (2.0 * u - 3.0) * u * u + shift + m * u * (u - 1.0) ** 2
-        rate = shift * 6.0 * u * (u - 1.0) + m * (u - 1.0) * (3.0 * u - 1.0)
-        return value, rate / back
 
     def _edge_end(self, change) -> float:
         """Arc length where the edge of a lane change ends (its junction's stop line) [m]."""
@@ -585,7 +544,9 @@ class ExpertController(Controller):
             # Where the ego's side reaches into its lane band: the fraction of the offset,
             # then of the distance along (the offset is a smoothstep of it).
             shift = left - 0.5 * agent.width - FOLLOWER_MARGIN_M - 0.5 * 1.85
-            covered = _smoothstep_inverse(shift / change.offset_m) * across
+            fraction = min(max(shift / change.offset_m, 0.0), 1.0)
+            u = 0.5 - math.sin(math.asin(1.0 - 2.0 * fraction) / 3.0)
+            covered = u * across
             t = _travel_time(v, a, covered, v_max)
             v_ego = min(v + a * t, v_max)
             gap = -ahead - 0.5 * (4.8 + agent.length) + covered - agent.speed * t
@@ -878,12 +839,6 @@ def _lane_change_distance(v: float, lanes: int, room: float) -> float:
     if v < LANE_CHANGE_SLOW_MPS and room - 1.0 < across:
         across = max(room - 1.0, LANE_CHANGE_SHORTEST_M * lanes)
     return across
-
-
-def _smoothstep_inverse(fraction: float) -> float:
-    """The u in [0, 1] where u^2 (3 - 2 u) is ``fraction`` (clamped to [0, 1])."""
-    fraction = min(max(fraction, 0.0), 1.0)
-    return 0.5 - math.sin(math.asin(1.0 - 2.0 * fraction) / 3.0)
 
 
 def _stay_or_clear(rel: float, ahead_of_front: bool) -> tuple[bool, bool]:
