@@ -40,6 +40,16 @@ end of the edge where queues stand [m]."""
 LANE_CHANGE_STEP_M = 1.0
 """Point spacing of the path through a lane change [m]."""
 
+KEEP_RIGHT_COST = 0.4
+"""Cost, in lane changes, of each edge driven one lane further left than the route needs.
+
+Drivers keep right and move over for a turn on its approach: a left lane shared by through
+traffic and left turns waiting for gaps in the oncoming flow queues far longer than the
+right one. Staying left along more than two edges costs more than one change."""
+
+SHORT_EDGE_M = 100.0
+"""An approach shorter than this is changed on from the edge before it [m]."""
+
 
 @dataclass(frozen=True)
 class StopPoint:
@@ -142,7 +152,7 @@ class ReferencePath:
     """Lane-centre polyline of a route, junction-internal lanes included.
 
     The lane on each edge is chosen by dynamic programming over the connections so that the
-    path changes lanes as rarely as possible; where a change is unavoidable it is blended
+    path keeps right and changes lanes rarely (see :func:`_choose_lanes`); a change is blended
     smoothly over a short stretch early on the edge (:data:`LANE_CHANGE_M`,
     :data:`LANE_CHANGE_START_M`), recorded in :attr:`lane_changes`.
     """
@@ -446,15 +456,42 @@ def _connection(lane, to_edge, to_lane_index: int):
 
 
 def _choose_lanes(net, edges: Sequence[str]):
-    """(lane driven, lane entered) per edge, minimising lane changes (Viterbi over lanes)."""
+    """(lane driven, lane entered) per edge, by dynamic programming over lanes (Viterbi).
+
+    The cost of a path is its lane changes, a change on an edge shorter than
+    :data:`SHORT_EDGE_M` counting 1.5, plus :data:`KEEP_RIGHT_COST` per lane per edge driven
+    left of the rightmost lane that continues on the route (on the edge before a short
+    approach, left of the rightmost lane that approach needs), plus 0.01 per lane index
+    (right lanes win ties). So the path keeps right and moves over for a turn on its
+    approach, or on the edge before a short one.
+    """
     edge_objs = [net.getEdge(e) for e in edges]
     lane_sets = [[lane for lane in e.getLanes() if lane.allows("passenger")] for e in edge_objs]
+    count = len(edge_objs)
+    # The rightmost lane of each edge with a connection onward along the route.
+    needed = []
+    for k in range(count):
+        onward = [
+            lane.getIndex()
+            for lane in lane_sets[k]
+            if k == count - 1 or any(c.getTo() == edge_objs[k + 1] for c in lane.getOutgoing())
+        ]
+        needed.append(min(onward, default=0))
+    free = list(needed)
+    for k in range(count - 1):
+        if edge_objs[k + 1].getLength() < SHORT_EDGE_M:
+            free[k] = max(needed[k], needed[k + 1])
     inf = math.inf
-    cost = [{lane.getIndex(): 0.0 for lane in lane_sets[0]}]
+
+    def keep_right(k: int, index: int) -> float:
+        return KEEP_RIGHT_COST * max(index - free[k], 0) + 0.01 * index
+
+    cost = [{lane.getIndex(): keep_right(0, lane.getIndex()) for lane in lane_sets[0]}]
     back: list[dict[int, tuple[int, int]]] = [{}]
-    for k in range(1, len(edge_objs)):
+    for k in range(1, count):
         here: dict[int, float] = {}
         arrows: dict[int, tuple[int, int]] = {}
+        weight = 1.5 if edge_objs[k].getLength() < SHORT_EDGE_M else 1.0
         for lane in lane_sets[k]:
             best, arrow = inf, None
             for prev in lane_sets[k - 1]:
@@ -463,8 +500,8 @@ def _choose_lanes(net, edges: Sequence[str]):
                     if c.getTo() != edge_objs[k]:
                         continue
                     entry = c.getToLane().getIndex()
-                    change = abs(entry - lane.getIndex())
-                    total = base + change + 0.01 * lane.getIndex()  # prefer right lanes
+                    change = weight * abs(entry - lane.getIndex())
+                    total = base + change + keep_right(k, lane.getIndex())
                     if total < best:
                         best, arrow = total, (prev.getIndex(), entry)
             if arrow is not None:
@@ -475,17 +512,17 @@ def _choose_lanes(net, edges: Sequence[str]):
         cost.append(here)
         back.append(arrows)
     final = min(cost[-1], key=lambda idx: (cost[-1][idx], idx))
-    driven = [0] * len(edges)
-    entered = [0] * len(edges)
+    driven = [0] * count
+    entered = [0] * count
     driven[-1] = final
-    for k in range(len(edges) - 1, 0, -1):
+    for k in range(count - 1, 0, -1):
         prev, entry = back[k][driven[k]]
         entered[k] = entry
         driven[k - 1] = prev
     entered[0] = driven[0]
     return [
         (edge_objs[k].getLane(driven[k]), edge_objs[k].getLane(entered[k]))
-        for k in range(len(edges))
+        for k in range(count)
     ]
 
 
