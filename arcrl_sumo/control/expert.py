@@ -72,6 +72,10 @@ WAIT_INSIDE_M = 8.0
 """At a permissive signal, a first conflict this far beyond the stop line leaves room to
 wait inside the junction (as drivers turning left do) [m]."""
 
+INSIDE_MIN_M = 3.0
+"""Waiting inside a junction at SUMO's waiting point is worth it only this far beyond the
+stop line [m] (nearer, the expert waits at the line)."""
+
 TURNING_RAD_S = 0.1
 """A vehicle turning faster than this is extrapolated along its circle [rad/s]."""
 
@@ -341,9 +345,16 @@ class ExpertController(Controller):
                     wait = known.wait_m
                     # Inside only where SUMO splits the ego's way to wait for oncoming
                     # traffic (an internal junction), with the conflict beyond it.
+                    # (The oncoming lanes' conflict point lies just beyond that point:
+                    # wait at it, or short of the conflict by the usual margin.)
                     wait_at = math.inf if wait is None else wait - world.front_s_m
-                    inside = signalised and conflict > wait_at + 0.5
-                    hold_at = wait_at - 0.5 if inside else stop_distance - 1.5
+                    inside_at = min(wait_at - 0.5, conflict - CONFLICT_HOLD_M)
+                    inside = (
+                        signalised
+                        and conflict > wait_at - 1.0
+                        and inside_at > stop_distance + INSIDE_MIN_M
+                    )
+                    hold_at = inside_at if inside else stop_distance - 1.5
                 else:
                     inside = signalised and conflict - stop_distance > WAIT_INSIDE_M
                     hold_at = conflict - CONFLICT_HOLD_M if inside else stop_distance - 1.5
