@@ -783,6 +783,24 @@ def test_compiled_frenet_rows_match_the_python_reference():
             assert leader_ttc(rows, 8.0, 4.8, 1.85) == best
 
 
+def test_route_keeps_right_and_moves_over_for_a_left_turn_on_its_approach():
+    # Along five edges straight on, then left at n5_13: both lanes go straight, only the
+    # left one turns. The path keeps to the right lane and changes on the turn's approach;
+    # it used to take the left lane from the start (no change at all), where through cars
+    # queue behind left-turners waiting for gaps (route 27: 977 s in queues).
+    from arcrl_sumo.sim.roadmap import ReferencePath, load_net
+
+    edges = (
+        "n11_13_n10_13", "n10_13_n9_13", "n9_13_n8_13", "n8_13_n7_13", "n7_13_n6_13",
+        "n6_13_n5_13", "n5_13_n5_12",
+    )  # fmt: skip
+    path = ReferencePath(load_net(str(library_net("towns", "grid_irregular"))), edges)
+    driven = {lane.rsplit("_", 1)[0]: lane for lane in path.lane_ids if lane[0] != ":"}
+    assert [driven[e][-2:] for e in edges[:5]] == ["_0"] * 5
+    (change,) = path.lane_changes
+    assert (change.from_lane, change.to_lane) == ("n6_13_n5_13_0", "n6_13_n5_13_1")
+
+
 def test_an_agent_far_along_a_densely_sampled_path_keeps_its_distance():
     # A lane change's blend is sampled every metre. Searched over a fixed number of
     # segments, a car 40 m ahead there was placed at the window's end, 8 m ahead and
@@ -894,3 +912,48 @@ def test_compiled_follower_gaps_match_the_python_reference_and_a_hand_case():
                 expected.append((k, gap))
         assert 20 < len(expected) < 400  # both verdicts are exercised
         assert list(zip(out[:count].tolist(), gaps[:count].tolist(), strict=True)) == expected
+
+
+def test_expert_waits_at_sumos_waiting_point_for_a_permissive_left_turn():
+    # A left turn on a permissive green (g) against a continuous oncoming stream: the
+    # expert drives past the stop line to SUMO's internal-junction waiting point (as SUMO's
+    # own left-turners do) and waits there, not at the line through the whole green; once
+    # the stream ends it turns.
+    from arcrl_sumo.control.expert import INSIDE_MIN_M
+    from arcrl_sumo.sim import conflicts
+
+    net = library_net("towns", "grid_irregular")
+    edges = ("n4_4_n5_4", "n5_4_n5_5")  # link 13 of n5_4, "g" in phase 2
+    env = _truth_env(net, edges, start_offset_m=200.0, start_speed_mps=8.0, time_limit_s=200.0)
+    expert = make("expert")
+    try:
+        observation, info = env.reset(seed=0)
+        api = env.sim.api
+        api.trafficlight.setPhase("n5_4", 2)
+        api.trafficlight.setPhaseDuration("n5_4", 1000.0)
+        api.route.add("oncoming", ["n6_4_n5_4", "n5_4_n4_4"])
+        start = api.lane.getLength("n6_4_n5_4_0") - 150.0
+        stop = env.sim.path.stops[0]
+        wait = conflicts.for_path(env.sim.setup.network_path, env.sim.path, stop).wait_m
+        expert.reset(info["episode"])
+        standing, passed = [], set()
+        for step in range(1200):
+            if step < 700 and step % 50 == 0:  # every 2.5 s at 12 m/s, for 35 s
+                api.vehicle.add(
+                    f"on{step}", "oncoming", typeID="car__nominal__0", depart="now",
+                    departPos=str(start), departSpeed="12",
+                )  # fmt: skip
+            observation, _, terminated, truncated, info = env.step(expert.act(observation, info))
+            assert not terminated, info["events"]
+            world = info["world"]
+            if 100 < step < 700 and world.ego.speed_mps < 0.05:
+                standing.append(world.front_s_m)
+            passed |= {a.vehicle_id for a in world.agents if a.lane_id.startswith("n5_4_n4_4")}
+            if world.front_s_m > stop.junction_s_m + 10.0 or truncated:
+                break
+    finally:
+        env.close()
+    assert wait is not None and len(standing) > 200  # it waited there for over 10 s
+    assert stop.s_m + INSIDE_MIN_M < min(standing) and max(standing) < wait
+    assert len(passed) >= 10  # the stream went by it
+    assert world.front_s_m > stop.junction_s_m + 10.0  # through the junction, unhurt

@@ -521,8 +521,7 @@ def _choose_lanes(net, edges: Sequence[str]):
         driven[k - 1] = prev
     entered[0] = driven[0]
     return [
-        (edge_objs[k].getLane(driven[k]), edge_objs[k].getLane(entered[k]))
-        for k in range(count)
+        (edge_objs[k].getLane(driven[k]), edge_objs[k].getLane(entered[k])) for k in range(count)
     ]
 
 
