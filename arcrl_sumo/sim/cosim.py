@@ -22,7 +22,7 @@ from traci import constants as tc
 
 from arcrl_sumo.networks.graph import load_graph
 from arcrl_sumo.sim import conflicts
-from arcrl_sumo.sim.events import Box
+from arcrl_sumo.sim.events import Box, follower_gap
 from arcrl_sumo.sim.kernels import follower_gaps, overlapping
 from arcrl_sumo.sim.kernels import warm_up as warm_up_kernels
 from arcrl_sumo.sim.roadmap import (
@@ -93,6 +93,14 @@ shows it the ego as its leader, unless their lanes part (then it is held as the 
 
 JUNCTION_GAP_MAX_M = 40.0
 """A vehicle at most this far from a conflict zone the ego occupies brakes for it [m]."""
+
+INSIDE_GAP_MAX_M = 10.0
+"""A vehicle already inside a conflict zone the ego occupies brakes for the ego's body when
+that is at most this far ahead of it in its lane band [m]."""
+
+INSIDE_MARGIN_M = 1.0
+"""The gap such a vehicle keeps to the ego's body [m] (less than its minGap: it is inside
+the junction already, as SUMO's vehicles close up behind one in their way)."""
 
 HOLD_MARGIN_MPS = 0.3
 """A vehicle is held at the speed it may have behind the ego while that is below its own
@@ -501,7 +509,7 @@ class CoSimulation:
                 gap = float(gaps[k]) - self._min_gap(agent.vehicle_type)
                 ahead_speed = max(state.speed_mps * math.cos(agent.yaw - yaw), 0.0)
                 self._follow(targets, agent, gap, ahead_speed)
-            self._junction_give_way(agents, targets)
+            self._junction_give_way(agents, targets, box)
             self._lane_change_courtesy(state, agents, targets)
         yielding = set()
         for vid, (speed, current) in targets.items():
@@ -528,8 +536,13 @@ class CoSimulation:
             speed = min(speed, previous[0])
         targets[agent.vehicle_id] = (speed, agent.speed)
 
-    def _junction_give_way(self, agents, targets: dict) -> None:
-        """Vehicles heading into a conflict zone the ego occupies treat it as a leader."""
+    def _junction_give_way(self, agents, targets: dict, box: Box) -> None:
+        """Vehicles heading into a conflict zone the ego occupies treat it as a leader.
+
+        One short of the zone follows the zone's entry; one already inside it (it crept in
+        while the ego was elsewhere, and the ego's body is now ahead of it in its lane
+        band) follows the ego's body.
+        """
         front = self._front_s
         stop = self.path.junction_at(front) or self.path.junction_at(front - EGO_LENGTH_M)
         if stop is None:
@@ -545,10 +558,17 @@ class CoSimulation:
                 continue
             onward = conflicts.next_edge(routes.get(agent.vehicle_id), agent.lane_id)
             for zone, f in junction.of(agent.lane_id, agent.lane_position_m, onward):
-                if id(zone) in occupied and f < zone.foe_in_m:
+                if id(zone) not in occupied:
+                    continue
+                if f < zone.foe_in_m:
                     gap = zone.foe_in_m - f - self._min_gap(agent.vehicle_type)
                     if gap < JUNCTION_GAP_MAX_M:
                         self._follow(targets, agent, gap, 0.0)
+                elif f < zone.foe_out_m + agent.length:
+                    band = 0.5 * agent.width + FOLLOWER_MARGIN_M
+                    gap = follower_gap(box, agent.x, agent.y, agent.yaw, agent.length, band)
+                    if gap < INSIDE_GAP_MAX_M:
+                        self._follow(targets, agent, gap - INSIDE_MARGIN_M, 0.0)
 
     def _lane_change_courtesy(self, state: VehicleState, agents, targets: dict) -> None:
         """A vehicle of the lane the route moves into lets the slow ego in.
