@@ -957,3 +957,54 @@ def test_expert_waits_at_sumos_waiting_point_for_a_permissive_left_turn():
     assert stop.s_m + INSIDE_MIN_M < min(standing) and max(standing) < wait
     assert len(passed) >= 10  # the stream went by it
     assert world.front_s_m > stop.junction_s_m + 10.0  # through the junction, unhurt
+
+
+def test_car_already_inside_a_conflict_zone_the_ego_occupies_stops_short_of_its_side():
+    # The ego stands in a junction on its way straight through; a car turning left from the
+    # side has crept past the entry of their conflict zone (1.2 m along its internal lane)
+    # with the ego's body ahead of it. SUMO does not register the remote-controlled ego as
+    # passing and drove it into the ego's side (route 47); it now brakes for the body.
+    from arcrl_sumo.sim.cosim import INSIDE_MARGIN_M
+    from arcrl_sumo.sim.events import follower_gap
+
+    net = library_net("towns", "mixed_control")
+    edges = ("n14_10_n13_10", "n13_10_n12_10")  # the stop line 240.7 m along the first edge
+    env = _truth_env(net, edges, start_offset_m=240.0, start_speed_mps=0.0)
+    expert = make("expert")  # for its steering
+    try:
+        observation, info = env.reset(seed=0)
+        api = env.sim.api
+        stop = env.sim.path.stops[0].s_m
+        lights = api.trafficlight.getRedYellowGreenState("n13_10")
+        api.trafficlight.setRedYellowGreenState("n13_10", "G" * len(lights))
+        for _ in range(800):  # into the junction, and stop across the side road's way
+            front = info["world"].front_s_m
+            steer = float(expert.act(observation, info)[0])
+            observation, _, terminated, _, info = env.step(
+                (steer, 0.8 if front < stop + 12 else -4)
+            )
+            assert not terminated, info["events"]
+            if front > stop + 12.0 and info["world"].ego.speed_mps < 0.01:
+                break
+        assert api.vehicle.getLaneID(EGO_ID) == ":n13_10_1_0"
+        api.route.add("left", ["n13_11_n13_10", "n13_10_n14_10"])
+        api.vehicle.add(
+            "side", "left", typeID="car__nominal__0", depart="now", departPos="100",
+            departSpeed="0",
+        )  # fmt: skip
+        env.step((0.0, 0.0))
+        api.vehicle.moveTo("side", ":n13_10_17_0", 1.2)
+        api.vehicle.setSpeed("side", 1.0)
+        env.step((0.0, 0.0))
+        api.vehicle.setSpeed("side", -1.0)  # back to its own driving
+        for _ in range(200):
+            _, _, terminated, _, info = env.step((0.0, 0.0))
+            assert not terminated, info["events"]
+        world = info["world"]
+        car = next(a for a in world.agents if a.vehicle_id == "side")
+        box = env.sim._ego_box(world.ego)
+        gap = follower_gap(box, car.x, car.y, car.yaw, car.length, 0.5 * car.width + 0.3)
+    finally:
+        env.close()
+    assert car.lane_id == ":n13_10_17_0" and car.speed < 0.05
+    assert INSIDE_MARGIN_M - 0.5 < gap < INSIDE_MARGIN_M + 1.5  # short of the side, unhurt
