@@ -116,9 +116,7 @@ LANE_CHANGE_ABORT = 0.3
 
 LANE_CHANGE_WAIT_M = 12.0
 """Without a gap, the expert waits this far before the end of the edge (the junction is
-entered from the route's lane only), or farther for a change across several lanes: far
-enough to make it over :data:`LANE_CHANGE_SHORTEST_M` per lane [m]. A change that could not
-end before the edge does is not started."""
+entered from the route's lane only) [m]."""
 
 LANE_CHANGE_SLOW_MPS = 4.0
 """Below this speed a lane change that would not end before the edge does is made over the
@@ -500,19 +498,16 @@ class ExpertController(Controller):
                 free = not any(
                     m > 0.5 and 0.0 < a_s < 20.0 and abs(a_d) < 1.5 for a_s, a_d, *_, m in agents
                 )  # nothing close ahead: a start from rest moves on
-                room = end - front_s - 1.0  # a change ends 1 m before the edge does
                 if (
                     front_s > change.s_start_m - 5.0
                     and (v > 2.0 or free)
-                    and room >= LANE_CHANGE_SHORTEST_M * change.lanes
                     and self._target_lane_clear(world, change, v)
                 ):
                     across = _lane_change_distance(v, change.lanes, end - front_s)
                     self._change = (change.s_start_m, self._odometer, across)
                     active = True
                 else:
-                    wait = max(LANE_CHANGE_WAIT_M, LANE_CHANGE_SHORTEST_M * change.lanes + 1.0)
-                    hold = end - wait - front_s
+                    hold = end - LANE_CHANGE_WAIT_M - front_s
                     hold = max(hold, 0.0) if hold < 60.0 else math.inf
                     return -change.side * path_shift, -change.side * path_slope, hold
             if q >= 1.0 and front_s >= change.s_end_m:
