@@ -292,7 +292,7 @@ def test_vehicle_with_right_of_way_stops_for_the_ego_standing_in_its_way(give_wa
     from arcrl_sumo.sim.cosim import CoSimulation
 
     if not give_way:
-        monkeypatch.setattr(CoSimulation, "_junction_give_way", lambda self, agents, t: None)
+        monkeypatch.setattr(CoSimulation, "_junction_give_way", lambda self, *a: None)
     net = library_net("intersections", "x4_priority_2x1")
     env = DriveEnv(
         episode_source=fixed_source(
