@@ -504,6 +504,45 @@ def test_sumo_error_ends_the_episode_and_the_next_reset_works():
         env.close()
 
 
+def test_error_after_the_ego_push_leaves_the_next_simulation_working(monkeypatch):
+    # An error between moveToXY and the SUMO step (here raised in the give-way) ends the
+    # episode. libsumo keeps that pending move past close, and the next simulation of the
+    # process crashed (segfault) or failed to insert its ego; the co-simulation now lets
+    # SUMO apply it first.
+    from arcrl_sumo.sim.cosim import CoSimulation
+
+    def fail(self, state):
+        raise RuntimeError("failure inside the step")
+
+    net, edges = _straight_route()
+    env = DriveEnv(episode_source=fixed_source(quiet_setup(net, edges)), perception="truth")
+    with monkeypatch.context() as patch:
+        patch.setattr(CoSimulation, "_give_way", fail)
+        try:
+            env.reset(seed=0)
+            _, _, _, truncated, info = env.step((0.0, 0.0))
+        finally:
+            env.close()
+    assert truncated and "failure inside the step" in info["error"]
+    other = DriveEnv(
+        episode_source=fixed_source(
+            quiet_setup(
+                library_net("towns", "mixed_control"),
+                ("n3_11_n3_10", "n3_10_n2_10"),
+                start_offset_m=190.0,
+            )
+        ),
+        perception="truth",
+    )
+    try:
+        other.reset(seed=0)
+        for _ in range(20):
+            _, _, terminated, truncated, info = other.step((0.0, 0.0))
+            assert not (terminated or truncated), info["events"]
+    finally:
+        other.close()
+
+
 def test_same_seed_same_episode(expert):
     runs = []
     for _ in range(2):

@@ -407,26 +407,42 @@ class CoSimulation:
         grade = self.path.grade_at(self._segment)
         self.steps += 1
         state = self.model.step(action, STEP_LENGTH_S, self.friction, grade)
+        pushed = False
         try:
             if self.steps == setup.shift_at_step:
                 self._shift()
             self._push_ego(state)
+            pushed = True
             self._give_way(state)
             self.traffic.step(previous_front)
             self.session.step()
+            pushed = False
             self._advance_route()
             sumo_hits = self._sumo_collisions()
             if EGO_ID in api.simulation.getStartingTeleportIDList():
                 raise SumoError("SUMO teleported the ego")
         except SumoError as error:
+            self._settle(pushed)
             return self._observe(state, StepEvents(error=str(error)))
         except Exception as error:  # libsumo raises its own TraCIException types
+            self._settle(pushed)
             return self._observe(state, StepEvents(error=f"SUMO error: {error}"))
         return self._observe(state, None, previous_front=previous_front, sumo_hits=sumo_hits)
 
     def close(self) -> None:
         """Stop SUMO."""
         self.session.close()
+
+    def _settle(self, pushed: bool) -> None:
+        """After an error between ``moveToXY`` and the SUMO step: step once more.
+
+        libsumo keeps a pending ``moveToXY`` past ``close``; the next simulation of the
+        process then crashes in its first step (measured with SUMO 1.28). The extra step
+        applies it (its errors are moot: the episode has ended).
+        """
+        if pushed:
+            with contextlib.suppress(Exception):
+                self.api.simulationStep()
 
     # -- ego <-> SUMO ------------------------------------------------------------------
 
