@@ -1007,24 +1007,14 @@ def test_car_already_inside_a_conflict_zone_the_ego_occupies_stops_short_of_its_
     from arcrl_sumo.sim.events import follower_gap
 
     net = library_net("towns", "mixed_control")
-    edges = ("n14_10_n13_10", "n13_10_n12_10")  # the stop line 240.7 m along the first edge
-    env = _truth_env(net, edges, start_offset_m=240.0, start_speed_mps=0.0)
-    expert = make("expert")  # for its steering
+    edges = ("n14_10_n13_10", "n13_10_n12_10")  # straight through n13_10
+    env = _truth_env(net, edges, start_offset_m=180.0, start_speed_mps=6.0)
     try:
-        observation, info = env.reset(seed=0)
+        env.reset(seed=0)
         api = env.sim.api
-        stop = env.sim.path.stops[0].s_m
         lights = api.trafficlight.getRedYellowGreenState("n13_10")
         api.trafficlight.setRedYellowGreenState("n13_10", "G" * len(lights))
-        for _ in range(800):  # into the junction, and stop across the side road's way
-            front = info["world"].front_s_m
-            steer = float(expert.act(observation, info)[0])
-            observation, _, terminated, _, info = env.step(
-                (steer, 0.8 if front < stop + 12 else -4)
-            )
-            assert not terminated, info["events"]
-            if front > stop + 12.0 and info["world"].ego.speed_mps < 0.01:
-                break
+        _stand_in_the_junction(env, 15.5)  # across the side road's way
         assert api.vehicle.getLaneID(EGO_ID) == ":n13_10_1_0"
         api.route.add("left", ["n13_11_n13_10", "n13_10_n14_10"])
         api.vehicle.add(
