@@ -1003,7 +1003,7 @@ def test_car_already_inside_a_conflict_zone_the_ego_occupies_stops_short_of_its_
     # side has crept past the entry of their conflict zone (1.2 m along its internal lane)
     # with the ego's body ahead of it. SUMO does not register the remote-controlled ego as
     # passing and drove it into the ego's side (route 47); it now brakes for the body.
-    from arcrl_sumo.sim.cosim import INSIDE_MARGIN_M
+    from arcrl_sumo.sim.cosim import FOLLOWER_MARGIN_M, INSIDE_MARGIN_M
     from arcrl_sumo.sim.events import follower_gap
 
     net = library_net("towns", "mixed_control")
@@ -1032,7 +1032,8 @@ def test_car_already_inside_a_conflict_zone_the_ego_occupies_stops_short_of_its_
         world = info["world"]
         car = next(a for a in world.agents if a.vehicle_id == "side")
         box = env.sim._ego_box(world.ego)
-        gap = follower_gap(box, car.x, car.y, car.yaw, car.length, 0.5 * car.width + 0.3)
+        band = 0.5 * car.width + FOLLOWER_MARGIN_M
+        gap = follower_gap(box, car.x, car.y, car.yaw, car.length, band)
     finally:
         env.close()
     assert car.lane_id == ":n13_10_17_0" and car.speed < 0.05

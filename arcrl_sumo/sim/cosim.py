@@ -573,6 +573,7 @@ class CoSimulation:
             if not agent.lane_id or not junction.knows(agent.lane_id):
                 continue
             onward = conflicts.next_edge(routes.get(agent.vehicle_id), agent.lane_id)
+            body_gap = None  # to the ego's body along its lane band: the same for every zone
             for zone, f in junction.of(agent.lane_id, agent.lane_position_m, onward):
                 if id(zone) not in occupied:
                     continue
@@ -580,11 +581,11 @@ class CoSimulation:
                     gap = zone.foe_in_m - f - self._min_gap(agent.vehicle_type)
                     if gap < JUNCTION_GAP_MAX_M:
                         self._follow(targets, agent, gap, 0.0)
-                elif f < zone.foe_out_m + agent.length:
+                elif body_gap is None and f < zone.foe_out_m + agent.length:
                     band = 0.5 * agent.width + FOLLOWER_MARGIN_M
-                    gap = follower_gap(box, agent.x, agent.y, agent.yaw, agent.length, band)
-                    if gap < INSIDE_GAP_MAX_M:
-                        self._follow(targets, agent, gap - INSIDE_MARGIN_M, 0.0)
+                    body_gap = follower_gap(box, agent.x, agent.y, agent.yaw, agent.length, band)
+                    if body_gap < INSIDE_GAP_MAX_M:
+                        self._follow(targets, agent, body_gap - INSIDE_MARGIN_M, 0.0)
 
     def _lane_change_courtesy(self, state: VehicleState, agents, targets: dict) -> None:
         """A vehicle of the lane the route moves into lets the slow ego in.

@@ -494,6 +494,7 @@ def _choose_lanes(net, edges: Sequence[str]):
         weight = 1.5 if edge_objs[k].getLength() < SHORT_EDGE_M else 1.0
         for lane in lane_sets[k]:
             best, arrow = inf, None
+            stay = keep_right(k, lane.getIndex())
             for prev in lane_sets[k - 1]:
                 base = cost[-1].get(prev.getIndex(), inf)
                 for c in prev.getOutgoing():
@@ -501,7 +502,7 @@ def _choose_lanes(net, edges: Sequence[str]):
                         continue
                     entry = c.getToLane().getIndex()
                     change = weight * abs(entry - lane.getIndex())
-                    total = base + change + keep_right(k, lane.getIndex())
+                    total = base + change + stay
                     if total < best:
                         best, arrow = total, (prev.getIndex(), entry)
             if arrow is not None:
