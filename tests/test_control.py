@@ -223,6 +223,36 @@ def test_expert_changes_lanes_only_into_a_gap():
     assert clear((ego_x - 20.0, 0.0, 16.0))
 
 
+def test_expert_waits_behind_the_target_lanes_queue_without_a_gap():
+    expert, change = _lane_change_expert()
+    none = np.zeros((0, 10))
+    alongside = (76.25, 3.2, 10.0)  # in the target lane beside the ego: no gap
+    queue = ((120.0, 3.2, 0.0), (127.0, 3.2, 0.0))  # standing in the target lane
+    # The tail's rear (117.75 m) is 37.75 m ahead of the front bumper: the ego waits the
+    # move across from rest (11 m) and the minimum gap (3 m) short of it, not 12 m before
+    # the junction. (The helper's front_s is 3.75 m ahead of the centre of gravity; the
+    # geometric bumper is ``reach`` ahead of it.)
+    from arcrl_sumo.sim.cosim import FRONT_OVERHANG_M
+
+    shift = 3.75 - (expert.params.cg_to_front_m + FRONT_OVERHANG_M)
+    world = _lane_change_world(80.0 + shift, alongside, *queue)
+    assert expert._lane_change(world, 10.0, none)[2] == pytest.approx(37.75 - 11.0 - 3.0)
+    # Too fast to stop there at 3 m/s^2: on to 12 m before the junction (150 m).
+    assert expert._lane_change(world, 15.0, none)[2] == pytest.approx(58.0 - shift)
+    # A car moving in the target lane is no queue.
+    world = _lane_change_world(80.0 + shift, alongside, (120.0, 3.2, 5.0))
+    assert expert._lane_change(world, 10.0, none)[2] == pytest.approx(58.0 - shift)
+    # Standing behind the tail with the target lane clear beside it, it moves across from
+    # rest within the room to the tail (11 m), not over the 20 m it takes with room ahead.
+    world = _lane_change_world(103.75 + shift, *queue)  # 14 m behind the tail
+    offset, _, hold = expert._lane_change(world, 0.0, none)
+    assert hold == math.inf and expert._change[2] == pytest.approx(11.0)
+    expert._change = None
+    world = _lane_change_world(103.75 + shift)
+    expert._lane_change(world, 0.0, none)
+    assert expert._change[2] == pytest.approx(20.0)
+
+
 def test_expert_keeps_to_its_lane_until_the_gap_then_moves_across():
     expert, _ = _lane_change_expert()
     none = np.zeros((0, 10))
@@ -327,10 +357,11 @@ def test_expert_treats_a_standing_car_across_its_path_as_a_conflict():
     inside = VehicleState(x_m=14.5 - 3.75, vx_mps=0.0)
     passed = Agent("passed", 12.3, 0.0, np.pi / 2, 0.0, 4.5, 1.8, "car")  # covers s = 14
     stand = SimpleNamespace(ego=inside, front_s_m=14.5, agents=(passed,))
-    assert expert._conflicts(stand, stop, 0.0, 8.0) == (None, False, False)
+    assert expert._conflicts(stand, stop, 0.0, 8.0) == (None, False, False, math.inf)
     reaching = Agent("reaching", 13.0, 0.0, np.pi / 2, 0.0, 4.5, 1.8, "car")  # and s = 15
     stand = SimpleNamespace(ego=inside, front_s_m=14.5, agents=(reaching,))
-    assert expert._conflicts(stand, stop, 0.0, 8.0) == (pytest.approx(-0.5), False, True)
+    blocking = (pytest.approx(-0.5), False, True, pytest.approx(-0.5))
+    assert expert._conflicts(stand, stop, 0.0, 8.0) == blocking
 
 
 def test_expert_inside_a_junction_stays_for_head_on_traffic_and_clears_a_side_crossing():
@@ -347,7 +378,7 @@ def test_expert_inside_a_junction_stays_for_head_on_traffic_and_clears_a_side_cr
     def conflicts(car):  # the ego's front at s = 12 m inside the junction, at 2 m/s
         ego = VehicleState(x_m=12.0 - 3.75, vx_mps=2.0)
         world = SimpleNamespace(ego=ego, front_s_m=12.0, agents=(car,))
-        return expert._conflicts(world, stop, 2.0, 8.0)
+        return expert._conflicts(world, stop, 2.0, 8.0)[:3]
 
     # Coming head-on with the ego's front already in its way: driving on closes in on it.
     distance, hurry, blocked = conflicts(Agent("on", 20.0, 0.5, np.pi, 3.0, 4.5, 1.8, "car"))

@@ -55,6 +55,10 @@ SIDE_CLEARANCE_M = 1.0
 STANDING_MARGIN_M = 0.4
 """Clearance kept to a standing vehicle whose footprint covers the path ahead [m]."""
 
+STANDING_HOLD_M = 0.3
+"""Inside a junction, the expert stops this far short of where a standing vehicle's
+footprint (with its clearance) covers the path [m]."""
+
 PASSING_MARGIN_M = 0.15
 """Clearance kept when passing a standing vehicle side by side (parallel to the path, as
 one waiting to turn in the junction's opposite lane) [m]."""
@@ -124,6 +128,13 @@ room left, down to :data:`LANE_CHANGE_SHORTEST_M` per lane [m/s]."""
 
 LANE_CHANGE_SHORTEST_M = 11.0
 """Shortest move across one lane, from a standstill (the steering limit allows it) [m]."""
+
+QUEUE_SPEED_MPS = 2.0
+"""A vehicle of the target lane slower than this, ahead of the ego, is in a queue there [m/s]."""
+
+QUEUE_JOIN_DECEL_MPS2 = 3.0
+"""Without a gap, the expert stops behind the target lane's queue where it can at this
+deceleration (else it goes on to wait before the end of the edge) [m/s^2]."""
 
 AGENT_YIELD_DECEL_MPS2 = 3.0
 """A vehicle that cannot stop before a conflict point at this deceleration, or is not
@@ -375,7 +386,7 @@ class ExpertController(Controller):
                 state = (getattr(world, "signal_states", None) or {}).get(current.tls_id, "")
                 phase_over = bool(state) and state[current.link_index] in "yru"
             committed = current.junction_id != self._yield_junction or phase_over
-            conflict, hurry, blocked = self._conflicts(
+            conflict, hurry, blocked, standing = self._conflicts(
                 world, current, v, desired, committed=committed
             )
             hurry |= phase_over and not blocked
@@ -391,6 +402,10 @@ class ExpertController(Controller):
                     in_junction_hold = wait - world.front_s_m - 0.5  # SUMO's waiting point
             elif blocked:
                 in_junction_hold, hurry = 0.0, False  # stay: driving on closes in on it
+            elif standing < math.inf:
+                # Committed to clear a crossing's way, it still stops short of a standing
+                # vehicle ahead (the crossing one can brake, that one cannot move).
+                in_junction_hold, hurry = max(standing - STANDING_HOLD_M, 0.0), False
         # Do not block the box: enter a junction only with room for the ego beyond it.
         if not math.isfinite(hold_at) and stop_distance < 30.0 and math.isfinite(gap):
             room = gap - (stop_distance + junction_length) - 4.8
@@ -492,7 +507,11 @@ class ExpertController(Controller):
             q = 0.0
             if active:
                 q = min((self._odometer - self._change[1]) / self._change[2], 1.0)
-                if q < LANE_CHANGE_ABORT and not self._target_lane_clear(world, change, v):
+            tail = self._queue_tail(world, change, end) if q < LANE_CHANGE_ABORT else math.inf
+            # Room for the move: to the end of the edge, or to the target lane's queue.
+            room = min(end - front_s, tail - self.min_gap_m)
+            if active and q < LANE_CHANGE_ABORT:
+                if not self._target_lane_clear(world, change, v, room):
                     self._change, active = None, False  # the gap closed: back into the lane
             if not active:
                 free = not any(
@@ -501,15 +520,19 @@ class ExpertController(Controller):
                 if (
                     front_s > change.s_start_m - 5.0
                     and (v > 2.0 or free)
-                    and self._target_lane_clear(world, change, v)
+                    and self._target_lane_clear(world, change, v, room)
                 ):
-                    across = _lane_change_distance(v, change.lanes, end - front_s)
+                    across = _lane_change_distance(v, change.lanes, room)
                     self._change = (change.s_start_m, self._odometer, across)
                     active = True
                 else:
                     hold = end - LANE_CHANGE_WAIT_M - front_s
                     hold = max(hold, 0.0) if hold < 60.0 else math.inf
-                    return -change.side * path_shift, -change.side * path_slope, hold
+                    return (
+                        -change.side * path_shift,
+                        -change.side * path_slope,
+                        min(hold, self._queue_join(change, v, front_s, tail)),
+                    )
             if q >= 1.0 and front_s >= change.s_end_m:
                 self._changes_done.add(change.s_start_m)
                 self._change = None
@@ -519,6 +542,48 @@ class ExpertController(Controller):
             return change.side * (shift - path_shift), change.side * (slope - path_slope), math.inf
         return 0.0, 0.0, math.inf
 
+    def _queue_tail(self, world, change, end: float) -> float:
+        """Distance from the front bumper to the rear of the target lane's queue, or inf [m].
+
+        The queue's tail is the rearmost vehicle of the target lane ahead of the ego's front
+        (and before the end of the edge) slower than :data:`QUEUE_SPEED_MPS`.
+        """
+        ego = world.ego
+        c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
+        front = self.params.cg_to_front_m + FRONT_OVERHANG_M
+        tail = math.inf
+        for agent in world.agents:
+            if agent.speed >= QUEUE_SPEED_MPS:
+                continue
+            if abs(math.remainder(agent.yaw - ego.yaw_rad, 2.0 * math.pi)) > 0.5:
+                continue
+            dx, dy = agent.x - ego.x_m, agent.y - ego.y_m
+            if abs((dy * c - dx * s) * change.side - change.offset_m) > 1.6:
+                continue  # not in the target lane
+            rear = dx * c + dy * s - 0.5 * agent.length - front
+            if 0.0 < rear < min(tail, end - world.front_s_m):
+                tail = rear
+        return tail
+
+    def _queue_join(self, change, v: float, front_s: float, tail: float) -> float:
+        """Where to wait behind the target lane's queue, or inf [m ahead of the front].
+
+        Waiting beside a queue, the ego would need a gap to open in a lane that may move a
+        few metres a cycle (a left-turn lane behind a permissive turn). Behind its tail the
+        lane's next vehicle stops to let the slow ego in
+        (:meth:`CoSimulation._lane_change_courtesy
+        <arcrl_sumo.sim.cosim.CoSimulation._lane_change_courtesy>`), and the move across
+        needs only room ahead to the tail: :data:`LANE_CHANGE_SHORTEST_M` per lane and the
+        minimum gap. Only where the ego can stop there at :data:`QUEUE_JOIN_DECEL_MPS2` (or
+        stands there already), on the change's edge (the move starts from it).
+        """
+        join = tail - LANE_CHANGE_SHORTEST_M * change.lanes - self.min_gap_m
+        if not math.isfinite(join) or front_s + join < change.s_start_m - 5.0:
+            return math.inf
+        if join < -2.0 or v * v > 2.0 * QUEUE_JOIN_DECEL_MPS2 * (max(join, 0.0) + 0.5):
+            return math.inf  # too close to stop behind it: on to the end of the edge
+        return max(join, 0.0)
+
     def _edge_end(self, change) -> float:
         """Arc length where the edge of a lane change ends (its junction's stop line) [m]."""
         for stop in self._path.stops:
@@ -526,7 +591,7 @@ class ExpertController(Controller):
                 return stop.s_m
         return self._path.length_m
 
-    def _target_lane_clear(self, world, change, v: float) -> bool:
+    def _target_lane_clear(self, world, change, v: float, room: float | None = None) -> bool:
         """Whether the ego can move across now.
 
         The vehicles of a lane moved into follow the ego once its side reaches into their
@@ -540,7 +605,9 @@ class ExpertController(Controller):
         """
         ego = world.ego
         c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
-        across = _lane_change_distance(v, change.lanes, self._edge_end(change) - world.front_s_m)
+        if room is None:
+            room = self._edge_end(change) - world.front_s_m
+        across = _lane_change_distance(v, change.lanes, room)
         a, v_max = self.max_accel_mps2, max(v, 8.0)
         reach = change.offset_m + 1.6  # the target lane's far side, from the entry lane
         for agent in world.agents:
@@ -593,10 +660,11 @@ class ExpertController(Controller):
 
     def _conflicts(
         self, world, stop, v: float, v_max: float, committed: bool = False
-    ) -> tuple[float | None, bool, bool]:
+    ) -> tuple[float | None, bool, bool, float]:
         """Conflict points on the ego's path through a junction.
 
-        Returns (distance ahead to the first conflict point [m] or None, hurry, blocked).
+        Returns (distance ahead to the first conflict point [m] or None, hurry, blocked,
+        distance ahead to the first point a standing vehicle's footprint covers [m] or inf).
         Hurry: the ego is already across the way of a vehicle crossing from the side (clear
         it briskly rather than creep on). Blocked: the ego's front is already within the way
         of a vehicle coming head-on or crossing ahead of the front bumper, or within the
@@ -622,9 +690,9 @@ class ExpertController(Controller):
         front_s = world.front_s_m
         ahead = points[points[:, 2] > front_s - 1.0]
         if len(ahead) == 0:
-            return None, False, False
+            return None, False, False, math.inf
         ego = world.ego
-        first, hurry, blocked = math.inf, False, False
+        first, hurry, blocked, standing = math.inf, False, False, math.inf
         front_reach = self.params.cg_to_front_m + FRONT_OVERHANG_M  # CG to front bumper
         cos_ego, sin_ego = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
         junction = self._junction(stop)
@@ -653,6 +721,7 @@ class ExpertController(Controller):
                 if len(hits) and ahead[hits[-1], 2] >= front_s:
                     distance = float(ahead[hits[0], 2]) - front_s
                     first = min(first, distance)
+                    standing = min(standing, distance)
                     blocked |= distance <= 0.0
                 if self._accels.get(agent.vehicle_id, 0.0) < 0.3:
                     continue  # and not starting off
@@ -717,7 +786,7 @@ class ExpertController(Controller):
                 if k == 0 and distance <= 0.0:
                     stay, clear = _stay_or_clear(rel, along_ego > front_reach)
                     blocked, hurry = blocked or stay, hurry or clear
-        return (first if math.isfinite(first) else None), hurry, blocked
+        return (first if math.isfinite(first) else None), hurry, blocked, standing
 
     def _zone_conflict(
         self, world, agent, zone, f: float, v: float, v_max: float, committed: bool
