@@ -224,7 +224,7 @@ def test_expert_changes_lanes_only_into_a_gap():
 
 
 def test_expert_waits_behind_the_target_lanes_queue_without_a_gap():
-    expert, change = _lane_change_expert()
+    expert, _ = _lane_change_expert()
     none = np.zeros((0, 10))
     alongside = (76.25, 3.2, 10.0)  # in the target lane beside the ego: no gap
     queue = ((120.0, 3.2, 0.0), (127.0, 3.2, 0.0))  # standing in the target lane
@@ -245,7 +245,7 @@ def test_expert_waits_behind_the_target_lanes_queue_without_a_gap():
     # Standing behind the tail with the target lane clear beside it, it moves across from
     # rest within the room to the tail (11 m), not over the 20 m it takes with room ahead.
     world = _lane_change_world(103.75 + shift, *queue)  # 14 m behind the tail
-    offset, _, hold = expert._lane_change(world, 0.0, none)
+    _, _, hold = expert._lane_change(world, 0.0, none)
     assert hold == math.inf and expert._change[2] == pytest.approx(11.0)
     expert._change = None
     world = _lane_change_world(103.75 + shift)
@@ -389,3 +389,13 @@ def test_expert_inside_a_junction_stays_for_head_on_traffic_and_clears_a_side_cr
     # The same crossing 1.5 m ahead of the ego's front: driving on runs into it.
     distance, hurry, blocked = conflicts(Agent("ahead", 13.5, -6.0, np.pi / 2, 5.0, 4.5, 1.8, "c"))
     assert distance <= 0.0 and blocked and not hurry
+    # Clearing the side crossing's way, a car standing across the path 4 m on is reported
+    # on its own (the crossing's point, behind the front, is the first conflict): the
+    # expert stops short of it all the same (route 86 drove into one).
+    side = Agent("side", 10.0, -6.0, np.pi / 2, 5.0, 4.5, 1.8, "c")
+    across = Agent("across", 18.0, 0.0, np.pi / 2, 0.0, 4.5, 1.8, "car")
+    ego = VehicleState(x_m=12.0 - 3.75, vx_mps=2.0)
+    world = SimpleNamespace(ego=ego, front_s_m=12.0, agents=(side, across))
+    distance, hurry, blocked, standing = expert._conflicts(world, stop, 2.0, 8.0)
+    assert distance <= 0.0 and hurry and not blocked
+    assert standing == pytest.approx(4.0)  # the footprint, with clearance, from s = 16 m

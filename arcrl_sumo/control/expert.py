@@ -22,9 +22,13 @@ stays where it is.
 
 For the route's lane changes the expert keeps to the entry lane until the target lane has a
 gap, then moves across within a few seconds; without a gap it waits before the end of the
-edge. A gap is room behind for a vehicle of the target lane to brake to the ego's speed
-once the ego reaches into its lane (from then on the co-simulation has it follow the ego;
-while the ego is slow and not yet across, it has one stop behind the ego to let it in).
+edge, or behind the tail of a queue standing in the target lane (beside the queue no gap
+opens while it moves a few metres a cycle; behind it, the room to the tail is the move's).
+A gap is room behind for a vehicle of the target lane to brake to the ego's speed once the
+ego reaches into its lane (from then on the co-simulation has it follow the ego; while the
+ego is slow and not yet across, it has one stop behind the ego to let it in). Inside a
+junction it stops short of a standing vehicle's footprint even while it clears the way of
+one crossing from the side.
 
 It tracks the path, follows leaders and obeys signals from the observation (through
 :func:`arcrl_sumo.env.decode`); its gap acceptance (yield points, lane changes) reads the
@@ -510,9 +514,12 @@ class ExpertController(Controller):
             tail = self._queue_tail(world, change, end) if q < LANE_CHANGE_ABORT else math.inf
             # Room for the move: to the end of the edge, or to the target lane's queue.
             room = min(end - front_s, tail - self.min_gap_m)
-            if active and q < LANE_CHANGE_ABORT:
-                if not self._target_lane_clear(world, change, v, room):
-                    self._change, active = None, False  # the gap closed: back into the lane
+            if (
+                active
+                and q < LANE_CHANGE_ABORT
+                and not self._target_lane_clear(world, change, v, room)
+            ):
+                self._change, active = None, False  # the gap closed: back into the lane
             if not active:
                 free = not any(
                     m > 0.5 and 0.0 < a_s < 20.0 and abs(a_d) < 1.5 for a_s, a_d, *_, m in agents
