@@ -543,6 +543,64 @@ def test_error_after_the_ego_push_leaves_the_next_simulation_working(monkeypatch
         other.close()
 
 
+def test_agents_are_every_vehicle_whose_centre_is_within_the_context_radius():
+    # SUMO's context radius runs between front bumpers; the subscription must reach a long
+    # vehicle whose centre is just inside the 70 m radius ahead (its front 6 m farther).
+    net, edges = _straight_route()
+    plan = TrafficPlan(None, None, {"car": 0.5, "bus": 0.5}, {"nominal": 1.0}, 0)
+    sizes = {"car": ("4.5", "1.8"), "bus": ("12.0", "2.5")}
+
+    def sampler(vclass, profile, rng):
+        length, width = sizes[vclass]
+        return {"vClass": "passenger", "length": length, "width": width, "decel": "4.5"}
+
+    setup = EpisodeSetup(
+        str(net),
+        edges,
+        plan,
+        sampler,
+        warmup_s=0.0,
+        time_limit_s=60.0,
+        start_offset_m=20.0,
+        start_speed_mps=0.0,
+    )
+    env = DriveEnv(episode_source=fixed_source(setup), perception="truth")
+    try:
+        env.reset(seed=0)
+        api, ego = env.sim.api, env.world.ego
+        lane = int(api.vehicle.getLaneID(EGO_ID).rsplit("_", 1)[1])
+        front_x, front_y = api.vehicle.getPosition(EGO_ID)  # SUMO's: the front bumper
+        cg_s = api.vehicle.getLanePosition(EGO_ID) - math.hypot(
+            front_x - ego.x_m, front_y - ego.y_m
+        )
+        # Centres 69.8 m ahead in the ego's lane and 70.2 m away in the next (3.2 m over).
+        ahead = {"inside": (lane, 69.8), "outside": (1 - lane, math.sqrt(70.2**2 - 3.2**2))}
+        for vid, (lane_index, centre_ahead) in ahead.items():
+            api.vehicle.add(
+                vid,
+                "ego_route",
+                typeID="bus__nominal__0",
+                depart="now",
+                departLane=str(lane_index),
+                departPos=f"{cg_s + centre_ahead + 6.0:.3f}",  # SUMO's: the front bumper
+                departSpeed="0",
+            )
+            api.vehicle.setSpeed(vid, 0.0)
+        env.step((0.0, 0.0))
+        world = env.world
+        distance = {}
+        for vid in ("inside", "outside"):
+            x, y = api.vehicle.getPosition(vid)
+            yaw = math.radians(90.0 - api.vehicle.getAngle(vid))
+            cx, cy = x - 6.0 * math.cos(yaw), y - 6.0 * math.sin(yaw)
+            distance[vid] = math.hypot(cx - world.ego.x_m, cy - world.ego.y_m)
+        seen = {agent.vehicle_id for agent in world.agents}
+    finally:
+        env.close()
+    assert 69.5 < distance["inside"] < 70.0 < distance["outside"] < 70.5
+    assert "inside" in seen and "outside" not in seen
+
+
 def test_same_seed_same_episode(expert):
     runs = []
     for _ in range(2):

@@ -53,8 +53,10 @@ FRONT_OVERHANG_M = 0.95
 
 CONTEXT_RADIUS_M = 70.0
 """Radius of the agents the ego tracks [m]."""
-CONTEXT_MARGIN_M = 15.0
-"""SUMO measures the context radius between front bumpers: one long vehicle of margin [m]."""
+CONTEXT_MARGIN_M = 0.01
+"""SUMO measures the context radius from the ego's front bumper to the other's front
+bumper: the subscription reaches the radius plus the ego's centre-to-front reach, plus the
+farthest a footprint point of the episode's vTypes lies from its centre, plus this [m]."""
 
 DEPARTURE_TOLERANCE_M = 0.5
 """How far a corner may stick out beyond the road edge before it is a departure [m]."""
@@ -321,11 +323,24 @@ class CoSimulation:
         for _ in range(round(setup.warmup_s / STEP_LENGTH_S)):
             self.traffic.step(None)
             self.session.step()
+        # The vTypes of the episode's file (SUMO's built-in DEFAULT_* types, a 135 m rail
+        # type among them, carry no vehicle here): a front bumper farther than the radius
+        # plus half the longest (and a centimetre for round-off) cannot have its centre in
+        # the radius.
+        sizes = [
+            (api.vehicletype.getLength(t), api.vehicletype.getWidth(t))
+            for t in api.vehicletype.getIDList()
+            if not t.startswith("DEFAULT_")
+        ]
+        self._far_front_m2 = (CONTEXT_RADIUS_M + 0.5 * max(size[0] for size in sizes) + 0.01) ** 2
+        self._context_reach_m = (
+            CONTEXT_RADIUS_M
+            + self.params.cg_to_front_m
+            + FRONT_OVERHANG_M
+            + max(math.hypot(0.5 * length, 0.5 * width) for length, width in sizes)
+            + CONTEXT_MARGIN_M
+        )
         self._insert_ego()
-        # Longest vehicle of any vType loaded: a front bumper farther than the radius plus
-        # half of it (and a centimetre for round-off) cannot have its centre in the radius.
-        longest = max(api.vehicletype.getLength(t) for t in api.vehicletype.getIDList())
-        self._far_front_m2 = (CONTEXT_RADIUS_M + 0.5 * longest + 0.01) ** 2
         self._t0 = api.simulation.getTime()
         self._progress_t, self._progress_s = self._t0, -math.inf
         self._segment = 0
@@ -394,7 +409,7 @@ class CoSimulation:
         api.vehicle.setSpeedMode(EGO_ID, 0)
         api.vehicle.setLaneChangeMode(EGO_ID, 0)
         api.vehicle.subscribeContext(
-            EGO_ID, tc.CMD_GET_VEHICLE_VARIABLE, CONTEXT_RADIUS_M + CONTEXT_MARGIN_M, _VARIABLES
+            EGO_ID, tc.CMD_GET_VEHICLE_VARIABLE, self._context_reach_m, _VARIABLES
         )
         cg_s = max(front - FRONT_OVERHANG_M - self.params.cg_to_front_m, 0.0)
         x, y, yaw = path.point_at(cg_s)
