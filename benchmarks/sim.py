@@ -4,21 +4,30 @@ Busy towns: nominal-urban eval episodes at the top of the demand range (1,180 ve
 approach) with the demand corridor widened to 1 km ahead of the ego (``lookahead_m``) and a
 2-minute warm-up, so that 100 to 200 vehicles are in the simulation.
 
-The baseline is measured in the same run and the same simulation: after timing
-``DriveEnv.step`` (the expert choosing actions, its time excluded), the same SUMO keeps
-running with ``simulationStep`` alone (the ego standing where it was, the demand still
-flowing, untimed), so both see similar traffic. Targets: a full step costs at most 2x the
-raw SUMO step, and >= 1,000 control steps/s on one core.
+The baseline is a twin of the same episode in a second process (libsumo runs one
+simulation per process): the same seed and demand, its ego handed back to SUMO at the start
+(SUMO's own car-following and lane changing on the whole route), so its traffic is that of
+an ego driving the route, not of one standing in the way. The two run in lockstep, one
+block of :data:`BLOCK` steps at a time each, the other waiting: both see the same
+moments of this shared machine. Only ``DriveEnv.step`` (the expert choosing actions, its time
+excluded) and the twin's ``simulationStep`` (its demand insertion excluded) are timed.
+``sumo_in_env_us`` is SUMO's step inside the environment step: the rest of the environment
+step is the platform's own work. The ``cpu_`` columns time the same steps in the thread's
+CPU time (``time.thread_time``), which leaves out the time a busy machine takes the core
+away. Targets: a full step costs at most 2x the raw SUMO step,
+and >= 1,000 control steps/s on one core.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import multiprocessing
 import statistics
 import time
 
 from arcrl_sumo.control.base import make
 from arcrl_sumo.env import DriveEnv, EpisodeInfo
+from arcrl_sumo.sim.cosim import EGO_ID
 from arcrl_sumo.sim.episode import episode_source
 
 CASES = [
@@ -34,6 +43,11 @@ LOOKAHEAD_M = 1000.0
 WARMUP_S = 120.0
 STEPS = 1500
 WARM_STEPS = 100
+BLOCK = 100
+"""Steps per lockstep block (each side runs one block while the other waits)."""
+SUMO_SPEED_MODE = 31
+SUMO_LANE_CHANGE_MODE = 1621
+"""SUMO's default speed and lane-change modes (the twin's ego back under SUMO's control)."""
 
 
 def _busy(network: str):
@@ -50,34 +64,99 @@ def _busy(network: str):
     return source
 
 
+class _Twin:
+    """The raw-SUMO twin of an episode: its ego driven by SUMO, its steps timed."""
+
+    def __init__(self, network: str, index: int) -> None:
+        self.env = DriveEnv(episode_source=_busy(network), split="eval", perception="truth")
+        self.env.reset(seed=index)
+        sim, api = self.env.sim, self.env.sim.api
+        self.api, self.traffic = api, sim.traffic
+        api.vehicle.setRoute(EGO_ID, list(sim.setup.route_edges[sim._window_start :]))
+        api.vehicle.setSpeedMode(EGO_ID, SUMO_SPEED_MODE)
+        api.vehicle.setLaneChangeMode(EGO_ID, SUMO_LANE_CHANGE_MODE)
+        self.front_s = self.env.world.front_s_m
+        self.odometer = api.vehicle.getDistance(EGO_ID)
+        self.block(WARM_STEPS)
+
+    def block(self, steps: int) -> tuple[list[float], list[float], list[int]]:
+        """``steps`` raw SUMO steps: their wall-clock and CPU times [s], vehicle counts."""
+        api, times, cpu_times, counts = self.api, [], [], []
+        for _ in range(steps):
+            if EGO_ID in api.vehicle.getIDList():  # (not once it has arrived)
+                distance = api.vehicle.getDistance(EGO_ID)
+                self.front_s += distance - self.odometer
+                self.odometer = distance
+            self.traffic.step(self.front_s)  # the same demand as the environment (not timed)
+            start, cpu = time.perf_counter(), time.thread_time()
+            api.simulationStep()
+            cpu_times.append(time.thread_time() - cpu)
+            times.append(time.perf_counter() - start)
+            counts.append(api.vehicle.getIDCount())
+        return times, cpu_times, counts
+
+
+def _twin_main(connection, network: str, index: int) -> None:
+    twin = _Twin(network, index)
+    connection.send("ready")
+    while (steps := connection.recv()) is not None:
+        connection.send(twin.block(steps))
+    twin.env.close()
+
+
 def _case(network: str, index: int, perception: str) -> dict:
+    context = multiprocessing.get_context("spawn")  # a fresh process: its own libsumo
+    here, there = context.Pipe()
+    twin = context.Process(target=_twin_main, args=(there, network, index), daemon=True)
+    twin.start()
+    try:
+        return _timed(here, network, index, perception)
+    finally:
+        here.send(None)
+        twin.join(timeout=60)
+
+
+def _timed(twin, network: str, index: int, perception: str) -> dict:
     env = DriveEnv(episode_source=_busy(network), split="eval", perception=perception)
     expert = make("expert")
     obs, info = env.reset(seed=index)
     expert.reset(info["episode"])
-    env_times, vehicles = [], []
+    api = env.sim.api
+    sumo_step, inner = api.simulationStep, []
+
+    def timed_sumo_step(*args):
+        start = time.perf_counter()
+        sumo_step(*args)
+        inner.append(time.perf_counter() - start)
+
+    api.simulationStep = timed_sumo_step  # SUMO's part of the environment step
+    assert twin.recv() == "ready"
+    env_times, env_cpu, sumo_in_env, vehicles = [], [], [], []
+    raw_times, raw_cpu, raw_vehicles = [], [], []
     steps = 0
     while steps < STEPS + WARM_STEPS:
+        del inner[:]
         action = expert.act(obs, info)
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.thread_time()
         obs, _, terminated, truncated, info = env.step(action)
+        cpu = time.thread_time() - cpu
         elapsed = time.perf_counter() - start
         steps += 1
         if steps > WARM_STEPS:
             env_times.append(elapsed)
-            vehicles.append(env.sim.api.vehicle.getIDCount())
+            env_cpu.append(cpu)
+            vehicles.append(api.vehicle.getIDCount())
+            sumo_in_env.append(sum(inner))
         if terminated or truncated:
             obs, info = env.reset(seed=index)
             expert.reset(info["episode"])
-    api = env.sim.api
-    raw_times, raw_vehicles = [], []
-    ego_s = env.world.front_s_m
-    for _ in range(STEPS):
-        env.sim.traffic.step(ego_s)  # keep the same demand flowing (not timed)
-        start = time.perf_counter()
-        api.simulationStep()
-        raw_times.append(time.perf_counter() - start)
-        raw_vehicles.append(api.vehicle.getIDCount())
+        if steps > WARM_STEPS and (steps - WARM_STEPS) % BLOCK == 0:
+            twin.send(BLOCK)
+            times, cpu_times, counts = twin.recv()
+            raw_times += times
+            raw_cpu += cpu_times
+            raw_vehicles += counts
+    api.simulationStep = sumo_step
     env.close()
     env_mean, raw_mean = statistics.fmean(env_times), statistics.fmean(raw_times)
     # Medians as well: the machines are shared, and a few preempted steps move the means.
@@ -88,10 +167,14 @@ def _case(network: str, index: int, perception: str) -> dict:
         "vehicles_mean": round(statistics.fmean(vehicles), 1),
         "raw_vehicles_mean": round(statistics.fmean(raw_vehicles), 1),
         "env_step_us": round(1e6 * env_mean, 1),
+        "sumo_in_env_us": round(1e6 * statistics.fmean(sumo_in_env), 1),
         "raw_sumo_step_us": round(1e6 * raw_mean, 1),
         "overhead_us": round(1e6 * (env_mean - raw_mean), 1),
         "env_over_raw": round(env_mean / raw_mean, 2),
         "median_over_raw": round(env_median / raw_median, 2),
+        "cpu_env_us": round(1e6 * statistics.fmean(env_cpu), 1),
+        "cpu_raw_us": round(1e6 * statistics.fmean(raw_cpu), 1),
+        "cpu_over_raw": round(statistics.fmean(env_cpu) / statistics.fmean(raw_cpu), 2),
         "env_steps_per_s": round(1.0 / env_mean),
         "raw_steps_per_s": round(1.0 / raw_mean),
     }
@@ -100,9 +183,11 @@ def _case(network: str, index: int, perception: str) -> dict:
 def run() -> dict:
     return {
         "name": "sim",
-        "notes": f"mean over {STEPS} steps after {WARM_STEPS} warm-up steps; nominal-urban eval "
-        f"episodes at {RATE_VEH_H:.0f} veh/h per approach, demand {LOOKAHEAD_M:.0f} m ahead, "
-        f"{WARMUP_S:.0f} s warm-up; expert controller time excluded; median_over_raw is the "
-        "ratio of the medians (robust to preempted steps); target env_over_raw <= 2",
+        "notes": f"mean over {STEPS} steps after {WARM_STEPS} warm-up steps, against a raw "
+        f"SUMO twin of the episode (its ego driven by SUMO) in lockstep blocks of {BLOCK}; "
+        f"nominal-urban eval episodes at {RATE_VEH_H:.0f} veh/h per approach, demand "
+        f"{LOOKAHEAD_M:.0f} m ahead, {WARMUP_S:.0f} s warm-up; expert controller time "
+        "excluded; median_over_raw is the ratio of the medians (robust to preempted steps); "
+        "target env_over_raw <= 2",
         "rows": [_case(*case) for case in CASES],
     }
