@@ -9,13 +9,15 @@ simulation per process): the same seed and demand, its ego handed back to SUMO a
 (SUMO's own car-following and lane changing on the whole route), so its traffic is that of
 an ego driving the route, not of one standing in the way. The two run in lockstep, one
 block of :data:`BLOCK` steps at a time each, the other waiting: both see the same
-moments of this shared machine. Only ``DriveEnv.step`` (the expert choosing actions, its time
-excluded) and the twin's ``simulationStep`` (its demand insertion excluded) are timed.
+moments of this shared machine. The expert's actions are recorded in a first run of the
+episode and replayed (same seed, same episode), so that between two SUMO steps only the
+environment's own work runs (the expert's would push SUMO's data out of the caches). Only
+``DriveEnv.step`` and the twin's ``simulationStep`` (its demand insertion excluded) are timed.
 ``sumo_in_env_us`` is SUMO's step inside the environment step: the rest of the environment
 step is the platform's own work. The ``cpu_`` columns time the same steps in the thread's
 CPU time (``time.thread_time``), which leaves out the time a busy machine takes the core
-away. Targets: a full step costs at most 2x the raw SUMO step,
-and >= 1,000 control steps/s on one core.
+away. Targets: a full step costs at most 2x the raw SUMO step, and >= 1,000 control steps/s
+on one core.
 """
 
 from __future__ import annotations
@@ -116,11 +118,31 @@ def _case(network: str, index: int, perception: str) -> dict:
         twin.join(timeout=60)
 
 
-def _timed(twin, network: str, index: int, perception: str) -> dict:
+def _expert_actions(network: str, index: int, perception: str) -> tuple[list, set[int]]:
+    """The expert's actions over the benchmark's steps, and the steps (from 1) that end an
+    episode."""
     env = DriveEnv(episode_source=_busy(network), split="eval", perception=perception)
     expert = make("expert")
     obs, info = env.reset(seed=index)
     expert.reset(info["episode"])
+    actions, ends = [], set()
+    for step in range(1, STEPS + WARM_STEPS + 1):
+        actions.append(expert.act(obs, info))
+        obs, _, terminated, truncated, info = env.step(actions[-1])
+        if terminated or truncated:
+            ends.add(step)
+            obs, info = env.reset(seed=index)
+            expert.reset(info["episode"])
+    env.close()
+    return actions, ends
+
+
+def _timed(twin, network: str, index: int, perception: str) -> dict:
+    # The expert's actions are recorded first and replayed (same seed, same episode): only
+    # the environment's own work runs between two SUMO steps, as in the twin.
+    actions, ends = _expert_actions(network, index, perception)
+    env = DriveEnv(episode_source=_busy(network), split="eval", perception=perception)
+    env.reset(seed=index)
     api = env.sim.api
     sumo_step, inner = api.simulationStep, []
 
@@ -133,24 +155,22 @@ def _timed(twin, network: str, index: int, perception: str) -> dict:
     assert twin.recv() == "ready"
     env_times, env_cpu, sumo_in_env, vehicles = [], [], [], []
     raw_times, raw_cpu, raw_vehicles = [], [], []
-    steps = 0
-    while steps < STEPS + WARM_STEPS:
+    for step, action in enumerate(actions, start=1):
         del inner[:]
-        action = expert.act(obs, info)
         start, cpu = time.perf_counter(), time.thread_time()
-        obs, _, terminated, truncated, info = env.step(action)
+        _, _, terminated, truncated, _ = env.step(action)
         cpu = time.thread_time() - cpu
         elapsed = time.perf_counter() - start
-        steps += 1
-        if steps > WARM_STEPS:
+        if step > WARM_STEPS:
             env_times.append(elapsed)
             env_cpu.append(cpu)
             vehicles.append(api.vehicle.getIDCount())
             sumo_in_env.append(sum(inner))
+        if (terminated or truncated) != (step in ends):
+            raise RuntimeError(f"{network}: the replayed episode parted from the recorded one")
         if terminated or truncated:
-            obs, info = env.reset(seed=index)
-            expert.reset(info["episode"])
-        if steps > WARM_STEPS and (steps - WARM_STEPS) % BLOCK == 0:
+            env.reset(seed=index)
+        if step > WARM_STEPS and (step - WARM_STEPS) % BLOCK == 0:
             twin.send(BLOCK)
             times, cpu_times, counts = twin.recv()
             raw_times += times
@@ -186,8 +206,8 @@ def run() -> dict:
         "notes": f"mean over {STEPS} steps after {WARM_STEPS} warm-up steps, against a raw "
         f"SUMO twin of the episode (its ego driven by SUMO) in lockstep blocks of {BLOCK}; "
         f"nominal-urban eval episodes at {RATE_VEH_H:.0f} veh/h per approach, demand "
-        f"{LOOKAHEAD_M:.0f} m ahead, {WARMUP_S:.0f} s warm-up; expert controller time "
-        "excluded; median_over_raw is the ratio of the medians (robust to preempted steps); "
-        "target env_over_raw <= 2",
+        f"{LOOKAHEAD_M:.0f} m ahead, {WARMUP_S:.0f} s warm-up; the expert's recorded "
+        "actions replayed; median_over_raw is the ratio of the medians (robust to preempted "
+        "steps); target env_over_raw <= 2",
         "rows": [_case(*case) for case in CASES],
     }
