@@ -11,21 +11,27 @@ an ego driving the route, not of one standing in the way. The two run in lockste
 block of :data:`BLOCK` steps at a time each, the other waiting: both see the same
 moments of this shared machine. The expert's actions are recorded in a first run of the
 episode and replayed (same seed, same episode), so that between two SUMO steps only the
-environment's own work runs (the expert's would push SUMO's data out of the caches). Only
+environment's own work runs (with the expert's numpy work in between as well, SUMO's step
+took a quarter to a third longer). Only
 ``DriveEnv.step`` and the twin's ``simulationStep`` (its demand insertion excluded) are timed.
-``sumo_in_env_us`` is SUMO's step inside the environment step: the rest of the environment
-step is the platform's own work. The ``cpu_`` columns time the same steps in the thread's
-CPU time (``time.thread_time``), which leaves out the time a busy machine takes the core
-away. Targets: a full step costs at most 2x the raw SUMO step, and >= 1,000 control steps/s
-on one core.
+``sumo_in_env_us`` is SUMO's step inside the environment step, ``readback_us`` the read-back
+of the ego's context subscription (the agents) and ``push_us`` the ego's ``moveToXY`` and
+``setPreviousSpeed`` in it: libsumo work that any co-simulation with this data path pays.
+The rest of the environment step is the platform's own work. The ``cpu_`` columns time
+the same steps in the thread's CPU time (``time.thread_time``), which leaves out the time a
+busy machine takes the core away. Both sides run on one core (they take turns). Targets: a
+full step costs at most 2x the raw SUMO step, and >= 1,000 control steps/s on one core.
 """
 
 from __future__ import annotations
 
+import collections
 import dataclasses
 import multiprocessing
+import os
 import statistics
 import time
+from collections.abc import Callable
 
 from arcrl_sumo.control.base import make
 from arcrl_sumo.env import DriveEnv, EpisodeInfo
@@ -98,24 +104,68 @@ class _Twin:
         return times, cpu_times, counts
 
 
-def _twin_main(connection, network: str, index: int) -> None:
+def _twin_main(connection, network: str, index: int, cpu: int | None) -> None:
     twin = _Twin(network, index)
+    _pin(cpu)
     connection.send("ready")
     while (steps := connection.recv()) is not None:
         connection.send(twin.block(steps))
     twin.env.close()
 
 
+def _stopwatch(*targets) -> tuple[collections.Counter, Callable[[], None]]:
+    """Wrap functions in place to add up the time spent in them, by label.
+
+    Args:
+        targets: (label, owner, attribute name) of each function.
+
+    Returns:
+        The seconds spent by label (clear it to start over), and a function that puts the
+        originals back.
+    """
+    spent: collections.Counter = collections.Counter()
+    originals = [(owner, name, vars(owner)[name]) for _, owner, name in targets]
+    for label, owner, name in targets:
+        function = getattr(owner, name)
+
+        def timed(*args, _function=function, _label=label, **kwargs):
+            start = time.perf_counter()
+            try:
+                return _function(*args, **kwargs)
+            finally:
+                spent[_label] += time.perf_counter() - start
+
+        setattr(owner, name, timed)
+
+    def restore() -> None:
+        for owner, name, original in originals:
+            setattr(owner, name, original)
+
+    return spent, restore
+
+
+def _pin(cpu: int | None) -> None:
+    """Run this process on ``cpu`` only (where the platform can; None: leave it)."""
+    if cpu is not None:
+        os.sched_setaffinity(0, {cpu})
+
+
 def _case(network: str, index: int, perception: str) -> dict:
+    # Both sides time their steps on the same core: the cores of a shared machine are not
+    # equally busy (they take turns, so the one core costs neither side any time).
+    allowed = os.sched_getaffinity(0) if hasattr(os, "sched_setaffinity") else None
+    cpu = min(allowed) if allowed else None
     context = multiprocessing.get_context("spawn")  # a fresh process: its own libsumo
     here, there = context.Pipe()
-    twin = context.Process(target=_twin_main, args=(there, network, index), daemon=True)
+    twin = context.Process(target=_twin_main, args=(there, network, index, cpu), daemon=True)
     twin.start()
     try:
-        return _timed(here, network, index, perception)
+        return _timed(here, network, index, perception, cpu)
     finally:
         here.send(None)
         twin.join(timeout=60)
+        if allowed:
+            os.sched_setaffinity(0, allowed)
 
 
 def _expert_actions(network: str, index: int, perception: str) -> tuple[list, set[int]]:
@@ -137,26 +187,26 @@ def _expert_actions(network: str, index: int, perception: str) -> tuple[list, se
     return actions, ends
 
 
-def _timed(twin, network: str, index: int, perception: str) -> dict:
+def _timed(twin, network: str, index: int, perception: str, cpu: int | None) -> dict:
     # The expert's actions are recorded first and replayed (same seed, same episode): only
     # the environment's own work runs between two SUMO steps, as in the twin.
     actions, ends = _expert_actions(network, index, perception)
     env = DriveEnv(episode_source=_busy(network), split="eval", perception=perception)
     env.reset(seed=index)
     api = env.sim.api
-    sumo_step, inner = api.simulationStep, []
-
-    def timed_sumo_step(*args):
-        start = time.perf_counter()
-        sumo_step(*args)
-        inner.append(time.perf_counter() - start)
-
-    api.simulationStep = timed_sumo_step  # SUMO's part of the environment step
+    spent, restore = _stopwatch(
+        ("sumo", api, "simulationStep"),
+        ("readback", api.vehicle, "getContextSubscriptionResults"),
+        ("push", api.vehicle, "moveToXY"),
+        ("push", api.vehicle, "setPreviousSpeed"),
+    )
     assert twin.recv() == "ready"
-    env_times, env_cpu, sumo_in_env, vehicles = [], [], [], []
+    _pin(cpu)
+    env_times, env_cpu, vehicles = [], [], []
+    inside = {label: [] for label in ("sumo", "readback", "push")}
     raw_times, raw_cpu, raw_vehicles = [], [], []
     for step, action in enumerate(actions, start=1):
-        del inner[:]
+        spent.clear()
         start, cpu = time.perf_counter(), time.thread_time()
         _, _, terminated, truncated, _ = env.step(action)
         cpu = time.thread_time() - cpu
@@ -165,7 +215,8 @@ def _timed(twin, network: str, index: int, perception: str) -> dict:
             env_times.append(elapsed)
             env_cpu.append(cpu)
             vehicles.append(api.vehicle.getIDCount())
-            sumo_in_env.append(sum(inner))
+            for label, times in inside.items():
+                times.append(spent[label])
         if (terminated or truncated) != (step in ends):
             raise RuntimeError(f"{network}: the replayed episode parted from the recorded one")
         if terminated or truncated:
@@ -176,7 +227,7 @@ def _timed(twin, network: str, index: int, perception: str) -> dict:
             raw_times += times
             raw_cpu += cpu_times
             raw_vehicles += counts
-    api.simulationStep = sumo_step
+    restore()
     env.close()
     env_mean, raw_mean = statistics.fmean(env_times), statistics.fmean(raw_times)
     # Medians as well: the machines are shared, and a few preempted steps move the means.
@@ -187,7 +238,9 @@ def _timed(twin, network: str, index: int, perception: str) -> dict:
         "vehicles_mean": round(statistics.fmean(vehicles), 1),
         "raw_vehicles_mean": round(statistics.fmean(raw_vehicles), 1),
         "env_step_us": round(1e6 * env_mean, 1),
-        "sumo_in_env_us": round(1e6 * statistics.fmean(sumo_in_env), 1),
+        "sumo_in_env_us": round(1e6 * statistics.fmean(inside["sumo"]), 1),
+        "readback_us": round(1e6 * statistics.fmean(inside["readback"]), 1),
+        "push_us": round(1e6 * statistics.fmean(inside["push"]), 1),
         "raw_sumo_step_us": round(1e6 * raw_mean, 1),
         "overhead_us": round(1e6 * (env_mean - raw_mean), 1),
         "env_over_raw": round(env_mean / raw_mean, 2),
