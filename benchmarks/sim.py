@@ -35,7 +35,7 @@ from collections.abc import Callable
 
 from arcrl_sumo.control.base import make
 from arcrl_sumo.env import DriveEnv, EpisodeInfo
-from arcrl_sumo.sim.cosim import EGO_ID
+from arcrl_sumo.sim.cosim import EGO_ID, STEP_LENGTH_S
 from arcrl_sumo.sim.episode import episode_source
 
 CASES = [
@@ -43,9 +43,12 @@ CASES = [
     ("old_town", 0, "truth"),
     ("radial_ring", 1, "truth"),
     ("grid_regular", 2, "fused"),
+    ("grid_regular", 2, "bare"),
+    ("old_town", 0, "bare"),
 ]
 """(network, episode index, perception): ``truth`` is the issue's environment step (ground
-truth through the perception interface); ``fused`` adds the onboard fusion stack."""
+truth through the perception interface); ``fused`` adds the onboard fusion stack; ``bare``
+times :func:`_bare_step` instead, the same episode's libsumo data path alone."""
 RATE_VEH_H = 1180.0
 LOOKAHEAD_M = 1000.0
 WARMUP_S = 120.0
@@ -187,9 +190,42 @@ def _expert_actions(network: str, index: int, perception: str) -> tuple[list, se
     return actions, ends
 
 
+def _bare_step(env: DriveEnv, action) -> tuple[bool, bool]:
+    """What any co-simulation of this ego pays per step: the vehicle model, the ego's push
+    into SUMO (its route window moved on), SUMO's step and the read-back of the agents; no
+    give-way, events, observation, reward or costs, and the demand inserted before (untimed,
+    as in the twin).
+
+    Returns:
+        (False, False): a bare step ends no episode (the replay resets where the recorded
+        episode ended).
+    """
+    sim = env.sim
+    low, high = env._action_low, env._action_high
+    steer_rate = min(max(float(action[0]), low[0]), high[0])
+    accel = min(max(float(action[1]), low[1]), high[1])
+    grade = sim.path.grade_at(sim._segment)
+    state = sim.model.step((steer_rate, accel), STEP_LENGTH_S, sim.friction, grade)
+    sim._push_ego(state)
+    sim.session.step()
+    sim._advance_route()
+    projection = sim._project_front(state)
+    sim._segment, sim._front_s = projection.segment, projection.s_m
+    sim.api.vehicle.getContextSubscriptionResults(EGO_ID)
+    return False, False
+
+
+def _env_step(env: DriveEnv, action) -> tuple[bool, bool]:
+    _, _, terminated, truncated, _ = env.step(action)
+    return terminated, truncated
+
+
 def _timed(twin, network: str, index: int, perception: str, cpu: int | None) -> dict:
     # The expert's actions are recorded first and replayed (same seed, same episode): only
     # the environment's own work runs between two SUMO steps, as in the twin.
+    bare = perception == "bare"
+    perception = "truth" if bare else perception
+    step_once = _bare_step if bare else _env_step
     actions, ends = _expert_actions(network, index, perception)
     env = DriveEnv(episode_source=_busy(network), split="eval", perception=perception)
     env.reset(seed=index)
@@ -207,8 +243,10 @@ def _timed(twin, network: str, index: int, perception: str, cpu: int | None) -> 
     raw_times, raw_cpu, raw_vehicles = [], [], []
     for step, action in enumerate(actions, start=1):
         spent.clear()
+        if bare:
+            env.sim.traffic.step(env.sim._front_s)  # as in the twin: not timed
         start, cpu = time.perf_counter(), time.thread_time()
-        _, _, terminated, truncated, _ = env.step(action)
+        terminated, truncated = step_once(env, action)
         cpu = time.thread_time() - cpu
         elapsed = time.perf_counter() - start
         if step > WARM_STEPS:
@@ -217,9 +255,9 @@ def _timed(twin, network: str, index: int, perception: str, cpu: int | None) -> 
             vehicles.append(api.vehicle.getIDCount())
             for label, times in inside.items():
                 times.append(spent[label])
-        if (terminated or truncated) != (step in ends):
+        if not bare and (terminated or truncated) != (step in ends):
             raise RuntimeError(f"{network}: the replayed episode parted from the recorded one")
-        if terminated or truncated:
+        if step in ends:
             env.reset(seed=index)
         if step > WARM_STEPS and (step - WARM_STEPS) % BLOCK == 0:
             twin.send(BLOCK)
@@ -234,7 +272,7 @@ def _timed(twin, network: str, index: int, perception: str, cpu: int | None) -> 
     env_median, raw_median = statistics.median(env_times), statistics.median(raw_times)
     return {
         "network": network,
-        "perception": perception,
+        "perception": "bare" if bare else perception,
         "vehicles_mean": round(statistics.fmean(vehicles), 1),
         "raw_vehicles_mean": round(statistics.fmean(raw_vehicles), 1),
         "env_step_us": round(1e6 * env_mean, 1),
