@@ -99,17 +99,17 @@ class _Twin:
                 self.front_s += distance - self.odometer
                 self.odometer = distance
             self.traffic.step(self.front_s)  # the same demand as the environment (not timed)
-            start, cpu = time.perf_counter(), time.thread_time()
+            start, cpu_start = time.perf_counter(), time.thread_time()
             api.simulationStep()
-            cpu_times.append(time.thread_time() - cpu)
+            cpu_times.append(time.thread_time() - cpu_start)
             times.append(time.perf_counter() - start)
             counts.append(api.vehicle.getIDCount())
         return times, cpu_times, counts
 
 
-def _twin_main(connection, network: str, index: int, cpu: int | None) -> None:
+def _twin_main(connection, network: str, index: int, core: int | None) -> None:
     twin = _Twin(network, index)
-    _pin(cpu)
+    _pin(core)
     connection.send("ready")
     while (steps := connection.recv()) is not None:
         connection.send(twin.block(steps))
@@ -147,23 +147,23 @@ def _stopwatch(*targets) -> tuple[collections.Counter, Callable[[], None]]:
     return spent, restore
 
 
-def _pin(cpu: int | None) -> None:
-    """Run this process on ``cpu`` only (where the platform can; None: leave it)."""
-    if cpu is not None:
-        os.sched_setaffinity(0, {cpu})
+def _pin(core: int | None) -> None:
+    """Run this process on ``core`` only (None: leave it, where the platform cannot pin)."""
+    if core is not None:
+        os.sched_setaffinity(0, {core})
 
 
 def _case(network: str, index: int, perception: str) -> dict:
     # Both sides time their steps on the same core: the cores of a shared machine are not
     # equally busy (they take turns, so the one core costs neither side any time).
     allowed = os.sched_getaffinity(0) if hasattr(os, "sched_setaffinity") else None
-    cpu = min(allowed) if allowed else None
+    core = min(allowed) if allowed else None
     context = multiprocessing.get_context("spawn")  # a fresh process: its own libsumo
     here, there = context.Pipe()
-    twin = context.Process(target=_twin_main, args=(there, network, index, cpu), daemon=True)
+    twin = context.Process(target=_twin_main, args=(there, network, index, core), daemon=True)
     twin.start()
     try:
-        return _timed(here, network, index, perception, cpu)
+        return _timed(here, network, index, perception, core)
     finally:
         here.send(None)
         twin.join(timeout=60)
@@ -220,7 +220,7 @@ def _env_step(env: DriveEnv, action) -> tuple[bool, bool]:
     return terminated, truncated
 
 
-def _timed(twin, network: str, index: int, perception: str, cpu: int | None) -> dict:
+def _timed(twin, network: str, index: int, perception: str, core: int | None) -> dict:
     # The expert's actions are recorded first and replayed (same seed, same episode): only
     # the environment's own work runs between two SUMO steps, as in the twin.
     bare = perception == "bare"
@@ -237,7 +237,7 @@ def _timed(twin, network: str, index: int, perception: str, cpu: int | None) -> 
         ("push", api.vehicle, "setPreviousSpeed"),
     )
     assert twin.recv() == "ready"
-    _pin(cpu)
+    _pin(core)
     env_times, env_cpu, vehicles = [], [], []
     inside = {label: [] for label in ("sumo", "readback", "push")}
     raw_times, raw_cpu, raw_vehicles = [], [], []
@@ -245,13 +245,13 @@ def _timed(twin, network: str, index: int, perception: str, cpu: int | None) -> 
         spent.clear()
         if bare:
             env.sim.traffic.step(env.sim._front_s)  # as in the twin: not timed
-        start, cpu = time.perf_counter(), time.thread_time()
+        start, cpu_start = time.perf_counter(), time.thread_time()
         terminated, truncated = step_once(env, action)
-        cpu = time.thread_time() - cpu
+        cpu_time = time.thread_time() - cpu_start
         elapsed = time.perf_counter() - start
         if step > WARM_STEPS:
             env_times.append(elapsed)
-            env_cpu.append(cpu)
+            env_cpu.append(cpu_time)
             vehicles.append(api.vehicle.getIDCount())
             for label, times in inside.items():
                 times.append(spent[label])
