@@ -20,6 +20,17 @@ from functools import lru_cache
 import gymnasium as gym
 import numpy as np
 
+from arcrl_sumo.contract import (
+    AGENT_FIELDS,
+    CONTROL_PERIOD_S,
+    MAX_AGENTS,
+    OBSERVATION_LAYOUT,
+    OBSERVATION_SIZE,
+    PREVIEW_M,
+    STOP_HORIZON_M,
+    action_bounds,
+)
+from arcrl_sumo.contract.observation import SCALAR_HEAD
 from arcrl_sumo.perception import (
     NO_SIGNAL,
     NOMINAL,
@@ -31,27 +42,10 @@ from arcrl_sumo.perception import (
     Track,
 )
 from arcrl_sumo.perception.types import TruthPerception
-from arcrl_sumo.sim.cosim import (
-    CONTEXT_RADIUS_M,
-    EGO_LENGTH_M,
-    EGO_WIDTH_M,
-    CoSimulation,
-    EpisodeSetup,
-    World,
-)
+from arcrl_sumo.sim.cosim import CONTEXT_RADIUS_M, CoSimulation, EpisodeSetup, World
 from arcrl_sumo.sim.kernels import LANE_BAND_M, fill_observation, frenet_rows, leader_ttc
 from arcrl_sumo.sim.roadmap import field_names, new_frozen
-from arcrl_sumo.sim.session import STEP_LENGTH_S
 from arcrl_sumo.vehicle import VehicleParams
-
-MAX_AGENTS = 12
-"""Agent slots in the observation (nearest first, padded with a zero mask)."""
-
-PREVIEW_M = (0.0, 2.5, 5.0, 7.5, 10.0, 15.0, 20.0, 30.0, 40.0, 60.0, 80.0, 100.0)
-"""Distances ahead of the front bumper of the reference-path preview points [m]."""
-
-STOP_HORIZON_M = 150.0
-"""Stop-line distances are clipped here [m]."""
 
 TTC_RISK_S = 2.0
 """A time to collision below this is collision risk (cost) [s]."""
@@ -66,58 +60,9 @@ FRENET_REACH_M = CONTEXT_RADIUS_M + 20.0
 """An agent's Frenet position is searched for along this much of the path on each side of
 the ego (beyond the context radius: a path's arc is no shorter than its chord) [m]."""
 
-AGENT_FIELDS = (
-    "s_m", "d_m", "v_s_mps", "v_d_mps", "heading_rad", "length_m", "width_m",
-    "position_std_m", "existence", "mask",
-)  # fmt: skip
-"""Per-agent observation fields: a fused track in the ego-centred Frenet frame, its position
-uncertainty (largest standard deviation) and existence probability, and the slot mask."""
-
 PERCEPTION_MODES = ("fused", "truth")
 """``fused``: the onboard fusion stack (corruption applies); ``truth``: ground truth through
 the same :class:`~arcrl_sumo.perception.Perception` interface (no noise, confidences 1)."""
-
-
-def _layout() -> dict[str, slice]:
-    names = [
-        ("ego", ("vx_mps", "vy_mps", "yaw_rate_rps", "ax_mps2", "ay_mps2", "steer_rad",
-                 "speed_limit_mps", "grade_rad")),
-        ("path", ("lateral_m", "heading_error_rad",
-                  *[f"{axis}{int(d)}_m" for d in PREVIEW_M for axis in ("x", "y")])),
-        ("lane", ("left_boundary_m", "right_boundary_m", "lane_confidence", "lane_std_m")),
-        ("stop", ("distance_m", "is_signal", "p_red", "p_amber", "p_green", "must_yield",
-                  "stop_sign", "junction_length_m")),
-        ("route", ("remaining_km", "time_fraction")),
-        ("perception", ("detection_range_m", "camera_frame_lost", "signal_confidence",
-                        "tracks")),
-        ("agents", tuple(f"{k}.{f}" for k in range(MAX_AGENTS) for f in AGENT_FIELDS)),
-    ]  # fmt: skip
-    layout, start = {}, 0
-    for group, fields in names:
-        layout[group] = slice(start, start + len(fields))
-        start += len(fields)
-    layout["_size"] = slice(0, start)
-    layout["_names"] = [f"{g}.{f}" for g, fs in names for f in fs]  # type: ignore[assignment]
-    return layout
-
-
-OBSERVATION_LAYOUT = _layout()
-"""Slices of the observation vector by group; ``_names`` lists every entry's name."""
-OBSERVATION_SIZE = OBSERVATION_LAYOUT["_size"].stop
-
-_HEAD = slice(OBSERVATION_LAYOUT["ego"].start, OBSERVATION_LAYOUT["path"].start + 2)
-"""Ego group and the path's lateral offset and heading error (contiguous)."""
-_TAIL = slice(OBSERVATION_LAYOUT["lane"].start, OBSERVATION_LAYOUT["perception"].stop)
-"""Lane, stop, route and perception groups (contiguous, in this order)."""
-_AGENTS = OBSERVATION_LAYOUT["agents"]
-assert _TAIL.stop == _AGENTS.start and _HEAD.stop + 2 * len(PREVIEW_M) == _TAIL.start
-
-
-def decode(observation: np.ndarray) -> dict[str, np.ndarray]:
-    """Split an observation into its named groups (agents as a (MAX_AGENTS, 10) array)."""
-    out = {g: observation[s] for g, s in OBSERVATION_LAYOUT.items() if not g.startswith("_")}
-    out["agents"] = out["agents"].reshape(MAX_AGENTS, len(AGENT_FIELDS))
-    return out
 
 
 @dataclass
@@ -233,10 +178,10 @@ class DriveEnv(gym.Env):
         self.source = episode_source or _scenario_source(family, network)
         self.params = vehicle_params or VehicleParams()
         self.sim = CoSimulation(self.params, gui=gui)
-        p = self.params
+        low, high = action_bounds(self.params)
         self.action_space = gym.spaces.Box(
-            low=np.array([-p.max_steer_rate_rad_s, p.min_accel_mps2], dtype=np.float32),
-            high=np.array([p.max_steer_rate_rad_s, p.max_accel_mps2], dtype=np.float32),
+            low=np.array(low, dtype=np.float32),
+            high=np.array(high, dtype=np.float32),
             dtype=np.float32,
         )
         self._action_low = tuple(float(v) for v in self.action_space.low)
@@ -376,7 +321,7 @@ class DriveEnv(gym.Env):
         fill_observation(
             obs,
             values,
-            _HEAD.stop,
+            SCALAR_HEAD.stop,
             self._preview,
             path.s_array,
             path.x_array,
@@ -387,7 +332,7 @@ class DriveEnv(gym.Env):
             math.cos(ego.yaw_rad),
             math.sin(ego.yaw_rad),
             self._agents_frenet,
-            _AGENTS.start,
+            OBSERVATION_LAYOUT["agents"].start,
             len(AGENT_FIELDS),
             MAX_AGENTS,
         )
@@ -408,7 +353,7 @@ class DriveEnv(gym.Env):
         curvature = math.remainder(heading_ahead - heading_here, 2.0 * math.pi) / 10.0
         lane_truth = (half - proj.lateral_m, half + proj.lateral_m, curvature)
         return self.fusion.update(
-            world.agents, ego.x_m, ego.y_m, ego.yaw_rad, lane_truth, signal_truth, STEP_LENGTH_S
+            world.agents, ego.x_m, ego.y_m, ego.yaw_rad, lane_truth, signal_truth, CONTROL_PERIOD_S
         )
 
     def step_log(self) -> dict[str, float | int | bool]:
@@ -500,7 +445,7 @@ class DriveEnv(gym.Env):
             objects,
             polar,
             FRENET_REACH_M,
-            world.front_s_m - 0.5 * EGO_LENGTH_M,
+            world.front_s_m - 0.5 * self.params.length_m,
             proj.lateral_m,
             world.ego.yaw_rad,
             rows,
@@ -511,7 +456,7 @@ class DriveEnv(gym.Env):
         """Plain-Python form of the Frenet rows (the tests' reference for the kernel)."""
         path, proj, ego = self.sim.path, world.projection, world.ego
         rows = []
-        origin_s = world.front_s_m - 0.5 * EGO_LENGTH_M
+        origin_s = world.front_s_m - 0.5 * self.params.length_m
         two_pi = 2.0 * math.pi
         for track in tracks:
             s, lateral, segment = path.locate(track.x_m, track.y_m, origin_s, FRENET_REACH_M)
@@ -540,7 +485,9 @@ class DriveEnv(gym.Env):
     # -- reward, costs, metrics ----------------------------------------------------------
 
     def _leader_ttc(self, world: World) -> float:
-        return leader_ttc(self._truth_frenet(world), world.ego.vx_mps, EGO_LENGTH_M, EGO_WIDTH_M)
+        return leader_ttc(
+            self._truth_frenet(world), world.ego.vx_mps, self.params.length_m, self.params.width_m
+        )
 
     def _truth_frenet(self, world: World) -> np.ndarray:
         """Ground-truth Frenet rows of the agents (for costs; columns as :meth:`_frenet`)."""
@@ -553,8 +500,8 @@ class DriveEnv(gym.Env):
     def _jerks(self, world: World) -> tuple[float, float]:
         ax, ay = world.ego.ax_mps2, world.ego.ay_mps2
         jerk = (
-            (ax - self._prev_accel[0]) / STEP_LENGTH_S,
-            (ay - self._prev_accel[1]) / STEP_LENGTH_S,
+            (ax - self._prev_accel[0]) / CONTROL_PERIOD_S,
+            (ay - self._prev_accel[1]) / CONTROL_PERIOD_S,
         )
         self._prev_accel = (ax, ay)
         return jerk
@@ -597,7 +544,7 @@ class DriveEnv(gym.Env):
         m.signal_violations += int(ev.red_light)
         m.min_ttc_s = min(m.min_ttc_s, ttc)
         if ttc < TTC_EXPOSURE_S:
-            m.ttc_exposure_s += STEP_LENGTH_S
+            m.ttc_exposure_s += CONTROL_PERIOD_S
         m._lon_jerk.append(abs(self._jerk[0]))
         m._lat_jerk.append(abs(self._jerk[1]))
 

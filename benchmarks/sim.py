@@ -33,9 +33,10 @@ import statistics
 import time
 from collections.abc import Callable
 
+from arcrl_sumo.contract import CONTROL_PERIOD_S
 from arcrl_sumo.control.base import make
 from arcrl_sumo.env import DriveEnv, EpisodeInfo
-from arcrl_sumo.sim.cosim import EGO_ID, STEP_LENGTH_S
+from arcrl_sumo.sim.cosim import EGO_ID
 from arcrl_sumo.sim.episode import episode_source
 
 CASES = [
@@ -205,7 +206,7 @@ def _bare_step(env: DriveEnv, action) -> tuple[bool, bool]:
     steer_rate = min(max(float(action[0]), low[0]), high[0])
     accel = min(max(float(action[1]), low[1]), high[1])
     grade = sim.path.grade_at(sim._segment)
-    state = sim.model.step((steer_rate, accel), STEP_LENGTH_S, sim.friction, grade)
+    state = sim.model.step((steer_rate, accel), CONTROL_PERIOD_S, sim.friction, grade)
     sim._push_ego(state)
     sim.session.step()
     sim._advance_route()

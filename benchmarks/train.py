@@ -21,7 +21,6 @@ import torch
 
 from arcrl_sumo.agents import (
     CSAC,
-    DEFAULT_COST_NAMES,
     SAC,
     BCConfig,
     BehaviourCloning,
@@ -30,7 +29,7 @@ from arcrl_sumo.agents import (
     SACConfig,
     mlp,
 )
-from arcrl_sumo.env import OBSERVATION_SIZE
+from arcrl_sumo.contract import COST_CHANNELS, OBSERVATION_SIZE
 from arcrl_sumo.vehicle import VehicleParams
 
 BATCH = 256
@@ -47,7 +46,7 @@ def _bounds() -> tuple[list[float], list[float]]:
 
 def _buffer(low: list[float], high: list[float]) -> ReplayBuffer:
     rng = np.random.default_rng(0)
-    buffer = ReplayBuffer(TRANSITIONS, OBSERVATION_SIZE, 2, cost_names=DEFAULT_COST_NAMES)
+    buffer = ReplayBuffer(TRANSITIONS, OBSERVATION_SIZE, 2, cost_names=COST_CHANNELS)
     n = TRANSITIONS
     buffer.add_batch(
         rng.normal(size=(n, OBSERVATION_SIZE)).astype(np.float32),
@@ -55,7 +54,7 @@ def _buffer(low: list[float], high: list[float]) -> ReplayBuffer:
         rng.normal(size=n).astype(np.float32),
         rng.normal(size=(n, OBSERVATION_SIZE)).astype(np.float32),
         rng.random(n) < 0.01,
-        (rng.random((n, len(DEFAULT_COST_NAMES))) < 0.05).astype(np.float32),
+        (rng.random((n, len(COST_CHANNELS))) < 0.05).astype(np.float32),
     )
     return buffer
 

@@ -17,9 +17,7 @@ import pytest
 import torch
 
 from arcrl_sumo.agents import (
-    CONTROL_PERIOD_S,
     CSAC,
-    DEFAULT_COST_NAMES,
     SAC,
     ActionScaler,
     Batch,
@@ -34,6 +32,7 @@ from arcrl_sumo.agents import (
     upper_confidence,
 )
 from arcrl_sumo.agents.csac import step_budget, value_budget
+from arcrl_sumo.contract import COST_CHANNELS
 
 AGENTS_DIR = Path(__file__).resolve().parents[1] / "arcrl_sumo" / "agents"
 
@@ -654,7 +653,7 @@ def test_config_validation_names_the_field():
         CSACConfig(ensemble_size=3, cost_target_members=4)
     with pytest.raises(ValueError, match="loss"):
         BCConfig(loss="huber")  # type: ignore[arg-type]
-    assert CSACConfig().cost_names == DEFAULT_COST_NAMES
+    assert CSACConfig().cost_names == COST_CHANNELS
 
 
 # ---------------------------------------------------------------------------------------
@@ -686,12 +685,10 @@ def test_agents_never_import_sumo_env_or_control():
 
 def test_agent_constants_match_the_environment():
     from arcrl_sumo.env import DriveEnv
-    from arcrl_sumo.sim.session import STEP_LENGTH_S
 
-    assert CONTROL_PERIOD_S == STEP_LENGTH_S
     quiet = SimpleNamespace(
         events=SimpleNamespace(collision_with=(), road_departure=False, red_light=False)
     )
     env = SimpleNamespace(_leader_ttc=lambda world: math.inf, _jerks=lambda world: (0.0, 0.0))
     costs, _ = DriveEnv._costs(env, quiet)  # the env's cost channels on a quiet step
-    assert tuple(costs) == DEFAULT_COST_NAMES
+    assert tuple(costs) == COST_CHANNELS

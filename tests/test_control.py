@@ -232,9 +232,7 @@ def test_expert_waits_behind_the_target_lanes_queue_without_a_gap():
     # move across from rest (11 m) and the minimum gap (3 m) short of it, not 12 m before
     # the junction. (The helper's front_s is 3.75 m ahead of the centre of gravity; the
     # geometric bumper is ``reach`` ahead of it.)
-    from arcrl_sumo.sim.cosim import FRONT_OVERHANG_M
-
-    shift = 3.75 - (expert.params.cg_to_front_m + FRONT_OVERHANG_M)
+    shift = 3.75 - expert.params.cg_to_front_bumper_m
     world = _lane_change_world(80.0 + shift, alongside, *queue)
     assert expert._lane_change(world, 10.0, none)[2] == pytest.approx(37.75 - 11.0 - 3.0)
     # Too fast to stop there at 3 m/s^2: on to 12 m before the junction (150 m).

@@ -436,8 +436,8 @@ def _ref_predict(state, params, config, candidates, dt, b):
 def _ref_collision(prediction, tracks, multiplier, params, config, agent_brake):
     """Circles against capsules given by their end points, (B, N)."""
     n = config.ego_circles
-    length, width = config.ego_length_m, config.ego_width_m
-    centre = params.cg_to_front_m + config.front_overhang_m - 0.5 * length
+    length, width = params.length_m, params.width_m
+    centre = params.cg_to_front_m + params.front_overhang_m - 0.5 * length
     offsets = centre + length * ((np.arange(n) + 0.5) / n - 0.5)
     circle = math.hypot(0.5 * length / n, 0.5 * width)
     c, s = np.cos(prediction.yaw)[..., None], np.sin(prediction.yaw)[..., None]
@@ -468,8 +468,8 @@ def _ref_collision(prediction, tracks, multiplier, params, config, agent_brake):
 
 def _ref_lane(prediction, lane, params, config):
     """The nearest segment of each corner by brute force, (B, 2)."""
-    length, width = config.ego_length_m, config.ego_width_m
-    centre = params.cg_to_front_m + config.front_overhang_m - 0.5 * length
+    length, width = params.length_m, params.width_m
+    centre = params.cg_to_front_m + params.front_overhang_m - 0.5 * length
     along = centre + 0.5 * length * np.array([1.0, 1.0, -1.0, -1.0])
     across = 0.5 * width * np.array([1.0, -1.0, -1.0, 1.0])
     c, s = np.cos(prediction.yaw)[..., None], np.sin(prediction.yaw)[..., None]
@@ -698,7 +698,7 @@ def _ref_margins(old, previous, tracks, time_s, config):
 def _ref_interacting(tracks, ego, speed_bound, backup, multiplier, config, dt):
     lead = dt + config.delay_s
     t_max = lead + max(config.horizon_s, speed_bound / backup)
-    ego_reach = speed_bound * t_max + 0.5 * math.hypot(config.ego_length_m, config.ego_width_m)
+    ego_reach = speed_bound * t_max + 0.5 * math.hypot(PARAMS.length_m, PARAMS.width_m)
     agent_reach = (
         tracks.speed * t_max
         + 0.5 * config.agent_max_accel_mps2 * t_max * t_max
@@ -717,7 +717,7 @@ def _ref_interacting(tracks, ego, speed_bound, backup, multiplier, config, dt):
     dx, dy = tracks.x - ego.x_m, tracks.y - ego.y_m
     near = dx * dx + dy * dy <= (ego_reach + agent_reach) ** 2
     c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
-    rear = PARAMS.cg_to_front_m + config.front_overhang_m - config.ego_length_m
+    rear = PARAMS.cg_to_front_m + PARAMS.front_overhang_m - PARAMS.length_m
     same_way = tracks.ux * c + tracks.uy * s > 0.5
     behind = same_way & (dx * c + dy * s + tracks.half_length < rear)
     return np.flatnonzero(near & ~behind & (tracks.existence >= config.min_existence))

@@ -14,8 +14,9 @@ from gymnasium.utils.env_checker import check_env
 from helpers import fixed_source, library_net, quiet_setup
 
 import arcrl_sumo
+from arcrl_sumo.contract import OBSERVATION_LAYOUT, OBSERVATION_SIZE, decode
 from arcrl_sumo.control.base import make
-from arcrl_sumo.env import OBSERVATION_LAYOUT, OBSERVATION_SIZE, DriveEnv, decode
+from arcrl_sumo.env import DriveEnv
 from arcrl_sumo.networks.graph import load_graph
 from arcrl_sumo.sim.cosim import EGO_ID, EpisodeSetup
 from arcrl_sumo.sim.traffic import TrafficPlan

@@ -8,8 +8,6 @@ shared with the ARCRL agent.
 
 from arcrl_sumo.agents.bc import BehaviourCloning, Dataset
 from arcrl_sumo.agents.common import (
-    CONTROL_PERIOD_S,
-    DEFAULT_COST_NAMES,
     ActionScaler,
     BCConfig,
     CSACConfig,
@@ -29,9 +27,7 @@ from arcrl_sumo.agents.replay import Batch, ReplayBuffer
 from arcrl_sumo.agents.sac import SAC
 
 __all__ = [
-    "CONTROL_PERIOD_S",
     "CSAC",
-    "DEFAULT_COST_NAMES",
     "SAC",
     "ActionScaler",
     "BCConfig",

@@ -32,7 +32,6 @@ import numpy as np
 import torch
 
 from arcrl_sumo.agents.common import (
-    CONTROL_PERIOD_S,
     ActionScaler,
     BCConfig,
     RunningNormalizer,
@@ -48,6 +47,7 @@ from arcrl_sumo.agents.common import (
 )
 from arcrl_sumo.agents.networks import TanhGaussianActor
 from arcrl_sumo.agents.sac import optimizer_step
+from arcrl_sumo.contract import CONTROL_PERIOD_S
 
 DATASET_FORMAT = "arcrl_sumo.demonstrations/1"
 """Format tag written into every dataset file's metadata."""

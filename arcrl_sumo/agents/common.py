@@ -2,9 +2,8 @@
 
 Agents never import SUMO, the environment or the controllers: they see observations as flat
 float vectors, actions as vectors between the environment's bounds and costs as named
-channels. The few facts they need about the environment are restated here
-(:data:`DEFAULT_COST_NAMES`, :data:`CONTROL_PERIOD_S`); ``tests/test_agents.py`` checks them
-against :mod:`arcrl_sumo.env`.
+channels. The few facts they need about the environment (the cost channels, the control
+period) come from :mod:`arcrl_sumo.contract`, which depends on nothing.
 
 Configs are frozen dataclasses in the form that the scenario loader
 (:func:`arcrl_sumo.scenarios.config.from_mapping`) builds from YAML: plain typed fields with
@@ -25,12 +24,6 @@ from typing import Any, Literal, TypeVar
 import numpy as np
 import torch
 from torch import nn
-
-DEFAULT_COST_NAMES = ("collision", "road_departure", "red_light", "jerk")
-"""The environment's cost channels (``info["costs"]`` of :class:`arcrl_sumo.env.DriveEnv`)."""
-
-CONTROL_PERIOD_S = 0.05
-"""Duration of one environment step, the 20 Hz control cycle [s]."""
 
 C = TypeVar("C")
 

@@ -31,7 +31,7 @@ junction it stops short of a standing vehicle's footprint even while it clears t
 one crossing from the side.
 
 It tracks the path, follows leaders and obeys signals from the observation (through
-:func:`arcrl_sumo.env.decode`); its gap acceptance (yield points, lane changes) reads the
+:func:`arcrl_sumo.contract.decode`); its gap acceptance (yield points, lane changes) reads the
 tracked agents' positions from ``info["world"]`` (a privileged demonstrator, as is usual
 for behavioural cloning). It is the sanity check that scenarios are solvable.
 """
@@ -42,10 +42,10 @@ import math
 
 import numpy as np
 
+from arcrl_sumo.contract import CONTROL_PERIOD_S, PREVIEW_M, decode
 from arcrl_sumo.control.base import Controller, register
-from arcrl_sumo.env import PREVIEW_M, decode
 from arcrl_sumo.sim import conflicts
-from arcrl_sumo.sim.cosim import EGO_LENGTH_M, FOLLOWER_MARGIN_M, FRONT_OVERHANG_M
+from arcrl_sumo.sim.cosim import FOLLOWER_MARGIN_M
 from arcrl_sumo.vehicle import VehicleParams
 
 PREVIEW = np.array(PREVIEW_M)
@@ -233,7 +233,7 @@ class ExpertController(Controller):
         limit = float(ego[6])
         points = path[2:].reshape(-1, 2)
         world = info.get("world") if info else None
-        self._odometer += v * 0.05
+        self._odometer += v * CONTROL_PERIOD_S
 
         # The route's lane changes: the expert stays in the entry lane until the target lane
         # has a gap, then moves across over a few seconds (not over the path's blend).
@@ -250,9 +250,9 @@ class ExpertController(Controller):
                 break  # a lane change of its own starts only into a gap
             if mask < 0.5 or existence < 0.3 or abs(heading) > 0.5 or abs(d) < 0.5:
                 continue
-            if abs(s) > 0.5 * (4.8 + length) + 1.0:
+            if abs(s) > 0.5 * (self.params.length_m + length) + 1.0:
                 continue  # not alongside
-            clearance = abs(d) - 0.5 * (1.85 + width)
+            clearance = abs(d) - 0.5 * (self.params.width_m + width)
             if clearance < SIDE_CLEARANCE_M:
                 offset -= math.copysign(min(SIDE_CLEARANCE_M - clearance, 1.0), d)
                 alongside_v = min(alongside_v, float(v_s))
@@ -265,7 +265,7 @@ class ExpertController(Controller):
         if spans.min() > 0.5:
             first, second = np.arctan2(np.diff(points[:3, 1]), np.diff(points[:3, 0]))
             kappa = math.remainder(second - first, 2.0 * math.pi) / (0.5 * spans.sum())
-            reach = self.params.wheelbase_m + FRONT_OVERHANG_M
+            reach = self.params.wheelbase_m + self.params.front_overhang_m
             offset -= min(max(0.25 * reach * reach * kappa, -OFFTRACK_MAX_M), OFFTRACK_MAX_M)
 
         # Lateral: Stanley at the front with a curvature feed-forward taken far enough ahead
@@ -313,9 +313,14 @@ class ExpertController(Controller):
         # Leader: the nearest agent ahead in the ego's lane.
         gap, leader_v = math.inf, v
         for s, d, v_s, _, heading, length, width, _, existence, mask in agents:
-            if mask < 0.5 or existence < 0.3 or s <= 0.0 or abs(d) > 0.5 * (1.85 + width) + 0.3:
+            if (
+                mask < 0.5
+                or existence < 0.3
+                or s <= 0.0
+                or abs(d) > 0.5 * (self.params.width_m + width) + 0.3
+            ):
                 continue
-            candidate = s - 0.5 * (4.8 + length)
+            candidate = s - 0.5 * (self.params.length_m + length)
             if abs(heading) > 1.0 and candidate > 3.0:
                 continue  # crossing traffic is a conflict at the junction, not a leader
             if candidate < gap:
@@ -333,7 +338,7 @@ class ExpertController(Controller):
         self._last_stop = stop_distance
         # Waiting at the line for a permissive turn, the first second of amber means the
         # oncoming traffic stops: clear the junction then, as drivers do (later, stay).
-        self._amber_s = self._amber_s + 0.05 if p_amber > 0.5 else 0.0
+        self._amber_s = self._amber_s + CONTROL_PERIOD_S if p_amber > 0.5 else 0.0
         clearing = self._waited_s > 5.0 and 0.0 < self._amber_s <= 1.0 and stop_distance < 2.0
         hold_at = math.inf  # distance ahead of the front bumper to stop at [m]
         if signalised and not clearing:
@@ -412,7 +417,7 @@ class ExpertController(Controller):
                 in_junction_hold, hurry = max(standing - STANDING_HOLD_M, 0.0), False
         # Do not block the box: enter a junction only with room for the ego beyond it.
         if not math.isfinite(hold_at) and stop_distance < 30.0 and math.isfinite(gap):
-            room = gap - (stop_distance + junction_length) - 4.8
+            room = gap - (stop_distance + junction_length) - self.params.length_m
             if room < 2.0 and leader_v < 3.0:
                 hold_at = stop_distance - 1.5
         if math.isfinite(hold_at) and stop_distance > 0.0:  # not yet across the line
@@ -425,7 +430,7 @@ class ExpertController(Controller):
             gap, leader_v = in_junction_hold + self.min_gap_m, 0.0
             hold_at = min(hold_at, in_junction_hold)
         if v < 0.3 and math.isfinite(hold_at):
-            self._waited_s += 0.05
+            self._waited_s += CONTROL_PERIOD_S
         elif v > 2.0:
             self._waited_s = 0.0
         accel = self._idm(v, desired, gap, leader_v)
@@ -469,7 +474,7 @@ class ExpertController(Controller):
             poses = np.array([self._path.point_at(s) for s in s_values]).reshape(-1, 3)
             headings = np.pad(np.unwrap(poses[:, 2]), 2, mode="edge")
             kappa = np.abs(headings[4:] - headings[:-4]) / 4.0  # over 4 m: points 1 m apart
-            reach = self.params.wheelbase_m + FRONT_OVERHANG_M
+            reach = self.params.wheelbase_m + self.params.front_overhang_m
             sweep = np.minimum(0.25 * reach * reach * kappa, OFFTRACK_MAX_M)
             cached = np.column_stack([poses[:, :2], s_values, sweep, poses[:, 2]])
             self._points[stop.junction_id] = cached
@@ -557,7 +562,7 @@ class ExpertController(Controller):
         """
         ego = world.ego
         c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
-        front = self.params.cg_to_front_m + FRONT_OVERHANG_M
+        front = self.params.cg_to_front_bumper_m
         tail = math.inf
         for agent in world.agents:
             if agent.speed >= QUEUE_SPEED_MPS:
@@ -622,19 +627,19 @@ class ExpertController(Controller):
                 continue
             dx, dy = agent.x - ego.x_m, agent.y - ego.y_m
             ahead, left = dx * c + dy * s, (dy * c - dx * s) * change.side
-            if ahead > 0.5 * (4.8 + agent.length) + 2.0:
+            if ahead > 0.5 * (self.params.length_m + agent.length) + 2.0:
                 continue  # ahead: a leader
             if not 1.8 < left < reach:
                 continue  # not in a lane moved into
             # Where the ego's side reaches into its lane band: the fraction of the offset,
             # then of the distance along (the offset is a smoothstep of it).
-            shift = left - 0.5 * agent.width - FOLLOWER_MARGIN_M - 0.5 * 1.85
+            shift = left - 0.5 * agent.width - FOLLOWER_MARGIN_M - 0.5 * self.params.width_m
             fraction = min(max(shift / change.offset_m, 0.0), 1.0)
             u = 0.5 - math.sin(math.asin(1.0 - 2.0 * fraction) / 3.0)
             covered = u * across
             t = _travel_time(v, a, covered, v_max)
             v_ego = min(v + a * t, v_max)
-            gap = -ahead - 0.5 * (4.8 + agent.length) + covered - agent.speed * t
+            gap = -ahead - 0.5 * (self.params.length_m + agent.length) + covered - agent.speed * t
             closing = max(agent.speed * agent.speed - v_ego * v_ego, 0.0)
             need = 2.0 + LANE_CHANGE_GAP_S * agent.speed + closing / (2.0 * LANE_CHANGE_BRAKE_MPS2)
             if gap < need:
@@ -648,9 +653,9 @@ class ExpertController(Controller):
             key = agent.vehicle_id
             previous = self._speeds.get(key)
             if previous is not None:
-                rate = (agent.speed - previous) / 0.05
+                rate = (agent.speed - previous) / CONTROL_PERIOD_S
                 accels[key] = 0.8 * self._accels.get(key, rate) + 0.2 * rate
-                turn = math.remainder(agent.yaw - self._yaws[key], 2.0 * math.pi) / 0.05
+                turn = math.remainder(agent.yaw - self._yaws[key], 2.0 * math.pi) / CONTROL_PERIOD_S
                 turns[key] = 0.8 * self._turns.get(key, turn) + 0.2 * turn
             speeds[key] = agent.speed
             yaws[key] = agent.yaw
@@ -700,7 +705,7 @@ class ExpertController(Controller):
             return None, False, False, math.inf
         ego = world.ego
         first, hurry, blocked, standing = math.inf, False, False, math.inf
-        front_reach = self.params.cg_to_front_m + FRONT_OVERHANG_M  # CG to front bumper
+        front_reach = self.params.cg_to_front_bumper_m  # CG to front bumper
         cos_ego, sin_ego = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
         junction = self._junction(stop)
         routes = getattr(world, "routes", None) or {}
@@ -720,7 +725,7 @@ class ExpertController(Controller):
                 across = np.abs(dx * uy - dy * ux)
                 parallel = np.abs(np.sin(ahead[:, 4] - agent.yaw)) < math.sin(PARALLEL_RAD)
                 clearance = np.where(parallel, PASSING_MARGIN_M, STANDING_MARGIN_M)
-                margin = 0.5 * 1.85 + clearance + ahead[:, 3]
+                margin = 0.5 * self.params.width_m + clearance + ahead[:, 3]
                 covered = (along < 0.5 * agent.length + margin) & (
                     across < 0.5 * agent.width + margin
                 )
@@ -770,7 +775,7 @@ class ExpertController(Controller):
             else:
                 along = dx * ux + dy * uy
                 across = np.abs(dx * uy - dy * ux)
-            reach = 0.5 * (agent.width + 1.85) + 0.5
+            reach = 0.5 * (agent.width + self.params.width_m) + 0.5
             hits = np.nonzero((across < reach) & (along > -0.5 * agent.length))[0]
             if len(hits) == 0:
                 continue
@@ -787,7 +792,7 @@ class ExpertController(Controller):
             leave = (float(along[k]) + 0.5 * agent.length + reach) / agent.speed
             if committed and self._gives_way(agent, to_point - reach - 0.5, arrive):
                 continue
-            ego_out = max(distance, 0.0) + 4.8 + 1.0
+            ego_out = max(distance, 0.0) + self.params.length_m + 1.0
             if self._meets(v, v_max, distance, ego_out, arrive, leave, committed):
                 first = min(first, distance)
                 if k == 0 and distance <= 0.0:
@@ -818,7 +823,7 @@ class ExpertController(Controller):
         to_in = zone.foe_in_m - f
         to_out = zone.foe_out_m - f + agent.length
         distance = zone.ego_in_m - world.front_s_m
-        ego_out = zone.ego_out_m - world.front_s_m + EGO_LENGTH_M
+        ego_out = zone.ego_out_m - world.front_s_m + self.params.length_m
         if to_out <= 0.0 or ego_out <= 0.0:
             return None  # it, or the ego, is through the zone
         movement = zone.movement

@@ -28,6 +28,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from arcrl_sumo import contract
 from arcrl_sumo.agents.bc import BehaviourCloning, Dataset
 from arcrl_sumo.agents.common import BCConfig, CSACConfig, SACConfig, seed_everything
 from arcrl_sumo.agents.csac import CSAC
@@ -45,7 +46,6 @@ from arcrl_sumo.experiment.rollout import (
 )
 
 METHODS = ("sac", "csac", "drsac", "bc")
-COST_NAMES = ("collision", "road_departure", "red_light", "jerk")
 CHECKPOINT = "checkpoint.pt"
 RUNS_DIR = Path("runs")
 
@@ -97,12 +97,10 @@ def run_directory(request: TrainRequest) -> Path:
 
 
 def action_bounds() -> tuple[np.ndarray, np.ndarray]:
-    """The environment's action bounds (steering rate, acceleration)."""
+    """The training ego's action bounds (steering rate, acceleration) as float32 arrays."""
     from arcrl_sumo.vehicle import VehicleParams
 
-    p = VehicleParams()
-    low = np.array([-p.max_steer_rate_rad_s, p.min_accel_mps2], dtype=np.float32)
-    high = np.array([p.max_steer_rate_rad_s, p.max_accel_mps2], dtype=np.float32)
+    low, high = np.asarray(contract.action_bounds(VehicleParams()), dtype=np.float32)
     return low, high
 
 
@@ -184,12 +182,15 @@ def train(request: TrainRequest) -> TrainResult:
 
 
 def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: bool):
-    from arcrl_sumo.env import OBSERVATION_SIZE
 
-    agent = make_agent(request.method, profile, request.seed, OBSERVATION_SIZE)
+    agent = make_agent(request.method, profile, request.seed, contract.OBSERVATION_SIZE)
     low, high = action_bounds()
     replay = ReplayBuffer(
-        profile.replay_capacity, OBSERVATION_SIZE, len(low), COST_NAMES, seed=request.seed
+        profile.replay_capacity,
+        contract.OBSERVATION_SIZE,
+        len(low),
+        contract.COST_CHANNELS,
+        seed=request.seed,
     )
     state = {
         "env_steps": 0, "updates": 0, "episodes": 0, "rounds": 0, "skipped": 0,
@@ -234,7 +235,7 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
             losses = _updates(agent, replay, profile, len(transitions), state)
             row = _round_metrics(transitions, episodes, losses, agent, started)
             if isinstance(agent, CSAC):
-                measured = {n: row[f"cost_{n}_per_step"] for n in COST_NAMES}
+                measured = {n: row[f"cost_{n}_per_step"] for n in contract.COST_CHANNELS}
                 row.update({f"lambda_{k}": v for k, v in agent.update_lagrange(measured).items()})
                 row.update({f"budget_{k}": v for k, v in agent.config.cost_budgets.items()})
             skipped = sum(len(r.skipped) for r in results)
@@ -271,7 +272,9 @@ def _store(agent, replay: ReplayBuffer, transitions: list[Transition]) -> None:
         reward=np.array([t.reward for t in transitions], dtype=np.float32),
         next_obs=np.stack([t.next_obs for t in transitions]),
         terminated=np.array([t.terminated for t in transitions]),
-        costs=np.array([[t.costs[n] for n in COST_NAMES] for t in transitions], np.float32),
+        costs=np.array(
+            [[t.costs[n] for n in contract.COST_CHANNELS] for t in transitions], np.float32
+        ),
     )
 
 
@@ -295,7 +298,7 @@ def _updates(agent, replay: ReplayBuffer, profile: Profile, collected: int, stat
 def _round_metrics(transitions, episodes, losses, agent, started: float) -> dict[str, float]:
     elapsed = max(time.perf_counter() - started, 1e-9)
     row: dict[str, float] = {"steps_per_s": len(transitions) / elapsed}
-    for name in COST_NAMES:
+    for name in contract.COST_CHANNELS:
         values = [t.costs[name] for t in transitions]
         row[f"cost_{name}_per_step"] = float(np.mean(values)) if values else 0.0
     if episodes:
@@ -303,7 +306,7 @@ def _round_metrics(transitions, episodes, losses, agent, started: float) -> dict
         row["return_mean"] = float(np.mean([e["return"] for e in episodes]))
         row["completion_rate"] = float(np.mean([bool(e["completed"]) for e in episodes]))
         row["collisions_per_episode"] = float(np.mean([e["collisions"] for e in episodes]))
-        for name in COST_NAMES:
+        for name in contract.COST_CHANNELS:
             row[f"cost_{name}_per_episode"] = float(np.mean([e[f"cost_{name}"] for e in episodes]))
     row["alpha"] = float(agent.alpha)
     row.update(losses)
@@ -314,7 +317,6 @@ def _round_metrics(transitions, episodes, losses, agent, started: float) -> dict
 
 
 def _train_bc(request, profile: Profile, workers: int, run_dir: Path) -> TrainResult:
-    from arcrl_sumo.env import OBSERVATION_SIZE
 
     low, high = action_bounds()
     data_path = run_dir / "demonstrations.npz"
@@ -338,7 +340,7 @@ def _train_bc(request, profile: Profile, workers: int, run_dir: Path) -> TrainRe
             seeds=tuple(int(e["seed"]) for e in episodes),
         )
         dataset.save(data_path)
-    agent = make_agent("bc", profile, request.seed, OBSERVATION_SIZE)
+    agent = make_agent("bc", profile, request.seed, contract.OBSERVATION_SIZE)
     log = MetricsLog(run_dir)
     steps = max(1, profile.bc_epochs * math.ceil(dataset.steps / profile.batch_size))
     stats = agent.fit(dataset, steps)

@@ -21,6 +21,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Literal
 
+from arcrl_sumo.contract import CONTROL_PERIOD_S
 from arcrl_sumo.scenarios.config import (
     SCENARIOS_DIR,
     FamilyConfig,
@@ -32,9 +33,6 @@ from arcrl_sumo.scenarios.config import (
 
 BEHAVIOURS_PATH = SCENARIOS_DIR / "behaviours.yaml"
 """The behaviour profile library."""
-
-STEP_LENGTH_S = 0.05
-"""Simulation step [s] (20 Hz); SUMO requires actionStepLength to be a multiple of it."""
 
 
 def _sumo(name: str, low: float, high: float, **extra: float) -> dict[str, object]:
@@ -81,7 +79,7 @@ class BehaviourProfile:
     drive_after_red_s: Uniform = field(metadata=_sumo("jmDriveAfterRedTime", -1.0, 10.0))
     accel_noise: Uniform = field(metadata=_sumo("sigma", 0.0, 1.0))
     action_step_s: Uniform = field(
-        metadata=_sumo("actionStepLength", STEP_LENGTH_S, 2.0, multiple_of=STEP_LENGTH_S)
+        metadata=_sumo("actionStepLength", CONTROL_PERIOD_S, 2.0, multiple_of=CONTROL_PERIOD_S)
     )
     lane_change_assertiveness: Uniform = field(metadata=_sumo("lcAssertive", 0.1, 10.0))
     speed_factor: Uniform = field(metadata=_sumo("speedFactor", 0.5, 2.0))
@@ -93,10 +91,12 @@ class BehaviourProfile:
         if not (red.low == red.high == -1.0 or red.low >= 0.0):
             raise FieldProblem("drive_after_red_s", f"{red} mixes -1 (disabled) with times")
         step = self.action_step_s
-        if math.floor(step.high / STEP_LENGTH_S + 1e-9) < math.ceil(
-            step.low / STEP_LENGTH_S - 1e-9
+        if math.floor(step.high / CONTROL_PERIOD_S + 1e-9) < math.ceil(
+            step.low / CONTROL_PERIOD_S - 1e-9
         ):
-            raise FieldProblem("action_step_s", f"{step} contains no multiple of {STEP_LENGTH_S}")
+            raise FieldProblem(
+                "action_step_s", f"{step} contains no multiple of {CONTROL_PERIOD_S}"
+            )
         # SUMO warns, and vehicles may collide, when the headway is below the response delay.
         if self.time_headway_s.low < step.high:
             raise FieldProblem(

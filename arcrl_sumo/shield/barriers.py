@@ -217,8 +217,8 @@ def interaction_reach(
     """
     lead = dt + config.delay_s
     t_max = lead + max(config.horizon_s, speed_bound / backup_decel)
-    ego_reach = speed_bound * t_max + 0.5 * math.hypot(config.ego_length_m, config.ego_width_m)
-    rear = params.cg_to_front_m + config.front_overhang_m - config.ego_length_m
+    ego_reach = speed_bound * t_max + 0.5 * math.hypot(params.length_m, params.width_m)
+    rear = params.cg_to_front_bumper_m - params.length_m
     return ego_reach, t_max, rear
 
 

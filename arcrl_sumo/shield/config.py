@@ -9,7 +9,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from arcrl_sumo.sim.cosim import EGO_LENGTH_M, EGO_WIDTH_M, FRONT_OVERHANG_M
 from arcrl_sumo.vehicle import GRAVITY
 
 
@@ -85,9 +84,6 @@ class ShieldConfig:
         consistent_needed: Consecutive consistent estimates before a shrink [-].
         residual_spike_sigmas: A position innovation above this many standard deviations
             is a residual spike [-].
-        ego_length_m: Ego length [m].
-        ego_width_m: Ego width [m].
-        front_overhang_m: Ego front axle to front bumper [m].
     """
 
     alpha_h: float = 0.2
@@ -130,9 +126,6 @@ class ShieldConfig:
     margin_shrink: float = 0.8
     consistent_needed: int = 10
     residual_spike_sigmas: float = 3.0
-    ego_length_m: float = EGO_LENGTH_M
-    ego_width_m: float = EGO_WIDTH_M
-    front_overhang_m: float = FRONT_OVERHANG_M
 
     def __post_init__(self) -> None:
         if not 0.0 < self.alpha_h <= 1.0:

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from arcrl_sumo.contract import CONTROL_PERIOD_S
 from arcrl_sumo.perception.types import Track
-from arcrl_sumo.sim.cosim import FRONT_OVERHANG_M
 from arcrl_sumo.vehicle import VehicleParams, VehicleState
 
 NOMINAL_COVARIANCE = np.diag([0.05, 0.05, 0.1, 0.1])
@@ -27,9 +27,6 @@ RED_STATES = frozenset("ru")
 
 AMBER_STATES = frozenset("yY")
 """SUMO link states that are amber."""
-
-DEFAULT_DT_S = 0.05
-"""Control cycle [s]."""
 
 LANE_BEHIND_M = 15.0
 """The lane window starts this far behind the ego's front bumper [m]."""
@@ -81,7 +78,7 @@ class LaneGeometry:
             ahead_m: Polyline length ahead of it [m].
             spacing_m: Distance between polyline points [m].
         """
-        reach = params.cg_to_front_m + FRONT_OVERHANG_M
+        reach = params.cg_to_front_bumper_m
         fx = ego.x_m + reach * math.cos(ego.yaw_rad)
         fy = ego.y_m + reach * math.sin(ego.yaw_rad)
         heading = ego.yaw_rad - heading_error_rad
@@ -168,7 +165,7 @@ class ShieldInput:
     stop_distance_m: float = math.inf
     p_red: float = 0.0
     p_amber: float = 0.0
-    dt_s: float = DEFAULT_DT_S
+    dt_s: float = CONTROL_PERIOD_S
     time_s: float = 0.0
 
     @classmethod
@@ -215,7 +212,7 @@ class ShieldInput:
             stop_distance_m=float(signal.distance_m),
             p_red=p_red,
             p_amber=p_amber,
-            dt_s=DEFAULT_DT_S,
+            dt_s=CONTROL_PERIOD_S,
             time_s=float(world.time_s),
         )
 

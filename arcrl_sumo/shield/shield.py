@@ -470,7 +470,7 @@ class Shield:
         rate = 0.0
         if inp.lane is not None:
             ego = inp.ego
-            reach = p.cg_to_front_m + cfg.front_overhang_m
+            reach = p.cg_to_front_bumper_m
             fx = ego.x_m + reach * math.cos(ego.yaw_rad)
             fy = ego.y_m + reach * math.sin(ego.yaw_rad)
             lateral, heading_error, curvature = lane_frame(inp.lane, fx, fy, ego.yaw_rad)
@@ -603,7 +603,7 @@ class _Cycle:
         if inp.lane is not None:  # the lane segments the footprint can reach
             lane = inp.lane
             reach = speed_bound * (dt + cfg.delay_s + cfg.horizon_s)
-            reach += speed_bound * speed_bound / (2.0 * self.backup) + cfg.ego_length_m + 5.0
+            reach += speed_bound * speed_bound / (2.0 * self.backup) + self.params.length_m + 5.0
             lo, hi = kernels.lane_window(
                 np.asarray(lane.x, dtype=float),
                 np.asarray(lane.y, dtype=float),

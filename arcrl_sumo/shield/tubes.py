@@ -308,8 +308,8 @@ def predict_ego(
 def ego_circle_geometry(params: VehicleParams, config: ShieldConfig) -> tuple[np.ndarray, float]:
     """Offsets (C,) of the ego circles' centres ahead of the centre of gravity, and radius."""
     n = config.ego_circles
-    length, width = config.ego_length_m, config.ego_width_m
-    centre = params.cg_to_front_m + config.front_overhang_m - 0.5 * length
+    length, width = params.length_m, params.width_m
+    centre = params.cg_to_front_m + params.front_overhang_m - 0.5 * length
     offsets = np.array([centre + length * ((k + 0.5) / n - 0.5) for k in range(n)])
     return offsets, math.hypot(0.5 * length / n, 0.5 * width)
 
@@ -328,8 +328,8 @@ def ego_corner_geometry(
     params: VehicleParams, config: ShieldConfig
 ) -> tuple[np.ndarray, np.ndarray]:
     """Corners (4,) of the ego box in its frame: ahead of the centre of gravity, left."""
-    length, width = config.ego_length_m, config.ego_width_m
-    centre = params.cg_to_front_m + config.front_overhang_m - 0.5 * length
+    length, width = params.length_m, params.width_m
+    centre = params.cg_to_front_m + params.front_overhang_m - 0.5 * length
     along = centre + 0.5 * length * np.array([1.0, 1.0, -1.0, -1.0])
     across = 0.5 * width * np.array([1.0, -1.0, -1.0, 1.0])
     return along, across

@@ -20,6 +20,7 @@ from typing import NamedTuple
 import numpy as np
 from traci import constants as tc
 
+from arcrl_sumo.contract import CONTROL_PERIOD_S
 from arcrl_sumo.networks.graph import load_graph
 from arcrl_sumo.sim import conflicts
 from arcrl_sumo.sim.events import Box, follower_gap
@@ -34,7 +35,7 @@ from arcrl_sumo.sim.roadmap import (
     load_net,
     new_frozen,
 )
-from arcrl_sumo.sim.session import STEP_LENGTH_S, SumoError, SumoSession
+from arcrl_sumo.sim.session import SumoError, SumoSession
 from arcrl_sumo.sim.traffic import (
     EGO_TYPE,
     MOTORWAY_MIN_SPEED_MPS,
@@ -46,11 +47,6 @@ from arcrl_sumo.sim.traffic import (
 from arcrl_sumo.vehicle import VehicleModel, VehicleParams, VehicleState
 
 EGO_ID = "ego"
-EGO_LENGTH_M = 4.8
-EGO_WIDTH_M = 1.85
-FRONT_OVERHANG_M = 0.95
-"""Front axle to front bumper [m]."""
-
 CONTEXT_RADIUS_M = 70.0
 """Radius of the agents the ego tracks [m]."""
 CONTEXT_MARGIN_M = 0.01
@@ -310,17 +306,17 @@ class CoSimulation:
         self.path = ReferencePath(net, setup.route_edges)
         self.area = drivable_area(setup.network_path)
         vtypes = Path(self._tmp.name) / "vtypes.add.xml"
-        variants = write_vtypes(vtypes, setup.traffic, setup.vtype_sampler, _ego_vtype())
+        variants = write_vtypes(vtypes, setup.traffic, setup.vtype_sampler, _ego_vtype(self.params))
         self.api = api = self.session.start(setup.network_path, setup.sumo_seed, [vtypes])
         self.traffic = TrafficManager(
-            api, net, self.graph, self.path, setup.traffic, variants, STEP_LENGTH_S
+            api, net, self.graph, self.path, setup.traffic, variants, CONTROL_PERIOD_S
         )
         self._type_dims = {}
         self._min_gaps: dict[str, float] = {}
         self._yielding: set[str] = set()
         self._ego_decel = api.vehicletype.getDecel(EGO_TYPE)
         self.traffic.populate_highway()
-        for _ in range(round(setup.warmup_s / STEP_LENGTH_S)):
+        for _ in range(round(setup.warmup_s / CONTROL_PERIOD_S)):
             self.traffic.step(None)
             self.session.step()
         # The vTypes of the episode's file (SUMO's built-in DEFAULT_* types, a 135 m rail
@@ -336,7 +332,7 @@ class CoSimulation:
         self._context_reach_m = (
             CONTEXT_RADIUS_M
             + self.params.cg_to_front_m
-            + FRONT_OVERHANG_M
+            + self.params.front_overhang_m
             + max(math.hypot(0.5 * length, 0.5 * width) for length, width in sizes)
             + CONTEXT_MARGIN_M
         )
@@ -364,7 +360,7 @@ class CoSimulation:
         lane_id = path.lane_ids[0]
         lane_index = int(lane_id.rsplit("_", 1)[1])
         edge_length = self.graph.length_m[self.graph.index[first]]
-        front = min(setup.start_offset_m, max(edge_length - 1.0, EGO_LENGTH_M))
+        front = min(setup.start_offset_m, max(edge_length - 1.0, self.params.length_m))
         limit = path.speed_limit_at(0)
         speed = 0.5 * limit if setup.start_speed_mps is None else setup.start_speed_mps
         self._window_start, self._window_edge = 0, first
@@ -411,7 +407,7 @@ class CoSimulation:
         api.vehicle.subscribeContext(
             EGO_ID, tc.CMD_GET_VEHICLE_VARIABLE, self._context_reach_m, _VARIABLES
         )
-        cg_s = max(front - FRONT_OVERHANG_M - self.params.cg_to_front_m, 0.0)
+        cg_s = max(front - self.params.front_overhang_m - self.params.cg_to_front_m, 0.0)
         x, y, yaw = path.point_at(cg_s)
         self.model.reset(VehicleState(x_m=x, y_m=y, yaw_rad=yaw, vx_mps=speed))
 
@@ -421,7 +417,7 @@ class CoSimulation:
         previous_front = self._front_s
         grade = self.path.grade_at(self._segment)
         self.steps += 1
-        state = self.model.step(action, STEP_LENGTH_S, self.friction, grade)
+        state = self.model.step(action, CONTROL_PERIOD_S, self.friction, grade)
         pushed = False
         try:
             if self.steps == setup.shift_at_step:
@@ -462,7 +458,7 @@ class CoSimulation:
     # -- ego <-> SUMO ------------------------------------------------------------------
 
     def _front_xy(self, state: VehicleState) -> tuple[float, float]:
-        reach = self.params.cg_to_front_m + FRONT_OVERHANG_M
+        reach = self.params.cg_to_front_bumper_m
         return (
             state.x_m + reach * math.cos(state.yaw_rad),
             state.y_m + reach * math.sin(state.yaw_rad),
@@ -575,11 +571,11 @@ class CoSimulation:
         band) follows the ego's body.
         """
         front = self._front_s
-        stop = self.path.junction_at(front) or self.path.junction_at(front - EGO_LENGTH_M)
+        stop = self.path.junction_at(front) or self.path.junction_at(front - self.params.length_m)
         if stop is None:
             return
         junction = conflicts.for_path(self.setup.network_path, self.path, stop)
-        rear = front - EGO_LENGTH_M
+        rear = front - self.params.length_m
         occupied = {id(z) for z in junction.zones if z.ego_in_m <= front and rear <= z.ego_out_m}
         if not occupied:
             return
@@ -631,7 +627,7 @@ class CoSimulation:
             step = 1 if last > int(first) else -1
             lanes = {f"{edge}_{k}" for k in range(int(first) + step, last + step, step)}
             c, s = math.cos(state.yaw_rad), math.sin(state.yaw_rad)
-            rear = self.params.cg_to_front_m + FRONT_OVERHANG_M - EGO_LENGTH_M
+            rear = self.params.cg_to_front_bumper_m - self.params.length_m
             nearest: dict[str, tuple[float, float, Agent]] = {}  # lane: (behind, gap, it)
             for agent in agents:
                 if agent.lane_id not in lanes:
@@ -651,13 +647,13 @@ class CoSimulation:
 
     def _ego_box(self, state: VehicleState) -> Box:
         """The ego's footprint (centred between its bumpers) in ``state``."""
-        reach = _cg_to_centre(self.params)
+        reach = self.params.cg_ahead_of_centre_m
         return Box(
             state.x_m + reach * math.cos(state.yaw_rad),
             state.y_m + reach * math.sin(state.yaw_rad),
             state.yaw_rad,
-            EGO_LENGTH_M,
-            EGO_WIDTH_M,
+            self.params.length_m,
+            self.params.width_m,
         )
 
     def _min_gap(self, type_id: str) -> float:
@@ -836,7 +832,9 @@ class CoSimulation:
         # boxes_overlap against every agent, compiled (same arithmetic, same verdicts).
         ego_x, ego_y = ego_box.x, ego_box.y
         hits = np.empty(len(agents), dtype=np.int64)
-        count = overlapping(table, ego_x, ego_y, state.yaw_rad, EGO_LENGTH_M, EGO_WIDTH_M, hits)
+        count = overlapping(
+            table, ego_x, ego_y, state.yaw_rad, self.params.length_m, self.params.width_m, hits
+        )
         for k in hits[:count].tolist():
             contacts.add(agents[k].vehicle_id)
         outside = self.area.outside_m
@@ -877,17 +875,11 @@ def _link_char(states: Mapping[str, str], stop: StopPoint) -> str:
     return state[stop.link_index] if state else ""
 
 
-def _cg_to_centre(params: VehicleParams) -> float:
-    """Distance from the centre of gravity forward to the box centre [m]."""
-    front = params.cg_to_front_m + FRONT_OVERHANG_M
-    return front - 0.5 * EGO_LENGTH_M
-
-
-def _ego_vtype() -> Mapping[str, str]:
+def _ego_vtype(params: VehicleParams) -> Mapping[str, str]:
     return {
         "vClass": "passenger",
-        "length": f"{EGO_LENGTH_M}",
-        "width": f"{EGO_WIDTH_M}",
+        "length": f"{params.length_m}",
+        "width": f"{params.width_m}",
         "minGap": "2.5",
         "color": "1,0,0",
         "speedFactor": "1",

@@ -11,10 +11,8 @@ import contextlib
 from collections.abc import Sequence
 from pathlib import Path
 
+from arcrl_sumo.contract import CONTROL_PERIOD_S
 from arcrl_sumo.networks.plainxml import sumo_binary
-
-STEP_LENGTH_S = 0.05
-"""Simulation step and control cycle [s] (20 Hz) for everything."""
 
 # Options every episode runs with. Collisions: `warn` is the only action that reports a
 # remote-controlled ego (teleport/none detect nothing for it); junction collisions on; the
@@ -23,7 +21,7 @@ STEP_LENGTH_S = 0.05
 # 30 s, and vehicles jammed for 150 s are teleported. The ego is declared stuck before that
 # (see cosim.STUCK_WAITING_S), so SUMO never teleports it; an ego teleport is an error.
 BASE_OPTIONS: tuple[str, ...] = (
-    "--step-length", str(STEP_LENGTH_S),
+    "--step-length", str(CONTROL_PERIOD_S),
     "--collision.action", "warn",
     "--collision.check-junctions", "true",
     "--collision.mingap-factor", "0",

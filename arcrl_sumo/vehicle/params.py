@@ -141,6 +141,9 @@ class VehicleParams:
         dynamic_above_mps: Speed over which the model is purely dynamic [m/s]; in between
             the two are blended linearly.
         abs_enabled: Anti-lock braking (a test switch; on in every scenario).
+        length_m: Body length, bumper to bumper [m].
+        width_m: Body width [m].
+        front_overhang_m: Front axle to the front bumper [m].
     """
 
     mass_kg: float = 1600.0
@@ -173,6 +176,9 @@ class VehicleParams:
     kinematic_below_mps: float = 2.0
     dynamic_above_mps: float = 4.0
     abs_enabled: bool = True
+    length_m: float = 4.8
+    width_m: float = 1.85
+    front_overhang_m: float = 0.95
 
     def __post_init__(self) -> None:
         _positive(
@@ -191,6 +197,8 @@ class VehicleParams:
             "max_steer_rate_rad_s",
             "max_accel_mps2",
             "substeps",
+            "length_m",
+            "width_m",
         )
         for name in (
             "brake_front_share",
@@ -206,11 +214,26 @@ class VehicleParams:
             raise ValueError("VehicleParams: actuation_delay_s and compliance must be >= 0")
         if not 0.0 < self.kinematic_below_mps < self.dynamic_above_mps:
             raise ValueError("VehicleParams: need 0 < kinematic_below_mps < dynamic_above_mps")
+        if self.front_overhang_m < 0.0 or self.wheelbase_m + self.front_overhang_m > self.length_m:
+            raise ValueError(
+                "VehicleParams: front_overhang_m must be >= 0 and the wheelbase plus it "
+                "within length_m"
+            )
 
     @property
     def wheelbase_m(self) -> float:
         """Axle distance l_f + l_r [m]."""
         return self.cg_to_front_m + self.cg_to_rear_m
+
+    @property
+    def cg_to_front_bumper_m(self) -> float:
+        """Centre of gravity to the front bumper, l_f + front overhang [m]."""
+        return self.cg_to_front_m + self.front_overhang_m
+
+    @property
+    def cg_ahead_of_centre_m(self) -> float:
+        """How far the centre of gravity lies ahead of the body's centre [m]."""
+        return self.cg_to_front_bumper_m - 0.5 * self.length_m
 
     def static_axle_loads(self) -> tuple[float, float]:
         """Front and rear vertical loads at rest on a level road [N]."""
