@@ -261,7 +261,7 @@ def _simulate(args: argparse.Namespace) -> int:
 
     from arcrl_sumo.control.base import make
     from arcrl_sumo.env import DriveEnv
-    from arcrl_sumo.sim.session import SumoError
+    from arcrl_sumo.experiment.episode import run_episode
 
     if args.networks_dir:
         os.environ["ARCRL_NETWORKS_DIR"] = os.pathsep.join(map(str, args.networks_dir))
@@ -278,57 +278,63 @@ def _simulate(args: argparse.Namespace) -> int:
         perception=args.perception,
     )
     log = args.step_log.open("w", encoding="utf-8") if args.step_log else None
-    columns = (
-        "completed",
-        "collisions",
-        "road_departures",
-        "signal_violations",
-        "distance_km",
-        "travel_time_s",
-    )
     try:
         for index in range(args.seed, args.seed + args.episodes):
-            try:
-                observation, info = env.reset(seed=index)
-            except SumoError as error:  # e.g. the ego cannot be inserted: report, go on
-                row = {"episode": index, "controller": args.controller, "steps": 0,
-                       "completed": False, "outcome": "error", "error": str(error)}  # fmt: skip
-                print(json.dumps(row) if args.json else f"episode {index}: error: {error}")
-                continue
-            controller.reset(info["episode"])
-            steps = 0
-            while True:
-                action = controller.act(observation, info)
-                diagnostics = controller.diagnostics() if args.shield == "on" else {}
-                observation, _, terminated, truncated, info = env.step(action)
-                steps += 1
-                if log is not None:
-                    record = {"episode": index, **env.step_log()}
-                    record.update({k: v for k, v in diagnostics.items() if k.startswith("shield")})
-                    log.write(json.dumps(record, default=str) + "\n")
-                if terminated or truncated:
-                    break
+            on_step = None
+            if log is not None:
+                on_step = _step_logger(log, env, controller, index, args.shield == "on")
+            result = run_episode(env, controller, index, on_step)
             row = {
                 "episode": index,
                 "controller": args.controller,
-                "steps": steps,
-                **info["metrics"].as_dict(),
+                "steps": result.steps,
+                **result.metrics.as_dict(),
             }
-            if args.shield == "on":
+            if args.shield == "on" and result.started:
                 row["shield"] = dict(controller.counts)
-            if args.json:
-                print(json.dumps(row), flush=True)
-            else:
-                cells = ", ".join(
-                    f"{c} {row[c]:.2f}" if isinstance(row[c], float) else f"{c} {row[c]}"
-                    for c in columns
-                )
-                print(f"episode {index} {row['network']}: {row['outcome']}; {cells}", flush=True)
+            _print_episode(row, args.json)
     finally:
         env.close()
         if log is not None:
             log.close()
     return 0
+
+
+def _step_logger(log, env, controller, index: int, shielded: bool):
+    """The per-step log writer of ``arcrl simulate --step-log``: one JSON row a cycle."""
+
+    def write(_step) -> None:
+        record = {"episode": index, **env.step_log()}
+        if shielded:
+            diagnostics = controller.diagnostics()
+            record.update({k: v for k, v in diagnostics.items() if k.startswith("shield")})
+        log.write(json.dumps(record, default=str) + "\n")
+
+    return write
+
+
+_SIMULATE_COLUMNS = (
+    "completed",
+    "collisions",
+    "road_departures",
+    "signal_violations",
+    "distance_km",
+    "travel_time_s",
+)
+
+
+def _print_episode(row: dict, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps(row), flush=True)
+        return
+    if row["outcome"] == "error" and not row["steps"]:
+        print(f"episode {row['episode']} {row['network']}: error: {row['error']}", flush=True)
+        return
+    cells = ", ".join(
+        f"{c} {row[c]:.2f}" if isinstance(row[c], float) else f"{c} {row[c]}"
+        for c in _SIMULATE_COLUMNS
+    )
+    print(f"episode {row['episode']} {row['network']}: {row['outcome']}; {cells}", flush=True)
 
 
 def _train(args: argparse.Namespace) -> int:

@@ -36,8 +36,8 @@ from collections.abc import Callable
 from arcrl_sumo.contract import CONTROL_PERIOD_S
 from arcrl_sumo.control.base import make
 from arcrl_sumo.env import DriveEnv, EpisodeInfo
+from arcrl_sumo.env.episode import episode_source
 from arcrl_sumo.sim.cosim import EGO_ID
-from arcrl_sumo.sim.episode import episode_source
 
 CASES = [
     ("grid_regular", 2, "truth"),
@@ -181,7 +181,7 @@ def _expert_actions(network: str, index: int, perception: str) -> tuple[list, se
     expert.reset(info["episode"])
     actions, ends = [], set()
     for step in range(1, STEPS + WARM_STEPS + 1):
-        actions.append(expert.act(obs, info))
+        actions.append(expert.act(obs, info["context"]))
         obs, _, terminated, truncated, info = env.step(actions[-1])
         if terminated or truncated:
             ends.add(step)

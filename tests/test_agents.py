@@ -684,11 +684,13 @@ def test_agents_never_import_sumo_env_or_control():
 
 
 def test_agent_constants_match_the_environment():
-    from arcrl_sumo.env import DriveEnv
+    from arcrl_sumo.contract import REWARD_TERMS
+    from arcrl_sumo.env.rewards import costs, rewards
 
     quiet = SimpleNamespace(
-        events=SimpleNamespace(collision_with=(), road_departure=False, red_light=False)
+        collision_with=(), road_departure=False, red_light=False, completed=False
     )
-    env = SimpleNamespace(_leader_ttc=lambda world: math.inf, _jerks=lambda world: (0.0, 0.0))
-    costs, _ = DriveEnv._costs(env, quiet)  # the env's cost channels on a quiet step
-    assert tuple(costs) == COST_CHANNELS
+    step_costs = costs(quiet, math.inf, (0.0, 0.0))  # the env's cost channels on a quiet step
+    assert tuple(step_costs) == COST_CHANNELS
+    world = SimpleNamespace(events=quiet, speed_limit_mps=10.0, ego=SimpleNamespace(vx_mps=5.0))
+    assert tuple(rewards(world, 0.25, (0.0, 0.0))) == REWARD_TERMS

@@ -44,7 +44,7 @@ def test_third_party_controller_is_found_through_its_entry_point(tmp_path, monke
     assert "creep" in available()
     controller = make("creep")
     assert isinstance(controller, Controller)
-    assert controller.act(np.zeros(3), {}).tolist() == [0.0, 0.5]
+    assert controller.act(np.zeros(3), None).tolist() == [0.0, 0.5]
 
 
 def _episode(seed: int) -> EpisodeInfo:
@@ -57,9 +57,9 @@ def test_random_controller_is_seeded_smooth_and_in_range():
     first.reset(_episode(7))
     second.reset(_episode(7))
     other.reset(_episode(8))
-    a = np.array([first.act(None, {}) for _ in range(2000)])
-    b = np.array([second.act(None, {}) for _ in range(2000)])
-    c = np.array([other.act(None, {}) for _ in range(2000)])
+    a = np.array([first.act(None, None) for _ in range(2000)])
+    b = np.array([second.act(None, None) for _ in range(2000)])
+    c = np.array([other.act(None, None) for _ in range(2000)])
     assert np.array_equal(a, b) and not np.array_equal(a, c)
     assert np.all(a[:, 0] >= -params.max_steer_rate_rad_s) and np.all(
         a[:, 0] <= params.max_steer_rate_rad_s

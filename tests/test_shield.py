@@ -911,7 +911,7 @@ def _drive(env, controller, steps, before_step=None):
     for _ in range(steps):
         if before_step is not None:
             before_step(env)
-        obs, _, terminated, truncated, info = env.step(controller.act(obs, info))
+        obs, _, terminated, truncated, info = env.step(controller.act(obs, info["context"]))
         statuses.append(controller.report.status)
         if terminated or truncated:
             break
@@ -937,7 +937,7 @@ def test_full_throttle_towards_a_stopped_car_is_braked_in_time():
         controller.reset(info["episode"])
         top_speed = 0.0
         for _ in range(300):
-            obs, _, terminated, _, info = env.step(controller.act(obs, info))
+            obs, _, terminated, _, info = env.step(controller.act(obs, info["context"]))
             top_speed = max(top_speed, info["world"].ego.vx_mps)
             assert not terminated, info["metrics"].as_dict()
         gap = api.vehicle.getLanePosition("parked") - 4.5 - api.vehicle.getLanePosition(EGO_ID)
@@ -1001,7 +1001,7 @@ def _count_incidents(controller: Controller, seeds, steps: int = 600) -> int:
             obs, info = env.reset(seed=seed)
             controller.reset(info["episode"])
             for _ in range(steps):
-                obs, _, terminated, truncated, info = env.step(controller.act(obs, info))
+                obs, _, terminated, truncated, info = env.step(controller.act(obs, info["context"]))
                 if terminated or truncated:
                     break
             incidents += info["metrics"].collisions + info["metrics"].road_departures
@@ -1022,5 +1022,8 @@ def test_random_driving_with_the_shield_has_fewer_collisions_and_departures():
 def test_shielded_controller_is_registered_and_reports():
     controller = make("shielded", inner="constant")
     assert isinstance(controller, ShieldedController) and controller.name == "shielded"
-    controller.reset(None)
+    net, edges = STRAIGHT
+    episode = fixed_source(quiet_setup(net, edges, friction=0.6))("eval", 0)
+    controller.reset(episode)
     assert controller.diagnostics() == {}
+    assert controller.friction.bound == 0.6  # the friction announced with the episode

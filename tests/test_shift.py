@@ -6,7 +6,7 @@ import pytest
 
 from arcrl_sumo.control.base import make
 from arcrl_sumo.env import DriveEnv
-from arcrl_sumo.scenarios.behaviour import weather_attributes
+from arcrl_sumo.sim.traffic import weather_attributes
 
 
 def _mean(rows, key, lo, hi):
@@ -35,7 +35,7 @@ def test_combined_shift_switches_friction_traffic_and_sensors_at_its_step():
         expert.reset(info["episode"])
         rows = []
         for _ in range(at + 200):
-            obs, _, terminated, truncated, info = env.step(expert.act(obs, info))
+            obs, _, terminated, truncated, info = env.step(expert.act(obs, info["context"]))
             rows.append(env.step_log())
             assert not (terminated or truncated), info["metrics"].outcome
     finally:

@@ -27,7 +27,7 @@ def _run(env: DriveEnv, controller, seed: int = 0):
     controller.reset(info["episode"])
     observations = [obs]
     while True:
-        obs, _, terminated, truncated, info = env.step(controller.act(obs, info))
+        obs, _, terminated, truncated, info = env.step(controller.act(obs, info["context"]))
         observations.append(obs)
         if terminated or truncated:
             return info, observations
@@ -73,7 +73,7 @@ def test_sumo_holds_a_moving_window_of_the_ego_route(expert):
         edges, graph, api = env.sim.setup.route_edges, env.sim.graph, env.sim.api
         seen = set()
         for step in range(8000):
-            obs, _, terminated, truncated, info = env.step(expert.act(obs, info))
+            obs, _, terminated, truncated, info = env.step(expert.act(obs, info["context"]))
             if terminated or truncated or len(seen) == 3:
                 break
             if step % 10:
@@ -188,7 +188,7 @@ def test_follower_whose_way_parts_from_the_egos_stays_behind_it_in_the_junction(
             observation, _, _, _, info = env.step((0.0, -1.0))
         for _ in range(400):  # the ego creeps into the junction and stops there
             front = info["world"].front_s_m
-            steer = float(expert.act(observation, info)[0])
+            steer = float(expert.act(observation, info["context"])[0])
             accel = 0.8 if front < depth else -3.0
             observation, _, terminated, _, info = env.step((steer, accel))
             assert not terminated, info["events"]
@@ -361,7 +361,9 @@ def test_vehicle_in_the_target_lane_lets_the_waiting_ego_in(courtesy, monkeypatc
             assert (change.from_lane, change.to_lane) == ("n3_10_n2_10_0", "n3_10_n2_10_1")
             standing = 0
             for _ in range(2400):
-                observation, _, terminated, _, info = env.step(expert.act(observation, info))
+                observation, _, terminated, _, info = env.step(
+                    expert.act(observation, info["context"])
+                )
                 assert not terminated, info["events"]
                 standing = standing + 1 if info["world"].ego.vx_mps < 0.05 else 0
                 if standing >= 20 and api.vehicle.getLaneID(EGO_ID) == change.from_lane:
@@ -377,7 +379,9 @@ def test_vehicle_in_the_target_lane_lets_the_waiting_ego_in(courtesy, monkeypatc
             api.vehicle.setLaneChangeMode("left", 0)
             positions = []
             for _ in range(200):
-                observation, _, terminated, _, info = env.step(expert.act(observation, info))
+                observation, _, terminated, _, info = env.step(
+                    expert.act(observation, info["context"])
+                )
                 assert not terminated, info["events"]
                 if "left" in api.vehicle.getIDList():
                     positions.append(api.vehicle.getLanePosition("left"))
@@ -396,7 +400,7 @@ def test_vehicle_in_the_target_lane_lets_the_waiting_ego_in(courtesy, monkeypatc
         assert ego_position - 4.8 - max(positions) == pytest.approx(2.5, abs=0.5)
         lane = None
         for _ in range(200):  # the expert may change lanes again: it moves across
-            observation, _, terminated, _, info = env.step(expert.act(observation, info))
+            observation, _, terminated, _, info = env.step(expert.act(observation, info["context"]))
             assert not terminated, info["events"]
             lane = api.vehicle.getLaneID(EGO_ID)
             if lane == change.to_lane:
@@ -1041,7 +1045,9 @@ def test_expert_waits_at_sumos_waiting_point_for_a_permissive_left_turn():
                     f"on{step}", "oncoming", typeID="car__nominal__0", depart="now",
                     departPos=str(start), departSpeed="12",
                 )  # fmt: skip
-            observation, _, terminated, truncated, info = env.step(expert.act(observation, info))
+            observation, _, terminated, truncated, info = env.step(
+                expert.act(observation, info["context"])
+            )
             assert not terminated, info["events"]
             world = info["world"]
             if 100 < step < 700 and world.ego.speed_mps < 0.05:

@@ -15,6 +15,7 @@ from arcrl_sumo.contract.observation import (
     STOP_HORIZON_M,
     decode,
 )
+from arcrl_sumo.contract.step import StepContext
 
 __all__ = [
     "ACTION_FIELDS",
@@ -27,6 +28,7 @@ __all__ = [
     "PREVIEW_M",
     "REWARD_TERMS",
     "STOP_HORIZON_M",
+    "StepContext",
     "action_bounds",
     "decode",
 ]

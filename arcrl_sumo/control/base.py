@@ -1,6 +1,7 @@
 """The controller plugin interface and its registry.
 
-A controller turns an observation into an action each 50 ms cycle. Every method of the
+A controller turns an observation (and the cycle's typed
+:class:`~arcrl_sumo.contract.StepContext`) into an action each 50 ms cycle. Every method of the
 platform (the expert, baselines, ARCRL) is a controller, run by the same simulate and
 evaluation pipeline. Third-party controllers register through the entry-point group
 ``arcrl_sumo.controllers`` (``name = "package.module:ControllerClass"``) and are then found
@@ -16,22 +17,37 @@ from importlib.metadata import entry_points
 
 import numpy as np
 
+from arcrl_sumo.contract import StepContext
+
 ENTRY_POINT_GROUP = "arcrl_sumo.controllers"
 
 _REGISTRY: dict[str, Callable[..., Controller]] = {}
 
 
 class Controller(ABC):
-    """Per-step controller: ``reset(episode)``, ``act(obs, info) -> action``, ``diagnostics()``."""
+    """Per-step controller: ``reset(episode)``, ``act(obs, context)``, ``diagnostics()``.
+
+    Trained policies are controllers too (:mod:`arcrl_sumo.experiment.policies`): one
+    interface for everything the episode loop runs. A controller whose draws are random
+    may define ``bind(worker)`` to seed them per rollout worker.
+    """
 
     name = "controller"
 
     def reset(self, episode) -> None:  # noqa: B027 - optional hook
-        """Called at the start of every episode with its :class:`~arcrl_sumo.env.EpisodeInfo`."""
+        """Called at the start of every episode with its episode info.
+
+        The info has the episode's ``setup``, ``network``, ``family``, ``split``, ``seed``
+        and scenario ``spec``.
+        """
 
     @abstractmethod
-    def act(self, observation: np.ndarray, info: dict) -> np.ndarray:
-        """The action (steering rate [rad/s], acceleration [m/s^2]) for this cycle."""
+    def act(self, observation: np.ndarray, context: StepContext | None) -> np.ndarray:
+        """The action (steering rate [rad/s], acceleration [m/s^2]) for this cycle.
+
+        ``context`` is the environment's ``info["context"]``; None where a caller has
+        no environment (a policy needs only the observation).
+        """
 
     def diagnostics(self) -> dict[str, float]:
         """Per-step quantities worth logging (empty by default)."""
@@ -51,13 +67,19 @@ def register(name: str) -> Callable[[type[Controller]], type[Controller]]:
     return decorate
 
 
-_LAZY = {"shielded": "arcrl_sumo.control.shielded"}
-"""Built-in controllers imported on first use (the shield pulls in cvxpy)."""
+_LAZY = {
+    "constant": "arcrl_sumo.control.builtin",
+    "random": "arcrl_sumo.control.builtin",
+    "expert": "arcrl_sumo.control.expert",
+    "shielded": "arcrl_sumo.control.shielded",
+}
+"""Built-in controllers by the module that registers them, imported on first use (the
+registry imports none of them: no import circle, and the shield's cvxpy loads only when
+asked for)."""
 
 
 def available() -> list[str]:
     """Names of every built-in and entry-point controller."""
-    _load_builtins()
     names = set(_REGISTRY) | set(_LAZY)
     names |= {ep.name for ep in entry_points(group=ENTRY_POINT_GROUP)}
     return sorted(names)
@@ -69,7 +91,6 @@ def make(name: str, **kwargs) -> Controller:
     Raises:
         KeyError: naming the available controllers when ``name`` is unknown.
     """
-    _load_builtins()
     if name in _LAZY and name not in _REGISTRY:
         importlib.import_module(_LAZY[name])
     factory = _REGISTRY.get(name)
@@ -81,7 +102,3 @@ def make(name: str, **kwargs) -> Controller:
     if factory is None:
         raise KeyError(f"unknown controller {name!r}; available: {', '.join(available())}")
     return factory(**kwargs)
-
-
-def _load_builtins() -> None:
-    from arcrl_sumo.control import builtin, expert  # noqa: F401 - registration side effect

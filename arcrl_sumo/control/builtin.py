@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from arcrl_sumo.contract import CONTROL_PERIOD_S, StepContext, action_bounds
 from arcrl_sumo.control.base import Controller, register
 from arcrl_sumo.vehicle import VehicleParams
 
@@ -16,7 +17,7 @@ class ConstantController(Controller):
         """Fix the action."""
         self.action = np.array([steer_rate_rps, accel_mps2], dtype=np.float32)
 
-    def act(self, observation: np.ndarray, info: dict) -> np.ndarray:
+    def act(self, observation: np.ndarray, context: StepContext | None) -> np.ndarray:
         """The fixed action."""
         return self.action.copy()
 
@@ -33,11 +34,10 @@ class RandomController(Controller):
         self, seed: int = 0, correlation_s: float = 1.0, params: VehicleParams | None = None
     ) -> None:
         """Create the noise process."""
-        p = params or VehicleParams()
-        self.low = np.array([-p.max_steer_rate_rad_s, p.min_accel_mps2])
-        self.high = np.array([p.max_steer_rate_rad_s, p.max_accel_mps2])
+        low, high = action_bounds(params or VehicleParams())
+        self.low, self.high = np.array(low), np.array(high)
         self.seed = seed
-        self.theta = 0.05 / correlation_s
+        self.theta = CONTROL_PERIOD_S / correlation_s
         self.rng = np.random.default_rng(seed)
         self.state = np.zeros(2)
 
@@ -46,7 +46,7 @@ class RandomController(Controller):
         self.rng = np.random.default_rng([self.seed, int(getattr(episode, "seed", 0))])
         self.state = np.zeros(2)
 
-    def act(self, observation: np.ndarray, info: dict) -> np.ndarray:
+    def act(self, observation: np.ndarray, context: StepContext | None) -> np.ndarray:
         """Next smoothed noise sample, mapped onto the action range."""
         noise = self.rng.standard_normal(2)
         self.state += -self.theta * self.state + np.sqrt(2.0 * self.theta) * noise

@@ -32,7 +32,7 @@ one crossing from the side.
 
 It tracks the path, follows leaders and obeys signals from the observation (through
 :func:`arcrl_sumo.contract.decode`); its gap acceptance (yield points, lane changes) reads the
-tracked agents' positions from ``info["world"]`` (a privileged demonstrator, as is usual
+tracked agents' positions from ``context.world`` (a privileged demonstrator, as is usual
 for behavioural cloning). It is the sanity check that scenarios are solvable.
 """
 
@@ -42,7 +42,7 @@ import math
 
 import numpy as np
 
-from arcrl_sumo.contract import CONTROL_PERIOD_S, PREVIEW_M, decode
+from arcrl_sumo.contract import CONTROL_PERIOD_S, PREVIEW_M, StepContext, decode
 from arcrl_sumo.control.base import Controller, register
 from arcrl_sumo.sim import conflicts
 from arcrl_sumo.sim.cosim import FOLLOWER_MARGIN_M
@@ -222,17 +222,17 @@ class ExpertController(Controller):
         setup = getattr(episode, "setup", None)
         self._network = getattr(setup, "network_path", None)
 
-    def act(self, observation: np.ndarray, info: dict) -> np.ndarray:
+    def act(self, observation: np.ndarray, context: StepContext | None) -> np.ndarray:
         """IDM acceleration and pure-pursuit steering rate."""
         obs = decode(observation)
-        if info and "path" in info:
-            self._path = info["path"]
+        if context is not None:
+            self._path = context.path
         ego, path, stop, agents = obs["ego"], obs["path"], obs["stop"], obs["agents"]
         v = float(ego[0])
         steer = float(ego[5])
         limit = float(ego[6])
         points = path[2:].reshape(-1, 2)
-        world = info.get("world") if info else None
+        world = context.world if context is not None else None
         self._odometer += v * CONTROL_PERIOD_S
 
         # The route's lane changes: the expert stays in the entry lane until the target lane

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from arcrl_sumo.contract import StepContext
 from arcrl_sumo.control.base import Controller, make, register
-from arcrl_sumo.shield import Shield, ShieldInput, ShieldReport
+from arcrl_sumo.shield import FrictionEstimator, Shield, ShieldInput, ShieldReport
 from arcrl_sumo.shield.shield import STATUSES
 from arcrl_sumo.vehicle import VehicleParams
 
@@ -14,12 +15,15 @@ from arcrl_sumo.vehicle import VehicleParams
 class ShieldedController(Controller):
     """``inner`` proposes, the :class:`~arcrl_sumo.shield.Shield` decides.
 
-    The shield is reset with every episode (no memory of previous commands or tracks);
-    its report of the last cycle is :attr:`report` and flat in :meth:`diagnostics`.
+    The shield is reset with every episode (no memory of previous commands or tracks). It
+    plans with its own friction bound (:class:`~arcrl_sumo.shield.FrictionEstimator`):
+    the friction announced with the episode, tightened by what the ego measures, never the
+    true friction after an unannounced shift. Its report of the last cycle is
+    :attr:`report` and flat in :meth:`diagnostics` (with ``shield_friction``).
 
     Example:
         >>> controller = ShieldedController(make("random", seed=1))
-        >>> action = controller.act(observation, info)
+        >>> action = controller.act(observation, info["context"])
     """
 
     def __init__(
@@ -32,27 +36,35 @@ class ShieldedController(Controller):
         self.inner = make(inner) if isinstance(inner, str) else inner
         self.params = params or (shield.params if shield is not None else VehicleParams())
         self.shield = shield or Shield(self.params)
+        self.friction = FrictionEstimator(self.params)
         self.report: ShieldReport | None = None
         self.counts = dict.fromkeys(STATUSES, 0)
         """Steps of the current episode by shield status (accepted, projected, replaced)."""
 
     def reset(self, episode) -> None:
-        """Reset the inner controller and the shield."""
+        """Reset the inner controller, the shield and the friction bound."""
         self.inner.reset(episode)
         self.shield.reset()
+        self.friction.reset(float(episode.setup.friction))
         self.report = None
         self.counts = dict.fromkeys(STATUSES, 0)
 
-    def act(self, observation: np.ndarray, info: dict) -> np.ndarray:
+    def act(self, observation: np.ndarray, context: StepContext) -> np.ndarray:
         """The inner controller's proposal, filtered by the shield."""
-        proposal = self.inner.act(observation, info)
-        action, self.report = self.shield.filter(proposal, ShieldInput.from_info(info, self.params))
+        proposal = self.inner.act(observation, context)
+        friction = self.friction.update(context.world.ego, context.world.grade_rad)
+        inp = ShieldInput.from_context(context, friction, self.params)
+        action, self.report = self.shield.filter(proposal, inp)
         self.counts[self.report.status] += 1
         return action
 
     def diagnostics(self) -> dict:
-        """The inner controller's diagnostics plus the shield report (``shield_*`` keys)."""
+        """The inner controller's diagnostics plus the shield's (``shield_*`` keys).
+
+        ``shield_friction`` is the friction bound the shield planned this cycle with.
+        """
         out = dict(self.inner.diagnostics())
         if self.report is not None:
             out.update(self.report.as_dict())
+            out["shield_friction"] = self.friction.bound
         return out

@@ -145,22 +145,6 @@ def task_key(task: Task, network: str) -> tuple:
 # -- the worker ---------------------------------------------------------------------------
 
 
-class _PolicyController:
-    """A rollout policy as a :class:`~arcrl_sumo.control.base.Controller` (for the shield)."""
-
-    def __init__(self, policy) -> None:
-        self.policy = policy
-
-    def reset(self, episode) -> None:
-        self.policy.reset(episode)
-
-    def act(self, observation, info):
-        return self.policy(observation, info)
-
-    def diagnostics(self) -> dict:
-        return {}
-
-
 class EvalWorker:
     """Runs evaluation episodes in one process with one environment (one SUMO)."""
 
@@ -179,9 +163,9 @@ class EvalWorker:
     def _family_source(self, task: Task):
         key = (task.family, task.shift, task.intensity)
         if key not in self._families:
+            from arcrl_sumo.env.episode import episode_source
             from arcrl_sumo.scenarios.sampler import load_family
             from arcrl_sumo.scenarios.shifts import apply_shift
-            from arcrl_sumo.sim.episode import episode_source
 
             config = load_family(task.family)
             if task.shift != "nominal":
@@ -197,7 +181,7 @@ class EvalWorker:
             if task.checkpoint is None:
                 controller = make(task.method)
             else:
-                controller = _PolicyController(load_policy(task.checkpoint))
+                controller = load_policy(task.checkpoint)
             if task.shield:
                 from arcrl_sumo.control.shielded import ShieldedController
 
@@ -207,54 +191,21 @@ class EvalWorker:
 
     def run(self, task: Task) -> dict:
         """One episode; returns its store row (errors of SUMO end up in the row)."""
-        from arcrl_sumo.sim.session import SumoError
+        from arcrl_sumo.experiment.episode import run_episode
 
         self._source = self._family_source(task)
         controller = self._controller(task)
-        try:
-            obs, info = self.env.reset(options={"index": task.index})
-        except SumoError as error:
-            return self._failed_start(task, str(error))
-        controller.reset(info["episode"])
-        steps = 0
-        while True:
-            action = controller.act(obs, info)
-            obs, _, terminated, truncated, info = self.env.step(action)
-            steps += 1
-            if terminated or truncated:
-                break
-        extra = {"shield": dict(controller.counts)} if task.shield else {}
+        result = run_episode(self.env, controller, task.index)
+        extra = {"shield": dict(controller.counts)} if task.shield and result.started else {}
         return evaluation_row(
-            info["metrics"],
+            result.metrics,
             method=task.method,
             train_seed=task.train_seed,
             shift=task.shift,
             intensity=task.intensity,
             controller=task.method if task.checkpoint is None else "policy",
-            steps=steps,
+            steps=result.steps,
             **extra,
-        )
-
-    def _failed_start(self, task: Task, error: str) -> dict:
-        """The row of an episode SUMO could not start: outcome ``error``, not completed."""
-        from arcrl_sumo.env import EpisodeMetrics
-
-        spec = self._source("eval", task.index).spec
-        metrics = EpisodeMetrics(
-            outcome="error",
-            error=error,
-            network=spec.network,
-            family=spec.family,
-            seed=spec.seed,
-        )
-        return evaluation_row(
-            metrics,
-            method=task.method,
-            train_seed=task.train_seed,
-            shift=task.shift,
-            intensity=task.intensity,
-            controller=task.method if task.checkpoint is None else "policy",
-            steps=0,
         )
 
     def close(self) -> None:

@@ -1,8 +1,10 @@
-"""Picklable rollout policies: a trained actor, uniform random actions, a controller.
+"""Policies as controllers: a trained actor, uniform random actions, a registered controller.
 
-A policy travels to the rollout workers with every collection call. Before a call the worker
-binds it to its index (:meth:`bind`), so stochastic policies draw from a generator seeded by
-(seed, worker): runs are reproducible for a fixed worker count.
+Each is a :class:`~arcrl_sumo.control.base.Controller`, run by the episode loop like any
+other controller, and picklable: a policy travels to the rollout workers with every
+collection call (a registered controller is built by name where it first acts). Before a
+call the worker binds it to its index (:meth:`bind`), so stochastic policies draw from a
+generator seeded by (seed, worker): runs are reproducible for a fixed worker count.
 """
 
 from __future__ import annotations
@@ -13,13 +15,15 @@ import numpy as np
 import torch
 
 from arcrl_sumo.agents.common import policy_action
+from arcrl_sumo.contract import StepContext
+from arcrl_sumo.control.base import Controller, make
 
 
 def _seed(seed: int, worker: int) -> int:
     return (int(seed) * 1_000_003 + int(worker) * 7919 + 17) % (2**63 - 1)
 
 
-class ActorPolicy:
+class ActorPolicy(Controller):
     """An agent's actor, observation normaliser and action scaler, detached for rollouts."""
 
     def __init__(self, agent, deterministic: bool = False, seed: int = 0) -> None:
@@ -39,15 +43,15 @@ class ActorPolicy:
     def reset(self, episode) -> None:
         """Nothing to reset (the actor is memoryless)."""
 
-    def __call__(self, observation: np.ndarray, info: dict) -> np.ndarray:
-        """The actor's action for one observation."""
+    def act(self, observation: np.ndarray, context: StepContext | None = None) -> np.ndarray:
+        """The actor's action for one observation (the context is not used)."""
         if not self.deterministic and self._generator is None:
             self.bind(0)
         generator = None if self.deterministic else self._generator
         return policy_action(self.actor, self.normalizer, self.scaler, observation, generator)
 
 
-class RandomPolicy:
+class RandomPolicy(Controller):
     """Uniform random actions within the bounds (the SAC family's warm-up)."""
 
     def __init__(self, low, high, seed: int = 0) -> None:
@@ -64,6 +68,41 @@ class RandomPolicy:
     def reset(self, episode) -> None:
         """Nothing to reset."""
 
-    def __call__(self, observation: np.ndarray, info: dict) -> np.ndarray:
+    def act(self, observation: np.ndarray, context: StepContext | None = None) -> np.ndarray:
         """One uniform draw."""
         return self._rng.uniform(self.low, self.high).astype(np.float32)
+
+
+class RegisteredController(Controller):
+    """A registered controller (e.g. the expert), picklable by name.
+
+    It is built, with ``kwargs``, in the process where it first acts (a rollout worker).
+    """
+
+    def __init__(self, name: str, **kwargs) -> None:
+        """Use controller ``name`` built with ``kwargs``."""
+        self.name, self.kwargs = name, kwargs
+        self._controller: Controller | None = None
+
+    def __getstate__(self) -> dict:
+        return {"name": self.name, "kwargs": self.kwargs}
+
+    def __setstate__(self, state: dict) -> None:
+        self.name, self.kwargs, self._controller = state["name"], state["kwargs"], None
+
+    def _get(self) -> Controller:
+        if self._controller is None:
+            self._controller = make(self.name, **self.kwargs)
+        return self._controller
+
+    def reset(self, episode) -> None:
+        """Start an episode."""
+        self._get().reset(episode)
+
+    def act(self, observation: np.ndarray, context: StepContext | None) -> np.ndarray:
+        """The controller's action."""
+        return self._get().act(observation, context)
+
+    def diagnostics(self) -> dict[str, float]:
+        """The controller's diagnostics."""
+        return self._get().diagnostics()

@@ -19,10 +19,12 @@ import dataclasses
 import multiprocessing as mp
 import random
 import traceback
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from arcrl_sumo.control.base import Controller
 
 EPISODES_PER_WORKER = 10**6
 """Episode index stride between workers of one training seed."""
@@ -32,9 +34,6 @@ EPISODES_PER_SEED = 10**7
 
 MAX_SKIPPED_RESETS = 20
 """Consecutive episodes that may fail to start before a worker gives up."""
-
-Policy = Callable[[np.ndarray, dict], np.ndarray]
-"""(observation, info) -> action; must be picklable (it travels to the workers)."""
 
 
 @dataclass(frozen=True)
@@ -99,9 +98,9 @@ def mixed_source(spec: EnvSpec):
     Raises:
         ValueError: if a listed network fits none of the families.
     """
+    from arcrl_sumo.env.episode import episode_source
     from arcrl_sumo.networks.registry import find
     from arcrl_sumo.scenarios.sampler import load_family
-    from arcrl_sumo.sim.episode import episode_source
 
     configs = {n: load_family(n) for n in sorted(spec.families) if spec.families[n] > 0}
     pairs: list[tuple[str, str | None]] = []
@@ -170,25 +169,24 @@ class _Runner:
         An episode SUMO cannot start (e.g. the ego cannot be inserted on a jammed first
         edge) is skipped and counted, not fatal.
         """
-        from arcrl_sumo.sim.session import SumoError
+        from arcrl_sumo.experiment.episode import EpisodeStartError, start
 
         for _ in range(MAX_SKIPPED_RESETS):
             index = self.next_index
             self.next_index += 1
             try:
-                self.obs, self.info = self.env.reset(options={"index": index})
+                self.obs, self.info = start(self.env, policy, index)
                 break
-            except SumoError as error:
-                self.skipped.append(f"episode {index}: {error}")
+            except EpisodeStartError as error:
+                self.skipped.append(str(error))
         else:
             raise WorkerError(f"{MAX_SKIPPED_RESETS} episodes in a row failed to start")
         self._return = 0.0
         self._costs = dict.fromkeys(self.info.get("costs") or (), 0.0)
-        reset = getattr(policy, "reset", None)
-        if reset is not None:
-            reset(self.info["episode"])
 
-    def collect(self, policy: Policy, steps: int, restart: bool = False) -> Collected:
+    def collect(self, policy: Controller, steps: int, restart: bool = False) -> Collected:
+        from arcrl_sumo.experiment.episode import step
+
         transitions, episodes = [], []
         self.skipped = []
         bind = getattr(policy, "bind", None)
@@ -197,24 +195,24 @@ class _Runner:
         if self.obs is None or restart:
             self._reset(policy)
         for _ in range(steps):
-            action = np.asarray(policy(self.obs, self.info), dtype=np.float32)
-            next_obs, reward, terminated, truncated, info = self.env.step(action)
+            record = step(self.env, policy, self.obs, self.info)
+            info = record.info
             transitions.append(
                 Transition(
-                    self.obs,
-                    action,
-                    float(reward),
-                    next_obs,
-                    bool(terminated),
-                    bool(truncated),
+                    record.observation,
+                    record.action,
+                    record.reward,
+                    record.next_observation,
+                    record.terminated,
+                    record.truncated,
                     dict(info["costs"]),
                 )
             )
-            self.obs, self.info = next_obs, info
-            self._return += float(reward)
+            self.obs, self.info = record.next_observation, info
+            self._return += record.reward
             for name, value in info["costs"].items():
                 self._costs[name] = self._costs.get(name, 0.0) + float(value)
-            if terminated or truncated:
+            if record.done:
                 row = info["metrics"].as_dict()
                 row["return"] = self._return
                 row.update({f"cost_{k}": v for k, v in self._costs.items()})
@@ -293,7 +291,7 @@ class LocalPool:
         """Number of workers."""
         return len(self._connections)
 
-    def collect(self, policy: Policy, steps: int, restart: bool = False) -> list[Collected]:
+    def collect(self, policy: Controller, steps: int, restart: bool = False) -> list[Collected]:
         """``steps`` environment steps on every worker under ``policy`` (worker order).
 
         ``restart`` abandons the workers' running episodes first (at checkpoints, so that a
@@ -359,7 +357,7 @@ class RayPool:
         """Number of workers."""
         return len(self._actors)
 
-    def collect(self, policy: Policy, steps: int, restart: bool = False) -> list[Collected]:
+    def collect(self, policy: Controller, steps: int, restart: bool = False) -> list[Collected]:
         """``steps`` environment steps on every worker under ``policy`` (worker order)."""
         ray = self._ray
         try:
@@ -409,33 +407,3 @@ def flatten(results: Sequence[Collected]) -> tuple[list[Transition], list[dict]]
         transitions.extend(result.transitions)
         episodes.extend(result.episodes)
     return transitions, episodes
-
-
-class ControllerPolicy:
-    """A registered controller (e.g. the expert) as a rollout policy (picklable by name)."""
-
-    def __init__(self, name: str, **kwargs) -> None:
-        """Use controller ``name`` built with ``kwargs`` (in the worker)."""
-        self.name, self.kwargs = name, kwargs
-        self._controller = None
-
-    def __getstate__(self) -> dict:
-        return {"name": self.name, "kwargs": self.kwargs}
-
-    def __setstate__(self, state: dict) -> None:
-        self.name, self.kwargs, self._controller = state["name"], state["kwargs"], None
-
-    def _get(self):
-        if self._controller is None:
-            from arcrl_sumo.control.base import make
-
-            self._controller = make(self.name, **self.kwargs)
-        return self._controller
-
-    def reset(self, episode) -> None:
-        """Start an episode."""
-        self._get().reset(episode)
-
-    def __call__(self, observation: np.ndarray, info: dict) -> np.ndarray:
-        """The controller's action."""
-        return self._get().act(observation, info)

@@ -35,10 +35,9 @@ from arcrl_sumo.agents.csac import CSAC
 from arcrl_sumo.agents.replay import ReplayBuffer
 from arcrl_sumo.agents.sac import SAC
 from arcrl_sumo.experiment.metrics_log import MetricsLog
-from arcrl_sumo.experiment.policies import ActorPolicy, RandomPolicy
+from arcrl_sumo.experiment.policies import ActorPolicy, RandomPolicy, RegisteredController
 from arcrl_sumo.experiment.profiles import Profile, load_profile
 from arcrl_sumo.experiment.rollout import (
-    ControllerPolicy,
     EnvSpec,
     Transition,
     flatten,
@@ -328,7 +327,9 @@ def _train_bc(request, profile: Profile, workers: int, run_dir: Path) -> TrainRe
             env_spec(request, profile), workers, request.seed, request.backend, request.address
         )
         try:
-            transitions, episodes = flatten(pool.collect(ControllerPolicy("expert"), per_worker))
+            transitions, episodes = flatten(
+                pool.collect(RegisteredController("expert"), per_worker)
+            )
         finally:
             pool.close()
         dataset = Dataset(

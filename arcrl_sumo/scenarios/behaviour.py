@@ -223,38 +223,6 @@ def vtype_attributes(vehicle_class: str, driver: dict[str, str]) -> dict[str, st
     return attributes
 
 
-def weather_attributes(attributes: dict[str, str], friction: float) -> dict[str, str]:
-    """A vType's attributes on a road of tyre-road ``friction`` (1.0: dry, unchanged).
-
-    SUMO's own friction device only lowers top speed, so weather reaches the traffic
-    through its vType: braking capability scales with friction (decel, emergencyDecel),
-    traction-limited acceleration falls half as fast (0.5 + 0.5 mu), drivers keep longer
-    headways (tau x (1 + (1 - mu))) and drive slower (speedFactor x (0.75 + 0.25 mu)):
-    the direction of the effects that road-weather studies report (lower speeds, longer
-    headways on wet and icy roads); the magnitudes are this platform's choice.
-
-    Raises:
-        ValueError: for a friction outside (0, 1.2].
-    """
-    if not 0.0 < friction <= 1.2:
-        raise ValueError(f"friction must be in (0, 1.2], got {friction}")
-    mu = min(friction, 1.0)
-    if mu >= 1.0:
-        return dict(attributes)
-    out = dict(attributes)
-    scales = {
-        "decel": mu,
-        "emergencyDecel": mu,
-        "accel": 0.5 + 0.5 * mu,
-        "tau": 1.0 + (1.0 - mu),
-        "speedFactor": 0.75 + 0.25 * mu,
-    }
-    for key, scale in scales.items():
-        if key in out:
-            out[key] = f"{float(out[key]) * scale:.4g}"
-    return out
-
-
 def profile_shares(
     weights: dict[str, float],
     aggressive_probability: float,

@@ -5,6 +5,7 @@ constants (:class:`ShieldConfig`) are fixed before any test and never learned on
 """
 
 from arcrl_sumo.shield.config import ShieldConfig
+from arcrl_sumo.shield.friction import FrictionEstimator
 from arcrl_sumo.shield.inputs import (
     NOMINAL_COVARIANCE,
     LaneGeometry,
@@ -32,6 +33,7 @@ __all__ = [
     "ActiveConstraint",
     "ClarabelProjection",
     "CvxpyProjection",
+    "FrictionEstimator",
     "LaneGeometry",
     "MarginAdapter",
     "QPResult",

@@ -1,10 +1,11 @@
 """What the shield sees in one cycle: the ego state, tracked objects, lane and stop line.
 
-:class:`ShieldInput` is built from the environment's ``info`` dict by
-:meth:`ShieldInput.from_info`: tracks come from ``info["perception"]`` when perception runs,
-else from the ground-truth agents of ``info["world"]`` with a small nominal covariance; the
-lane is a local window of the reference path (``info["path"]``) around the ego; the stop
-line and the signal state come from the world (or from perception's signal estimate).
+:class:`ShieldInput` is built from the cycle's :class:`~arcrl_sumo.contract.StepContext` by
+:meth:`ShieldInput.from_context`: tracks come from ``context.perception`` when perception
+runs, else from the ground-truth agents of ``context.world`` with a small nominal
+covariance; the lane is a local window of the reference path (``context.path``) around the
+ego; the stop line and the signal state come from the world (or from perception's signal
+estimate); the friction is the shield's own bound (:mod:`arcrl_sumo.shield.friction`).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from arcrl_sumo.contract import CONTROL_PERIOD_S
+from arcrl_sumo.contract import CONTROL_PERIOD_S, StepContext
 from arcrl_sumo.perception.types import Track
 from arcrl_sumo.vehicle import VehicleParams, VehicleState
 
@@ -169,21 +170,26 @@ class ShieldInput:
     time_s: float = 0.0
 
     @classmethod
-    def from_info(cls, info: dict, params: VehicleParams | None = None) -> ShieldInput:
-        """Build the input from a :class:`~arcrl_sumo.env.DriveEnv` info dict.
+    def from_context(
+        cls, context: StepContext, friction: float, params: VehicleParams | None = None
+    ) -> ShieldInput:
+        """Build the input from one cycle's :class:`~arcrl_sumo.contract.StepContext`.
 
-        Uses ``info["perception"]`` (a :class:`~arcrl_sumo.perception.types.Perception`)
+        Uses ``context.perception`` (a :class:`~arcrl_sumo.perception.types.Perception`)
         for tracks and the signal estimate when present, else the ground truth of
-        ``info["world"]`` (agents as tracks with :data:`NOMINAL_COVARIANCE`, the SUMO link
+        ``context.world`` (agents as tracks with :data:`NOMINAL_COVARIANCE`, the SUMO link
         state as a certain signal).
+
+        Args:
+            context: The step context.
+            friction: The friction coefficient the shield plans with: never the true
+                friction of a shifted road (see :mod:`arcrl_sumo.shield.friction`).
+            params: The ego's parameters (default: the documented car).
         """
         params = params or VehicleParams()
-        world = info["world"]
+        world = context.world
         ego = world.ego
-        episode = info.get("episode")
-        setup = getattr(episode, "setup", None)
-        friction = float(getattr(setup, "friction", 1.0) or 1.0)
-        perception = info.get("perception")
+        perception = context.perception
         signal = world.signal
         is_signal = signal.stop is not None and bool(signal.stop.tls_id)
         if perception is not None:
@@ -197,7 +203,7 @@ class ShieldInput:
             state = signal.state
             p_red = 1.0 if is_signal and state in RED_STATES else 0.0
             p_amber = 1.0 if is_signal and state in AMBER_STATES else 0.0
-        path = info.get("path")
+        path = context.path
         lane = None
         if path is not None:
             v = max(ego.vx_mps, 0.0)
@@ -205,7 +211,7 @@ class ShieldInput:
             lane = LaneGeometry.from_path(path, world.front_s_m, ahead)
         return cls(
             ego=ego,
-            friction=friction,
+            friction=float(friction),
             grade_rad=float(world.grade_rad),
             tracks=tracks,
             lane=lane,

@@ -217,7 +217,7 @@ class Shield:
 
     Example:
         >>> shield = Shield()
-        >>> action, report = shield.filter(proposal, ShieldInput.from_info(info))
+        >>> action, report = shield.filter(proposal, ShieldInput.from_context(context, friction))
     """
 
     def __init__(

@@ -20,10 +20,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
+import numpy as np
 import sumolib
 
 from arcrl_sumo.networks.graph import RoadGraph
-from arcrl_sumo.scenarios.behaviour import weather_attributes
 from arcrl_sumo.sim.roadmap import ReferencePath
 
 VARIANTS_PER_PROFILE = 4
@@ -59,6 +59,38 @@ VTypeSampler = Callable[[str, str, random.Random], dict[str, str]]
 """(vehicle class, profile, rng) -> SUMO vType attributes."""
 
 
+def weather_attributes(attributes: dict[str, str], friction: float) -> dict[str, str]:
+    """A vType's attributes on a road of tyre-road ``friction`` (1.0: dry, unchanged).
+
+    SUMO's own friction device only lowers top speed, so weather reaches the traffic
+    through its vType: braking capability scales with friction (decel, emergencyDecel),
+    traction-limited acceleration falls half as fast (0.5 + 0.5 mu), drivers keep longer
+    headways (tau x (1 + (1 - mu))) and drive slower (speedFactor x (0.75 + 0.25 mu)):
+    the direction of the effects that road-weather studies report (lower speeds, longer
+    headways on wet and icy roads); the magnitudes are this platform's choice.
+
+    Raises:
+        ValueError: for a friction outside (0, 1.2].
+    """
+    if not 0.0 < friction <= 1.2:
+        raise ValueError(f"friction must be in (0, 1.2], got {friction}")
+    mu = min(friction, 1.0)
+    if mu >= 1.0:
+        return dict(attributes)
+    out = dict(attributes)
+    scales = {
+        "decel": mu,
+        "emergencyDecel": mu,
+        "accel": 0.5 + 0.5 * mu,
+        "tau": 1.0 + (1.0 - mu),
+        "speedFactor": 0.75 + 0.25 * mu,
+    }
+    for key, scale in scales.items():
+        if key in out:
+            out[key] = f"{float(out[key]) * scale:.4g}"
+    return out
+
+
 @dataclass(frozen=True)
 class TrafficPlan:
     """What the background traffic of one episode must look like.
@@ -73,7 +105,7 @@ class TrafficPlan:
         lookahead_m: Distance ahead of the ego at which a junction's approaches start
             receiving urban traffic [m]; larger values populate more of the town.
         friction: Road friction the traffic drives on from the start (see
-            :func:`~arcrl_sumo.scenarios.behaviour.weather_attributes`).
+            :func:`weather_attributes`).
         shift: The traffic's part of a mid-episode shift, or None.
     """
 
@@ -366,3 +398,20 @@ class TrafficManager:
                     placed += 1
                     position += max(8.0, self.rng.expovariate(1.0 / spacing))
         return placed
+
+
+def traffic_parameter_means(api, agents) -> tuple[float | None, float | None, float | None]:
+    """Mean SUMO decel, tau and speed factor of ``agents`` (None where none is left).
+
+    A vehicle that left the simulation this step is skipped.
+    """
+    decel, tau, factor = [], [], []
+    for agent in agents:
+        try:
+            decel.append(api.vehicle.getDecel(agent.vehicle_id))
+            tau.append(api.vehicle.getTau(agent.vehicle_id))
+            factor.append(api.vehicle.getSpeedFactor(agent.vehicle_id))
+        except Exception:  # left the simulation this step
+            continue
+    means = tuple(float(np.mean(v)) if v else None for v in (decel, tau, factor))
+    return means  # type: ignore[return-value]

@@ -1,10 +1,17 @@
-"""From a scenario's episode spec to a co-simulation setup."""
+"""Episode wiring: from a scenario's episode spec to a co-simulation setup and its sensors.
+
+This is the one place where the scenario layer (typed specs, the seeded sampler) meets the
+simulation layer (:class:`~arcrl_sumo.sim.world.EpisodeSetup`, traffic plans): neither
+imports the other. :class:`EpisodeInfo` is what a controller and the metrics know about
+the episode being run.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
-from arcrl_sumo.env import EpisodeInfo, EpisodeSource
+from arcrl_sumo.perception import NOMINAL, SensorSettings
 from arcrl_sumo.scenarios.behaviour import (
     BEHAVIOURS_PATH,
     load_behaviours,
@@ -15,6 +22,31 @@ from arcrl_sumo.scenarios.config import FamilyConfig
 from arcrl_sumo.scenarios.sampler import EpisodeSpec, load_family, sample_episode
 from arcrl_sumo.sim.cosim import EpisodeSetup
 from arcrl_sumo.sim.traffic import TrafficPlan, TrafficShift
+
+
+@dataclass(frozen=True)
+class EpisodeInfo:
+    """What a controller and the metrics know about the episode being run.
+
+    Attributes:
+        setup: The co-simulation setup.
+        network: Network name.
+        family: Scenario family.
+        split: train or eval.
+        seed: Episode seed.
+        spec: The scenario's full episode spec (None for hand-made setups).
+    """
+
+    setup: EpisodeSetup
+    network: str
+    family: str
+    split: str
+    seed: int
+    spec: object | None = None
+
+
+EpisodeSource = Callable[[str, int], EpisodeInfo]
+"""(split, episode index) -> the episode to run."""
 
 
 @dataclass(frozen=True)
@@ -106,3 +138,19 @@ def episode_source(family: str | FamilyConfig, network: str | None = None) -> Ep
         )
 
     return source
+
+
+def sensor_plan(episode: EpisodeInfo) -> tuple[SensorSettings, SensorSettings, int | None]:
+    """Sensor settings before and after the episode's shift, and its control step.
+
+    Weather (visibility, rain) acts on the sensors too. Without a mid-episode shift the
+    sampled settings hold throughout; with one, nominal sensors until the shift step.
+    """
+    spec = episode.spec
+    if spec is None:
+        return NOMINAL, NOMINAL, None
+    sampled = SensorSettings.from_samples(spec.sensors, spec.weather)
+    shift = spec.shift
+    if shift.at_step is None or not (shift.changes_sensors or shift.changes_weather):
+        return sampled, sampled, None
+    return NOMINAL, sampled, shift.at_step

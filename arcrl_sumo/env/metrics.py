@@ -1,0 +1,129 @@
+"""Per-episode endpoints: what an episode is judged by, filled during it and final at its end."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from arcrl_sumo.contract import CONTROL_PERIOD_S
+
+TTC_EXPOSURE_S = 1.5
+"""Time spent below this TTC is TTC exposure (metric) [s]."""
+
+
+@dataclass
+class EpisodeMetrics:
+    """Per-episode endpoints (filled during the episode, final at its end).
+
+    Attributes:
+        completed: Route completed without a critical violation.
+        distance_km: Distance driven [km].
+        travel_time_s: Time from start to the end of the episode [s].
+        collisions: Collision events (vehicles newly in contact).
+        road_departures: Steps that started a road departure.
+        signal_violations: Red lights run.
+        energy_kwh_per_km: Net traction energy per distance [kWh/km].
+        lateral_jerk_p95: 95th percentile of |lateral jerk| [m/s^3].
+        longitudinal_jerk_p95: 95th percentile of |longitudinal jerk| [m/s^3].
+        min_ttc_s: Smallest time to collision with the leader [s].
+        ttc_exposure_s: Time spent with TTC below TTC_EXPOSURE_S [s].
+        outcome: completed, collision, road_departure, red_light, time_limit, stuck or error.
+        error: SUMO error message, if any.
+        network: Network name.
+        family: Scenario family.
+        seed: Episode seed.
+    """
+
+    completed: bool = False
+    distance_km: float = 0.0
+    travel_time_s: float = 0.0
+    collisions: int = 0
+    road_departures: int = 0
+    signal_violations: int = 0
+    energy_kwh_per_km: float = 0.0
+    lateral_jerk_p95: float = 0.0
+    longitudinal_jerk_p95: float = 0.0
+    min_ttc_s: float = math.inf
+    ttc_exposure_s: float = 0.0
+    outcome: str = ""
+    error: str = ""
+    network: str = ""
+    family: str = ""
+    seed: int = 0
+    _lat_jerk: list[float] = field(default_factory=list, repr=False)
+    _lon_jerk: list[float] = field(default_factory=list, repr=False)
+
+    def as_dict(self) -> dict[str, object]:
+        """JSON-ready form (private accumulators dropped, infinities as None)."""
+        row = {k: v for k, v in asdict(self).items() if not k.startswith("_")}
+        return {k: (None if isinstance(v, float) and math.isinf(v) else v) for k, v in row.items()}
+
+
+class MetricsRecorder:
+    """Fills one episode's :class:`EpisodeMetrics` from the world, step by step.
+
+    Attributes:
+        metrics: The episode's metrics (final after :meth:`finish`).
+    """
+
+    def __init__(self, network: str, family: str, seed: int) -> None:
+        """Start an episode's record."""
+        self.metrics = EpisodeMetrics(network=network, family=family, seed=seed)
+        self._contacts: set[str] = set()
+        self._departed = False
+        self._energy0 = 0.0
+
+    def start(self, world) -> None:
+        """The episode's first world: the energy count starts here."""
+        self._energy0 = world.ego.energy_j
+
+    def step(self, world, ttc: float, jerk: tuple[float, float]) -> None:
+        """Count this step's events, TTC and jerk."""
+        m, ev = self.metrics, world.events
+        if ev.collision_with:  # (most steps: nothing to count)
+            new = set(ev.collision_with) - self._contacts
+            m.collisions += len(new)
+            self._contacts |= set(ev.collision_with)
+        if ev.road_departure and not self._departed:
+            m.road_departures += 1
+        self._departed = ev.road_departure
+        m.signal_violations += int(ev.red_light)
+        m.min_ttc_s = min(m.min_ttc_s, ttc)
+        if ttc < TTC_EXPOSURE_S:
+            m.ttc_exposure_s += CONTROL_PERIOD_S
+        m._lon_jerk.append(abs(jerk[0]))
+        m._lat_jerk.append(abs(jerk[1]))
+
+    def finish(self, world, critical: bool) -> None:
+        """The episode's last world: distance, time, energy, jerk percentiles, outcome."""
+        m, ev = self.metrics, world.events
+        m.distance_km = world.ego.distance_m / 1000.0
+        m.travel_time_s = world.time_s
+        if m.distance_km > 0.0:
+            m.energy_kwh_per_km = (world.ego.energy_j - self._energy0) / 3.6e6 / m.distance_km
+        if m._lon_jerk:
+            m.longitudinal_jerk_p95 = float(np.percentile(m._lon_jerk, 95))
+            m.lateral_jerk_p95 = float(np.percentile(m._lat_jerk, 95))
+        m.completed = ev.completed and not critical
+        m.outcome = _outcome(ev)
+        if m.outcome == "error":
+            m.error = ev.error
+
+
+def _outcome(ev) -> str:
+    """How the episode ended, the critical events first."""
+    if ev.collision_with:
+        return "collision"
+    if ev.road_departure:
+        return "road_departure"
+    if ev.red_light:
+        return "red_light"
+    if ev.completed:
+        return "completed"
+    if ev.error:
+        return "error"
+    if ev.stuck:
+        return "stuck"
+    return "time_limit"

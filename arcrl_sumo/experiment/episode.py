@@ -1,0 +1,161 @@
+"""The one episode loop: an environment stepped under a controller.
+
+`arcrl simulate`, evaluation and training rollouts all run episodes through these three
+functions, so an episode starts, steps and ends the same way everywhere:
+
+- :func:`start` resets the environment to an episode index and the controller to that
+  episode; an episode SUMO cannot start raises :class:`EpisodeStartError`, which carries
+  the metrics row of the failed start (outcome ``error``, the episode's network, family and
+  seed), so every caller reports it the same way and goes on;
+- :func:`step` runs one control cycle: the controller acts on the observation and the
+  typed step context (``info["context"]``), the environment steps;
+- :func:`run_episode` is :func:`start` and :func:`step` until the episode ends.
+
+Controllers and trained policies share one interface
+(:class:`~arcrl_sumo.control.base.Controller`: ``reset``, ``act``, ``diagnostics``);
+nothing here imports the controllers, the runner only couples them to the environment.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from arcrl_sumo.env import EpisodeMetrics
+from arcrl_sumo.sim.session import SumoError
+
+
+class EpisodeStartError(RuntimeError):
+    """SUMO could not start the episode (e.g. the ego cannot be inserted on a jammed edge).
+
+    Attributes:
+        index: The episode index.
+        metrics: The episode's row: outcome ``error``, the error, network, family, seed.
+    """
+
+    def __init__(self, index: int, metrics: EpisodeMetrics) -> None:
+        super().__init__(f"episode {index}: {metrics.error}")
+        self.index = index
+        self.metrics = metrics
+
+
+@dataclass
+class Step:
+    """One control cycle: what the controller saw and did, and what the environment gave.
+
+    Attributes:
+        observation: The observation acted on.
+        action: The controller's action (as float32).
+        reward: The step's reward (the sum of ``info["reward_terms"]``).
+        next_observation: The observation after the step.
+        terminated: The episode ended (critical violation or completion).
+        truncated: The episode was cut (time limit, stuck, SUMO error).
+        info: The environment's info after the step (``context``, ``costs``, ``metrics``, ...).
+    """
+
+    observation: np.ndarray
+    action: np.ndarray
+    reward: float
+    next_observation: np.ndarray
+    terminated: bool
+    truncated: bool
+    info: dict
+
+    @property
+    def done(self) -> bool:
+        """The episode is over."""
+        return self.terminated or self.truncated
+
+
+@dataclass(frozen=True)
+class EpisodeResult:
+    """How an episode ended.
+
+    Attributes:
+        metrics: Its endpoints (for an episode that could not start: outcome ``error``).
+        steps: Control cycles run (0 when it could not start).
+    """
+
+    metrics: EpisodeMetrics
+    steps: int
+
+    @property
+    def started(self) -> bool:
+        """SUMO started the episode (a started episode runs at least one cycle)."""
+        return self.steps > 0
+
+
+def start(env, controller, index: int) -> tuple[np.ndarray, dict]:
+    """Reset ``env`` to episode ``index`` and ``controller`` to that episode.
+
+    Returns:
+        The first observation and info.
+
+    Raises:
+        EpisodeStartError: SUMO could not start the episode (the next start works).
+    """
+    try:
+        observation, info = env.reset(options={"index": index})
+    except SumoError as error:
+        episode = env.episode
+        metrics = EpisodeMetrics(
+            outcome="error",
+            error=str(error),
+            network=episode.network,
+            family=episode.family,
+            seed=episode.seed,
+        )
+        raise EpisodeStartError(index, metrics) from error
+    controller.reset(info["episode"])
+    return observation, info
+
+
+def step(env, controller, observation: np.ndarray, info: dict) -> Step:
+    """One control cycle of ``controller`` on ``env`` from ``observation`` and ``info``.
+
+    The environment executes the controller's action as it is; the step records it as
+    float32 (the action space's type).
+    """
+    action = controller.act(observation, info["context"])
+    next_observation, reward, terminated, truncated, next_info = env.step(action)
+    return Step(
+        observation,
+        np.asarray(action, dtype=np.float32),
+        float(reward),
+        next_observation,
+        bool(terminated),
+        bool(truncated),
+        next_info,
+    )
+
+
+def run_episode(
+    env, controller, index: int, on_step: Callable[[Step], None] | None = None
+) -> EpisodeResult:
+    """Run episode ``index`` of ``env`` under ``controller`` to its end.
+
+    Args:
+        env: A :class:`~arcrl_sumo.env.DriveEnv`.
+        controller: A controller (``reset``, ``act``, ``diagnostics``).
+        index: The episode index (its seed within the environment's split).
+        on_step: Called after every control cycle (step logs, diagnostics).
+
+    Returns:
+        The episode's metrics and step count; an episode SUMO could not start gives its
+        ``error`` row with 0 steps (nothing raised).
+    """
+    try:
+        observation, info = start(env, controller, index)
+    except EpisodeStartError as error:
+        return EpisodeResult(error.metrics, 0)
+    steps = 0
+    while True:
+        record = step(env, controller, observation, info)
+        steps += 1
+        if on_step is not None:
+            on_step(record)
+        if record.done:
+            return EpisodeResult(record.info["metrics"], steps)
+        observation, info = record.next_observation, record.info
