@@ -42,9 +42,10 @@ from arcrl_sumo.perception import (
     Track,
 )
 from arcrl_sumo.perception.types import TruthPerception
-from arcrl_sumo.sim.cosim import CONTEXT_RADIUS_M, CoSimulation, EpisodeSetup, World
+from arcrl_sumo.sim.cosim import CoSimulation
 from arcrl_sumo.sim.kernels import LANE_BAND_M, fill_observation, frenet_rows, leader_ttc
 from arcrl_sumo.sim.roadmap import field_names, new_frozen
+from arcrl_sumo.sim.world import CONTEXT_RADIUS_M, EpisodeSetup, World
 from arcrl_sumo.vehicle import VehicleParams
 
 TTC_RISK_S = 2.0

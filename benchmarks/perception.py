@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from arcrl_sumo.perception import NOMINAL, FusionStack, SensorSettings
-from arcrl_sumo.sim.cosim import Agent
+from arcrl_sumo.sim.world import Agent
 
 CYCLES = 3000
 DT = 0.05

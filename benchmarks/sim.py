@@ -36,8 +36,8 @@ from collections.abc import Callable
 from arcrl_sumo.contract import CONTROL_PERIOD_S
 from arcrl_sumo.control.base import make
 from arcrl_sumo.env import DriveEnv, EpisodeInfo
-from arcrl_sumo.sim.cosim import EGO_ID
 from arcrl_sumo.sim.episode import episode_source
+from arcrl_sumo.sim.world import EGO_ID
 
 CASES = [
     ("grid_regular", 2, "truth"),

@@ -55,8 +55,8 @@ def run_cli(*args: str, env: dict[str, str] | None = None) -> subprocess.Complet
 
 def quiet_setup(net, edges, **kw):
     """An episode setup on ``edges`` of ``net`` without background traffic (0 s warm-up)."""
-    from arcrl_sumo.sim.cosim import EpisodeSetup
     from arcrl_sumo.sim.traffic import TrafficPlan
+    from arcrl_sumo.sim.world import EpisodeSetup
 
     plan = TrafficPlan(None, None, {"car": 1.0}, {"nominal": 1.0}, 0)
     car = {"vClass": "passenger", "length": "4.5", "width": "1.8", "decel": "4.5", "tau": "1.0"}

@@ -16,8 +16,8 @@ from helpers import library_net
 
 from arcrl_sumo.control.base import make
 from arcrl_sumo.sim import conflicts
-from arcrl_sumo.sim.cosim import Agent
 from arcrl_sumo.sim.roadmap import ReferencePath, load_net
+from arcrl_sumo.sim.world import Agent
 from arcrl_sumo.vehicle import VehicleState
 
 NET = "x4_priority_1x1"

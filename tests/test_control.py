@@ -125,7 +125,7 @@ def _crossing_world(speeds, front_s=2.0):
     driving towards it (+y) at each of ``speeds`` in turn (one world per step)."""
     from types import SimpleNamespace
 
-    from arcrl_sumo.sim.cosim import Agent
+    from arcrl_sumo.sim.world import Agent
     from arcrl_sumo.vehicle import VehicleState
 
     ego = VehicleState(x_m=front_s - 3.75, vx_mps=10.0)
@@ -177,7 +177,7 @@ def _lane_change_world(front_s, *agents):
     """The ego at 10 m/s along +x, front bumper at ``front_s``; agents (x, y, speed)."""
     from types import SimpleNamespace
 
-    from arcrl_sumo.sim.cosim import Agent
+    from arcrl_sumo.sim.world import Agent
     from arcrl_sumo.vehicle import VehicleState
 
     ego = VehicleState(x_m=front_s - 3.75, vx_mps=10.0)
@@ -291,8 +291,8 @@ def _smoothstep(u):
 def test_expert_extrapolates_a_turning_car_along_its_circle():
     from types import SimpleNamespace
 
-    from arcrl_sumo.sim.cosim import Agent
     from arcrl_sumo.sim.roadmap import StopPoint
+    from arcrl_sumo.sim.world import Agent
     from arcrl_sumo.vehicle import VehicleState
 
     stop = StopPoint(10.0, "J", "", -1, True, False, 25.0)
@@ -321,8 +321,8 @@ def test_expert_extrapolates_a_turning_car_along_its_circle():
 def test_expert_treats_a_standing_car_across_its_path_as_a_conflict():
     from types import SimpleNamespace
 
-    from arcrl_sumo.sim.cosim import Agent
     from arcrl_sumo.sim.roadmap import StopPoint
+    from arcrl_sumo.sim.world import Agent
     from arcrl_sumo.vehicle import VehicleState
 
     stop = StopPoint(10.0, "J", "", -1, True, False, 25.0)
@@ -365,8 +365,8 @@ def test_expert_treats_a_standing_car_across_its_path_as_a_conflict():
 def test_expert_inside_a_junction_stays_for_head_on_traffic_and_clears_a_side_crossing():
     from types import SimpleNamespace
 
-    from arcrl_sumo.sim.cosim import Agent
     from arcrl_sumo.sim.roadmap import StopPoint
+    from arcrl_sumo.sim.world import Agent
     from arcrl_sumo.vehicle import VehicleState
 
     stop = StopPoint(10.0, "J", "", -1, True, False, 25.0)

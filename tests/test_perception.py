@@ -26,7 +26,7 @@ from arcrl_sumo.perception import (
 )
 from arcrl_sumo.perception.fusion import LANE_HOLD_DECAY
 from arcrl_sumo.scenarios.sampler import SensorSample, WeatherSample
-from arcrl_sumo.sim.cosim import Agent
+from arcrl_sumo.sim.world import Agent
 
 STRAIGHT = (1.75, 1.75, 0.0)
 CAMERA_OFF = replace(NOMINAL, camera_dropout=1.0)

@@ -45,7 +45,7 @@ from arcrl_sumo.shield.config import friction_decel
 from arcrl_sumo.shield.qp import padded
 from arcrl_sumo.shield.shield import _constraint, _Cycle
 from arcrl_sumo.shield.tubes import EgoPrediction, TubeSet, predict_ego
-from arcrl_sumo.sim.cosim import EGO_ID
+from arcrl_sumo.sim.world import EGO_ID
 from arcrl_sumo.vehicle import GRAVITY, VehicleModel, VehicleParams, VehicleState
 
 PARAMS = VehicleParams()

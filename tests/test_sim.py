@@ -18,8 +18,8 @@ from arcrl_sumo.contract import OBSERVATION_LAYOUT, OBSERVATION_SIZE, decode
 from arcrl_sumo.control.base import make
 from arcrl_sumo.env import DriveEnv
 from arcrl_sumo.networks.graph import load_graph
-from arcrl_sumo.sim.cosim import EGO_ID, EpisodeSetup
 from arcrl_sumo.sim.traffic import TrafficPlan
+from arcrl_sumo.sim.world import EGO_ID, EpisodeSetup
 
 
 def _run(env: DriveEnv, controller, seed: int = 0):

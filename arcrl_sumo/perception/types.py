@@ -142,7 +142,7 @@ class Perception:
 
 
 def truth_tracks(agents: Sequence) -> tuple[Track, ...]:
-    """Ground-truth agents (``arcrl_sumo.sim.cosim.Agent``) as tracks without uncertainty."""
+    """Ground-truth agents (``arcrl_sumo.sim.world.Agent``) as tracks without uncertainty."""
     zero = np.zeros((4, 4))
     return tuple(
         new_track(

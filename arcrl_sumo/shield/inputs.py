@@ -218,7 +218,7 @@ class ShieldInput:
 
 
 def tracks_from_agents(agents) -> tuple[Track, ...]:
-    """Ground-truth :class:`~arcrl_sumo.sim.cosim.Agent` objects as certain tracks."""
+    """Ground-truth :class:`~arcrl_sumo.sim.world.Agent` objects as certain tracks."""
     return tuple(
         Track(
             track_id=a.vehicle_id,

@@ -13,8 +13,8 @@ from arcrl_sumo.scenarios.behaviour import (
 )
 from arcrl_sumo.scenarios.config import FamilyConfig
 from arcrl_sumo.scenarios.sampler import EpisodeSpec, load_family, sample_episode
-from arcrl_sumo.sim.cosim import EpisodeSetup
 from arcrl_sumo.sim.traffic import TrafficPlan, TrafficShift
+from arcrl_sumo.sim.world import EpisodeSetup
 
 
 @dataclass(frozen=True)
