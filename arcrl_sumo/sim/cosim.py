@@ -21,8 +21,8 @@ from traci import constants as tc
 from arcrl_sumo.contract import CONTROL_PERIOD_S
 from arcrl_sumo.networks.graph import load_graph
 from arcrl_sumo.sim import conflicts
-from arcrl_sumo.sim.events import Box, follower_gap
-from arcrl_sumo.sim.kernels import follower_gaps, overlapping
+from arcrl_sumo.sim.events import Box, EventDetector, ego_box, follower_gap, sumo_collisions
+from arcrl_sumo.sim.kernels import follower_gaps
 from arcrl_sumo.sim.kernels import warm_up as warm_up_kernels
 from arcrl_sumo.sim.roadmap import (
     PathProjection,
@@ -56,23 +56,9 @@ CONTEXT_MARGIN_M = 0.01
 bumper: the subscription reaches the radius plus the ego's centre-to-front reach, plus the
 farthest a footprint point of the episode's vTypes lies from its centre, plus this [m]."""
 
-DEPARTURE_TOLERANCE_M = 0.5
-"""How far a corner may stick out beyond the road edge before it is a departure [m]."""
-
 INSERTION_CLEAR_UPSTREAM_M = 120.0
 """Background vehicles this close to the end of a motorway edge feeding the ego's first edge
 are removed when the ego is inserted [m]."""
-
-SEAM_TOLERANCE_M = 0.05
-"""Adjacent lane rectangles leave slivers of a few mm between them (their shapes are not
-exactly parallel): the centre counts as off the road only beyond this [m]."""
-
-STUCK_AFTER_S = 120.0
-"""No progress (1 m along the route) for this long truncates the episode as stuck [s]."""
-
-STUCK_WAITING_S = 140.0
-"""SUMO's waiting clock of the ego (time below 0.1 m/s) that also counts as stuck [s]; below
-SUMO's teleport threshold (session.py), so SUMO never teleports the ego."""
 
 FOLLOWER_MARGIN_M = 0.3
 """A vehicle's lane band for :meth:`CoSimulation._give_way`: half its width and this [m]."""
@@ -129,7 +115,6 @@ _VARIABLES = (_POSITION, _ANGLE, _SPEED, _TYPE, _LANE, _LANE_POSITION)
 _WORLD_FIELDS = field_names(World)
 _NO_AGENTS = np.zeros((0, 6))
 _SIGNAL_FIELDS = field_names(SignalAhead)
-_EVENT_FIELDS = field_names(StepEvents)
 
 
 class CoSimulation:
@@ -196,7 +181,7 @@ class CoSimulation:
         )
         self._insert_ego()
         self._t0 = api.simulation.getTime()
-        self._progress_t, self._progress_s = self._t0, -math.inf
+        self.detector = EventDetector(api, self.params, self.path, self.area, self._t0)
         self._segment = 0
         self.steps = 0
         self.friction = setup.friction
@@ -287,7 +272,7 @@ class CoSimulation:
             self.session.step()
             pushed = False
             self._advance_route()
-            sumo_hits = self._sumo_collisions()
+            sumo_hits = sumo_collisions(api)
             if EGO_ID in api.simulation.getStartingTeleportIDList():
                 raise SumoError("SUMO teleported the ego")
         except SumoError as error:
@@ -375,7 +360,7 @@ class CoSimulation:
         targets: dict[str, tuple[float, float]] = {}
         if agents:
             yaw = state.yaw_rad
-            box = self._ego_box(state)
+            box = ego_box(self.params, state)
             index, gaps = np.empty(len(agents), dtype=np.int64), np.empty(len(agents))
             count = follower_gaps(
                 table, *box, FOLLOWER_MARGIN_M, FOLLOWER_HEADING_RAD, -1.0, index, gaps
@@ -503,17 +488,6 @@ class CoSimulation:
                 self._follow(targets, agent, gap, 0.0)
             return
 
-    def _ego_box(self, state: VehicleState) -> Box:
-        """The ego's footprint (centred between its bumpers) in ``state``."""
-        reach = self.params.cg_ahead_of_centre_m
-        return Box(
-            state.x_m + reach * math.cos(state.yaw_rad),
-            state.y_m + reach * math.sin(state.yaw_rad),
-            state.yaw_rad,
-            self.params.length_m,
-            self.params.width_m,
-        )
-
     def _min_gap(self, type_id: str) -> float:
         gap = self._min_gaps.get(type_id)
         if gap is None:
@@ -544,15 +518,6 @@ class CoSimulation:
             self.api.vehicle.setRoute(EGO_ID, self._route_window(start))
         else:
             self._window_edge = ""  # SUMO has not mapped it there yet: look again next step
-
-    def _sumo_collisions(self) -> set[str]:
-        hits = set()
-        for collision in self.api.simulation.getCollisions():
-            if collision.collider == EGO_ID:
-                hits.add(collision.victim)
-            elif collision.victim == EGO_ID:
-                hits.add(collision.collider)
-        return hits
 
     def _dims(self, type_id: str) -> tuple[float, float]:
         dims = self._type_dims.get(type_id)
@@ -632,7 +597,7 @@ class CoSimulation:
             ((stop.s_m - projection.s_m) if stop is not None else math.inf, signal_state, stop),
         )
         if events is None:
-            events = self._events(
+            events = self.detector.detect(
                 state, projection, agents, table, previous_front, sumo_hits or set(), now
             )
         return new_frozen(
@@ -657,15 +622,6 @@ class CoSimulation:
             ),
         )
 
-    def _link_state(self, stop: StopPoint) -> str:
-        """Current signal state of the route's link at a stop ("" if unsignalised or gone)."""
-        if not stop.tls_id:
-            return ""
-        try:
-            return self.api.trafficlight.getRedYellowGreenState(stop.tls_id)[stop.link_index]
-        except Exception:  # SUMO gone after an error: no signal information
-            return ""
-
     def _signal_states(self, stop: StopPoint | None, s: float) -> dict[str, str]:
         """Signal states of the lights at the next stop and the junction the front is in.
 
@@ -681,50 +637,6 @@ class CoSimulation:
                         point.tls_id
                     )
         return states
-
-    def _events(
-        self, state, projection, agents, table, previous_front, sumo_hits, now
-    ) -> StepEvents:
-        ego_box = self._ego_box(state)
-        contacts = set(sumo_hits)
-        # boxes_overlap against every agent, compiled (same arithmetic, same verdicts).
-        ego_x, ego_y = ego_box.x, ego_box.y
-        hits = np.empty(len(agents), dtype=np.int64)
-        count = overlapping(
-            table, ego_x, ego_y, state.yaw_rad, self.params.length_m, self.params.width_m, hits
-        )
-        for k in hits[:count].tolist():
-            contacts.add(agents[k].vehicle_id)
-        outside = self.area.outside_m
-        worst = max([outside(x, y) for x, y in ego_box.corners()])
-        centre_out = outside(ego_x, ego_y)
-        departure = centre_out > SEAM_TOLERANCE_M or worst > DEPARTURE_TOLERANCE_M
-        # Stop lines the front crossed this step (the stops are sorted along the path).
-        red = False
-        crossed = self.path.next_stop(previous_front + 1e-9)
-        while crossed is not None and crossed.s_m <= projection.s_m:
-            red |= self._link_state(crossed) in ("r", "u")
-            crossed = self.path.next_stop(crossed.s_m + 1e-9)
-        # Stuck: no progress for a long time (queues at an overloaded signal move a little
-        # every cycle), or SUMO's waiting clock close to its teleport threshold.
-        if projection.s_m > self._progress_s + 1.0:
-            self._progress_s, self._progress_t = projection.s_m, now
-        stalled = now - self._progress_t
-        waiting = self.api.vehicle.getWaitingTime(EGO_ID)
-        completed = projection.s_m >= self.path.length_m - 2.0 and abs(projection.lateral_m) < 3.0
-        return new_frozen(
-            StepEvents,
-            _EVENT_FIELDS,
-            (
-                tuple(sorted(contacts)),
-                worst,
-                departure,
-                red,
-                completed,
-                stalled >= STUCK_AFTER_S or waiting >= STUCK_WAITING_S,
-                "",
-            ),
-        )
 
 
 def _link_char(states: Mapping[str, str], stop: StopPoint) -> str:

@@ -19,7 +19,7 @@ from arcrl_sumo.networks.plainxml import sumo_binary
 # min-gap factor 0 flags contact, not 2.5 m before it. Jams among background vehicles are
 # resolved the SUMO way: junction blockers are ignored after 20 s, impatience grows within
 # 30 s, and vehicles jammed for 150 s are teleported. The ego is declared stuck before that
-# (see cosim.STUCK_WAITING_S), so SUMO never teleports it; an ego teleport is an error.
+# (see events.STUCK_WAITING_S), so SUMO never teleports it; an ego teleport is an error.
 BASE_OPTIONS: tuple[str, ...] = (
     "--step-length", str(CONTROL_PERIOD_S),
     "--collision.action", "warn",
