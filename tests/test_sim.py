@@ -204,7 +204,7 @@ def test_follower_whose_way_parts_from_the_egos_stays_behind_it_in_the_junction(
             world = info["world"]
             car = next(a for a in world.agents if a.vehicle_id == "behind")
             gaps.append(_gap_to_ego_rear(world.ego, car))
-            held.append("behind" in env.sim._yielding)
+            held.append("behind" in env.sim.give_way.yielding)
         turned = abs(math.remainder(car.yaw - world.ego.yaw_rad, 2.0 * math.pi))
     finally:
         env.close()
@@ -290,10 +290,10 @@ def test_vehicle_with_right_of_way_stops_for_the_ego_standing_in_its_way(give_wa
     # SUMO alone lets it drive into the ego (the remote-controlled ego stands before its
     # own crossing point, where a SUMO vehicle waiting to turn would be out of the way);
     # the co-simulation has it stop behind the ego's conflict zone.
-    from arcrl_sumo.sim.cosim import CoSimulation
+    from arcrl_sumo.sim.giveway import GiveWay
 
     if not give_way:
-        monkeypatch.setattr(CoSimulation, "_junction_give_way", lambda self, *a: None)
+        monkeypatch.setattr(GiveWay, "_junction_give_way", lambda self, *a: None)
     net = library_net("intersections", "x4_priority_2x1")
     env = DriveEnv(
         episode_source=fixed_source(
@@ -337,10 +337,10 @@ def test_vehicle_in_the_target_lane_lets_the_waiting_ego_in(courtesy, monkeypatc
     # signals nothing, so the co-simulation has the car stop behind the ego's rear. Once
     # the expert may change again, it moves across in front of the car.
     from arcrl_sumo.control.expert import ExpertController
-    from arcrl_sumo.sim.cosim import CoSimulation
+    from arcrl_sumo.sim.giveway import GiveWay
 
     if not courtesy:
-        monkeypatch.setattr(CoSimulation, "_lane_change_courtesy", lambda self, *a: None)
+        monkeypatch.setattr(GiveWay, "_lane_change_courtesy", lambda self, *a: None)
     edges = ("n3_11_n3_10", "n3_10_n2_10", "n2_10_n2_9")
     net = library_net("towns", "mixed_control")
     env = DriveEnv(
@@ -510,15 +510,15 @@ def test_error_after_the_ego_push_leaves_the_next_simulation_working(monkeypatch
     # episode. libsumo keeps that pending move past close, and the next simulation of the
     # process crashed (segfault) or failed to insert its ego; the co-simulation now lets
     # SUMO apply it first.
-    from arcrl_sumo.sim.cosim import CoSimulation
+    from arcrl_sumo.sim.giveway import GiveWay
 
-    def fail(self, state):
+    def fail(self, *args):
         raise RuntimeError("failure inside the step")
 
     net, edges = _straight_route()
     env = DriveEnv(episode_source=fixed_source(quiet_setup(net, edges)), perception="truth")
     with monkeypatch.context() as patch:
-        patch.setattr(CoSimulation, "_give_way", fail)
+        patch.setattr(GiveWay, "step", fail)
         try:
             env.reset(seed=0)
             _, _, _, truncated, info = env.step((0.0, 0.0))
@@ -1062,8 +1062,8 @@ def test_car_already_inside_a_conflict_zone_the_ego_occupies_stops_short_of_its_
     # side has crept past the entry of their conflict zone (1.2 m along its internal lane)
     # with the ego's body ahead of it. SUMO does not register the remote-controlled ego as
     # passing and drove it into the ego's side (route 47); it now brakes for the body.
-    from arcrl_sumo.sim.cosim import FOLLOWER_MARGIN_M, INSIDE_MARGIN_M
     from arcrl_sumo.sim.events import ego_box, follower_gap
+    from arcrl_sumo.sim.giveway import FOLLOWER_MARGIN_M, INSIDE_MARGIN_M
 
     net = library_net("towns", "mixed_control")
     edges = ("n14_10_n13_10", "n13_10_n12_10")  # straight through n13_10

@@ -45,7 +45,7 @@ import numpy as np
 from arcrl_sumo.contract import CONTROL_PERIOD_S, PREVIEW_M, decode
 from arcrl_sumo.control.base import Controller, register
 from arcrl_sumo.sim import conflicts
-from arcrl_sumo.sim.cosim import FOLLOWER_MARGIN_M
+from arcrl_sumo.sim.giveway import FOLLOWER_MARGIN_M
 from arcrl_sumo.vehicle import VehicleParams
 
 PREVIEW = np.array(PREVIEW_M)
