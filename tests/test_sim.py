@@ -796,6 +796,30 @@ def test_leader_keeps_its_observation_slot_beside_a_queue():
     assert others.max() < 25.0 and all(np.diff(others) >= 0.0)  # then nearest first
 
 
+def _frenet_row(path, window, origin, x, y, yaw, speed, length, width):
+    """The Python reference of one object's row of ``frenet_rows`` (``window``: segments)."""
+    (start, stop), (origin_s, origin_d, ego_yaw) = window, origin
+    _, k, t = path.search_reference(x, y, start, stop)
+    if (k == start and t == 0.0) or (k == stop - 1 and t == 1.0):
+        dx, dy = path.x[k + 1] - path.x[k], path.y[k + 1] - path.y[k]
+        t = ((x - path.x[k]) * dx + (y - path.y[k]) * dy) / (dx * dx + dy * dy)
+    h = path.heading[k]
+    lateral = -math.sin(h) * (x - path.x[k]) + math.cos(h) * (y - path.y[k])
+    s = path.s[k] + t * (path.s[k + 1] - path.s[k])
+    vx, vy = speed * math.cos(yaw), speed * math.sin(yaw)
+    return (
+        s - origin_s,
+        lateral - origin_d,
+        math.cos(h) * vx + math.sin(h) * vy,
+        -math.sin(h) * vx + math.cos(h) * vy,
+        math.remainder(yaw - ego_yaw, 2.0 * math.pi),
+        length,
+        width,
+        0.0,
+        1.0,
+    )
+
+
 def test_compiled_frenet_rows_match_the_python_reference():
     from arcrl_sumo.sim.kernels import frenet_rows, leader_ttc
 
@@ -841,29 +865,10 @@ def test_compiled_frenet_rows_match_the_python_reference():
                 if path.s[k + 1] >= origin_s - reach and path.s[k] <= origin_s + reach
             ]
             start, stop = (near[0], near[-1] + 1) if near else (last - 1, last)
-            expected = []
-            for x, y, yaw, speed, length, width in objects.tolist():
-                _, k, t = path.search_reference(x, y, start, stop)
-                if (k == start and t == 0.0) or (k == stop - 1 and t == 1.0):
-                    dx, dy = path.x[k + 1] - path.x[k], path.y[k + 1] - path.y[k]
-                    t = ((x - path.x[k]) * dx + (y - path.y[k]) * dy) / (dx * dx + dy * dy)
-                h = path.heading[k]
-                lateral = -math.sin(h) * (x - path.x[k]) + math.cos(h) * (y - path.y[k])
-                s = path.s[k] + t * (path.s[k + 1] - path.s[k])
-                vx, vy = speed * math.cos(yaw), speed * math.sin(yaw)
-                expected.append(
-                    (
-                        s - origin_s,
-                        lateral - origin_d,
-                        math.cos(h) * vx + math.sin(h) * vy,
-                        -math.sin(h) * vx + math.cos(h) * vy,
-                        math.remainder(yaw - ego_yaw, 2.0 * math.pi),
-                        length,
-                        width,
-                        0.0,
-                        1.0,
-                    )
-                )
+            expected = [
+                _frenet_row(path, (start, stop), (origin_s, origin_d, ego_yaw), *row)
+                for row in objects.tolist()
+            ]
             # Nearest first, but the nearest ahead and behind in the lane band lead.
             in_lane = [r for r in expected if abs(r[1]) < 1.6]
             lead = min((r for r in in_lane if r[0] > 0.0), key=lambda r: r[0], default=None)
