@@ -18,8 +18,8 @@ from arcrl_sumo.contract import OBSERVATION_LAYOUT, OBSERVATION_SIZE, decode
 from arcrl_sumo.control.base import make
 from arcrl_sumo.env import DriveEnv
 from arcrl_sumo.networks.graph import load_graph
-from arcrl_sumo.sim.cosim import EGO_ID, EpisodeSetup
 from arcrl_sumo.sim.traffic import TrafficPlan
+from arcrl_sumo.sim.world import EGO_ID, EpisodeSetup
 
 
 def _run(env: DriveEnv, controller, seed: int = 0):
@@ -204,7 +204,7 @@ def test_follower_whose_way_parts_from_the_egos_stays_behind_it_in_the_junction(
             world = info["world"]
             car = next(a for a in world.agents if a.vehicle_id == "behind")
             gaps.append(_gap_to_ego_rear(world.ego, car))
-            held.append("behind" in env.sim._yielding)
+            held.append("behind" in env.sim.give_way.yielding)
         turned = abs(math.remainder(car.yaw - world.ego.yaw_rad, 2.0 * math.pi))
     finally:
         env.close()
@@ -290,10 +290,10 @@ def test_vehicle_with_right_of_way_stops_for_the_ego_standing_in_its_way(give_wa
     # SUMO alone lets it drive into the ego (the remote-controlled ego stands before its
     # own crossing point, where a SUMO vehicle waiting to turn would be out of the way);
     # the co-simulation has it stop behind the ego's conflict zone.
-    from arcrl_sumo.sim.cosim import CoSimulation
+    from arcrl_sumo.sim.giveway import GiveWay
 
     if not give_way:
-        monkeypatch.setattr(CoSimulation, "_junction_give_way", lambda self, *a: None)
+        monkeypatch.setattr(GiveWay, "_junction_give_way", lambda self, *a: None)
     net = library_net("intersections", "x4_priority_2x1")
     env = DriveEnv(
         episode_source=fixed_source(
@@ -337,10 +337,10 @@ def test_vehicle_in_the_target_lane_lets_the_waiting_ego_in(courtesy, monkeypatc
     # signals nothing, so the co-simulation has the car stop behind the ego's rear. Once
     # the expert may change again, it moves across in front of the car.
     from arcrl_sumo.control.expert import ExpertController
-    from arcrl_sumo.sim.cosim import CoSimulation
+    from arcrl_sumo.sim.giveway import GiveWay
 
     if not courtesy:
-        monkeypatch.setattr(CoSimulation, "_lane_change_courtesy", lambda self, *a: None)
+        monkeypatch.setattr(GiveWay, "_lane_change_courtesy", lambda self, *a: None)
     edges = ("n3_11_n3_10", "n3_10_n2_10", "n2_10_n2_9")
     net = library_net("towns", "mixed_control")
     env = DriveEnv(
@@ -514,15 +514,15 @@ def test_error_after_the_ego_push_leaves_the_next_simulation_working(monkeypatch
     # episode. libsumo keeps that pending move past close, and the next simulation of the
     # process crashed (segfault) or failed to insert its ego; the co-simulation now lets
     # SUMO apply it first.
-    from arcrl_sumo.sim.cosim import CoSimulation
+    from arcrl_sumo.sim.giveway import GiveWay
 
-    def fail(self, state):
+    def fail(self, *args):
         raise RuntimeError("failure inside the step")
 
     net, edges = _straight_route()
     env = DriveEnv(episode_source=fixed_source(quiet_setup(net, edges)), perception="truth")
     with monkeypatch.context() as patch:
-        patch.setattr(CoSimulation, "_give_way", fail)
+        patch.setattr(GiveWay, "step", fail)
         try:
             env.reset(seed=0)
             _, _, _, truncated, info = env.step((0.0, 0.0))
@@ -800,6 +800,30 @@ def test_leader_keeps_its_observation_slot_beside_a_queue():
     assert others.max() < 25.0 and all(np.diff(others) >= 0.0)  # then nearest first
 
 
+def _frenet_row(path, window, origin, x, y, yaw, speed, length, width):
+    """The Python reference of one object's row of ``frenet_rows`` (``window``: segments)."""
+    (start, stop), (origin_s, origin_d, ego_yaw) = window, origin
+    _, k, t = path.search_reference(x, y, start, stop)
+    if (k == start and t == 0.0) or (k == stop - 1 and t == 1.0):
+        dx, dy = path.x[k + 1] - path.x[k], path.y[k + 1] - path.y[k]
+        t = ((x - path.x[k]) * dx + (y - path.y[k]) * dy) / (dx * dx + dy * dy)
+    h = path.heading[k]
+    lateral = -math.sin(h) * (x - path.x[k]) + math.cos(h) * (y - path.y[k])
+    s = path.s[k] + t * (path.s[k + 1] - path.s[k])
+    vx, vy = speed * math.cos(yaw), speed * math.sin(yaw)
+    return (
+        s - origin_s,
+        lateral - origin_d,
+        math.cos(h) * vx + math.sin(h) * vy,
+        -math.sin(h) * vx + math.cos(h) * vy,
+        math.remainder(yaw - ego_yaw, 2.0 * math.pi),
+        length,
+        width,
+        0.0,
+        1.0,
+    )
+
+
 def test_compiled_frenet_rows_match_the_python_reference():
     from arcrl_sumo.sim.kernels import frenet_rows, leader_ttc
 
@@ -845,29 +869,10 @@ def test_compiled_frenet_rows_match_the_python_reference():
                 if path.s[k + 1] >= origin_s - reach and path.s[k] <= origin_s + reach
             ]
             start, stop = (near[0], near[-1] + 1) if near else (last - 1, last)
-            expected = []
-            for x, y, yaw, speed, length, width in objects.tolist():
-                _, k, t = path.search_reference(x, y, start, stop)
-                if (k == start and t == 0.0) or (k == stop - 1 and t == 1.0):
-                    dx, dy = path.x[k + 1] - path.x[k], path.y[k + 1] - path.y[k]
-                    t = ((x - path.x[k]) * dx + (y - path.y[k]) * dy) / (dx * dx + dy * dy)
-                h = path.heading[k]
-                lateral = -math.sin(h) * (x - path.x[k]) + math.cos(h) * (y - path.y[k])
-                s = path.s[k] + t * (path.s[k + 1] - path.s[k])
-                vx, vy = speed * math.cos(yaw), speed * math.sin(yaw)
-                expected.append(
-                    (
-                        s - origin_s,
-                        lateral - origin_d,
-                        math.cos(h) * vx + math.sin(h) * vy,
-                        -math.sin(h) * vx + math.cos(h) * vy,
-                        math.remainder(yaw - ego_yaw, 2.0 * math.pi),
-                        length,
-                        width,
-                        0.0,
-                        1.0,
-                    )
-                )
+            expected = [
+                _frenet_row(path, (start, stop), (origin_s, origin_d, ego_yaw), *row)
+                for row in objects.tolist()
+            ]
             # Nearest first, but the nearest ahead and behind in the lane band lead.
             in_lane = [r for r in expected if abs(r[1]) < 1.6]
             lead = min((r for r in in_lane if r[0] > 0.0), key=lambda r: r[0], default=None)
@@ -1068,8 +1073,8 @@ def test_car_already_inside_a_conflict_zone_the_ego_occupies_stops_short_of_its_
     # side has crept past the entry of their conflict zone (1.2 m along its internal lane)
     # with the ego's body ahead of it. SUMO does not register the remote-controlled ego as
     # passing and drove it into the ego's side (route 47); it now brakes for the body.
-    from arcrl_sumo.sim.cosim import FOLLOWER_MARGIN_M, INSIDE_MARGIN_M
-    from arcrl_sumo.sim.events import follower_gap
+    from arcrl_sumo.sim.events import ego_box, follower_gap
+    from arcrl_sumo.sim.giveway import FOLLOWER_MARGIN_M, INSIDE_MARGIN_M
 
     net = library_net("towns", "mixed_control")
     edges = ("n14_10_n13_10", "n13_10_n12_10")  # straight through n13_10
@@ -1096,7 +1101,7 @@ def test_car_already_inside_a_conflict_zone_the_ego_occupies_stops_short_of_its_
             assert not terminated, info["events"]
         world = info["world"]
         car = next(a for a in world.agents if a.vehicle_id == "side")
-        box = env.sim._ego_box(world.ego)
+        box = ego_box(env.sim.params, world.ego)
         band = 0.5 * car.width + FOLLOWER_MARGIN_M
         gap = follower_gap(box, car.x, car.y, car.yaw, car.length, band)
     finally:

@@ -25,8 +25,9 @@ from arcrl_sumo.env.metrics import MetricsRecorder
 from arcrl_sumo.env.observation import PERCEPTION_MODES, ObservationFiller
 from arcrl_sumo.env.rewards import JerkMeter, costs, rewards
 from arcrl_sumo.perception import NOMINAL, FusionStack, Perception
-from arcrl_sumo.sim.cosim import CoSimulation, World
+from arcrl_sumo.sim.cosim import CoSimulation
 from arcrl_sumo.sim.traffic import traffic_parameter_means
+from arcrl_sumo.sim.world import World
 from arcrl_sumo.vehicle import VehicleParams
 
 

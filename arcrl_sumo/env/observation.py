@@ -25,9 +25,9 @@ from arcrl_sumo.contract import (
 from arcrl_sumo.contract.observation import SCALAR_HEAD, SCALAR_NAMES
 from arcrl_sumo.perception import NO_SIGNAL, LaneEstimate, Perception, SignalEstimate, Track
 from arcrl_sumo.perception.types import TruthPerception
-from arcrl_sumo.sim.cosim import CONTEXT_RADIUS_M, World
 from arcrl_sumo.sim.kernels import fill_observation, frenet_rows, leader_ttc
 from arcrl_sumo.sim.roadmap import field_names, new_frozen
+from arcrl_sumo.sim.world import CONTEXT_RADIUS_M, World
 
 FRENET_REACH_M = CONTEXT_RADIUS_M + 20.0
 """An agent's Frenet position is searched for along this much of the path on each side of

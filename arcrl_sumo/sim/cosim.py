@@ -5,6 +5,9 @@ into SUMO (``moveToXY`` with ``keepRoute=3``: keep the route, exact pose; SUMO's
 front bumper and its angle is degrees clockwise from north; ``setPreviousSpeed`` so SUMO
 reports the right speed), background demand is inserted, SUMO steps, and the world is read
 back: nearby vehicles, the signal ahead, and this step's events.
+
+The records it fills are in :mod:`arcrl_sumo.sim.world`, the give-way of SUMO's traffic to
+the ego in :mod:`arcrl_sumo.sim.giveway`, the per-step events in :mod:`arcrl_sumo.sim.events`.
 """
 
 from __future__ import annotations
@@ -13,18 +16,15 @@ import contextlib
 import math
 import tempfile
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import NamedTuple
 
 import numpy as np
 from traci import constants as tc
 
 from arcrl_sumo.contract import CONTROL_PERIOD_S
 from arcrl_sumo.networks.graph import load_graph
-from arcrl_sumo.sim import conflicts
-from arcrl_sumo.sim.events import Box, follower_gap
-from arcrl_sumo.sim.kernels import follower_gaps, overlapping
+from arcrl_sumo.sim.events import EventDetector, sumo_collisions
+from arcrl_sumo.sim.giveway import GiveWay
 from arcrl_sumo.sim.kernels import warm_up as warm_up_kernels
 from arcrl_sumo.sim.roadmap import (
     PathProjection,
@@ -40,79 +40,27 @@ from arcrl_sumo.sim.traffic import (
     EGO_TYPE,
     MOTORWAY_MIN_SPEED_MPS,
     TrafficManager,
-    TrafficPlan,
-    VTypeSampler,
     write_vtypes,
+)
+from arcrl_sumo.sim.world import (
+    CONTEXT_RADIUS_M,
+    EGO_ID,
+    Agent,
+    EpisodeSetup,
+    SignalAhead,
+    StepEvents,
+    World,
 )
 from arcrl_sumo.vehicle import VehicleModel, VehicleParams, VehicleState
 
-EGO_ID = "ego"
-CONTEXT_RADIUS_M = 70.0
-"""Radius of the agents the ego tracks [m]."""
 CONTEXT_MARGIN_M = 0.01
 """SUMO measures the context radius from the ego's front bumper to the other's front
 bumper: the subscription reaches the radius plus the ego's centre-to-front reach, plus the
 farthest a footprint point of the episode's vTypes lies from its centre, plus this [m]."""
 
-DEPARTURE_TOLERANCE_M = 0.5
-"""How far a corner may stick out beyond the road edge before it is a departure [m]."""
-
 INSERTION_CLEAR_UPSTREAM_M = 120.0
 """Background vehicles this close to the end of a motorway edge feeding the ego's first edge
 are removed when the ego is inserted [m]."""
-
-SEAM_TOLERANCE_M = 0.05
-"""Adjacent lane rectangles leave slivers of a few mm between them (their shapes are not
-exactly parallel): the centre counts as off the road only beyond this [m]."""
-
-STUCK_AFTER_S = 120.0
-"""No progress (1 m along the route) for this long truncates the episode as stuck [s]."""
-
-STUCK_WAITING_S = 140.0
-"""SUMO's waiting clock of the ego (time below 0.1 m/s) that also counts as stuck [s]; below
-SUMO's teleport threshold (session.py), so SUMO never teleports the ego."""
-
-FOLLOWER_MARGIN_M = 0.3
-"""A vehicle's lane band for :meth:`CoSimulation._give_way`: half its width and this [m]."""
-
-FOLLOWER_HEADING_RAD = 0.7
-"""Vehicles heading within this of the ego can be its followers (as one coming straight on
-behind the ego that has turned 25 to 40 degrees into a junction, or is turning out of one
-behind it) [rad]."""
-
-FOLLOWER_GAP_MAX_M = 30.0
-"""Followers farther behind are left alone: a vehicle's lane band is taken straight along its
-heading, which holds over a short gap only (and farther away the ego does not constrain
-it) [m]."""
-
-SAME_LANE_M = 1.0
-"""A vehicle whose centre line passes this near the ego's centre is right behind it: SUMO
-shows it the ego as its leader, unless their lanes part (then it is held as the others) [m]."""
-
-JUNCTION_GAP_MAX_M = 40.0
-"""A vehicle at most this far from a conflict zone the ego occupies brakes for it [m]."""
-
-INSIDE_GAP_MAX_M = 10.0
-"""A vehicle already inside a conflict zone the ego occupies brakes for the ego's body when
-that is at most this far ahead of it in its lane band [m]."""
-
-INSIDE_MARGIN_M = 1.0
-"""The gap such a vehicle keeps to the ego's body [m] (less than its minGap: it is inside
-the junction already, as SUMO's vehicles close up behind one in their way)."""
-
-HOLD_MARGIN_MPS = 0.3
-"""A vehicle is held at the speed it may have behind the ego while that is below its own
-speed plus this (more than it gains in a step: one standing still is held too) [m/s]."""
-
-COURTESY_SPEED_MPS = 3.0
-"""Below this speed, with its route's lane change still to make, the ego is let in [m/s]."""
-
-COURTESY_DECEL_MPS2 = 3.0
-"""The vehicle that lets the ego in must be able to stop behind it at this deceleration
-(a faster one passes and the next one does) [m/s^2]."""
-
-COURTESY_REACH_M = 50.0
-"""Vehicles this far behind the ego's rear at most are asked to let it in [m]."""
 
 ROUTE_WINDOW_M = 400.0
 """SUMO holds the ego's route from its current edge this far ahead (at least 3 edges), and
@@ -123,155 +71,9 @@ _POSITION, _ANGLE, _SPEED, _TYPE = tc.VAR_POSITION, tc.VAR_ANGLE, tc.VAR_SPEED, 
 _LANE, _LANE_POSITION = tc.VAR_LANE_ID, tc.VAR_LANEPOSITION
 _VARIABLES = (_POSITION, _ANGLE, _SPEED, _TYPE, _LANE, _LANE_POSITION)
 
-
-@dataclass(frozen=True)
-class EpisodeSetup:
-    """Everything the co-simulation needs to run one episode.
-
-    Attributes:
-        network_path: The ``.net.xml``.
-        route_edges: The ego's route.
-        traffic: Background traffic plan.
-        vtype_sampler: Draws SUMO vType attributes for (class, profile).
-        friction: Tyre-road friction coefficient of the ego [-].
-        sumo_seed: SUMO's --seed.
-        warmup_s: Background traffic simulated before the ego enters [s].
-        time_limit_s: Episode time limit after the ego enters [s].
-        start_offset_m: Ego front bumper position on its first edge at the start [m].
-        start_speed_mps: Ego speed at the start [m/s]; None for half the speed limit.
-        shift_at_step: Control step of the unannounced mid-episode shift, or None; there
-            the ego's friction becomes ``shift_friction`` and the traffic applies its
-            ``traffic.shift``.
-        shift_friction: Tyre-road friction after the shift (None: unchanged) [-].
-    """
-
-    network_path: str
-    route_edges: tuple[str, ...]
-    traffic: TrafficPlan
-    vtype_sampler: VTypeSampler
-    friction: float = 1.0
-    sumo_seed: int = 0
-    warmup_s: float = 30.0
-    time_limit_s: float = 900.0
-    start_offset_m: float = 15.0
-    start_speed_mps: float | None = None
-    shift_at_step: int | None = None
-    shift_friction: float | None = None
-
-
-class Agent(NamedTuple):
-    """A background vehicle near the ego (ground truth; a tuple: cheap to build per step).
-
-    Attributes:
-        vehicle_id: SUMO id.
-        x: Centre easting [m].
-        y: Centre northing [m].
-        yaw: Heading [rad].
-        speed: Speed [m/s].
-        length: Length [m].
-        width: Width [m].
-        vehicle_type: SUMO vType id.
-        lane_id: SUMO lane (or internal lane) it is on; "" where unknown.
-        lane_position_m: Its front bumper's position along that lane [m].
-    """
-
-    vehicle_id: str
-    x: float
-    y: float
-    yaw: float
-    speed: float
-    length: float
-    width: float
-    vehicle_type: str
-    lane_id: str = ""
-    lane_position_m: float = 0.0
-
-
-@dataclass(frozen=True)
-class StepEvents:
-    """What happened in one step.
-
-    Attributes:
-        collision_with: Ids of vehicles in contact with the ego (SUMO or box overlap).
-        road_departure_m: How far the ego's worst corner is beyond the road edge [m].
-        road_departure: The ego left the drivable road.
-        red_light: The ego's front crossed a stop line on red.
-        completed: The ego reached the end of its route.
-        stuck: The ego stood still for too long (not at a red light).
-        error: A SUMO error message that ended the episode, or "".
-    """
-
-    collision_with: tuple[str, ...] = ()
-    road_departure_m: float = 0.0
-    road_departure: bool = False
-    red_light: bool = False
-    completed: bool = False
-    stuck: bool = False
-    error: str = ""
-
-
-@dataclass(frozen=True)
-class SignalAhead:
-    """The next stop line on the route and its control.
-
-    Attributes:
-        distance_m: From the ego's front bumper to the stop line [m].
-        state: Current link state at a signal (SUMO char: r, y, G, g, ...), "" if none.
-        stop: The stop point, or None past the last junction.
-    """
-
-    distance_m: float
-    state: str
-    stop: StopPoint | None
-
-
-@dataclass(frozen=True)
-class World:
-    """Ground truth after a step, for observation, reward, costs and metrics.
-
-    Attributes:
-        time_s: Time since the ego entered [s].
-        ego: The ego vehicle state.
-        projection: Ego pose relative to the reference path.
-        front_s_m: Arc length of the ego's front bumper along the path [m].
-        speed_limit_mps: Speed limit of the ego's lane [m/s].
-        grade_rad: Road slope under the ego [rad].
-        agents: Vehicles within the context radius.
-        signal: The next stop line ahead.
-        events: This step's events.
-        step: Control steps since the ego entered.
-        friction: Tyre-road friction of the ego this step [-].
-        shifted: The mid-episode shift has happened (at or before this step).
-        agent_table: The agents' (x, y, yaw, speed, length, width) as an (n, 6) array, row
-            k for ``agents[k]`` (None where a World is built by hand).
-        routes: The route of each background vehicle by id (SUMO edges; None where a World
-            is built by hand): ground truth a privileged expert may read.
-        signal_states: SUMO's red-yellow-green string, one char a link, of the traffic
-            lights at the next stop and at the junction the front is in, by light id (None
-            where a World is built by hand).
-    """
-
-    time_s: float
-    ego: VehicleState
-    projection: PathProjection
-    front_s_m: float
-    speed_limit_mps: float
-    grade_rad: float
-    agents: tuple[Agent, ...]
-    signal: SignalAhead
-    events: StepEvents = field(default_factory=StepEvents)
-    step: int = 0
-    friction: float = 1.0
-    shifted: bool = False
-    agent_table: np.ndarray | None = field(default=None, compare=False, repr=False)
-    routes: Mapping[str, tuple[str, ...]] | None = field(default=None, compare=False, repr=False)
-    signal_states: Mapping[str, str] | None = None
-
-
 _WORLD_FIELDS = field_names(World)
 _NO_AGENTS = np.zeros((0, 6))
 _SIGNAL_FIELDS = field_names(SignalAhead)
-_EVENT_FIELDS = field_names(StepEvents)
 
 
 class CoSimulation:
@@ -312,9 +114,7 @@ class CoSimulation:
             api, net, self.graph, self.path, setup.traffic, variants, CONTROL_PERIOD_S
         )
         self._type_dims = {}
-        self._min_gaps: dict[str, float] = {}
-        self._yielding: set[str] = set()
-        self._ego_decel = api.vehicletype.getDecel(EGO_TYPE)
+        self.give_way = GiveWay(api, self.params, self.path, self.traffic, setup.network_path)
         self.traffic.populate_highway()
         for _ in range(round(setup.warmup_s / CONTROL_PERIOD_S)):
             self.traffic.step(None)
@@ -338,7 +138,7 @@ class CoSimulation:
         )
         self._insert_ego()
         self._t0 = api.simulation.getTime()
-        self._progress_t, self._progress_s = self._t0, -math.inf
+        self.detector = EventDetector(api, self.params, self.path, self.area, self._t0)
         self._segment = 0
         self.steps = 0
         self.friction = setup.friction
@@ -424,12 +224,12 @@ class CoSimulation:
                 self._shift()
             self._push_ego(state)
             pushed = True
-            self._give_way(state)
+            self.give_way.step(state, self._front_s, self._project_front(state), *self._seen)
             self.traffic.step(previous_front)
             self.session.step()
             pushed = False
             self._advance_route()
-            sumo_hits = self._sumo_collisions()
+            sumo_hits = sumo_collisions(api)
             if EGO_ID in api.simulation.getStartingTeleportIDList():
                 raise SumoError("SUMO teleported the ego")
         except SumoError as error:
@@ -491,177 +291,6 @@ class CoSimulation:
         api.vehicle.moveToXY(EGO_ID, lane[0], lane[1], x, y, angle, keepRoute=3)
         api.vehicle.setPreviousSpeed(EGO_ID, state.speed_mps)
 
-    def _give_way(self, state: VehicleState) -> None:
-        """Vehicles that would drive into the ego where SUMO does not see it brake for it.
-
-        SUMO places the ego on one lane (the one nearest its front bumper), so the vehicles
-        of a lane the ego's box reaches into, or still reaches back into, do not see it and
-        drive into its side. A vehicle that has part of the ego's box ahead in its lane band
-        (:func:`~arcrl_sumo.sim.kernels.follower_gaps`), and does not have the ego as its
-        SUMO leader (right behind the ego, on a lane whose way through a junction parts
-        from the ego's internal lane, it has not), gets the speed its own car-following
-        model gives behind the ego at that gap (``getFollowSpeed``) while that is below
-        its speed plus
-        :data:`HOLD_MARGIN_MPS` (so a vehicle standing behind the ego, as at a light that
-        turns green, stays standing); then SUMO takes it back.
-
-        Inside a junction, SUMO's vehicles brake for one in their way through it only when
-        that one is registered as passing; the remote-controlled ego standing in the
-        junction is not, and vehicles with right of way drive into it. So a vehicle on a
-        movement whose conflict zone the ego's body occupies
-        (:mod:`arcrl_sumo.sim.conflicts`) follows the zone's entry as a standing leader
-        the same way, as SUMO's own vehicles do behind one in their way.
-        """
-        api = self.api
-        agents, table = self._seen
-        targets: dict[str, tuple[float, float]] = {}
-        if agents:
-            yaw = state.yaw_rad
-            box = self._ego_box(state)
-            index, gaps = np.empty(len(agents), dtype=np.int64), np.empty(len(agents))
-            count = follower_gaps(
-                table, *box, FOLLOWER_MARGIN_M, FOLLOWER_HEADING_RAD, -1.0, index, gaps
-            )
-            for k in range(count):
-                if gaps[k] > FOLLOWER_GAP_MAX_M:
-                    continue
-                agent = agents[index[k]]
-                ux, uy = math.cos(agent.yaw), math.sin(agent.yaw)
-                if abs((box.y - agent.y) * ux - (box.x - agent.x) * uy) < SAME_LANE_M:
-                    # Right behind: SUMO shows it the ego as its leader, unless their ways
-                    # part (the ego on another internal lane of the junction ahead).
-                    leader = api.vehicle.getLeader(agent.vehicle_id, FOLLOWER_GAP_MAX_M)
-                    if leader and leader[0] == EGO_ID:
-                        continue
-                gap = float(gaps[k]) - self._min_gap(agent.vehicle_type)
-                ahead_speed = max(state.speed_mps * math.cos(agent.yaw - yaw), 0.0)
-                self._follow(targets, agent, gap, ahead_speed)
-            self._junction_give_way(agents, targets, box)
-            self._lane_change_courtesy(state, agents, targets)
-        yielding = set()
-        for vid, (speed, current) in targets.items():
-            if speed < current + HOLD_MARGIN_MPS:
-                api.vehicle.setSpeed(vid, max(speed, 0.0))
-                yielding.add(vid)
-        released = self._yielding - yielding
-        if released:
-            present = set(api.vehicle.getIDList())  # some may have left the network
-            for vid in sorted(released & present):
-                api.vehicle.setSpeed(vid, -1.0)  # back to its own car-following
-        self._yielding = yielding
-
-    def _follow(self, targets: dict, agent: Agent, gap: float, ahead: float) -> None:
-        """Note the speed ``agent``'s model gives behind a leader ``gap`` ahead at ``ahead``.
-
-        ``targets`` maps a vehicle id to (the lowest such speed, its speed now).
-        """
-        speed = self.api.vehicle.getFollowSpeed(
-            agent.vehicle_id, agent.speed, max(gap, 0.0), ahead, self._ego_decel
-        )
-        previous = targets.get(agent.vehicle_id)
-        if previous is not None:
-            speed = min(speed, previous[0])
-        targets[agent.vehicle_id] = (speed, agent.speed)
-
-    def _junction_give_way(self, agents, targets: dict, box: Box) -> None:
-        """Vehicles heading into a conflict zone the ego occupies treat it as a leader.
-
-        One short of the zone follows the zone's entry; one already inside it (it crept in
-        while the ego was elsewhere, and the ego's body is now ahead of it in its lane
-        band) follows the ego's body.
-        """
-        front = self._front_s
-        stop = self.path.junction_at(front) or self.path.junction_at(front - self.params.length_m)
-        if stop is None:
-            return
-        junction = conflicts.for_path(self.setup.network_path, self.path, stop)
-        rear = front - self.params.length_m
-        occupied = {id(z) for z in junction.zones if z.ego_in_m <= front and rear <= z.ego_out_m}
-        if not occupied:
-            return
-        routes = self.traffic.routes
-        for agent in agents:
-            if not agent.lane_id or not junction.knows(agent.lane_id):
-                continue
-            onward = conflicts.next_edge(routes.get(agent.vehicle_id), agent.lane_id)
-            body_gap = None  # to the ego's body along its lane band: the same for every zone
-            for zone, f in junction.of(agent.lane_id, agent.lane_position_m, onward):
-                if id(zone) not in occupied:
-                    continue
-                if f < zone.foe_in_m:
-                    gap = zone.foe_in_m - f - self._min_gap(agent.vehicle_type)
-                    if gap < JUNCTION_GAP_MAX_M:
-                        self._follow(targets, agent, gap, 0.0)
-                elif body_gap is None and f < zone.foe_out_m + agent.length:
-                    band = 0.5 * agent.width + FOLLOWER_MARGIN_M
-                    body_gap = follower_gap(box, agent.x, agent.y, agent.yaw, agent.length, band)
-                    if body_gap < INSIDE_GAP_MAX_M:
-                        self._follow(targets, agent, body_gap - INSIDE_MARGIN_M, 0.0)
-
-    def _lane_change_courtesy(self, state: VehicleState, agents, targets: dict) -> None:
-        """A vehicle of the lane the route moves into lets the slow ego in.
-
-        SUMO's vehicles let one in that signals a lane change it has to make (cooperative
-        lane changing); the remote-controlled ego signals nothing, and in a queue or beside
-        a flowing lane it would never find a gap. While the ego is slower than
-        :data:`COURTESY_SPEED_MPS` with the route's lane change not yet made (its front
-        still nearer the entry lane, before the edge ends), the nearest vehicle behind its
-        rear in each lane it moves into that can stop there at
-        :data:`COURTESY_DECEL_MPS2` follows the ego's rear as a standing leader.
-        """
-        if state.speed_mps >= COURTESY_SPEED_MPS:
-            return
-        front, path = self._front_s, self.path
-        for change in path.lane_changes:
-            if change.s_start_m > front:
-                return
-            stop = path.next_stop(change.s_start_m)
-            if front > (stop.s_m if stop is not None else path.length_m):
-                continue  # that edge is behind
-            blended = change.blend_at(front)[0]
-            across = blended + change.side * self._project_front(state).lateral_m
-            if across > change.offset_m - 1.6:
-                return  # in the target lane already
-            edge, first = change.from_lane.rsplit("_", 1)
-            last = int(change.to_lane.rsplit("_", 1)[1])
-            step = 1 if last > int(first) else -1
-            lanes = {f"{edge}_{k}" for k in range(int(first) + step, last + step, step)}
-            c, s = math.cos(state.yaw_rad), math.sin(state.yaw_rad)
-            rear = self.params.cg_to_front_bumper_m - self.params.length_m
-            nearest: dict[str, tuple[float, float, Agent]] = {}  # lane: (behind, gap, it)
-            for agent in agents:
-                if agent.lane_id not in lanes:
-                    continue
-                behind = rear - ((agent.x - state.x_m) * c + (agent.y - state.y_m) * s)
-                behind -= 0.5 * agent.length  # from its front bumper
-                if not 0.0 < behind < COURTESY_REACH_M:
-                    continue
-                gap = behind - self._min_gap(agent.vehicle_type)
-                if agent.speed * agent.speed > 2.0 * COURTESY_DECEL_MPS2 * max(gap, 0.0):
-                    continue  # too close to stop: it passes
-                if agent.lane_id not in nearest or behind < nearest[agent.lane_id][0]:
-                    nearest[agent.lane_id] = (behind, gap, agent)
-            for _, gap, agent in nearest.values():
-                self._follow(targets, agent, gap, 0.0)
-            return
-
-    def _ego_box(self, state: VehicleState) -> Box:
-        """The ego's footprint (centred between its bumpers) in ``state``."""
-        reach = self.params.cg_ahead_of_centre_m
-        return Box(
-            state.x_m + reach * math.cos(state.yaw_rad),
-            state.y_m + reach * math.sin(state.yaw_rad),
-            state.yaw_rad,
-            self.params.length_m,
-            self.params.width_m,
-        )
-
-    def _min_gap(self, type_id: str) -> float:
-        gap = self._min_gaps.get(type_id)
-        if gap is None:
-            gap = self._min_gaps[type_id] = self.api.vehicletype.getMinGap(type_id)
-        return gap
-
     def _route_window(self, start: int) -> list[str]:
         """The route edges SUMO holds for the ego with its front on edge ``start``."""
         edges, index, length = self.setup.route_edges, self.graph.index, self.graph.length_m
@@ -686,15 +315,6 @@ class CoSimulation:
             self.api.vehicle.setRoute(EGO_ID, self._route_window(start))
         else:
             self._window_edge = ""  # SUMO has not mapped it there yet: look again next step
-
-    def _sumo_collisions(self) -> set[str]:
-        hits = set()
-        for collision in self.api.simulation.getCollisions():
-            if collision.collider == EGO_ID:
-                hits.add(collision.victim)
-            elif collision.victim == EGO_ID:
-                hits.add(collision.collider)
-        return hits
 
     def _dims(self, type_id: str) -> tuple[float, float]:
         dims = self._type_dims.get(type_id)
@@ -774,7 +394,7 @@ class CoSimulation:
             ((stop.s_m - projection.s_m) if stop is not None else math.inf, signal_state, stop),
         )
         if events is None:
-            events = self._events(
+            events = self.detector.detect(
                 state, projection, agents, table, previous_front, sumo_hits or set(), now
             )
         return new_frozen(
@@ -799,15 +419,6 @@ class CoSimulation:
             ),
         )
 
-    def _link_state(self, stop: StopPoint) -> str:
-        """Current signal state of the route's link at a stop ("" if unsignalised or gone)."""
-        if not stop.tls_id:
-            return ""
-        try:
-            return self.api.trafficlight.getRedYellowGreenState(stop.tls_id)[stop.link_index]
-        except Exception:  # SUMO gone after an error: no signal information
-            return ""
-
     def _signal_states(self, stop: StopPoint | None, s: float) -> dict[str, str]:
         """Signal states of the lights at the next stop and the junction the front is in.
 
@@ -823,50 +434,6 @@ class CoSimulation:
                         point.tls_id
                     )
         return states
-
-    def _events(
-        self, state, projection, agents, table, previous_front, sumo_hits, now
-    ) -> StepEvents:
-        ego_box = self._ego_box(state)
-        contacts = set(sumo_hits)
-        # boxes_overlap against every agent, compiled (same arithmetic, same verdicts).
-        ego_x, ego_y = ego_box.x, ego_box.y
-        hits = np.empty(len(agents), dtype=np.int64)
-        count = overlapping(
-            table, ego_x, ego_y, state.yaw_rad, self.params.length_m, self.params.width_m, hits
-        )
-        for k in hits[:count].tolist():
-            contacts.add(agents[k].vehicle_id)
-        outside = self.area.outside_m
-        worst = max([outside(x, y) for x, y in ego_box.corners()])
-        centre_out = outside(ego_x, ego_y)
-        departure = centre_out > SEAM_TOLERANCE_M or worst > DEPARTURE_TOLERANCE_M
-        # Stop lines the front crossed this step (the stops are sorted along the path).
-        red = False
-        crossed = self.path.next_stop(previous_front + 1e-9)
-        while crossed is not None and crossed.s_m <= projection.s_m:
-            red |= self._link_state(crossed) in ("r", "u")
-            crossed = self.path.next_stop(crossed.s_m + 1e-9)
-        # Stuck: no progress for a long time (queues at an overloaded signal move a little
-        # every cycle), or SUMO's waiting clock close to its teleport threshold.
-        if projection.s_m > self._progress_s + 1.0:
-            self._progress_s, self._progress_t = projection.s_m, now
-        stalled = now - self._progress_t
-        waiting = self.api.vehicle.getWaitingTime(EGO_ID)
-        completed = projection.s_m >= self.path.length_m - 2.0 and abs(projection.lateral_m) < 3.0
-        return new_frozen(
-            StepEvents,
-            _EVENT_FIELDS,
-            (
-                tuple(sorted(contacts)),
-                worst,
-                departure,
-                red,
-                completed,
-                stalled >= STUCK_AFTER_S or waiting >= STUCK_WAITING_S,
-                "",
-            ),
-        )
 
 
 def _link_char(states: Mapping[str, str], stop: StopPoint) -> str:
