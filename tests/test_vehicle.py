@@ -11,7 +11,6 @@ from hypothesis import strategies as st
 
 from arcrl_sumo.vehicle import GRAVITY, VehicleAction, VehicleModel, VehicleParams, VehicleState
 from arcrl_sumo.vehicle.model import resistance_force
-from arcrl_sumo.vehicle.tyre import axle_forces, pure_lateral
 
 PARAMS = VehicleParams()
 DT = 0.05
@@ -105,11 +104,19 @@ def test_abs_keeps_the_car_steerable_under_full_braking():
 
 
 def test_locked_wheels_slide_against_their_velocity():
-    tyre = PARAMS.front_tyre
+    from reference.vehicle import AxleForces
+
+    from arcrl_sumo.vehicle.kernels import axle_forces_kernel, pack_tyre
+
+    tyre = pack_tyre(PARAMS.front_tyre)
     fz, alpha = 8000.0, 0.05
-    free = pure_lateral(alpha, fz, 1.0, tyre)
-    abs_held = axle_forces(-1e6, alpha, fz, 1.0, tyre, abs_enabled=True)
-    locked = axle_forces(-1e6, alpha, fz, 1.0, tyre, abs_enabled=False)
+
+    def forces(demand_n: float, abs_enabled: bool) -> AxleForces:
+        return AxleForces(*axle_forces_kernel(demand_n, alpha, fz, 1.0, tyre, abs_enabled, 1.0, fz))
+
+    free = forces(0.0, True).lateral_n  # no longitudinal demand: the pure-slip lateral force
+    abs_held = forces(-1e6, abs_enabled=True)
+    locked = forces(-1e6, abs_enabled=False)
     assert abs_held.limited and not abs_held.locked and locked.locked
     assert abs_held.lateral_n > 0.6 * free
     # sliding: the force is antiparallel to the wheel-centre velocity (angle -alpha)
@@ -324,7 +331,9 @@ def _random_state(rng) -> VehicleState:
 def test_compiled_cycle_is_bitwise_the_python_reference_on_random_inputs():
     import random
 
-    from arcrl_sumo.vehicle.model import advance, advance_reference
+    from reference.vehicle import advance_reference
+
+    from arcrl_sumo.vehicle.model import advance
 
     rng = random.Random(7)
     variants = [
@@ -347,6 +356,8 @@ def test_compiled_cycle_is_bitwise_the_python_reference_on_random_inputs():
 
 def test_compiled_tyre_forces_are_bitwise_the_python_reference():
     import random
+
+    from reference.vehicle import axle_forces
 
     from arcrl_sumo.vehicle.kernels import axle_forces_kernel, pack_tyre
 

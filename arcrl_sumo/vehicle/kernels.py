@@ -1,12 +1,29 @@
 """Compiled (numba) kernels of the ego model: one control cycle with its tyre forces.
 
-These are line-for-line ports of :func:`arcrl_sumo.vehicle.model.advance_reference` and
-:func:`arcrl_sumo.vehicle.tyre.axle_forces`, which stay the readable references (the tests
-check that both give bitwise the same numbers on random inputs). Every expression keeps the
-reference's operation order: numba compiles without fast-math, so LLVM neither reorders
-nor fuses floating-point operations, and ``math.sin``, ``atan`` and the rest call the same
-C library as CPython. The one exception is ``math.hypot``: CPython computes it with its own
+:func:`advance_kernel` is the substep loop of :func:`arcrl_sumo.vehicle.model.advance` (the
+equations are in that module's docstring), :func:`axle_forces_kernel` the tyres of one axle.
+The tests check both bitwise against independent plain-Python references
+(``tests/reference/vehicle.py``) on random inputs. Every expression keeps the references'
+operation order: numba compiles without fast-math, so LLVM neither reorders nor fuses
+floating-point operations, and ``math.sin``, ``atan`` and the rest call the same C library
+as CPython. The one exception is ``math.hypot``: CPython computes it with its own
 correctly-rounded algorithm, not the C library's, so :func:`hypot` re-implements it.
+
+Tyres: Magic Formula with combined slip (Pacejka, *Tire and Vehicle Dynamics*, 2012).
+Pure slip (Sec. 4.3.1, no shifts):
+    F = D sin(C atan(B x - E (B x - atan(B x)))),  D = mu F_z,  B = K / (C D),
+with K the slip stiffness (cornering stiffness for x = slip angle alpha, longitudinal slip
+stiffness for x = slip ratio kappa). Friction scales the peak D and leaves K unchanged.
+Combined slip (Sec. 4.3.2, weighting functions without shifts):
+    F_x = F_x0(kappa) G_x_alpha,  G_x_alpha = cos(C_xa atan(B_xa alpha)),
+          B_xa = r_Bx1 cos(atan(r_Bx2 kappa)),
+    F_y = F_y0(alpha) G_y_kappa,  G_y_kappa = cos(C_yk atan(B_yk kappa)),
+          B_yk = r_By1 cos(atan(r_By2 alpha)).
+The longitudinal slip is quasi-static: the wheel takes the slip that delivers the demanded
+force (closed form with E_x = 0). When the demand exceeds what the tyre can give, anti-lock
+braking (or traction control when driving) holds the slip at the friction peak; without
+ABS a brake demand beyond the peak locks the wheel (kappa = -1), which nearly removes the
+lateral force: a locked car does not steer.
 
 Parameters travel as flat float64 arrays (:func:`pack_params`, :func:`pack_tyre`), built
 once per parameter object: unboxing one array is cheaper than thirty scalar arguments.
@@ -220,7 +237,19 @@ def axle_forces_kernel(
     abs_slip_fraction: float,
     fz_nominal: float,
 ) -> tuple[float, float, float, bool, bool]:
-    """:func:`arcrl_sumo.vehicle.tyre.axle_forces` on a packed tyre (``fz_nominal`` > 0).
+    """Forces of an axle asked for ``demand_n`` of longitudinal force at slip angle ``alpha``.
+
+    Args:
+        demand_n: Demanded longitudinal force [N] (drive positive, brake negative).
+        alpha: Slip angle [rad].
+        fz: Vertical load [N] (> 0).
+        mu: Tyre-road friction coefficient [-] (> 0).
+        tyre: Packed tyre coefficients (:func:`pack_tyre`).
+        abs_enabled: Whether anti-lock braking holds the slip at the peak.
+        abs_slip_fraction: Share of the peak slip that ABS holds when braking (rear axles
+            are held below the peak for lateral stability).
+        fz_nominal: Static load of the axle [N] (> 0; the cornering stiffness is
+            c_alpha F_z0 sin(2 atan(F_z / (p_Ky2 F_z0))) / sin(2 atan(1 / p_Ky2))).
 
     Returns:
         (longitudinal force [N], lateral force [N], slip ratio, limited, locked).
@@ -245,7 +274,7 @@ def axle_forces_kernel(
         target = abs_slip_fraction if demand_n < 0.0 else 1.0
         kappa = math.copysign(target * math.tan(_HALF_PI / c) / b, demand_n)
     fx = peak * math.sin(c * math.atan(b * kappa)) * _weight_x(alpha, kappa, tyre)
-    # pure_lateral with cornering_stiffness inlined, in the reference's operation order.
+    # The pure-slip lateral force at the load-dependent cornering stiffness.
     c_y = tyre[_T_SHAPE_Y]
     shape = tyre[_T_LOAD_SHAPE]
     scale = math.sin(2.0 * math.atan(fz / (shape * fz_nominal)))
@@ -273,7 +302,7 @@ def advance_kernel(
     mu: float,
     grade_rad: float,
 ):
-    """The substep loop of :func:`arcrl_sumo.vehicle.model.advance_reference`.
+    """The substep loop of one control cycle (:func:`arcrl_sumo.vehicle.model.advance`).
 
     Args:
         p: Packed vehicle parameters (:func:`pack_params`).

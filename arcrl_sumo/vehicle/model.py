@@ -40,7 +40,6 @@ import numpy as np
 
 from arcrl_sumo.vehicle.kernels import advance_kernel, pack_params
 from arcrl_sumo.vehicle.params import AIR_DENSITY, GRAVITY, VehicleParams
-from arcrl_sumo.vehicle.tyre import axle_forces
 
 
 class VehicleAction(NamedTuple):
@@ -144,190 +143,6 @@ def _checked_inputs(params: VehicleParams, action, dt: float, mu: float) -> tupl
     return steer_rate_in, min(max(accel_in, params.min_accel_mps2), params.max_accel_mps2)
 
 
-def advance_reference(
-    params: VehicleParams,
-    state: VehicleState,
-    action: VehicleAction | Sequence[float],
-    dt: float,
-    mu: float,
-    grade_rad: float = 0.0,
-) -> VehicleState:
-    """One control cycle of ``dt`` seconds from ``state``, in plain Python (the reference).
-
-    :func:`advance` runs the same arithmetic compiled and must return bitwise the same
-    state; this readable form is what the equations above describe and what the tests
-    compare the kernel against.
-
-    Args:
-        params: Vehicle parameters.
-        state: State at the start of the cycle.
-        action: (steering rate [rad/s], acceleration [m/s^2]); clipped to the limits.
-        dt: Cycle length [s] (0.05 at 20 Hz).
-        mu: Tyre-road friction coefficient [-].
-        grade_rad: Road slope along the heading [rad], positive uphill.
-
-    Returns:
-        The state at the end of the cycle.
-    """
-    steer_rate_in, accel_in = _checked_inputs(params, action, dt, mu)
-    p = params
-
-    h = dt / p.substeps
-    t = state.time_s
-    pending = [*state.pending, (t + p.actuation_delay_s, steer_rate_in, accel_in)]
-    rate_cmd, accel_cmd = state.steer_rate_cmd, state.accel_cmd
-
-    m, iz = p.mass_kg, p.yaw_inertia_kgm2
-    lf, lr = p.cg_to_front_m, p.cg_to_rear_m
-    length = lf + lr
-    hcg = p.cg_height_m
-    weight = m * GRAVITY
-    cos_g, sin_g = math.cos(grade_rad), math.sin(grade_rad)
-    drag_k = 0.5 * AIR_DENSITY * p.drag_coefficient * p.frontal_area_m2
-    roll_force = p.rolling_resistance * weight * cos_g
-    decay_drive = math.exp(-h / p.drive_time_constant_s)
-    decay_brake = math.exp(-h / p.brake_time_constant_s)
-    front_tyre, rear_tyre = p.front_tyre, p.rear_tyre
-    fz_front_static, fz_rear_static = p.static_axle_loads()
-    v_kin, v_dyn = p.kinematic_below_mps, p.dynamic_above_mps
-
-    x, y, yaw = state.x_m, state.y_m, state.yaw_rad
-    vx, vy, r = state.vx_mps, state.vy_mps, state.yaw_rate_rps
-    steer = state.steer_rad
-    f_drive, f_brake = state.drive_force_n, state.brake_force_n
-    ax, ay = state.ax_mps2, state.ay_mps2
-    fy_front = state.front_lateral_force_n
-    energy, distance = state.energy_j, state.distance_m
-    abs_active = locked = tcs = False
-    kappa_f = kappa_r = 0.0
-
-    for k in range(p.substeps):
-        now = t + k * h
-        while pending and pending[0][0] <= now + 1e-9:  # transport delay
-            _, rate_cmd, accel_cmd = pending.pop(0)
-
-        # Steering actuator: rate and angle limits.
-        steer = min(max(steer + rate_cmd * h, -p.max_steer_rad), p.max_steer_rad)
-
-        # Powertrain and brakes: feed-forward demand, split, first-order lags.
-        resist = drag_k * vx * vx + (roll_force if vx > 0.01 else 0.0) + weight * sin_g
-        demand = m * accel_cmd + resist
-        if demand >= 0.0:
-            drive_limit = min(p.max_drive_force_n, p.max_power_w / max(vx, 1.0))
-            drive_target, brake_target = min(demand, drive_limit), 0.0
-        else:
-            drive_target, brake_target = 0.0, min(-demand, p.max_brake_force_n)
-        f_drive = drive_target + (f_drive - drive_target) * decay_drive
-        f_brake = brake_target + (f_brake - brake_target) * decay_brake
-
-        # Axle loads with longitudinal load transfer (a_x from the previous substep).
-        transfer = m * ax * hcg / length
-        fz_f = max(weight * cos_g * lr / length - transfer, 0.05 * weight)
-        fz_r = max(weight * cos_g * lf / length + transfer, 0.05 * weight)
-
-        # Slip angles, faded out with the kinematic blend: at walking pace the wheels roll
-        # where they point (the kinematic motion below), and a slip angle taken from a
-        # floored speed would be a spurious lateral force that holds a car with its wheels
-        # turned at rest. The speed floor only guards the division.
-        u = vx if vx > 0.5 else 0.5
-        steer_eff = steer - p.steer_compliance_rad_per_n * fy_front
-        slip_weight = min(max((vx - v_kin) / (v_dyn - v_kin), 0.0), 1.0)
-        alpha_f = slip_weight * (steer_eff - math.atan2(vy + lf * r, u))
-        alpha_r = -slip_weight * math.atan2(vy - lr * r, u)
-        share_f = p.brake_front_share
-        front = axle_forces(
-            f_drive - share_f * f_brake,
-            alpha_f,
-            fz_f,
-            mu,
-            front_tyre,
-            p.abs_enabled,
-            1.0,
-            fz_front_static,
-        )
-        rear = axle_forces(
-            -(1.0 - share_f) * f_brake,
-            alpha_r,
-            fz_r,
-            mu,
-            rear_tyre,
-            p.abs_enabled,
-            p.rear_abs_slip_fraction,
-            fz_rear_static,
-        )
-        fx_f, fy_f = front.longitudinal_n, front.lateral_n
-        fx_r, fy_r = rear.longitudinal_n, rear.lateral_n
-        fy_front = fy_f
-        kappa_f, kappa_r = front.slip_ratio, rear.slip_ratio
-        braking = f_brake > f_drive
-        abs_active |= braking and p.abs_enabled and (front.limited or rear.limited)
-        locked |= front.locked or rear.locked
-        tcs |= not braking and front.limited
-
-        cos_d, sin_d = math.cos(steer_eff), math.sin(steer_eff)
-        drag = drag_k * vx * vx
-        rolling = roll_force if vx > 0.01 else 0.0
-        force_x = fx_f * cos_d - fy_f * sin_d + fx_r - drag - rolling - weight * sin_g
-        force_y = fx_f * sin_d + fy_f * cos_d + fy_r
-        moment = lf * (fx_f * sin_d + fy_f * cos_d) - lr * fy_r
-
-        ax = force_x / m
-        ay = force_y / m
-        vx_new = vx + (ax + r * vy) * h
-        vy_dyn = vy + (ay - r * vx) * h
-        r_dyn = r + moment / iz * h
-        if vx_new <= 0.0:
-            # At rest: brakes and static friction hold the car; no rolling backwards.
-            vx_new, vy_dyn, r_dyn = 0.0, 0.0, 0.0
-            ax = -vx / h
-        # Kinematic blend at low speed (no slip-angle singularity at standstill).
-        weight_dyn = min(max((vx_new - v_kin) / (v_dyn - v_kin), 0.0), 1.0)
-        if weight_dyn < 1.0:
-            r_kin = vx_new * math.tan(steer_eff) / length
-            vy_kin = r_kin * lr
-            vy_dyn = weight_dyn * vy_dyn + (1.0 - weight_dyn) * vy_kin
-            r_dyn = weight_dyn * r_dyn + (1.0 - weight_dyn) * r_kin
-
-        # Energy: drive power over drivetrain efficiency, minus regenerated brake power.
-        drive_power = f_drive * vx
-        regen_power = min(f_brake * vx, p.max_regen_power_w) * p.regen_efficiency
-        energy += (drive_power / p.drivetrain_efficiency - regen_power) * h
-
-        # Semi-implicit update of the pose with the new velocities.
-        vx, vy, r = vx_new, vy_dyn, r_dyn
-        yaw += r * h
-        cos_y, sin_y = math.cos(yaw), math.sin(yaw)
-        x += (vx * cos_y - vy * sin_y) * h
-        y += (vx * sin_y + vy * cos_y) * h
-        distance += math.hypot(vx, vy) * h
-
-    return VehicleState(
-        time_s=t + dt,
-        x_m=x,
-        y_m=y,
-        yaw_rad=math.remainder(yaw, 2.0 * math.pi),
-        vx_mps=vx,
-        vy_mps=vy,
-        yaw_rate_rps=r,
-        steer_rad=steer,
-        drive_force_n=f_drive,
-        brake_force_n=f_brake,
-        ax_mps2=ax,
-        ay_mps2=ay,
-        front_lateral_force_n=fy_front,
-        front_slip=kappa_f,
-        rear_slip=kappa_r,
-        abs_active=abs_active,
-        wheels_locked=locked,
-        traction_limited=tcs,
-        energy_j=energy,
-        distance_m=distance,
-        steer_rate_cmd=rate_cmd,
-        accel_cmd=accel_cmd,
-        pending=tuple(pending),
-    )
-
-
 _PACKED: dict[int, tuple[VehicleParams, tuple[np.ndarray, np.ndarray, np.ndarray]]] = {}
 """Packed kernel arrays per parameter object (keyed by id; the object is kept alive in the
 entry, so an id is never reused while its entry exists). Hashing the frozen dataclass every
@@ -353,8 +168,9 @@ def advance(
 ) -> VehicleState:
     """One control cycle of ``dt`` seconds from ``state`` (pure: nothing is mutated).
 
-    The substeps run in a compiled kernel (:mod:`arcrl_sumo.vehicle.kernels`), bitwise equal
-    to :func:`advance_reference`.
+    The substeps run in a compiled kernel (:func:`arcrl_sumo.vehicle.kernels.advance_kernel`),
+    which the tests check bitwise against a plain-Python reference
+    (``tests/reference/vehicle.py``).
 
     Args:
         params: Vehicle parameters.
