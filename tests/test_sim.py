@@ -741,6 +741,8 @@ def _near_path(path, rng, spread=6.0, around=None):
 
 
 def test_compiled_path_search_and_projection_match_the_python_reference():
+    from reference.sim import project_reference, search_reference
+
     from arcrl_sumo.sim.kernels import search
 
     rng = np.random.default_rng(1)
@@ -750,11 +752,11 @@ def test_compiled_path_search_and_projection_match_the_python_reference():
             yaw = heading + rng.normal(0.0, 0.5)
             start, stop = max(0, hint - 8), min(len(path.x) - 1, hint + 8)
             assert search(path.x_array, path.y_array, x, y, start, stop) == (
-                path.search_reference(x, y, start, stop)
+                search_reference(path, x, y, start, stop)
             )
             window = int(rng.integers(1, 40))
             projected = path.project(x, y, yaw, hint, window)
-            assert repr(projected) == repr(path.project_reference(x, y, yaw, hint, window))
+            assert repr(projected) == repr(project_reference(path, x, y, yaw, hint, window))
 
 
 def test_leader_keeps_its_observation_slot_beside_a_queue():
@@ -797,6 +799,8 @@ def test_leader_keeps_its_observation_slot_beside_a_queue():
 
 
 def test_compiled_frenet_rows_match_the_python_reference():
+    from reference.sim import search_reference
+
     from arcrl_sumo.sim.kernels import frenet_rows, leader_ttc
 
     rng = np.random.default_rng(2)
@@ -843,7 +847,7 @@ def test_compiled_frenet_rows_match_the_python_reference():
             start, stop = (near[0], near[-1] + 1) if near else (last - 1, last)
             expected = []
             for x, y, yaw, speed, length, width in objects.tolist():
-                _, k, t = path.search_reference(x, y, start, stop)
+                _, k, t = search_reference(path, x, y, start, stop)
                 if (k == start and t == 0.0) or (k == stop - 1 and t == 1.0):
                     dx, dy = path.x[k + 1] - path.x[k], path.y[k + 1] - path.y[k]
                     t = ((x - path.x[k]) * dx + (y - path.y[k]) * dy) / (dx * dx + dy * dy)
@@ -879,6 +883,65 @@ def test_compiled_frenet_rows_match_the_python_reference():
                 if closing > 1e-6:
                     best = min(best, max(s - 0.5 * (4.8 + length), 0.0) / closing)
             assert leader_ttc(rows, 8.0, 4.8, 1.85) == best
+
+
+def test_compiled_frenet_rows_of_tracks_match_the_python_reference():
+    # The environment's call for perceived tracks (polar=False): the origin is the ego's
+    # centre, half its length behind the front bumper.
+    from types import SimpleNamespace
+
+    from reference.sim import frenet_reference
+
+    from arcrl_sumo.env import FRENET_REACH_M
+    from arcrl_sumo.perception import Track
+    from arcrl_sumo.sim.kernels import frenet_rows
+    from arcrl_sumo.vehicle import VehicleParams
+
+    params = VehicleParams()
+    rng = np.random.default_rng(5)
+    for path in _paths():
+        for _ in range(40):
+            front_s = rng.uniform(0.0, path.length_m)
+            origin = (front_s - 0.5 * params.length_m, 1.3 * FRENET_REACH_M)
+            world = SimpleNamespace(
+                front_s_m=front_s,
+                projection=SimpleNamespace(lateral_m=rng.normal(0.0, 1.0)),
+                ego=SimpleNamespace(yaw_rad=rng.uniform(-4.0, 4.0)),
+            )
+            tracks = []
+            for k in range(int(rng.integers(0, 15))):
+                a = rng.normal(size=(4, 4)) * rng.uniform(0.05, 1.0)
+                tracks.append(
+                    Track(
+                        f"t{k}",
+                        *_near_path(path, rng, 10.0, around=origin)[:2],
+                        rng.normal(0.0, 8.0),
+                        rng.normal(0.0, 8.0),
+                        rng.uniform(-4.0, 4.0),
+                        rng.uniform(4.0, 12.0),
+                        rng.uniform(1.6, 2.6),
+                        covariance=a @ a.T,
+                        existence=rng.uniform(0.2, 1.0),
+                    )
+                )
+            objects = np.array(
+                [
+                    (
+                        t.x_m, t.y_m, t.vx_mps, t.vy_mps, t.yaw_rad, t.length_m, t.width_m,
+                        t.position_std_m, t.existence,
+                    )
+                    for t in tracks
+                ],
+                dtype=np.float64,
+            ).reshape(len(tracks), 9)  # fmt: skip
+            rows = np.empty((len(tracks), 9))
+            frenet_rows(
+                path.x_array, path.y_array, path.s_array, path.heading_array, objects, False,
+                FRENET_REACH_M, world.front_s_m - 0.5 * params.length_m,
+                world.projection.lateral_m, world.ego.yaw_rad, rows,
+            )  # fmt: skip
+            expected = frenet_reference(path, world, tuple(tracks), params)
+            assert [tuple(r) for r in rows.tolist()] == expected
 
 
 def test_route_keeps_right_and_moves_over_for_a_left_turn_on_its_approach():
@@ -944,7 +1007,9 @@ def test_an_agent_far_along_a_densely_sampled_path_keeps_its_distance():
 
 
 def test_compiled_scalar_helpers_match_python_and_numpy():
-    from arcrl_sumo.sim.events import Box, boxes_overlap
+    from reference.sim import boxes_overlap
+
+    from arcrl_sumo.sim.events import Box
     from arcrl_sumo.sim.kernels import interp, overlapping, remainder
 
     rng = np.random.default_rng(3)

@@ -34,22 +34,6 @@ class Box(NamedTuple):
         ]
 
 
-def boxes_overlap(a: Box, b: Box) -> bool:
-    """Separating-axis test of two oriented rectangles (touching counts as overlap)."""
-    reach = 0.5 * (math.hypot(a.length, a.width) + math.hypot(b.length, b.width))
-    dx, dy = b.x - a.x, b.y - a.y
-    if dx * dx + dy * dy > reach * reach:
-        return False
-    corners_a, corners_b = a.corners(), b.corners()
-    for yaw in (a.yaw, a.yaw + 0.5 * math.pi, b.yaw, b.yaw + 0.5 * math.pi):
-        ux, uy = math.cos(yaw), math.sin(yaw)
-        pa = [x * ux + y * uy for x, y in corners_a]
-        pb = [x * ux + y * uy for x, y in corners_b]
-        if max(pa) < min(pb) or max(pb) < min(pa):
-            return False
-    return True
-
-
 def follower_gap(box: Box, x: float, y: float, yaw: float, length: float, band: float) -> float:
     """Gap from a vehicle's front bumper to the part of ``box`` ahead of it in its lane.
 

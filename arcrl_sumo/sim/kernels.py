@@ -2,14 +2,11 @@
 
 Path search and projection, agents' Frenet rows, contact boxes, the ego in the way of
 followers that SUMO does not show it to, the leader's time to collision, and the
-observation's assembly. Each is a line-for-line port of plain Python
-that stays next to its caller as the reference
-(:meth:`~arcrl_sumo.sim.roadmap.ReferencePath.search_reference` and ``project_reference``,
-:meth:`arcrl_sumo.env.DriveEnv.frenet_reference`, :func:`arcrl_sumo.sim.events.boxes_overlap`
-and ``follower_gap``,
-``np.interp``); the tests check that both give bitwise the same numbers. numba compiles
-without fast-math, so the operations run in the reference's order with the same C library
-functions; ``math.remainder``, which numba lacks, is re-implemented exactly
+observation's assembly. The tests check each bitwise against an independent plain-Python
+reference (``tests/reference/sim.py`` for the path search and projection, the Frenet rows
+and the contact test; :func:`arcrl_sumo.sim.events.follower_gap`; ``np.interp``). numba
+compiles without fast-math, so the operations run in the references' order with the same C
+library functions; ``math.remainder``, which numba lacks, is re-implemented exactly
 (:func:`remainder`), and ``math.hypot`` is CPython's algorithm
 (:func:`arcrl_sumo.vehicle.kernels.hypot`).
 """
@@ -117,7 +114,7 @@ def project(
     dx, dy = x - xs[segment], y - ys[segment]
     lateral = -math.sin(h) * dx + math.cos(h) * dy
     arc = s[segment] + t * (s[segment + 1] - s[segment])
-    # ReferencePath._smooth_heading: the vertex turns blended over blend_m on each side.
+    # The smooth heading: the vertex turns blended over blend_m on each side.
     length = s[segment + 1] - s[segment]
     blend = min(blend_m, 0.5 * length)
     smooth = h
@@ -155,8 +152,8 @@ def overlapping(
 ) -> int:
     """The objects whose boxes touch the box (x, y, yaw, length, width).
 
-    :func:`~arcrl_sumo.sim.events.boxes_overlap` (bounding circles, then the separating-axis
-    test on the box axes) over all objects, same arithmetic and so the same verdicts.
+    Bounding circles, then the separating-axis test on the four box axes (touching counts
+    as overlap).
 
     Args:
         objects: Rows of (x, y, yaw, speed, length, width).

@@ -318,29 +318,6 @@ class ReferencePath:
             (s, lateral, error, segment, self.lane_ids[segment + 1]),
         )
 
-    def project_reference(
-        self,
-        x: float,
-        y: float,
-        yaw: float,
-        hint: int = 0,
-        window: int = 40,
-        search_all: bool = True,
-    ) -> PathProjection:
-        """Plain-Python form of :meth:`project` (the tests' reference for the kernel)."""
-        count = len(self.x) - 1
-        best = self.search_reference(x, y, max(0, hint - 2), min(count, hint + window))
-        if search_all and best[0] > 25.0:
-            best = self.search_reference(x, y, 0, count)
-        _, segment, t = best
-        x0, y0 = self.x[segment], self.y[segment]
-        heading = self.heading[segment]
-        dx, dy = x - x0, y - y0
-        lateral = -math.sin(heading) * dx + math.cos(heading) * dy
-        s = self.s[segment] + t * (self.s[segment + 1] - self.s[segment])
-        error = math.remainder(yaw - self._smooth_heading(segment, t), 2.0 * math.pi)
-        return PathProjection(s, lateral, error, segment, self.lane_ids[segment + 1])
-
     def locate(
         self, x: float, y: float, origin_s: float, reach_m: float
     ) -> tuple[float, float, int]:
@@ -361,45 +338,6 @@ class ReferencePath:
         heading = self.heading[segment]
         lateral = -math.sin(heading) * (x - x0) + math.cos(heading) * (y - y0)
         return self.s[segment] + t * (self.s[segment + 1] - self.s[segment]), lateral, segment
-
-    def _smooth_heading(self, segment: int, t: float) -> float:
-        length = self.s[segment + 1] - self.s[segment]
-        blend = min(HEADING_BLEND_M, 0.5 * length)
-        heading = self.heading[segment]
-        if blend <= 0.0:
-            return heading
-        from_start, to_end = t * length, (1.0 - t) * length
-        if from_start < blend:  # half of the turn at the start vertex still to come
-            heading -= 0.5 * self.vertex_turn[segment] * (1.0 - from_start / blend)
-        if to_end < blend:  # half of the turn at the end vertex already begun
-            heading += 0.5 * self.vertex_turn[segment + 1] * (1.0 - to_end / blend)
-        return heading
-
-    def search_reference(
-        self, x: float, y: float, start: int, stop: int
-    ) -> tuple[float, int, float]:
-        """Plain-Python form of :func:`arcrl_sumo.sim.kernels.search` (the tests' reference).
-
-        Returns:
-            (distance [m], segment, parameter along it) of the closest point of segments
-            ``start`` to ``stop - 1``.
-        """
-        best_d2, best_k, best_t = math.inf, start, 0.0
-        xs, ys = self.x, self.y
-        for k in range(start, stop):  # hot loop: plain arithmetic, no min/max calls
-            x0, y0 = xs[k], ys[k]
-            dx, dy = xs[k + 1] - x0, ys[k + 1] - y0
-            norm = dx * dx + dy * dy
-            t = ((x - x0) * dx + (y - y0) * dy) / norm if norm > 0.0 else 0.0
-            if t < 0.0:
-                t = 0.0
-            elif t > 1.0:
-                t = 1.0
-            px, py = x0 + t * dx - x, y0 + t * dy - y
-            d2 = px * px + py * py
-            if d2 < best_d2:
-                best_d2, best_k, best_t = d2, k, t
-        return math.sqrt(best_d2), best_k, best_t
 
     def point_at(self, s: float) -> tuple[float, float, float]:
         """Position (x, y) [m] and heading [rad] at arc length ``s`` (clamped to the path)."""
