@@ -1,0 +1,262 @@
+"""Plain numpy references of the shield's compiled kernels (:mod:`arcrl_sumo.shield.kernels`).
+
+The shield's barriers were first written as straightforward numpy over the whole batch;
+these are those formulations (unchanged in substance): the ego prediction, the collision
+and lane barriers, the track arrays, the margin update and the prefilter. The fast path
+computes the same quantities in compiled scalar loops (math instead of numpy ufuncs:
+last-bit differences) with per-cycle constants; tests/test_shield.py pins it to these on
+random scenes, to 1e-9 m where the operations differ and exactly where they do not.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def arc(s, theta):
+    """Along and across offsets of an arc of length s turning by theta (kernels._sinc form)."""
+    return s * np.sinc(theta / np.pi), s * np.sin(0.5 * theta) * np.sinc(theta / (2.0 * np.pi))
+
+
+def travel(v, a, t):
+    """kernels.travel: distance and final speed under constant a, stopping at 0."""
+    v_end = v + a * t
+    stopped = v_end < 0.0
+    a_safe = np.where(stopped, a, 1.0)
+    dist = np.where(stopped, v * v / (-2.0 * a_safe), v * t + 0.5 * a * t * t)
+    return np.maximum(dist, 0.0), np.maximum(v_end, 0.0)
+
+
+def lag(params, target, current):
+    """kernels.lag: time constant of the delivered acceleration towards a command [s]."""
+    fast = 1.5 * params.brake_time_constant_s
+    engaged = np.clip(np.asarray(current) / 2.0, 0.0, 1.0)
+    slow = fast + (params.drive_time_constant_s - fast) * engaged
+    return np.where(np.asarray(target) < np.asarray(current), slow, fast)
+
+
+def lagged(v, a, target, lag, duration):
+    """The first-order lag of kernels.segment in closed form: (v_end, a_end, distance)."""
+    e = np.exp(-duration / lag)
+    v_end = v + target * duration + (a - target) * lag * (1.0 - e)
+    dist = (
+        v * duration
+        + 0.5 * target * duration**2
+        + (a - target) * lag * (duration - lag * (1.0 - e))
+    )
+    a_end = target + (a - target) * e
+    stopped = v_end < 0.0
+    mean = np.where(stopped, (v_end - v) / np.maximum(duration, 1e-9), -1.0)
+    dist = np.where(stopped, v * v / np.maximum(-2.0 * mean, 1e-9), dist)
+    return np.maximum(v_end, 0.0), np.where(stopped, 0.0, a_end), np.maximum(dist, 0.0)
+
+
+def segment(x, y, yaw, v, a, steer, rate, target, duration, params, understeer):
+    """kernels.segment: a command held for ``duration`` from a pose."""
+    steer_end = np.clip(steer + rate * duration, -params.max_steer_rad, params.max_steer_rad)
+    v_end, a_end, dist = lagged(v, a, target, lag(params, target, a), duration)
+    v_mid = 0.5 * (v + v_end)
+    kappa = np.tan(0.5 * (steer + steer_end)) / (params.wheelbase_m + understeer * v_mid**2)
+    theta = kappa * dist
+    along, across = arc(dist, theta)
+    c, s = np.cos(yaw), np.sin(yaw)
+    return (
+        x + c * along - s * across,
+        y + s * along + c * across,
+        yaw + theta,
+        v_end,
+        a_end,
+        (steer_end),
+        dist,
+    )
+
+
+def predict_ego(state, params, config, candidates, dt, b):
+    """tubes.predict_ego (kernels.predict) as a dict of arrays.
+
+    Rows: x, y, yaw, time (B, K) and speed, travel, accel, steer, dead (B,).
+    """
+    understeer = params.understeer_gradient()
+    tau = config.delay_s
+    if state.pending:
+        _, rate_pipe, accel_pipe = state.pending[-1]
+    else:
+        rate_pipe, accel_pipe = state.steer_rate_cmd, state.accel_cmd
+    cand = np.asarray(candidates, dtype=float).reshape(-1, 2)
+    count = cand.shape[0] + 1
+    first = np.full(count, dt)
+    first[0] = tau
+    x, y, yaw, v, a, steer, dist1 = segment(
+        state.x_m, state.y_m, state.yaw_rad, max(state.vx_mps, 0.0), state.ax_mps2,
+        state.steer_rad, rate_pipe, np.full(count, accel_pipe), first, params, understeer,
+    )  # fmt: skip
+    second = np.full(count, tau)
+    second[0] = 0.0
+    rate = np.concatenate(([0.0], cand[:, 0]))
+    accel = np.concatenate(([accel_pipe], cand[:, 1]))
+    x, y, yaw, v, a, steer, dist2 = segment(
+        x, y, yaw, v, a, steer, rate, accel, second, params, understeer
+    )
+    dead = lag(params, -1.0, a)
+    v_dead = np.maximum(v + a * dead, 0.0)
+    span = np.maximum(config.horizon_s, dead + v_dead / b)
+    dt_k = span[:, None] * np.linspace(0.0, 1.0, config.knots)[None, :]
+    d1, v1 = travel(v[:, None], a[:, None], np.minimum(dt_k, dead[:, None]))
+    d2, _ = travel(v1, -b, np.maximum(dt_k - dead[:, None], 0.0))
+    sk = d1 + d2
+    theta = (np.tan(steer) / (params.wheelbase_m + understeer * v * v))[:, None] * sk
+    along, across = arc(sk, theta)
+    c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+    return {
+        "x": x[:, None] + c * along - s * across,
+        "y": y[:, None] + s * along + c * across,
+        "yaw": yaw[:, None] + theta,
+        "time_s": (first + second)[:, None] + dt_k,
+        "speed": v,
+        "travel_m": dist1 + dist2,
+        "accel": a,
+        "steer": steer,
+        "dead_s": dead,
+    }
+
+
+def collision_barriers(prediction, tracks, multiplier, params, config, agent_brake):
+    """Circles against capsules given by their end points, (B, N)."""
+    n = config.ego_circles
+    length, width = params.length_m, params.width_m
+    centre = params.cg_to_front_m + params.front_overhang_m - 0.5 * length
+    offsets = centre + length * ((np.arange(n) + 0.5) / n - 0.5)
+    circle = math.hypot(0.5 * length / n, 0.5 * width)
+    c, s = np.cos(prediction.yaw)[..., None], np.sin(prediction.yaw)[..., None]
+    px = (prediction.x[..., None] + c * offsets)[:, :, None, :]  # (B, K, 1, C)
+    py = (prediction.y[..., None] + s * offsets)[:, :, None, :]
+    t = prediction.time_s[..., None]
+    v = tracks.speed
+    braking = np.where(
+        t < v / agent_brake, v * t - 0.5 * agent_brake * t * t, v * v / (2.0 * agent_brake)
+    )
+    spread = config.velocity_sigmas * np.minimum(tracks.sigma_vel, 0.5) * multiplier * t
+    back = v * t - braking + spread + tracks.half_length
+    forward = 0.5 * config.agent_max_accel_mps2 * t * t + spread + tracks.half_length
+    lateral = np.minimum(
+        0.5 * (v + config.agent_max_accel_mps2 * t) * config.agent_heading_rate_rps * t * t
+        + spread,
+        config.agent_lateral_cap_m,
+    )
+    radius = tracks.half_width + config.position_sigmas * tracks.sigma_pos * multiplier + lateral
+    cx, cy = tracks.x + tracks.vx * t, tracks.y + tracks.vy * t
+    ax, ay = (cx - back * tracks.ux)[..., None], (cy - back * tracks.uy)[..., None]
+    dx = (cx + forward * tracks.ux)[..., None] - ax
+    dy = (cy + forward * tracks.uy)[..., None] - ay
+    u = np.clip(((px - ax) * dx + (py - ay) * dy) / np.maximum(dx * dx + dy * dy, 1e-12), 0, 1)
+    distance = np.hypot(ax + u * dx - px, ay + u * dy - py).min(axis=-1)
+    return (distance - radius - circle).min(axis=1) - config.collision_margin_m
+
+
+def lane_barriers(prediction, lane, params, config):
+    """The nearest segment of each corner by brute force, (B, 2)."""
+    length, width = params.length_m, params.width_m
+    centre = params.cg_to_front_m + params.front_overhang_m - 0.5 * length
+    along = centre + 0.5 * length * np.array([1.0, 1.0, -1.0, -1.0])
+    across = 0.5 * width * np.array([1.0, -1.0, -1.0, 1.0])
+    c, s = np.cos(prediction.yaw)[..., None], np.sin(prediction.yaw)[..., None]
+    px = (prediction.x[..., None] + c * along - s * across).reshape(-1)
+    py = (prediction.y[..., None] + s * along + c * across).reshape(-1)
+    x0, y0 = lane.x[:-1], lane.y[:-1]
+    dx, dy = lane.x[1:] - x0, lane.y[1:] - y0
+    norm = np.maximum(dx * dx + dy * dy, 1e-12)
+    rx, ry = px[:, None] - x0, py[:, None] - y0
+    u = np.clip((rx * dx + ry * dy) / norm, 0.0, 1.0)
+    ex, ey = rx - u * dx, ry - u * dy
+    k = np.argmin(ex * ex + ey * ey, axis=1)
+    rows = np.arange(len(px))
+    lateral = (dx[k] * ry[rows, k] - dy[k] * rx[rows, k]) / np.sqrt(norm[k])
+    edge = lane.half_width_m[k] + config.lane_allowance_m
+    batch = prediction.x.shape[0]
+    left = (edge - lateral).reshape(batch, -1).min(axis=1)
+    right = (edge + lateral).reshape(batch, -1).min(axis=1)
+    return np.stack([left, right], axis=1)
+
+
+def track_arrays(tracks):
+    """TrackArrays.from_tracks (kernels.track_columns) as a dict of arrays."""
+    columns = np.array(
+        [(t.x_m, t.y_m, t.vx_mps, t.vy_mps, t.yaw_rad, t.length_m, t.width_m) for t in tracks]
+    ).T
+    cov = np.array([t.covariance for t in tracks], dtype=float)
+    x, y, vx, vy, yaw, length, width = columns
+    speed = np.hypot(vx, vy)
+    still = speed < 0.5
+    ux = np.where(still, np.cos(yaw), vx / np.maximum(speed, 1e-9))
+    uy = np.where(still, np.sin(yaw), vy / np.maximum(speed, 1e-9))
+
+    def sigma(a, b, c):
+        return np.sqrt(np.maximum(0.5 * (a + c) + np.sqrt(0.25 * (a - c) ** 2 + b * b), 0.0))
+
+    return {
+        "x": x,
+        "y": y,
+        "speed": speed,
+        "ux": ux,
+        "uy": uy,
+        "half_length": 0.5 * length,
+        "half_width": 0.5 * width,
+        "sigma_pos": sigma(cov[:, 0, 0], cov[:, 0, 1], cov[:, 1, 1]),
+        "sigma_vel": sigma(cov[:, 2, 2], cov[:, 2, 3], cov[:, 3, 3]),
+        "missed": np.array([t.missed_frames for t in tracks]),
+        "existence": np.array([t.existence for t in tracks]),
+    }
+
+
+def margin_update(old, previous, tracks, time_s, config):
+    """One MarginAdapter.update (kernels.margin_update): (new state, multiplier)."""
+    n, known = len(tracks), previous >= 0
+    old = old[np.where(known, previous, 0)].T if len(old) else np.zeros((8, n))
+    elapsed = np.maximum(time_s - old[5], 0.0)
+    ex = tracks.x - (old[0] + old[2] * elapsed)
+    ey = tracks.y - (old[1] + old[3] * elapsed)
+    spread = np.sqrt(old[4] ** 2 + tracks.sigma_pos**2 + (tracks.sigma_vel * elapsed) ** 2)
+    spike = np.hypot(ex, ey) > config.residual_spike_sigmas * np.maximum(spread, 1e-3)
+    reset = ~known | spike | (tracks.missed > 0)
+    count = np.where(reset, 0, old[7] + 1)
+    multiplier = np.where(reset, config.margin_max, old[6])
+    shrink = ~reset & (count >= config.consistent_needed)
+    multiplier = np.where(
+        shrink, np.maximum(config.margin_min, multiplier * config.margin_shrink), multiplier
+    )
+    count = np.where(shrink, 0, count)
+    state = np.column_stack(
+        (tracks.x, tracks.y, tracks.vx, tracks.vy, tracks.sigma_pos, np.full(n, time_s))
+    )
+    return np.column_stack((state, multiplier, count)), multiplier
+
+
+def interacting(tracks, ego, speed_bound, backup, multiplier, params, config, dt):
+    """barriers.interacting (kernels.prefilter): indices of the tracks that can come near."""
+    lead = dt + config.delay_s
+    t_max = lead + max(config.horizon_s, speed_bound / backup)
+    ego_reach = speed_bound * t_max + 0.5 * math.hypot(params.length_m, params.width_m)
+    agent_reach = (
+        tracks.speed * t_max
+        + 0.5 * config.agent_max_accel_mps2 * t_max * t_max
+        + np.hypot(tracks.half_length, tracks.half_width)
+        + multiplier
+        * (
+            config.position_sigmas * tracks.sigma_pos
+            + config.velocity_sigmas
+            * np.minimum(tracks.sigma_vel, config.velocity_sigma_cap_mps)
+            * t_max
+        )
+        + config.agent_lateral_cap_m
+        + config.collision_margin_m
+        + 1.0
+    )
+    dx, dy = tracks.x - ego.x_m, tracks.y - ego.y_m
+    near = dx * dx + dy * dy <= (ego_reach + agent_reach) ** 2
+    c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
+    rear = params.cg_to_front_m + params.front_overhang_m - params.length_m
+    same_way = tracks.ux * c + tracks.uy * s > 0.5
+    behind = same_way & (dx * c + dy * s + tracks.half_length < rear)
+    return np.flatnonzero(near & ~behind & (tracks.existence >= config.min_existence))
