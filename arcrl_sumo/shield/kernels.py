@@ -6,7 +6,7 @@ overhead whatever its size, and a cycle made of hundreds of them spent most of i
 there. These kernels do the same arithmetic in compiled loops over plain float64 arrays,
 so a cycle makes a few compiled calls instead. The mathematics is that of the modules that
 call them (:mod:`~.tubes`, :mod:`~.barriers`), whose docstrings describe it; the tests
-pin every kernel to a plain numpy reference.
+pin the kernels to plain numpy references (``tests/reference/shield.py``).
 
 Layouts shared by the kernels:
 
