@@ -408,3 +408,37 @@ def test_pulls_away_from_rest_with_the_wheels_turned():
     assert turned.vx_mps > 0.85 * straight.vx_mps
     expected = turned.vx_mps * math.tan(turned.steer_rad) / PARAMS.wheelbase_m
     assert turned.yaw_rate_rps == pytest.approx(expected, rel=1e-3)
+
+
+def test_kernel_packs_hold_their_fields_by_name():
+    from dataclasses import fields
+
+    import numpy as np
+
+    from arcrl_sumo.packs import pack
+    from arcrl_sumo.vehicle.kernels import (
+        STATE_FIELDS,
+        TYRE_FIELDS,
+        VEHICLE_FIELDS,
+        pack_params,
+        pack_tyre,
+    )
+    from arcrl_sumo.vehicle.model import _kernel_state
+
+    params = replace(PARAMS, abs_enabled=False, substeps=7)
+    vehicle, front, rear = pack_params(params)
+    assert vehicle.shape == (len(VEHICLE_FIELDS),) and front.shape == (len(TYRE_FIELDS),)
+    front_load, rear_load = params.static_axle_loads()
+    loads = {"static_load_front_n": front_load, "static_load_rear_n": rear_load}
+    for k, name in enumerate(VEHICLE_FIELDS):
+        assert vehicle[k] == float(loads[name] if name in loads else getattr(params, name)), name
+    assert tuple(f.name for f in fields(type(PARAMS.front_tyre))) == TYRE_FIELDS
+    for packed, tyre in ((front, params.front_tyre), (rear, params.rear_tyre)):
+        assert packed.tolist() == [getattr(tyre, name) for name in TYRE_FIELDS]
+    assert np.array_equal(pack_tyre(params.front_tyre), front)
+    state = VehicleState(time_s=1.5, x_m=2.0, accel_cmd=-3.0, energy_j=7.0)
+    assert _kernel_state(state) == tuple(getattr(state, name) for name in STATE_FIELDS)
+    with pytest.raises(KeyError):
+        pack(("a", "b"), {"a": 1.0})
+    with pytest.raises(KeyError):
+        pack(("a", "b"), {"a": 1.0, "c": 2.0})

@@ -32,10 +32,12 @@ once per parameter object: unboxing one array is cheaper than thirty scalar argu
 from __future__ import annotations
 
 import math
+from dataclasses import fields
 
 import numpy as np
 from numba import njit
 
+from arcrl_sumo.packs import check_fields, pack
 from arcrl_sumo.vehicle.params import AIR_DENSITY, GRAVITY, TyreParams, VehicleParams
 
 _SPLIT = 134217729.0
@@ -44,112 +46,145 @@ _SPLIT = 134217729.0
 _DBL_MIN = 2.2250738585072014e-308
 _HALF_PI = 0.5 * math.pi
 
-# Indices into the packed vehicle parameters (see pack_params).
-(
-    _MASS,
-    _IZ,
-    _LF,
-    _LR,
-    _HCG,
-    _CD,
-    _AREA,
-    _ROLL,
-    _TAU_DRIVE,
-    _TAU_BRAKE,
-    _MAX_STEER,
-    _MAX_DRIVE,
-    _MAX_POWER,
-    _MAX_BRAKE,
-    _FRONT_SHARE,
-    _ABS,
-    _REAR_ABS,
-    _COMPLIANCE,
-    _V_KIN,
-    _V_DYN,
-    _MAX_REGEN,
-    _REGEN_EFF,
-    _DRIVE_EFF,
-    _SUBSTEPS,
-    _FZ_FRONT,
-    _FZ_REAR,
-) = range(26)
+VEHICLE_FIELDS = (
+    "mass_kg",
+    "yaw_inertia_kgm2",
+    "cg_to_front_m",
+    "cg_to_rear_m",
+    "cg_height_m",
+    "drag_coefficient",
+    "frontal_area_m2",
+    "rolling_resistance",
+    "drive_time_constant_s",
+    "brake_time_constant_s",
+    "max_steer_rad",
+    "max_drive_force_n",
+    "max_power_w",
+    "max_brake_force_n",
+    "brake_front_share",
+    "abs_enabled",
+    "rear_abs_slip_fraction",
+    "steer_compliance_rad_per_n",
+    "kinematic_below_mps",
+    "dynamic_above_mps",
+    "max_regen_power_w",
+    "regen_efficiency",
+    "drivetrain_efficiency",
+    "substeps",
+    "static_load_front_n",
+    "static_load_rear_n",
+)
+"""Entries of the packed vehicle parameters (:func:`pack_params`), in order: the
+:class:`~arcrl_sumo.vehicle.params.VehicleParams` fields of these names (booleans as 1.0 or
+0.0), then the :meth:`~arcrl_sumo.vehicle.params.VehicleParams.static_axle_loads`."""
 
-# Indices into a packed tyre (the TyreParams field order).
-(
-    _T_CORNERING,
-    _T_LONGITUDINAL,
-    _T_SHAPE_Y,
-    _T_SHAPE_X,
-    _T_CURVE_Y,
-    _T_LOAD_SHAPE,
-    _T_CURVE_X,
-    _T_BX1,
-    _T_BX2,
-    _T_CX1,
-    _T_BY1,
-    _T_BY2,
-    _T_CY1,
-) = range(13)
+_DERIVED_FIELDS = ("static_load_front_n", "static_load_rear_n")
+
+TYRE_FIELDS = tuple(f.name for f in fields(TyreParams))
+"""Entries of a packed tyre (:func:`pack_tyre`): the TyreParams fields in declaration order."""
+
+STATE_FIELDS = (
+    "time_s",
+    "x_m",
+    "y_m",
+    "yaw_rad",
+    "vx_mps",
+    "vy_mps",
+    "yaw_rate_rps",
+    "steer_rad",
+    "drive_force_n",
+    "brake_force_n",
+    "ax_mps2",
+    "ay_mps2",
+    "front_lateral_force_n",
+    "energy_j",
+    "distance_m",
+    "steer_rate_cmd",
+    "accel_cmd",
+)
+"""Entries of the state array of :func:`advance_kernel`: these
+:class:`~arcrl_sumo.vehicle.model.VehicleState` fields, in order."""
+
+check_fields(VEHICLE_FIELDS, {f.name for f in fields(VehicleParams)} | set(_DERIVED_FIELDS))
+check_fields(TYRE_FIELDS)
+check_fields(STATE_FIELDS)
+
+# Indices into the packs (compile-time constants of the kernels).
+_MASS = VEHICLE_FIELDS.index("mass_kg")
+_IZ = VEHICLE_FIELDS.index("yaw_inertia_kgm2")
+_LF = VEHICLE_FIELDS.index("cg_to_front_m")
+_LR = VEHICLE_FIELDS.index("cg_to_rear_m")
+_HCG = VEHICLE_FIELDS.index("cg_height_m")
+_CD = VEHICLE_FIELDS.index("drag_coefficient")
+_AREA = VEHICLE_FIELDS.index("frontal_area_m2")
+_ROLL = VEHICLE_FIELDS.index("rolling_resistance")
+_TAU_DRIVE = VEHICLE_FIELDS.index("drive_time_constant_s")
+_TAU_BRAKE = VEHICLE_FIELDS.index("brake_time_constant_s")
+_MAX_STEER = VEHICLE_FIELDS.index("max_steer_rad")
+_MAX_DRIVE = VEHICLE_FIELDS.index("max_drive_force_n")
+_MAX_POWER = VEHICLE_FIELDS.index("max_power_w")
+_MAX_BRAKE = VEHICLE_FIELDS.index("max_brake_force_n")
+_FRONT_SHARE = VEHICLE_FIELDS.index("brake_front_share")
+_ABS = VEHICLE_FIELDS.index("abs_enabled")
+_REAR_ABS = VEHICLE_FIELDS.index("rear_abs_slip_fraction")
+_COMPLIANCE = VEHICLE_FIELDS.index("steer_compliance_rad_per_n")
+_V_KIN = VEHICLE_FIELDS.index("kinematic_below_mps")
+_V_DYN = VEHICLE_FIELDS.index("dynamic_above_mps")
+_MAX_REGEN = VEHICLE_FIELDS.index("max_regen_power_w")
+_REGEN_EFF = VEHICLE_FIELDS.index("regen_efficiency")
+_DRIVE_EFF = VEHICLE_FIELDS.index("drivetrain_efficiency")
+_SUBSTEPS = VEHICLE_FIELDS.index("substeps")
+_FZ_FRONT = VEHICLE_FIELDS.index("static_load_front_n")
+_FZ_REAR = VEHICLE_FIELDS.index("static_load_rear_n")
+
+_T_CORNERING = TYRE_FIELDS.index("cornering_stiffness_per_load")
+_T_LONGITUDINAL = TYRE_FIELDS.index("longitudinal_stiffness_per_load")
+_T_SHAPE_Y = TYRE_FIELDS.index("shape_lateral")
+_T_SHAPE_X = TYRE_FIELDS.index("shape_longitudinal")
+_T_CURVE_Y = TYRE_FIELDS.index("curvature_lateral")
+_T_LOAD_SHAPE = TYRE_FIELDS.index("stiffness_load_shape")
+_T_BX1 = TYRE_FIELDS.index("combined_bx1")
+_T_BX2 = TYRE_FIELDS.index("combined_bx2")
+_T_CX1 = TYRE_FIELDS.index("combined_cx1")
+_T_BY1 = TYRE_FIELDS.index("combined_by1")
+_T_BY2 = TYRE_FIELDS.index("combined_by2")
+_T_CY1 = TYRE_FIELDS.index("combined_cy1")
+
+_S_TIME = STATE_FIELDS.index("time_s")
+_S_X = STATE_FIELDS.index("x_m")
+_S_Y = STATE_FIELDS.index("y_m")
+_S_YAW = STATE_FIELDS.index("yaw_rad")
+_S_VX = STATE_FIELDS.index("vx_mps")
+_S_VY = STATE_FIELDS.index("vy_mps")
+_S_YAW_RATE = STATE_FIELDS.index("yaw_rate_rps")
+_S_STEER = STATE_FIELDS.index("steer_rad")
+_S_DRIVE = STATE_FIELDS.index("drive_force_n")
+_S_BRAKE = STATE_FIELDS.index("brake_force_n")
+_S_AX = STATE_FIELDS.index("ax_mps2")
+_S_AY = STATE_FIELDS.index("ay_mps2")
+_S_FY_FRONT = STATE_FIELDS.index("front_lateral_force_n")
+_S_ENERGY = STATE_FIELDS.index("energy_j")
+_S_DISTANCE = STATE_FIELDS.index("distance_m")
+_S_RATE_CMD = STATE_FIELDS.index("steer_rate_cmd")
+_S_ACCEL_CMD = STATE_FIELDS.index("accel_cmd")
 
 
 def pack_tyre(tyre: TyreParams) -> np.ndarray:
-    """The tyre coefficients as a float64 array in field order (kernel argument)."""
-    return np.array(
-        [
-            tyre.cornering_stiffness_per_load,
-            tyre.longitudinal_stiffness_per_load,
-            tyre.shape_lateral,
-            tyre.shape_longitudinal,
-            tyre.curvature_lateral,
-            tyre.stiffness_load_shape,
-            tyre.curvature_longitudinal,
-            tyre.combined_bx1,
-            tyre.combined_bx2,
-            tyre.combined_cx1,
-            tyre.combined_by1,
-            tyre.combined_by2,
-            tyre.combined_cy1,
-        ],
-        dtype=np.float64,
-    )
+    """The tyre coefficients as a float64 array (:data:`TYRE_FIELDS`; kernel argument)."""
+    return pack(TYRE_FIELDS, {name: getattr(tyre, name) for name in TYRE_FIELDS})
 
 
 def pack_params(params: VehicleParams) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(vehicle, front tyre, rear tyre) parameters as float64 arrays (kernel arguments)."""
-    p = params
-    fz_front, fz_rear = p.static_axle_loads()
-    vehicle = np.array(
-        [
-            p.mass_kg,
-            p.yaw_inertia_kgm2,
-            p.cg_to_front_m,
-            p.cg_to_rear_m,
-            p.cg_height_m,
-            p.drag_coefficient,
-            p.frontal_area_m2,
-            p.rolling_resistance,
-            p.drive_time_constant_s,
-            p.brake_time_constant_s,
-            p.max_steer_rad,
-            p.max_drive_force_n,
-            p.max_power_w,
-            p.max_brake_force_n,
-            p.brake_front_share,
-            1.0 if p.abs_enabled else 0.0,
-            p.rear_abs_slip_fraction,
-            p.steer_compliance_rad_per_n,
-            p.kinematic_below_mps,
-            p.dynamic_above_mps,
-            p.max_regen_power_w,
-            p.regen_efficiency,
-            p.drivetrain_efficiency,
-            float(p.substeps),
-            fz_front,
-            fz_rear,
-        ],
-        dtype=np.float64,
-    )
-    return vehicle, pack_tyre(p.front_tyre), pack_tyre(p.rear_tyre)
+    """(vehicle, front tyre, rear tyre) parameters as float64 arrays (kernel arguments).
+
+    The vehicle array holds :data:`VEHICLE_FIELDS`.
+    """
+    values = {
+        name: float(getattr(params, name)) for name in VEHICLE_FIELDS if name not in _DERIVED_FIELDS
+    }
+    values["static_load_front_n"], values["static_load_rear_n"] = params.static_axle_loads()
+    vehicle = pack(VEHICLE_FIELDS, values)
+    return vehicle, pack_tyre(params.front_tyre), pack_tyre(params.rear_tyre)
 
 
 @njit(cache=True, inline="always")
@@ -310,9 +345,7 @@ def advance_kernel(
         rear_tyre: Packed rear tyre.
         pending: (n, 3) commands in the transport delay, the new one last: (release time
             [s], steering rate [rad/s], acceleration [m/s^2]).
-        state: time, x, y, yaw, vx, vy, yaw rate, steer, drive force, brake force, ax, ay,
-            front lateral force, energy, distance, steering-rate command, acceleration
-            command (the :class:`~arcrl_sumo.vehicle.model.VehicleState` fields).
+        state: The state at the start (:data:`STATE_FIELDS`).
         dt: Cycle length [s].
         mu: Tyre-road friction [-].
         grade_rad: Road slope [rad].
@@ -324,8 +357,8 @@ def advance_kernel(
     """
     substeps = int(p[_SUBSTEPS])
     h = dt / substeps
-    t = state[0]
-    rate_cmd, accel_cmd = state[15], state[16]
+    t = state[_S_TIME]
+    rate_cmd, accel_cmd = state[_S_RATE_CMD], state[_S_ACCEL_CMD]
 
     m, iz = p[_MASS], p[_IZ]
     lf, lr = p[_LF], p[_LR]
@@ -343,13 +376,13 @@ def advance_kernel(
     abs_enabled = p[_ABS] != 0.0
     share_f = p[_FRONT_SHARE]
 
-    x, y, yaw = state[1], state[2], state[3]
-    vx, vy, r = state[4], state[5], state[6]
-    steer = state[7]
-    f_drive, f_brake = state[8], state[9]
-    ax, ay = state[10], state[11]
-    fy_front = state[12]
-    energy, distance = state[13], state[14]
+    x, y, yaw = state[_S_X], state[_S_Y], state[_S_YAW]
+    vx, vy, r = state[_S_VX], state[_S_VY], state[_S_YAW_RATE]
+    steer = state[_S_STEER]
+    f_drive, f_brake = state[_S_DRIVE], state[_S_BRAKE]
+    ax, ay = state[_S_AX], state[_S_AY]
+    fy_front = state[_S_FY_FRONT]
+    energy, distance = state[_S_ENERGY], state[_S_DISTANCE]
     abs_active = locked = tcs = False
     kappa_f = kappa_r = 0.0
     released = 0

@@ -32,13 +32,15 @@ This module knows nothing of SUMO or of a road: mu and grade are inputs of every
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Sequence
 from dataclasses import dataclass, fields, replace
 from typing import NamedTuple
 
 import numpy as np
 
-from arcrl_sumo.vehicle.kernels import advance_kernel, pack_params
+from arcrl_sumo.packs import check_fields
+from arcrl_sumo.vehicle.kernels import STATE_FIELDS, advance_kernel, pack_params
 from arcrl_sumo.vehicle.params import AIR_DENSITY, GRAVITY, VehicleParams
 
 
@@ -188,34 +190,12 @@ def advance(
     t = state.time_s
     pending = (*state.pending, (t + p.actuation_delay_s, steer_rate_in, accel_in))
     vehicle, front, rear = _packed(p)
-    s = state
     out = advance_kernel(
         vehicle,
         front,
         rear,
         np.array(pending, dtype=np.float64),
-        np.array(
-            (
-                t,
-                s.x_m,
-                s.y_m,
-                s.yaw_rad,
-                s.vx_mps,
-                s.vy_mps,
-                s.yaw_rate_rps,
-                s.steer_rad,
-                s.drive_force_n,
-                s.brake_force_n,
-                s.ax_mps2,
-                s.ay_mps2,
-                s.front_lateral_force_n,
-                s.energy_j,
-                s.distance_m,
-                s.steer_rate_cmd,
-                s.accel_cmd,
-            ),
-            dtype=np.float64,
-        ),
+        np.array(_kernel_state(state), dtype=np.float64),
         float(dt),
         float(mu),
         float(grade_rad),
@@ -235,6 +215,11 @@ def advance(
 
 
 _STATE_FIELDS = tuple(f.name for f in fields(VehicleState))
+
+_kernel_state = operator.attrgetter(*STATE_FIELDS)
+"""The state's :data:`~arcrl_sumo.vehicle.kernels.STATE_FIELDS` values, in order."""
+
+check_fields(STATE_FIELDS, _STATE_FIELDS)
 
 
 def _new_state(values: tuple) -> VehicleState:

@@ -1,0 +1,38 @@
+"""Scalar packs of the numba kernels: named fields in a fixed order.
+
+A kernel that takes many scalars takes them as one float64 array (unboxing one array is
+cheaper than dozens of arguments) and reads it by index. Each such pack has one field
+list, a tuple of names; the Python side builds the array from a name -> value mapping in
+the tuple's order (:func:`pack`) and the kernel side reads it through index constants
+taken from the same tuple (``NAME = FIELDS.index("name")``: module-level integers, which
+numba compiles as constants). :func:`check_fields` guards a field list at import.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+
+import numpy as np
+
+
+def check_fields(fields: tuple[str, ...], known: Iterable[str] | None = None) -> None:
+    """Raise ValueError unless ``fields`` are distinct names, all in ``known`` if given."""
+    if len(set(fields)) != len(fields):
+        raise ValueError(f"duplicate names in the field list {fields}")
+    if known is not None:
+        missing = set(fields) - set(known)
+        if missing:
+            raise ValueError(f"unknown names in the field list: {sorted(missing)}")
+
+
+def pack(fields: tuple[str, ...], values: Mapping[str, float]) -> np.ndarray:
+    """``values`` as a float64 array in the order of ``fields``, one entry per field.
+
+    Raises:
+        KeyError: A field has no value, or a value has no field.
+    """
+    if len(values) != len(fields):
+        extra = sorted(set(values) - set(fields))
+        missing = sorted(set(fields) - set(values))
+        raise KeyError(f"pack of {fields}: missing {missing}, unknown {extra}")
+    return np.array([values[name] for name in fields], dtype=np.float64)
