@@ -35,4 +35,4 @@ def pack(fields: tuple[str, ...], values: Mapping[str, float]) -> np.ndarray:
         extra = sorted(set(values) - set(fields))
         missing = sorted(set(fields) - set(values))
         raise KeyError(f"pack of {fields}: missing {missing}, unknown {extra}")
-    return np.array([values[name] for name in fields], dtype=np.float64)
+    return np.fromiter(map(values.__getitem__, fields), np.float64, len(fields))

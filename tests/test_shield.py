@@ -644,6 +644,47 @@ def test_fast_active_constraints_equal_the_dataclass():
         fast.name = "other"
 
 
+def test_kernel_packs_are_built_by_name():
+    """Each scalar pack holds its field list's values, by name, one entry per field."""
+    from arcrl_sumo.shield.barriers import interaction_setup
+    from arcrl_sumo.shield.tubes import ego_constants, tube_constants
+
+    def named(fields, packed):
+        assert packed.shape == (len(fields),)
+        return dict(zip(fields, packed.tolist(), strict=True))
+
+    ego = named(kernels.EGO_FIELDS, ego_constants(PARAMS, CONFIG, 7.0, 0.002))
+    assert ego["wheelbase"] == PARAMS.wheelbase_m and ego["understeer"] == 0.002
+    assert ego["lag_fast"] == 1.5 * PARAMS.brake_time_constant_s and ego["b"] == 7.0
+    assert ego["horizon"] == CONFIG.horizon_s
+    inp = _input(speed=9.0, tracks=(_track("lead", 25.0, 0.5, 3.0),), stop_m=30.0, p_red=1.0)
+    setup = named(
+        kernels.SETUP_FIELDS,
+        interaction_setup(inp.ego, 12.0, 7.0, PARAMS, CONFIG, 0.05, tubes=(1.0, 2.0, 5.5)),
+    )
+    assert (setup["ego_x"], setup["ego_yaw"]) == (inp.ego.x_m, inp.ego.yaw_rad)
+    assert (setup["origin_x"], setup["origin_y"], setup["agent_brake"]) == (1.0, 2.0, 5.5)
+    assert setup["min_existence"] == CONFIG.min_existence
+    assert setup["velocity_sigma_cap"] == CONFIG.velocity_sigma_cap_mps
+    consts = named(kernels.TUBE_CONST_FIELDS, tube_constants(CONFIG, 5.5))
+    assert consts["agent_brake"] == 5.5 and consts["lateral_cap"] == CONFIG.agent_lateral_cap_m
+    margins = MarginAdapter(CONFIG)
+    assert named(kernels.RULE_FIELDS, margins._rule) == {
+        name: float(getattr(CONFIG, name)) for name in kernels.RULE_FIELDS
+    }
+    arrays = TrackArrays.from_tracks(inp.tracks)
+    for k, name in enumerate(kernels.TRACK_FIELDS):
+        assert arrays.matrix()[k].tolist() == getattr(arrays, name).tolist(), name
+    multiplier = margins.update(arrays, 0.0)
+    column = kernels.MARGIN_STATE_FIELDS.index("multiplier")
+    assert margins._state[:, column].tolist() == multiplier.tolist()
+    cycle = _Cycle(FAST, inp, arrays, FAST.margins.update(arrays, 0.0))
+    scalars = named(kernels.SCALARS, cycle._scalars)
+    assert scalars["shift"] == -CONFIG.collision_margin_m and scalars["alpha_h"] == CONFIG.alpha_h
+    assert scalars["full_brake"] == cycle.full_brake
+    assert scalars["signal_column"] == (cycle.count - 1 if cycle.has_signal else -1)
+
+
 def test_no_kernel_compiles_after_the_shield_is_built():
     """Shield.__init__ warms every kernel with the argument types a cycle uses."""
     dispatchers = [f for f in vars(kernels).values() if hasattr(f, "signatures")]

@@ -29,6 +29,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from arcrl_sumo.packs import pack
 from arcrl_sumo.shield import kernels
 from arcrl_sumo.shield.config import ShieldConfig
 from arcrl_sumo.shield.inputs import LaneGeometry
@@ -143,7 +144,7 @@ def interacting(
     params: VehicleParams,
     config: ShieldConfig,
     dt: float,
-    constants: tuple[float, ...] | None = None,
+    constants: dict[str, float] | None = None,
 ) -> np.ndarray:
     """Indices of the tracks that can come near the ego on the horizon (prefilter).
 
@@ -177,7 +178,7 @@ def interaction_setup(
     params: VehicleParams,
     config: ShieldConfig,
     dt: float,
-    constants: tuple[float, ...] | None = None,
+    constants: dict[str, float] | None = None,
     tubes: tuple[float, float, float] = (0.0, 0.0, 0.0),
 ) -> np.ndarray:
     """The setup scalars (:data:`~.kernels.SETUP_FIELDS`) of the prefilter.
@@ -196,8 +197,22 @@ def interaction_setup(
     ego_reach, t_max, rear = interaction_reach(speed_bound, backup_decel, params, config, dt)
     if constants is None:
         constants = interaction_constants(config)
-    pose = (float(ego.x_m), float(ego.y_m), float(ego.yaw_rad))
-    return np.array((*pose, ego_reach, t_max, rear, *constants, *tubes))
+    origin_x, origin_y, agent_brake = tubes
+    return pack(
+        kernels.SETUP_FIELDS,
+        {
+            "ego_x": float(ego.x_m),
+            "ego_y": float(ego.y_m),
+            "ego_yaw": float(ego.yaw_rad),
+            "ego_reach": ego_reach,
+            "t_max": t_max,
+            "rear": rear,
+            **constants,
+            "origin_x": origin_x,
+            "origin_y": origin_y,
+            "agent_brake": agent_brake,
+        },
+    )
 
 
 def interaction_reach(
@@ -222,17 +237,17 @@ def interaction_reach(
     return ego_reach, t_max, rear
 
 
-def interaction_constants(config: ShieldConfig) -> tuple[float, ...]:
-    """The prefilter's constants (entries 6..12 of :data:`~.kernels.SETUP_FIELDS`)."""
-    return (
-        float(config.agent_max_accel_mps2),
-        float(config.position_sigmas),
-        float(config.velocity_sigmas),
-        float(config.velocity_sigma_cap_mps),
-        float(config.agent_lateral_cap_m),
-        float(config.collision_margin_m),
-        float(config.min_existence),
-    )
+def interaction_constants(config: ShieldConfig) -> dict[str, float]:
+    """The prefilter's constants (of :data:`~.kernels.SETUP_FIELDS`), by name."""
+    return {
+        "agent_max_accel": float(config.agent_max_accel_mps2),
+        "position_sigmas": float(config.position_sigmas),
+        "velocity_sigmas": float(config.velocity_sigmas),
+        "velocity_sigma_cap": float(config.velocity_sigma_cap_mps),
+        "lateral_cap": float(config.agent_lateral_cap_m),
+        "collision_margin": float(config.collision_margin_m),
+        "min_existence": float(config.min_existence),
+    }
 
 
 def collision_barriers(
@@ -351,7 +366,8 @@ def signal_constrained_row(
     if not math.isfinite(stop_distance_m) or p_red + p_amber <= config.signal_probability:
         return False
     limit = max(friction_limit, backup_decel)
-    speed, travelled, accel, _, dead = row[: kernels.ROW_HEAD].tolist()
+    head = dict(zip(kernels.ROW_HEAD_FIELDS, row[: kernels.ROW_HEAD].tolist(), strict=True))
+    speed, travelled, accel, dead = head["speed"], head["travel"], head["accel"], head["dead"]
     distance = stop_distance_m - travelled - config.signal_margin_m
     d1, v1 = kernels.travel(speed, accel, dead)
     return not distance + config.signal_margin_m - (d1 + v1 * v1 / (2.0 * limit)) < 0.0

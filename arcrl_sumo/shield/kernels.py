@@ -34,20 +34,174 @@ import math
 import numpy as np
 from numba import njit
 
+from arcrl_sumo.packs import check_fields, pack
+
 EGO_FIELDS = ("wheelbase", "understeer", "max_steer", "lag_fast", "lag_drive", "horizon", "b")
 """Entries of the ego constants array, in order."""
 
-ROW_HEAD = 5
-"""Entries of a prediction row before the knots: speed, travel, accel, steer, dead time."""
+START_FIELDS = ("x", "y", "yaw", "speed", "accel", "steer")
+"""Entries of the start pose of :func:`predictor_start`, in order."""
+
+ROW_HEAD_FIELDS = ("speed", "travel", "accel", "steer", "dead")
+"""Entries of a prediction row before the knots (at the start of the backup), in order."""
+
+ROW_HEAD = len(ROW_HEAD_FIELDS)
+"""Entries of a prediction row before the knots."""
 
 TUBE_FIELDS = ("x", "y", "vx", "vy", "ux", "uy", "v", "half_length", "spread", "radius", "stop")
 """Columns of a tube row, in order."""
 
+TUBE_CONST_FIELDS = ("agent_brake", "agent_max_accel", "half_heading_rate", "lateral_cap")
+"""Entries of the tube constants of :func:`separation`, in order."""
+
+TRACK_INPUT_FIELDS = (
+    "x_m", "y_m", "vx_mps", "vy_mps", "yaw_rad", "length_m", "width_m", "existence",
+    "missed_frames",
+)  # fmt: skip
+"""Columns of the track input of :func:`track_columns`: these Track attributes, in order."""
+
+TRACK_FIELDS = (
+    "x", "y", "vx", "vy", "speed", "ux", "uy", "half_length", "half_width", "sigma_pos",
+    "sigma_vel", "missed", "existence",
+)  # fmt: skip
+"""Rows of a packed track matrix (TrackArrays.matrix), in order."""
+
+SETUP_FIELDS = (
+    "ego_x", "ego_y", "ego_yaw", "ego_reach", "t_max", "rear", "agent_max_accel",
+    "position_sigmas", "velocity_sigmas", "velocity_sigma_cap", "lateral_cap",
+    "collision_margin", "min_existence", "origin_x", "origin_y", "agent_brake",
+)  # fmt: skip
+"""Entries of the setup scalars of :func:`prefilter` and :func:`tube_rows`, in order."""
+
+RULE_FIELDS = (
+    "residual_spike_sigmas", "margin_max", "margin_min", "margin_shrink", "consistent_needed",
+)  # fmt: skip
+"""Entries of the margin rule of :func:`margin_update`: these ShieldConfig fields, in order."""
+
+MARGIN_STATE_FIELDS = ("x", "y", "vx", "vy", "sigma", "time", "multiplier", "count")
+"""Columns of the margin state of :func:`margin_update` (one row per track), in order."""
+
+SCALARS = (
+    "candidate_start", "delay", "origin_x", "origin_y", "circle_radius", "shift", "stop",
+    "signal_margin", "signal_column", "full_brake", "alpha_h",
+)  # fmt: skip
+"""Entries of the per-cycle scalars of :func:`linearised_batch`, in order."""
+
+for _fields in (
+    EGO_FIELDS, START_FIELDS, ROW_HEAD_FIELDS, TUBE_FIELDS, TUBE_CONST_FIELDS,
+    TRACK_INPUT_FIELDS, TRACK_FIELDS, SETUP_FIELDS, RULE_FIELDS, MARGIN_STATE_FIELDS, SCALARS,
+):  # fmt: skip
+    check_fields(_fields)
+
 BACKUP_COMMAND_MPS2 = -1.0
 """Any braking command: the brake lag at the start of the backup is that of a brake."""
 
-_WHEELBASE, _UNDERSTEER, _MAX_STEER, _LAG_FAST, _LAG_DRIVE, _HORIZON, _BACKUP = range(7)
-_TX, _TY, _TVX, _TVY, _TUX, _TUY, _TV, _THL, _TSPREAD, _TRADIUS, _TSTOP = range(11)
+# Indices into the packs (compile-time constants of the kernels).
+_WHEELBASE = EGO_FIELDS.index("wheelbase")
+_UNDERSTEER = EGO_FIELDS.index("understeer")
+_MAX_STEER = EGO_FIELDS.index("max_steer")
+_LAG_FAST = EGO_FIELDS.index("lag_fast")
+_LAG_DRIVE = EGO_FIELDS.index("lag_drive")
+_HORIZON = EGO_FIELDS.index("horizon")
+_BACKUP = EGO_FIELDS.index("b")
+
+_START_X = START_FIELDS.index("x")
+_START_Y = START_FIELDS.index("y")
+_START_YAW = START_FIELDS.index("yaw")
+_START_SPEED = START_FIELDS.index("speed")
+_START_ACCEL = START_FIELDS.index("accel")
+_START_STEER = START_FIELDS.index("steer")
+
+_ROW_SPEED = ROW_HEAD_FIELDS.index("speed")
+_ROW_TRAVEL = ROW_HEAD_FIELDS.index("travel")
+_ROW_ACCEL = ROW_HEAD_FIELDS.index("accel")
+_ROW_STEER = ROW_HEAD_FIELDS.index("steer")
+_ROW_DEAD = ROW_HEAD_FIELDS.index("dead")
+
+_TX = TUBE_FIELDS.index("x")
+_TY = TUBE_FIELDS.index("y")
+_TVX = TUBE_FIELDS.index("vx")
+_TVY = TUBE_FIELDS.index("vy")
+_TUX = TUBE_FIELDS.index("ux")
+_TUY = TUBE_FIELDS.index("uy")
+_TV = TUBE_FIELDS.index("v")
+_THL = TUBE_FIELDS.index("half_length")
+_TSPREAD = TUBE_FIELDS.index("spread")
+_TRADIUS = TUBE_FIELDS.index("radius")
+_TSTOP = TUBE_FIELDS.index("stop")
+
+_C_AGENT_BRAKE = TUBE_CONST_FIELDS.index("agent_brake")
+_C_AGENT_ACCEL = TUBE_CONST_FIELDS.index("agent_max_accel")
+_C_TURN_HALF = TUBE_CONST_FIELDS.index("half_heading_rate")
+_C_LATERAL_CAP = TUBE_CONST_FIELDS.index("lateral_cap")
+
+_IN_X = TRACK_INPUT_FIELDS.index("x_m")
+_IN_Y = TRACK_INPUT_FIELDS.index("y_m")
+_IN_VX = TRACK_INPUT_FIELDS.index("vx_mps")
+_IN_VY = TRACK_INPUT_FIELDS.index("vy_mps")
+_IN_YAW = TRACK_INPUT_FIELDS.index("yaw_rad")
+_IN_LENGTH = TRACK_INPUT_FIELDS.index("length_m")
+_IN_WIDTH = TRACK_INPUT_FIELDS.index("width_m")
+_IN_EXISTENCE = TRACK_INPUT_FIELDS.index("existence")
+_IN_MISSED = TRACK_INPUT_FIELDS.index("missed_frames")
+
+_X = TRACK_FIELDS.index("x")
+_Y = TRACK_FIELDS.index("y")
+_VX = TRACK_FIELDS.index("vx")
+_VY = TRACK_FIELDS.index("vy")
+_SPEED = TRACK_FIELDS.index("speed")
+_UX = TRACK_FIELDS.index("ux")
+_UY = TRACK_FIELDS.index("uy")
+_HALF_LENGTH = TRACK_FIELDS.index("half_length")
+_HALF_WIDTH = TRACK_FIELDS.index("half_width")
+_SIGMA_POS = TRACK_FIELDS.index("sigma_pos")
+_SIGMA_VEL = TRACK_FIELDS.index("sigma_vel")
+_MISSED = TRACK_FIELDS.index("missed")
+_EXISTENCE = TRACK_FIELDS.index("existence")
+
+_SET_EGO_X = SETUP_FIELDS.index("ego_x")
+_SET_EGO_Y = SETUP_FIELDS.index("ego_y")
+_SET_EGO_YAW = SETUP_FIELDS.index("ego_yaw")
+_SET_EGO_REACH = SETUP_FIELDS.index("ego_reach")
+_SET_T_MAX = SETUP_FIELDS.index("t_max")
+_SET_REAR = SETUP_FIELDS.index("rear")
+_SET_AGENT_ACCEL = SETUP_FIELDS.index("agent_max_accel")
+_SET_POS_SIGMAS = SETUP_FIELDS.index("position_sigmas")
+_SET_VEL_SIGMAS = SETUP_FIELDS.index("velocity_sigmas")
+_SET_VEL_CAP = SETUP_FIELDS.index("velocity_sigma_cap")
+_SET_LATERAL_CAP = SETUP_FIELDS.index("lateral_cap")
+_SET_MARGIN = SETUP_FIELDS.index("collision_margin")
+_SET_MIN_EXISTENCE = SETUP_FIELDS.index("min_existence")
+_SET_ORIGIN_X = SETUP_FIELDS.index("origin_x")
+_SET_ORIGIN_Y = SETUP_FIELDS.index("origin_y")
+_SET_AGENT_BRAKE = SETUP_FIELDS.index("agent_brake")
+
+_RULE_SPIKE = RULE_FIELDS.index("residual_spike_sigmas")
+_RULE_MAX = RULE_FIELDS.index("margin_max")
+_RULE_MIN = RULE_FIELDS.index("margin_min")
+_RULE_SHRINK = RULE_FIELDS.index("margin_shrink")
+_RULE_NEEDED = RULE_FIELDS.index("consistent_needed")
+
+_M_X = MARGIN_STATE_FIELDS.index("x")
+_M_Y = MARGIN_STATE_FIELDS.index("y")
+_M_VX = MARGIN_STATE_FIELDS.index("vx")
+_M_VY = MARGIN_STATE_FIELDS.index("vy")
+_M_SIGMA = MARGIN_STATE_FIELDS.index("sigma")
+_M_TIME = MARGIN_STATE_FIELDS.index("time")
+_M_MULTIPLIER = MARGIN_STATE_FIELDS.index("multiplier")
+_M_COUNT = MARGIN_STATE_FIELDS.index("count")
+
+_SC_CANDIDATE_START = SCALARS.index("candidate_start")
+_SC_DELAY = SCALARS.index("delay")
+_SC_ORIGIN_X = SCALARS.index("origin_x")
+_SC_ORIGIN_Y = SCALARS.index("origin_y")
+_SC_CIRCLE_RADIUS = SCALARS.index("circle_radius")
+_SC_SHIFT = SCALARS.index("shift")
+_SC_STOP = SCALARS.index("stop")
+_SC_SIGNAL_MARGIN = SCALARS.index("signal_margin")
+_SC_SIGNAL_COLUMN = SCALARS.index("signal_column")
+_SC_FULL_BRAKE = SCALARS.index("full_brake")
+_SC_ALPHA_H = SCALARS.index("alpha_h")
 
 
 # -- ego prediction -------------------------------------------------------------------------
@@ -150,7 +304,8 @@ def backup_row(x, y, yaw, v, a, steer, elapsed, travelled, ego, fractions, out) 
     dead_travel, dead_speed = travel(v, a, dead)
     kappa = math.tan(steer) / (ego[_WHEELBASE] + ego[_UNDERSTEER] * v * v)
     c, s = math.cos(yaw), math.sin(yaw)
-    out[0], out[1], out[2], out[3], out[4] = v, travelled, a, steer, dead
+    out[_ROW_SPEED], out[_ROW_TRAVEL], out[_ROW_ACCEL] = v, travelled, a
+    out[_ROW_STEER], out[_ROW_DEAD] = steer, dead
     out[5], out[6], out[7], out[8] = x, y, yaw, elapsed  # the first knot: the start
     for k in range(1, len(fractions)):
         t = span * fractions[k]
@@ -174,7 +329,8 @@ def predictor_start(start, rate_pipe, accel_pipe, dt, delay, ego, fractions, now
     """What every candidate of a cycle shares (see :class:`~.tubes.EgoPredictor`).
 
     Args:
-        start: (x, y, yaw, speed >= 0, delivered acceleration, steering angle) now.
+        start: The pose now (:data:`START_FIELDS`: x, y, yaw, speed >= 0, delivered
+            acceleration, steering angle).
         rate_pipe: Steering rate command in the pipe [rad/s].
         accel_pipe: Acceleration command in the pipe [m/s^2].
         dt: Control cycle [s].
@@ -184,7 +340,8 @@ def predictor_start(start, rate_pipe, accel_pipe, dt, delay, ego, fractions, now
         now_row: Output, the current row (the pipe command for the delay).
         pipe: Output (7,), the pose after the pipe command's cycle and its travel.
     """
-    x, y, yaw, v, a, steer = start[0], start[1], start[2], start[3], start[4], start[5]
+    x, y, yaw = start[_START_X], start[_START_Y], start[_START_YAW]
+    v, a, steer = start[_START_SPEED], start[_START_ACCEL], start[_START_STEER]
     x1, y1, yaw1, v1, a1, s1, d1 = segment(
         x, y, yaw, v, a, steer, rate_pipe, accel_pipe, delay, ego
     )
@@ -239,44 +396,28 @@ def track_columns(columns, covariance, still_speed, out) -> None:
     """Derived track arrays (:meth:`~.tubes.TrackArrays.from_tracks`).
 
     Args:
-        columns: (N, 9): x, y, vx, vy, yaw, length, width, existence, missed frames.
+        columns: (N, 9) (:data:`TRACK_INPUT_FIELDS`): x, y, vx, vy, yaw, length, width,
+            existence, missed frames.
         covariance: (N, 4, 4) covariances of (x, y, vx, vy).
         still_speed: Below this speed a track moves along its heading [m/s].
-        out: (13, N): x, y, vx, vy, speed, ux, uy, half length, half width, sigma_pos,
-            sigma_vel, missed, existence.
+        out: (13, N) packed tracks (:data:`TRACK_FIELDS`).
     """
     for n in range(columns.shape[0]):
-        x, y, vx, vy = columns[n, 0], columns[n, 1], columns[n, 2], columns[n, 3]
-        yaw = columns[n, 4]
+        x, y, vx, vy = columns[n, _IN_X], columns[n, _IN_Y], columns[n, _IN_VX], columns[n, _IN_VY]
+        yaw = columns[n, _IN_YAW]
         speed = math.hypot(vx, vy)
         if speed < still_speed:
             ux, uy = math.cos(yaw), math.sin(yaw)
         else:
             ux, uy = vx / max(speed, 1e-9), vy / max(speed, 1e-9)
         cov = covariance[n]
-        out[0, n], out[1, n], out[2, n], out[3, n], out[4, n] = x, y, vx, vy, speed
-        out[5, n], out[6, n] = ux, uy
-        out[7, n], out[8, n] = 0.5 * columns[n, 5], 0.5 * columns[n, 6]
-        out[9, n] = _largest_sigma(cov[0, 0], cov[0, 1], cov[1, 1])
-        out[10, n] = _largest_sigma(cov[2, 2], cov[2, 3], cov[3, 3])
-        out[11, n], out[12, n] = columns[n, 8], columns[n, 7]
-
-
-TRACK_FIELDS = (
-    "x", "y", "vx", "vy", "speed", "ux", "uy", "half_length", "half_width", "sigma_pos",
-    "sigma_vel", "missed", "existence",
-)  # fmt: skip
-"""Rows of a packed track matrix (TrackArrays.matrix), in order."""
-
-SETUP_FIELDS = (
-    "ego_x", "ego_y", "ego_yaw", "ego_reach", "t_max", "rear", "agent_max_accel",
-    "position_sigmas", "velocity_sigmas", "velocity_sigma_cap", "lateral_cap",
-    "collision_margin", "min_existence", "origin_x", "origin_y", "agent_brake",
-)  # fmt: skip
-"""Entries of the setup scalars of :func:`prefilter` and :func:`tube_rows`, in order."""
-
-(_X, _Y, _VX, _VY, _SPEED, _UX, _UY, _HALF_LENGTH, _HALF_WIDTH, _SIGMA_POS, _SIGMA_VEL, _MISSED,
- _EXISTENCE) = range(13)  # fmt: skip
+        out[_X, n], out[_Y, n], out[_VX, n], out[_VY, n], out[_SPEED, n] = x, y, vx, vy, speed
+        out[_UX, n], out[_UY, n] = ux, uy
+        out[_HALF_LENGTH, n] = 0.5 * columns[n, _IN_LENGTH]
+        out[_HALF_WIDTH, n] = 0.5 * columns[n, _IN_WIDTH]
+        out[_SIGMA_POS, n] = _largest_sigma(cov[0, 0], cov[0, 1], cov[1, 1])
+        out[_SIGMA_VEL, n] = _largest_sigma(cov[2, 2], cov[2, 3], cov[3, 3])
+        out[_MISSED, n], out[_EXISTENCE, n] = columns[n, _IN_MISSED], columns[n, _IN_EXISTENCE]
 
 
 @njit(cache=True)
@@ -285,35 +426,37 @@ def margin_update(previous, old, tracks, time_s, rule, state, multiplier) -> Non
 
     Args:
         previous: Row of each track in ``old``, or -1 for a new track, (N,).
-        old: Previous state, (M, 8): x, y, vx, vy, sigma, time, multiplier, count.
+        old: Previous state, (M, 8) (:data:`MARGIN_STATE_FIELDS`).
         tracks: This cycle's packed tracks, (13, N) (:data:`TRACK_FIELDS`).
         time_s: Time of the estimates [s].
-        rule: residual_spike_sigmas, margin_max, margin_min, margin_shrink,
-            consistent_needed.
-        state: Output, (N, 8).
+        rule: The rule's constants (:data:`RULE_FIELDS`).
+        state: Output, (N, 8) (:data:`MARGIN_STATE_FIELDS`).
         multiplier: Output, (N,).
     """
-    spike_sigmas, high, low, shrink_by, needed = rule[0], rule[1], rule[2], rule[3], rule[4]
+    spike_sigmas, high, low = rule[_RULE_SPIKE], rule[_RULE_MAX], rule[_RULE_MIN]
+    shrink_by, needed = rule[_RULE_SHRINK], rule[_RULE_NEEDED]
     for n in range(tracks.shape[1]):
         x, y, sigma_pos = tracks[_X, n], tracks[_Y, n], tracks[_SIGMA_POS, n]
         k = previous[n]
         reset = k < 0 or tracks[_MISSED, n] > 0
         count, value = 0.0, high
         if k >= 0:
-            elapsed = max(time_s - old[k, 5], 0.0)
-            ex = x - (old[k, 0] + old[k, 2] * elapsed)
-            ey = y - (old[k, 1] + old[k, 3] * elapsed)
+            elapsed = max(time_s - old[k, _M_TIME], 0.0)
+            ex = x - (old[k, _M_X] + old[k, _M_VX] * elapsed)
+            ey = y - (old[k, _M_Y] + old[k, _M_VY] * elapsed)
             spread = math.sqrt(
-                old[k, 4] ** 2 + sigma_pos**2 + (tracks[_SIGMA_VEL, n] * elapsed) ** 2
+                old[k, _M_SIGMA] ** 2 + sigma_pos**2 + (tracks[_SIGMA_VEL, n] * elapsed) ** 2
             )
             if math.hypot(ex, ey) > spike_sigmas * max(spread, 1e-3):
                 reset = True
             if not reset:
-                count, value = old[k, 7] + 1.0, old[k, 6]
+                count, value = old[k, _M_COUNT] + 1.0, old[k, _M_MULTIPLIER]
                 if count >= needed:
                     value, count = max(low, value * shrink_by), 0.0
-        state[n, 0], state[n, 1], state[n, 2], state[n, 3] = x, y, tracks[_VX, n], tracks[_VY, n]
-        state[n, 4], state[n, 5], state[n, 6], state[n, 7] = sigma_pos, time_s, value, count
+        state[n, _M_X], state[n, _M_Y] = x, y
+        state[n, _M_VX], state[n, _M_VY] = tracks[_VX, n], tracks[_VY, n]
+        state[n, _M_SIGMA], state[n, _M_TIME] = sigma_pos, time_s
+        state[n, _M_MULTIPLIER], state[n, _M_COUNT] = value, count
         multiplier[n] = value
 
 
@@ -328,11 +471,12 @@ def prefilter(tracks, multiplier, setup, out) -> int:
             the ego's rear and the inflation constants are used).
         out: Output, (N,) integers; the first (returned count) entries are the indices.
     """
-    ego_x, ego_y, ego_yaw, ego_reach, t_max, rear = (
-        setup[0], setup[1], setup[2], setup[3], setup[4], setup[5],
-    )  # fmt: skip
-    accel, pos_sigmas, vel_sigmas, vel_cap = setup[6], setup[7], setup[8], setup[9]
-    lateral_cap, margin, min_existence = setup[10], setup[11], setup[12]
+    ego_x, ego_y, ego_yaw = setup[_SET_EGO_X], setup[_SET_EGO_Y], setup[_SET_EGO_YAW]
+    ego_reach, t_max, rear = setup[_SET_EGO_REACH], setup[_SET_T_MAX], setup[_SET_REAR]
+    accel, pos_sigmas = setup[_SET_AGENT_ACCEL], setup[_SET_POS_SIGMAS]
+    vel_sigmas, vel_cap = setup[_SET_VEL_SIGMAS], setup[_SET_VEL_CAP]
+    lateral_cap, margin = setup[_SET_LATERAL_CAP], setup[_SET_MARGIN]
+    min_existence = setup[_SET_MIN_EXISTENCE]
     c, s = math.cos(ego_yaw), math.sin(ego_yaw)
     count = 0
     for n in range(tracks.shape[1]):
@@ -373,8 +517,11 @@ def tube_rows(tracks, multiplier, index, setup, out) -> None:
             origin and the agents' braking are used).
         out: Output, (>= M, 11) tube rows (:data:`TUBE_FIELDS`).
     """
-    pos_sigmas, vel_sigmas, vel_cap = setup[7], setup[8], setup[9]
-    origin_x, origin_y, agent_brake = setup[13], setup[14], setup[15]
+    pos_sigmas, vel_sigmas, vel_cap = (
+        setup[_SET_POS_SIGMAS], setup[_SET_VEL_SIGMAS], setup[_SET_VEL_CAP],
+    )  # fmt: skip
+    origin_x, origin_y = setup[_SET_ORIGIN_X], setup[_SET_ORIGIN_Y]
+    agent_brake = setup[_SET_AGENT_BRAKE]
     for m in range(len(index)):
         n = index[m]
         speed = tracks[_SPEED, n]
@@ -449,12 +596,14 @@ def separation(
         tubes: (M, 11) tube rows.
         offsets: Circle centres ahead of the centre of gravity, (C,) [m].
         circle_radius: Circle radius [m].
-        consts: agent_brake, agent_max_accel, half the heading-rate bound, lateral cap.
+        consts: Tube constants (:data:`TUBE_CONST_FIELDS`): agent_brake, agent_max_accel,
+            half the heading-rate bound, lateral cap.
         shift: Added to every separation (minus the collision margin, or 0).
         out: Output (B, >= column + M): separations in columns column..column + M - 1.
         column: First output column.
     """
-    agent_brake, accel, turn_half, cap = consts[0], consts[1], consts[2], consts[3]
+    agent_brake, accel = consts[_C_AGENT_BRAKE], consts[_C_AGENT_ACCEL]
+    turn_half, cap = consts[_C_TURN_HALF], consts[_C_LATERAL_CAP]
     rows, knots = x.shape
     for m in range(tubes.shape[0]):
         tx, ty, vx, vy = tubes[m, _TX], tubes[m, _TY], tubes[m, _TVX], tubes[m, _TVY]
@@ -563,8 +712,9 @@ def _segment_distance(px, py, lane_x, lane_y, i) -> float:
 def signal_values(rows, stop_distance, margin, decel, out, column) -> None:
     """Stop-line barrier on each row: distance left minus the backup stopping distance."""
     for b in range(rows.shape[0]):
-        d1, v1 = travel(rows[b, 0], rows[b, 2], rows[b, 4])
-        out[b, column] = stop_distance - rows[b, 1] - margin - (d1 + v1 * v1 / (2.0 * decel))
+        d1, v1 = travel(rows[b, _ROW_SPEED], rows[b, _ROW_ACCEL], rows[b, _ROW_DEAD])
+        travelled = rows[b, _ROW_TRAVEL]
+        out[b, column] = stop_distance - travelled - margin - (d1 + v1 * v1 / (2.0 * decel))
 
 
 @njit(cache=True)
@@ -594,13 +744,6 @@ def barrier_batch(
         lane_barriers(x, y, cos_yaw, sin_yaw, lane_x, lane_y, edge, along, across, h, m)
     if signal_column >= 0:
         signal_values(table, stop, signal_margin, ego[_BACKUP], h, signal_column)
-
-
-SCALARS = (
-    "candidate_start", "delay", "origin_x", "origin_y", "circle_radius", "shift", "stop",
-    "signal_margin", "signal_column", "full_brake", "alpha_h",
-)  # fmt: skip
-"""Entries of the per-cycle scalars of :func:`linearised_batch`, in order."""
 
 
 @njit(cache=True)
@@ -642,15 +785,17 @@ def linearised_batch(
     extra = also.shape[0]
     candidates = np.empty((extra + 4, 2))
     candidates[:extra] = also
-    full_brake, alpha_h = scalars[9], scalars[10]
+    full_brake, alpha_h = scalars[_SC_FULL_BRAKE], scalars[_SC_ALPHA_H]
     candidates[extra, 0], candidates[extra, 1] = rate, accel
     candidates[extra + 1, 0], candidates[extra + 1, 1] = rate + steps[0], accel
     candidates[extra + 2, 0], candidates[extra + 2, 1] = rate, accel + steps[1]
     candidates[extra + 3, 0], candidates[extra + 3, 1] = rate, full_brake
     barrier_batch(
-        now_row, pipe, scalars[0], scalars[1], candidates, with_now, ego, fractions,
-        scalars[2], scalars[3], tubes, offsets, scalars[4], tube_consts, scalars[5],
-        lane_x, lane_y, edge, along, across, int(scalars[8]), scalars[6], scalars[7], table, h,
+        now_row, pipe, scalars[_SC_CANDIDATE_START], scalars[_SC_DELAY], candidates, with_now,
+        ego, fractions, scalars[_SC_ORIGIN_X], scalars[_SC_ORIGIN_Y], tubes, offsets,
+        scalars[_SC_CIRCLE_RADIUS], tube_consts, scalars[_SC_SHIFT], lane_x, lane_y, edge,
+        along, across, int(scalars[_SC_SIGNAL_COLUMN]), scalars[_SC_STOP],
+        scalars[_SC_SIGNAL_MARGIN], table, h,
     )  # fmt: skip
     if with_now:
         linearise(h[0], h, extra + 1, rate, accel, steps, alpha_h, full_brake, rows)
@@ -846,11 +991,15 @@ def fill_qp(proposal, gradient, rhs, lower, upper, minus_weights, nnz_action, a,
 
 def warm_up() -> None:
     """Run every kernel once on tiny inputs: compiled (or loaded from the cache) now."""
-    ego = np.array([2.7, 0.002, 0.6, 0.15, 0.4, 1.5, 7.0])
+    ego = pack(
+        EGO_FIELDS,
+        {"wheelbase": 2.7, "understeer": 0.002, "max_steer": 0.6, "lag_fast": 0.15,
+         "lag_drive": 0.4, "horizon": 1.5, "b": 7.0},
+    )  # fmt: skip
     fractions = np.linspace(0.0, 1.0, 3)
     width = ROW_HEAD + 4 * len(fractions)
     now_row, pipe = np.empty(width), np.empty(7)
-    start = np.array([0.0, 0.0, 0.0, 10.0, 0.0, 0.0])
+    start = pack(START_FIELDS, {**dict.fromkeys(START_FIELDS, 0.0), "speed": 10.0})
     predictor_start(start, 0.0, 0.0, 0.05, 0.35, ego, fractions, now_row, pipe)
     table = np.empty((5, width))
     candidates = np.zeros((4, 2))
@@ -858,20 +1007,25 @@ def warm_up() -> None:
     shape = (5, len(fractions))
     x, y, c, s, t = (np.empty(shape) for _ in range(5))
     knot_arrays(table, x, y, c, s, t)
-    columns = np.zeros((1, 9))
-    columns[0, 5:8] = 4.5, 1.8, 1.0
-    arrays = np.empty((13, 1))
+    columns = np.zeros((1, len(TRACK_INPUT_FIELDS)))
+    columns[0, _IN_LENGTH], columns[0, _IN_WIDTH], columns[0, _IN_EXISTENCE] = 4.5, 1.8, 1.0
+    arrays = np.empty((len(TRACK_FIELDS), 1))
     track_columns(columns, np.eye(4)[None], 0.5, arrays)
-    state, multiplier = np.empty((1, 8)), np.empty(1)
+    state, multiplier = np.empty((1, len(MARGIN_STATE_FIELDS))), np.empty(1)
     previous = np.zeros(1, dtype=np.int64)
-    rule = np.array([3.0, 2.0, 1.0, 0.8, 10.0])
-    margin_update(previous, np.zeros((1, 8)), arrays, 0.0, rule, state, multiplier)
+    rule = pack(
+        RULE_FIELDS,
+        {"residual_spike_sigmas": 3.0, "margin_max": 2.0, "margin_min": 1.0,
+         "margin_shrink": 0.8, "consistent_needed": 10.0},
+    )  # fmt: skip
+    margin_update(previous, np.zeros_like(state), arrays, 0.0, rule, state, multiplier)
     index = np.empty(1, dtype=np.int64)
     setup = np.ones(len(SETUP_FIELDS))
     tubes = np.empty((1, len(TUBE_FIELDS)))
     cycle_tracks(arrays, multiplier, setup, index, tubes)
     h = np.empty((5, 4))
-    separation(x, y, c, s, t, 0.0, 0.0, tubes, np.zeros(2), 1.0, np.ones(4), 0.0, h, 0)
+    consts = np.ones(len(TUBE_CONST_FIELDS))
+    separation(x, y, c, s, t, 0.0, 0.0, tubes, np.zeros(2), 1.0, consts, 0.0, h, 0)
     lane = np.array([0.0, 1.0, 2.0])
     lane_window(lane, lane, 0.0, 0.0, 5.0)
     lane_barriers(x, y, c, s, lane, lane, np.ones(2), np.zeros(4), np.zeros(4), h, 1)

@@ -45,6 +45,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from arcrl_sumo.packs import pack
 from arcrl_sumo.perception.types import Track
 from arcrl_sumo.shield import kernels
 from arcrl_sumo.shield.barriers import (
@@ -641,22 +642,22 @@ class _Cycle:
         lane = self.lane_barrier
         self._lane_arrays = (lane.x, lane.y, lane.edge) if lane is not None else _NO_LANE
         _, _, candidate_start, delay, _, _ = self.predictor.kernel_state
-        self._scalars = np.array(
-            (
-                candidate_start,
-                delay,
-                self.tubes.origin[0],
-                self.tubes.origin[1],
-                self.tubes.circle_radius,
-                -cfg.collision_margin_m,
-                self.stop_distance,
-                cfg.signal_margin_m,
-                self.count - 1 if self.has_signal else -1,
-                self.full_brake,
-                cfg.alpha_h,
-            ),
-            dtype=float,
-        )  # kernels.SCALARS
+        self._scalars = pack(
+            kernels.SCALARS,
+            {
+                "candidate_start": candidate_start,
+                "delay": delay,
+                "origin_x": self.tubes.origin[0],
+                "origin_y": self.tubes.origin[1],
+                "circle_radius": self.tubes.circle_radius,
+                "shift": -cfg.collision_margin_m,
+                "stop": self.stop_distance,
+                "signal_margin": cfg.signal_margin_m,
+                "signal_column": self.count - 1 if self.has_signal else -1,
+                "full_brake": self.full_brake,
+                "alpha_h": cfg.alpha_h,
+            },
+        )
         self._names: list[str] | None = None
         self._causes: list[str] | None = None
         self._slots_after: np.ndarray | None = None

@@ -45,11 +45,13 @@ track is the smallest signed distance between those circles and the tube over al
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+import operator
+from dataclasses import dataclass, field, fields
 from functools import lru_cache
 
 import numpy as np
 
+from arcrl_sumo.packs import check_fields, pack
 from arcrl_sumo.perception.types import Track
 from arcrl_sumo.shield import kernels
 from arcrl_sumo.shield.config import ShieldConfig
@@ -137,16 +139,17 @@ def ego_constants(
     picks up (the brake releases, the conservative side for every barrier), the drive lag
     when the drive force decays.
     """
-    return np.array(
-        [
-            params.wheelbase_m,
-            understeer,
-            params.max_steer_rad,
-            1.5 * params.brake_time_constant_s,
-            params.drive_time_constant_s,
-            config.horizon_s,
-            backup_decel,
-        ]
+    return pack(
+        kernels.EGO_FIELDS,
+        {
+            "wheelbase": params.wheelbase_m,
+            "understeer": understeer,
+            "max_steer": params.max_steer_rad,
+            "lag_fast": 1.5 * params.brake_time_constant_s,
+            "lag_drive": params.drive_time_constant_s,
+            "horizon": config.horizon_s,
+            "b": backup_decel,
+        },
     )
 
 
@@ -190,15 +193,16 @@ class EgoPredictor:
         self._knots = config.knots
         self._delay = tau = config.delay_s
         rate_pipe, accel_pipe = committed_command(state)
-        start = np.array(
-            (
-                state.x_m,
-                state.y_m,
-                state.yaw_rad,
-                max(state.vx_mps, 0.0),
-                state.ax_mps2,
-                state.steer_rad,
-            )
+        start = pack(
+            kernels.START_FIELDS,
+            {
+                "x": state.x_m,
+                "y": state.y_m,
+                "yaw": state.yaw_rad,
+                "speed": max(state.vx_mps, 0.0),
+                "accel": state.ax_mps2,
+                "steer": state.steer_rad,
+            },
         )
         # Now: the pipe command for the delay, then nothing (a phase of zero length).
         # Candidates: the pipe command for one cycle, then the candidate for the delay.
@@ -265,7 +269,7 @@ class EgoPredictor:
     def _assemble(self, table: np.ndarray) -> EgoPrediction:
         """Prediction rows (from :meth:`rows`) as an :class:`EgoPrediction`."""
         rows = len(table)
-        speed, travel, accel, steer, dead = table[:, : kernels.ROW_HEAD].T
+        head = dict(zip(kernels.ROW_HEAD_FIELDS, table[:, : kernels.ROW_HEAD].T, strict=True))
         knots = table[:, kernels.ROW_HEAD :].reshape(rows, self._knots, 4)
         x, y, yaw, time_s = knots[..., 0], knots[..., 1], knots[..., 2], knots[..., 3]
         return EgoPrediction(
@@ -273,12 +277,12 @@ class EgoPredictor:
             y=y,
             yaw=yaw,
             time_s=time_s,
-            speed=speed,
-            travel_m=travel,
-            accel=accel,
-            steer=steer,
+            speed=head["speed"],
+            travel_m=head["travel"],
+            accel=head["accel"],
+            steer=head["steer"],
             backup_decel=self.backup_decel,
-            dead_s=dead,
+            dead_s=head["dead"],
         )
 
 
@@ -398,83 +402,50 @@ class TrackArrays:
     def matrix(self) -> np.ndarray:
         """The arrays packed as the rows of one (13, N) float array (kept once built)."""
         if self.packed is None:
-            rows = [np.asarray(getattr(self, name), dtype=float) for name in _ARRAY_FIELDS]
-            object.__setattr__(self, "packed", np.array(rows, dtype=float).reshape(13, -1))
+            rows = [np.asarray(getattr(self, name), dtype=float) for name in kernels.TRACK_FIELDS]
+            packed = np.array(rows, dtype=float).reshape(len(kernels.TRACK_FIELDS), -1)
+            object.__setattr__(self, "packed", packed)
         return self.packed
 
     @classmethod
     def from_tracks(cls, tracks: tuple[Track, ...] | list[Track]) -> TrackArrays:
         """Stack tracks; covariance eigenvalues in closed form (2 x 2 symmetric blocks)."""
         n = len(tracks)
+        count = len(kernels.TRACK_FIELDS)
         if n == 0:
-            empty = np.zeros(0)
-            return cls((), *([empty] * 11), np.zeros(0, dtype=int), empty, np.zeros((13, 0)))
+            arrays = dict.fromkeys(kernels.TRACK_FIELDS, np.zeros(0))
+            arrays["missed"] = np.zeros(0, dtype=int)
+            return cls(ids=(), **arrays, packed=np.zeros((count, 0)))
         # One flat list and one concatenation: numpy's conversion of nested sequences (shape
         # discovery per element) costs more than the attribute reads.
         flat: list[float] = []
         extend = flat.extend
         for t in tracks:
-            extend(
-                (
-                    t.x_m,
-                    t.y_m,
-                    t.vx_mps,
-                    t.vy_mps,
-                    t.yaw_rad,
-                    t.length_m,
-                    t.width_m,
-                    t.existence,
-                    t.missed_frames,
-                )
-            )
-        columns = np.array(flat, dtype=float).reshape(n, 9)
+            extend(_track_inputs(t))
+        columns = np.array(flat, dtype=float).reshape(n, len(kernels.TRACK_INPUT_FIELDS))
         cov = np.concatenate([t.covariance for t in tracks], dtype=float).reshape(n, 4, 4)
         # One row per field (contiguous views), the position and velocity sigmas from the
         # largest eigenvalue of each 2 x 2 block.
-        out = np.empty((13, n))
+        out = np.empty((count, n))
         kernels.track_columns(columns, cov, STILL_SPEED_MPS, out)
-        x, y, vx, vy, speed, ux, uy, half_length, half_width, sigma_pos, sigma_vel = out[:11]
-        return cls(
-            ids=tuple(t.track_id for t in tracks),
-            x=x,
-            y=y,
-            vx=vx,
-            vy=vy,
-            speed=speed,
-            ux=ux,
-            uy=uy,
-            half_length=half_length,
-            half_width=half_width,
-            sigma_pos=sigma_pos,
-            sigma_vel=sigma_vel,
-            missed=out[11].astype(int),
-            existence=out[12],
-            packed=out,
-        )
+        arrays = dict(zip(kernels.TRACK_FIELDS, out, strict=True))
+        arrays["missed"] = arrays["missed"].astype(int)
+        return cls(ids=tuple(t.track_id for t in tracks), **arrays, packed=out)
 
     def subset(self, index: np.ndarray) -> TrackArrays:
         """The tracks at ``index`` (an integer array)."""
         return TrackArrays(
             tuple(self.ids[k] for k in index.tolist()),
-            *(getattr(self, name)[index] for name in _ARRAY_FIELDS),
+            **{name: getattr(self, name)[index] for name in kernels.TRACK_FIELDS},
         )
 
 
-_ARRAY_FIELDS = (
-    "x",
-    "y",
-    "vx",
-    "vy",
-    "speed",
-    "ux",
-    "uy",
-    "half_length",
-    "half_width",
-    "sigma_pos",
-    "sigma_vel",
-    "missed",
-    "existence",
-)
+_track_inputs = operator.attrgetter(*kernels.TRACK_INPUT_FIELDS)
+"""A track's :data:`~.kernels.TRACK_INPUT_FIELDS` values, in order."""
+
+check_fields(kernels.TRACK_INPUT_FIELDS, {f.name for f in fields(Track)})
+check_fields(kernels.TRACK_FIELDS, {f.name for f in fields(TrackArrays)})
+check_fields(kernels.RULE_FIELDS, {f.name for f in fields(ShieldConfig)})
 
 
 def tube_setup(config: ShieldConfig, origin: tuple[float, float], agent_brake: float) -> np.ndarray:
@@ -483,21 +454,28 @@ def tube_setup(config: ShieldConfig, origin: tuple[float, float], agent_brake: f
     Only what it reads is set: the inflation constants, the local origin, the agents'
     braking.
     """
-    setup = np.zeros(len(kernels.SETUP_FIELDS))
-    setup[7:10] = (config.position_sigmas, config.velocity_sigmas, config.velocity_sigma_cap_mps)
-    setup[13:16] = origin[0], origin[1], agent_brake
-    return setup
+    values = dict.fromkeys(kernels.SETUP_FIELDS, 0.0)
+    values.update(
+        position_sigmas=config.position_sigmas,
+        velocity_sigmas=config.velocity_sigmas,
+        velocity_sigma_cap=config.velocity_sigma_cap_mps,
+        origin_x=origin[0],
+        origin_y=origin[1],
+        agent_brake=agent_brake,
+    )
+    return pack(kernels.SETUP_FIELDS, values)
 
 
 def tube_constants(config: ShieldConfig, agent_brake: float) -> np.ndarray:
-    """The tube constants of :func:`~.kernels.separation`."""
-    return np.array(
-        (
-            agent_brake,
-            config.agent_max_accel_mps2,
-            0.5 * config.agent_heading_rate_rps,
-            config.agent_lateral_cap_m,
-        )
+    """The tube constants (:data:`~.kernels.TUBE_CONST_FIELDS`) of :func:`~.kernels.separation`."""
+    return pack(
+        kernels.TUBE_CONST_FIELDS,
+        {
+            "agent_brake": agent_brake,
+            "agent_max_accel": config.agent_max_accel_mps2,
+            "half_heading_rate": 0.5 * config.agent_heading_rate_rps,
+            "lateral_cap": config.agent_lateral_cap_m,
+        },
     )
 
 
@@ -650,41 +628,40 @@ class MarginAdapter:
     def __init__(self, config: ShieldConfig) -> None:
         """Start with no track memory."""
         self.config = config
-        self._rule = np.array(
-            [
-                config.residual_spike_sigmas,
-                config.margin_max,
-                config.margin_min,
-                config.margin_shrink,
-                float(config.consistent_needed),
-            ]
+        self._rule = pack(
+            kernels.RULE_FIELDS,
+            {name: float(getattr(config, name)) for name in kernels.RULE_FIELDS},
         )
         self.reset()
 
     def reset(self) -> None:
         """Forget every track."""
         self._index: dict[str, int] = {}
-        self._state = np.zeros((0, 8))  # x, y, vx, vy, sigma, time, multiplier, count
+        self._state = np.zeros((0, len(kernels.MARGIN_STATE_FIELDS)))
 
     def multiplier(self, track_id: str) -> float:
         """Current multiplier of a track (``margin_max`` if unknown)."""
         k = self._index.get(track_id)
-        return self.config.margin_max if k is None else float(self._state[k, 6])
+        return self.config.margin_max if k is None else float(self._state[k, _MULTIPLIER])
 
     def consistent_count(self, track_id: str) -> int:
         """Consistent estimates of a track since its last shrink or expansion."""
         k = self._index.get(track_id)
-        return 0 if k is None else int(self._state[k, 7])
+        return 0 if k is None else int(self._state[k, _COUNT])
 
     def update(self, tracks: TrackArrays, time_s: float) -> np.ndarray:
         """Fold in this cycle's estimates; the multiplier of every track, shape (N,)."""
         n = len(tracks)
         index = self._index
         previous = np.array([index.get(i, -1) for i in tracks.ids], dtype=np.int64)
-        state, multiplier = np.empty((n, 8)), np.empty(n)
+        state, multiplier = np.empty((n, len(kernels.MARGIN_STATE_FIELDS))), np.empty(n)
         kernels.margin_update(
             previous, self._state, tracks.matrix(), float(time_s), self._rule, state, multiplier
         )
         self._state = state
         self._index = {track_id: k for k, track_id in enumerate(tracks.ids)}
         return multiplier
+
+
+_MULTIPLIER = kernels.MARGIN_STATE_FIELDS.index("multiplier")
+_COUNT = kernels.MARGIN_STATE_FIELDS.index("count")
