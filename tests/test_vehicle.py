@@ -415,7 +415,7 @@ def test_kernel_packs_hold_their_fields_by_name():
 
     import numpy as np
 
-    from arcrl_sumo.packs import pack
+    from arcrl_sumo.packs import check_reader, pack
     from arcrl_sumo.vehicle.kernels import (
         STATE_FIELDS,
         TYRE_FIELDS,
@@ -442,3 +442,6 @@ def test_kernel_packs_hold_their_fields_by_name():
         pack(("a", "b"), {"a": 1.0})
     with pytest.raises(KeyError):
         pack(("a", "b"), {"a": 1.0, "c": 2.0})
+    check_reader(lambda s: (s.a, s.b), ("a", "b"))
+    with pytest.raises(ValueError):
+        check_reader(lambda s: (s.b, s.a), ("a", "b"))

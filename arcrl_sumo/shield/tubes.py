@@ -45,13 +45,12 @@ track is the smallest signed distance between those circles and the tube over al
 from __future__ import annotations
 
 import math
-import operator
 from dataclasses import dataclass, field, fields
 from functools import lru_cache
 
 import numpy as np
 
-from arcrl_sumo.packs import check_fields, pack
+from arcrl_sumo.packs import check_fields, check_reader, pack
 from arcrl_sumo.perception.types import Track
 from arcrl_sumo.shield import kernels
 from arcrl_sumo.shield.config import ShieldConfig
@@ -440,8 +439,22 @@ class TrackArrays:
         )
 
 
-_track_inputs = operator.attrgetter(*kernels.TRACK_INPUT_FIELDS)
-"""A track's :data:`~.kernels.TRACK_INPUT_FIELDS` values, in order."""
+def _track_inputs(t: Track) -> tuple[float, ...]:
+    """A track's :data:`~.kernels.TRACK_INPUT_FIELDS` values, in order (checked below)."""
+    return (
+        t.x_m,
+        t.y_m,
+        t.vx_mps,
+        t.vy_mps,
+        t.yaw_rad,
+        t.length_m,
+        t.width_m,
+        t.existence,
+        t.missed_frames,
+    )
+
+
+check_reader(_track_inputs, kernels.TRACK_INPUT_FIELDS)
 
 check_fields(kernels.TRACK_INPUT_FIELDS, {f.name for f in fields(Track)})
 check_fields(kernels.TRACK_FIELDS, {f.name for f in fields(TrackArrays)})

@@ -32,14 +32,13 @@ This module knows nothing of SUMO or of a road: mu and grade are inputs of every
 from __future__ import annotations
 
 import math
-import operator
 from collections.abc import Sequence
 from dataclasses import dataclass, fields, replace
 from typing import NamedTuple
 
 import numpy as np
 
-from arcrl_sumo.packs import check_fields
+from arcrl_sumo.packs import check_fields, check_reader
 from arcrl_sumo.vehicle.kernels import STATE_FIELDS, advance_kernel, pack_params
 from arcrl_sumo.vehicle.params import AIR_DENSITY, GRAVITY, VehicleParams
 
@@ -216,10 +215,36 @@ def advance(
 
 _STATE_FIELDS = tuple(f.name for f in fields(VehicleState))
 
-_kernel_state = operator.attrgetter(*STATE_FIELDS)
-"""The state's :data:`~arcrl_sumo.vehicle.kernels.STATE_FIELDS` values, in order."""
+
+def _kernel_state(s: VehicleState) -> tuple[float, ...]:
+    """The state's :data:`~arcrl_sumo.vehicle.kernels.STATE_FIELDS` values, in order.
+
+    A literal tuple (checked against the field list at import): faster per cycle than
+    ``operator.attrgetter``.
+    """
+    return (
+        s.time_s,
+        s.x_m,
+        s.y_m,
+        s.yaw_rad,
+        s.vx_mps,
+        s.vy_mps,
+        s.yaw_rate_rps,
+        s.steer_rad,
+        s.drive_force_n,
+        s.brake_force_n,
+        s.ax_mps2,
+        s.ay_mps2,
+        s.front_lateral_force_n,
+        s.energy_j,
+        s.distance_m,
+        s.steer_rate_cmd,
+        s.accel_cmd,
+    )
+
 
 check_fields(STATE_FIELDS, _STATE_FIELDS)
+check_reader(_kernel_state, STATE_FIELDS)
 
 
 def _new_state(values: tuple) -> VehicleState:
