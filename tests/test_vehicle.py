@@ -11,7 +11,6 @@ from hypothesis import strategies as st
 
 from arcrl_sumo.vehicle import GRAVITY, VehicleAction, VehicleModel, VehicleParams, VehicleState
 from arcrl_sumo.vehicle.model import resistance_force
-from arcrl_sumo.vehicle.tyre import axle_forces, pure_lateral
 
 PARAMS = VehicleParams()
 DT = 0.05
@@ -105,11 +104,19 @@ def test_abs_keeps_the_car_steerable_under_full_braking():
 
 
 def test_locked_wheels_slide_against_their_velocity():
-    tyre = PARAMS.front_tyre
+    from reference.vehicle import AxleForces
+
+    from arcrl_sumo.vehicle.kernels import axle_forces_kernel, pack_tyre
+
+    tyre = pack_tyre(PARAMS.front_tyre)
     fz, alpha = 8000.0, 0.05
-    free = pure_lateral(alpha, fz, 1.0, tyre)
-    abs_held = axle_forces(-1e6, alpha, fz, 1.0, tyre, abs_enabled=True)
-    locked = axle_forces(-1e6, alpha, fz, 1.0, tyre, abs_enabled=False)
+
+    def forces(demand_n: float, abs_enabled: bool) -> AxleForces:
+        return AxleForces(*axle_forces_kernel(demand_n, alpha, fz, 1.0, tyre, abs_enabled, 1.0, fz))
+
+    free = forces(0.0, True).lateral_n  # no longitudinal demand: the pure-slip lateral force
+    abs_held = forces(-1e6, abs_enabled=True)
+    locked = forces(-1e6, abs_enabled=False)
     assert abs_held.limited and not abs_held.locked and locked.locked
     assert abs_held.lateral_n > 0.6 * free
     # sliding: the force is antiparallel to the wheel-centre velocity (angle -alpha)
@@ -324,7 +331,9 @@ def _random_state(rng) -> VehicleState:
 def test_compiled_cycle_is_bitwise_the_python_reference_on_random_inputs():
     import random
 
-    from arcrl_sumo.vehicle.model import advance, advance_reference
+    from reference.vehicle import advance_reference
+
+    from arcrl_sumo.vehicle.model import advance
 
     rng = random.Random(7)
     variants = [
@@ -347,6 +356,8 @@ def test_compiled_cycle_is_bitwise_the_python_reference_on_random_inputs():
 
 def test_compiled_tyre_forces_are_bitwise_the_python_reference():
     import random
+
+    from reference.vehicle import axle_forces
 
     from arcrl_sumo.vehicle.kernels import axle_forces_kernel, pack_tyre
 
@@ -397,3 +408,40 @@ def test_pulls_away_from_rest_with_the_wheels_turned():
     assert turned.vx_mps > 0.85 * straight.vx_mps
     expected = turned.vx_mps * math.tan(turned.steer_rad) / PARAMS.wheelbase_m
     assert turned.yaw_rate_rps == pytest.approx(expected, rel=1e-3)
+
+
+def test_kernel_packs_hold_their_fields_by_name():
+    from dataclasses import fields
+
+    import numpy as np
+
+    from arcrl_sumo.contract.packs import check_reader, pack
+    from arcrl_sumo.vehicle.kernels import (
+        STATE_FIELDS,
+        TYRE_FIELDS,
+        VEHICLE_FIELDS,
+        pack_params,
+        pack_tyre,
+    )
+    from arcrl_sumo.vehicle.model import _kernel_state
+
+    params = replace(PARAMS, abs_enabled=False, substeps=7)
+    vehicle, front, rear = pack_params(params)
+    assert vehicle.shape == (len(VEHICLE_FIELDS),) and front.shape == (len(TYRE_FIELDS),)
+    front_load, rear_load = params.static_axle_loads()
+    loads = {"static_load_front_n": front_load, "static_load_rear_n": rear_load}
+    for k, name in enumerate(VEHICLE_FIELDS):
+        assert vehicle[k] == float(loads[name] if name in loads else getattr(params, name)), name
+    assert tuple(f.name for f in fields(type(PARAMS.front_tyre))) == TYRE_FIELDS
+    for packed, tyre in ((front, params.front_tyre), (rear, params.rear_tyre)):
+        assert packed.tolist() == [getattr(tyre, name) for name in TYRE_FIELDS]
+    assert np.array_equal(pack_tyre(params.front_tyre), front)
+    state = VehicleState(time_s=1.5, x_m=2.0, accel_cmd=-3.0, energy_j=7.0)
+    assert _kernel_state(state) == tuple(getattr(state, name) for name in STATE_FIELDS)
+    with pytest.raises(KeyError):
+        pack(("a", "b"), {"a": 1.0})
+    with pytest.raises(KeyError):
+        pack(("a", "b"), {"a": 1.0, "c": 2.0})
+    check_reader(lambda s: (s.a, s.b), ("a", "b"))
+    with pytest.raises(ValueError):
+        check_reader(lambda s: (s.b, s.a), ("a", "b"))
