@@ -151,9 +151,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "eval-shift":
             return _eval_shift(args)
         if args.command == "report":
-            from arcrl_sumo.experiment.evaluate import report
+            from arcrl_sumo.analysis.report import report_results
 
-            print(report(args.results, args.reference))
+            print(report_results(args.results, args.reference))
             return 0
     except (KeyError, ValueError, FileNotFoundError) as error:
         message = error.args[0] if isinstance(error, KeyError) and error.args else error
@@ -390,8 +390,9 @@ def _eval_shift(args: argparse.Namespace) -> int:
         out_dir=args.out,
         progress=not args.no_progress,
     )
-    out = evaluate(request)
-    print(out / "report.md")
+    from arcrl_sumo.analysis.report import report_results
+
+    print(report_results(evaluate(request)))
     return 0
 
 

@@ -15,7 +15,7 @@ import time
 from pathlib import Path
 
 from arcrl_sumo.experiment.evaluate import Task, _results
-from arcrl_sumo.experiment.store import ResultsStore
+from arcrl_sumo.results.store import ResultsStore
 
 NETWORK_FAMILY = "nominal-urban"
 EPISODES = 6

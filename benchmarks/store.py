@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from arcrl_sumo.analysis.stats import ENDPOINT_NAMES, bootstrap_ci, summarize
-from arcrl_sumo.experiment.store import ResultsStore
+from arcrl_sumo.results.store import ResultsStore
 
 ROWS = 500
 EPISODES = 12_000

@@ -4,12 +4,8 @@ determinism and bitwise checkpoint resumption. Real torch, small networks, one t
 
 from __future__ import annotations
 
-import ast
 import itertools
 import math
-import subprocess
-import sys
-from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
@@ -33,8 +29,6 @@ from arcrl_sumo.agents import (
 )
 from arcrl_sumo.agents.csac import step_budget, value_budget
 from arcrl_sumo.contract import COST_CHANNELS
-
-AGENTS_DIR = Path(__file__).resolve().parents[1] / "arcrl_sumo" / "agents"
 
 # Non-unit bounds, so that every test also goes through the action scaling.
 LOW, HIGH = np.array([-2.0]), np.array([2.0])
@@ -659,28 +653,6 @@ def test_config_validation_names_the_field():
 # ---------------------------------------------------------------------------------------
 # Invariants
 # ---------------------------------------------------------------------------------------
-
-
-def test_agents_never_import_sumo_env_or_control():
-    forbidden = ("libsumo", "traci", "sumolib", "arcrl_sumo.env", "arcrl_sumo.control",
-                 "arcrl_sumo.sim")  # fmt: skip
-    for path in AGENTS_DIR.glob("*.py"):
-        for node in ast.walk(ast.parse(path.read_text())):
-            names = []
-            if isinstance(node, ast.Import):
-                names = [alias.name for alias in node.names]
-            elif isinstance(node, ast.ImportFrom) and node.module:
-                names = [node.module]
-            for name in names:
-                assert not name.startswith(forbidden), f"{path.name} imports {name}"
-    code = (
-        "import sys, arcrl_sumo.agents; "
-        "print(sorted(m for m in sys.modules if m.split('.')[0] in "
-        "('libsumo', 'traci', 'sumolib') or m.startswith(('arcrl_sumo.env', "
-        "'arcrl_sumo.control', 'arcrl_sumo.sim'))))"
-    )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "[]"
 
 
 def test_agent_constants_match_the_environment():

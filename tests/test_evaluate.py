@@ -9,7 +9,7 @@ from pathlib import Path
 
 from helpers import REPO, run_cli
 
-from arcrl_sumo.experiment.store import ResultsStore
+from arcrl_sumo.results.store import ResultsStore
 
 ARGS = (
     "eval-shift", "--shift", "combined", "--references", "expert,constant",

@@ -17,7 +17,7 @@ from arcrl_sumo.analysis import (
     paired_difference,
     write_report,
 )
-from arcrl_sumo.experiment.store import ResultsStore
+from arcrl_sumo.results.store import ResultsStore
 
 FAMILIES = ("dense-highway", "nominal-urban")
 COMPLETION = {"sac": 0.80, "arcrl": 0.95, "expert": 0.90}

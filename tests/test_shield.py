@@ -304,26 +304,6 @@ def test_amber_dilemma_is_not_constrained_but_a_stoppable_red_light_is():
     assert late.status == ACCEPTED and math.isinf(late.signal_m)  # cannot stop: go
 
 
-def test_shield_does_not_import_policy_or_reward_code():
-    import ast
-    from pathlib import Path
-
-    import arcrl_sumo.shield as package
-
-    for path in Path(package.__file__).parent.glob("*.py"):
-        for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.ImportFrom) and node.module:
-                names = [node.module]
-            elif isinstance(node, ast.Import):
-                names = [alias.name for alias in node.names]
-            else:
-                continue
-            for name in names:
-                assert not name.startswith(
-                    ("arcrl_sumo.control", "arcrl_sumo.agents", "arcrl_sumo.env")
-                ), (path.name, name)
-
-
 # -- the plain vectorised formulation, as a reference for the fast one ------------------
 #
 # The shield's barriers as straightforward numpy over the whole batch (tests/reference/

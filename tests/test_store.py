@@ -16,7 +16,7 @@ import pandas as pd
 import pytest
 
 from arcrl_sumo.env import EpisodeMetrics
-from arcrl_sumo.experiment.store import (
+from arcrl_sumo.results.store import (
     EPISODES_FILE,
     KEY_FIELDS,
     EpisodeKey,
@@ -180,7 +180,7 @@ def test_frame_and_atomic_exports(tmp_path):
 CHILD = textwrap.dedent(
     """
     import sys
-    from arcrl_sumo.experiment.store import ResultsStore
+    from arcrl_sumo.results.store import ResultsStore
 
     store = ResultsStore(sys.argv[1])
     for seed in range(int(sys.argv[2])):

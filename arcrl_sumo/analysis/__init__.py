@@ -6,6 +6,7 @@ from arcrl_sumo.analysis.report import (
     REPORT_FILE,
     Report,
     load_results,
+    report_results,
     write_report,
 )
 from arcrl_sumo.analysis.stats import (
@@ -67,6 +68,7 @@ __all__ = [
     "paired_differences",
     "permutation_test",
     "ratio_of_sums",
+    "report_results",
     "resampled_sums",
     "seed_summaries",
     "summarize",

@@ -1,6 +1,6 @@
 """The evaluation report: Markdown tables with bootstrap CIs and the paper's Figure 3.
 
-:func:`write_report` reads a results directory (the :class:`~arcrl_sumo.experiment.store.
+:func:`write_report` reads a results directory (the :class:`~arcrl_sumo.results.store.
 ResultsStore`), a Parquet/CSV export or a frame, and writes into ``out_dir``:
 
 * ``report.md``: per scenario family (and per shift condition when the results hold more
@@ -47,7 +47,7 @@ from arcrl_sumo.analysis.stats import (
     summarize,
     superiority_verdict,
 )
-from arcrl_sumo.experiment.store import EPISODES_FILE, ResultsStore, atomic_write
+from arcrl_sumo.results.store import EPISODES_FILE, ResultsStore, atomic_write
 
 DEFAULT_REFERENCE = "sac"
 """The baseline every method is compared with (the paper's non-adaptive SAC)."""
@@ -423,3 +423,28 @@ def write_report(
         "pareto": _pareto(pooled, methods, out / FIGURES["pareto"]),
     }
     return Report(report_path, figures, verdicts)
+
+
+def report_results(results_dir: str | os.PathLike[str], reference: str | None = None) -> Path:
+    """(Re)write the report of a results directory from its stored rows only.
+
+    Args:
+        results_dir: A results directory (its ``episodes.jsonl`` store).
+        reference: Method the others are compared with (default: csac, sac or expert,
+            the first one present).
+
+    Returns:
+        The report's markdown file.
+
+    Raises:
+        ValueError: The store holds no episodes.
+    """
+    results_dir = Path(results_dir)
+    with ResultsStore(results_dir, readonly=True) as store:
+        frame = store.to_frame()
+    if frame.empty:
+        raise ValueError(f"{results_dir}: no stored episodes to report")
+    methods = set(frame["method"].astype(str))
+    if reference is None:
+        reference = next((m for m in ("csac", "sac", "expert") if m in methods), None)
+    return write_report(frame, results_dir, reference=reference).markdown

@@ -47,7 +47,7 @@ from typing import NamedTuple
 import numpy as np
 import pandas as pd
 
-from arcrl_sumo.experiment.store import rows_to_frame
+from arcrl_sumo.results.store import rows_to_frame
 
 DEFAULT_RESAMPLES = 10_000
 """Bootstrap resamples (the paper's 10,000)."""
@@ -223,7 +223,7 @@ def as_frame(rows: Rows) -> pd.DataFrame:
     """Results as a DataFrame.
 
     A frame is returned as it is; rows go through the store's
-    :func:`~arcrl_sumo.experiment.store.rows_to_frame`.
+    :func:`~arcrl_sumo.results.store.rows_to_frame`.
 
     Args:
         rows: A results frame or evaluation rows.

@@ -7,20 +7,14 @@ platform's privileged parts may use (the expert's ground-truth gap acceptance, t
 own view of the ego and the road); ``info`` keeps the same objects under their own keys for
 gymnasium users.
 
-Nothing here is imported at run time from the rest of the platform: the fields are typed
-for readers and type checkers only.
+The contract imports nothing of the platform (it sits below every floor), so the fields'
+types are named in the docstring rather than imported.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
-
-if TYPE_CHECKING:
-    from arcrl_sumo.env.episode import EpisodeInfo
-    from arcrl_sumo.perception.types import Perception
-    from arcrl_sumo.sim.roadmap import ReferencePath
-    from arcrl_sumo.sim.world import World
+from typing import Any
 
 
 @dataclass(frozen=True, slots=True)
@@ -28,18 +22,21 @@ class StepContext:
     """One control cycle's context.
 
     Attributes:
-        world: Ground truth of this cycle (ego state, agents, signal ahead, events).
+        world: Ground truth of this cycle (:class:`arcrl_sumo.sim.world.World`: ego state,
+            agents, signal ahead, events).
             Privileged: the ego's own state (``world.ego``: speeds, accelerations, ABS
             activity, slip) is what its onboard sensors measure; everything else in it is
             the simulator's truth, never the policy's.
-        path: The ego's reference path (lane centres of the route, with widths).
-        perception: What the onboard fusion stack reports (tracks, lane, signal), or the
+        path: The ego's reference path (:class:`arcrl_sumo.sim.roadmap.ReferencePath`:
+            lane centres of the route, with widths).
+        perception: What the onboard fusion stack reports
+            (:class:`arcrl_sumo.perception.types.Perception`: tracks, lane, signal), or the
             ground truth through the same interface with ``--perception truth``.
-        episode: The episode being run (its setup as announced at the start; a
-            mid-episode shift is not announced here).
+        episode: The episode being run (:class:`arcrl_sumo.env.episode.EpisodeInfo`: its
+            setup as announced at the start; a mid-episode shift is not announced here).
     """
 
-    world: World
-    path: ReferencePath
-    perception: Perception | None
-    episode: EpisodeInfo
+    world: Any
+    path: Any
+    perception: Any
+    episode: Any

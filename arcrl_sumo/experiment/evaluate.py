@@ -1,4 +1,4 @@
-"""Evaluation under shift: ``arcrl eval-shift --shift combined`` and ``arcrl report DIR``.
+"""Evaluation under shift: the runner behind ``arcrl eval-shift --shift combined``.
 
 Every trained checkpoint found under the runs directory (every method, every training seed)
 plus the reference controllers (the expert driver by default) drives the same evaluation
@@ -9,10 +9,10 @@ traffic seed and the same shift draw for every method, so results are paired acr
 
 Episodes run in parallel (a local process pool by default, Ray actors with ``--backend
 ray``), one SUMO per worker process. Each finished episode is appended to the crash-safe
-results store (:class:`~arcrl_sumo.experiment.store.ResultsStore`) by this process alone;
+results store (:class:`~arcrl_sumo.results.store.ResultsStore`) by this process alone;
 a rerun after ``kill -9`` skips the episodes already stored and redoes none of them.
-Finally the store is exported (Parquet, CSV) and the report written
-(:func:`~arcrl_sumo.analysis.report.write_report`).
+Finally the store is exported (Parquet, CSV); the report is the analysis layer's
+(:func:`~arcrl_sumo.analysis.report.report_results`, also ``arcrl report DIR``).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from arcrl_sumo.experiment.store import ResultsStore, episode_key, evaluation_row
+from arcrl_sumo.results.store import ResultsStore, episode_key, evaluation_row
 
 FAMILIES = ("nominal-urban", "dense-highway", "adverse-weather", "combined-shift")
 REFERENCES = ("expert",)
@@ -284,7 +284,9 @@ def _results(tasks: list[Task], workers: int, backend: str, address: str | None)
 
 
 def evaluate(request: EvalRequest) -> Path:
-    """Run (or resume) an evaluation, then export the store and write the report.
+    """Run (or resume) an evaluation, then export the store.
+
+    The CLI then writes the report (:func:`arcrl_sumo.analysis.report.report_results`).
 
     Returns:
         The results directory.
@@ -332,24 +334,7 @@ def evaluate(request: EvalRequest) -> Path:
         finally:
             bar.close()
         store.export(out / "episodes.parquet", out / "episodes.csv")
-    report(out)
     return out
-
-
-def report(results_dir: Path | str, reference: str | None = None) -> Path:
-    """(Re)write the report of a results directory from its stored rows only."""
-    from arcrl_sumo.analysis.report import write_report
-
-    results_dir = Path(results_dir)
-    with ResultsStore(results_dir, readonly=True) as store:
-        frame = store.to_frame()
-    if frame.empty:
-        raise ValueError(f"{results_dir}: no stored episodes to report")
-    methods = set(frame["method"].astype(str))
-    if reference is None:
-        reference = next((m for m in ("csac", "sac", "expert") if m in methods), None)
-    written = write_report(frame, results_dir, reference=reference)
-    return written.markdown if hasattr(written, "markdown") else results_dir
 
 
 __all__ = [
@@ -361,5 +346,4 @@ __all__ = [
     "find_checkpoints",
     "load_policy",
     "plan",
-    "report",
 ]
