@@ -9,6 +9,7 @@ junction, and the travel-time helpers behind them.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -57,6 +58,16 @@ this deceleration; nearer than that the ego is committed and drives on [m/s^2]."
 AGENT_YIELD_DECEL_MPS2 = 3.0
 """A vehicle that cannot stop before a conflict point at this deceleration, or is not
 slowing on its way there, is taken not to yield to the ego's right of way [m/s^2]."""
+
+
+class _EgoFrame(NamedTuple):
+    """The ego's place for :meth:`GapAcceptance._conflicts` and its per-vehicle steps."""
+
+    ego: object
+    front_s: float
+    front_reach: float
+    cos_ego: float
+    sin_ego: float
 
 
 class GapAcceptance:
@@ -227,7 +238,7 @@ class GapAcceptance:
         first, hurry, blocked, standing = math.inf, False, False, math.inf
         front_reach = self.params.cg_to_front_bumper_m  # CG to front bumper
         cos_ego, sin_ego = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
-        frame = (ego, front_s, front_reach, cos_ego, sin_ego)
+        frame = _EgoFrame(ego, front_s, front_reach, cos_ego, sin_ego)
         junction = self._junction(stop)
         routes = getattr(world, "routes", None) or {}
         for agent in world.agents:
@@ -242,16 +253,9 @@ class GapAcceptance:
                 if self._accels.get(agent.vehicle_id, 0.0) < 0.3:
                     continue  # and not starting off
             if junction is not None and agent.lane_id and junction.knows(agent.lane_id):
+                found = (first, hurry, blocked)
                 first, hurry, blocked = self._movement_conflicts(
-                    world,
-                    junction,
-                    routes,
-                    agent,
-                    frame,
-                    v,
-                    v_max,
-                    committed,
-                    (first, hurry, blocked),
+                    world, junction, routes, agent, frame, v, v_max, committed, found
                 )
                 continue
             if agent.speed < 0.5:
@@ -262,7 +266,14 @@ class GapAcceptance:
         return (first if math.isfinite(first) else None), hurry, blocked, standing
 
     def _footprint_conflict(
-        self, ahead: np.ndarray, agent, dx: np.ndarray, dy: np.ndarray, ux, uy, front_s: float
+        self,
+        ahead: np.ndarray,
+        agent,
+        dx: np.ndarray,
+        dy: np.ndarray,
+        ux: float,
+        uy: float,
+        front_s: float,
     ) -> float | None:
         """Distance ahead to where a standing vehicle's footprint covers the path, or None [m].
 
@@ -289,12 +300,21 @@ class GapAcceptance:
         return None
 
     def _movement_conflicts(
-        self, world, junction, routes, agent, frame, v, v_max, committed, found_so_far
+        self,
+        world,
+        junction,
+        routes: dict,
+        agent,
+        frame: _EgoFrame,
+        v: float,
+        v_max: float,
+        committed: bool,
+        found_so_far: tuple[float, bool, bool],
     ) -> tuple[float, bool, bool]:
         """(first, hurry, blocked) of :meth:`_conflicts` with a vehicle on a movement.
 
-        ``frame`` is (ego, front s, CG to front bumper, cos and sin of the ego's yaw);
-        ``found_so_far`` the (first, hurry, blocked) before this vehicle.
+        ``frame`` is the ego's (state, front s, CG to front bumper, cos and sin of its
+        yaw); ``found_so_far`` the (first, hurry, blocked) before this vehicle.
         """
         ego, _, front_reach, cos_ego, sin_ego = frame
         first, hurry, blocked = found_so_far
@@ -315,7 +335,18 @@ class GapAcceptance:
         return first, hurry, blocked
 
     def _heading_conflict(
-        self, ahead, agent, dx, dy, ux, uy, frame, v, v_max, committed, found_so_far
+        self,
+        ahead: np.ndarray,
+        agent,
+        dx: np.ndarray,
+        dy: np.ndarray,
+        ux: float,
+        uy: float,
+        frame: _EgoFrame,
+        v: float,
+        v_max: float,
+        committed: bool,
+        found_so_far: tuple[float, bool, bool],
     ) -> tuple[float, bool, bool]:
         """(first, hurry, blocked) of :meth:`_conflicts` with a moving, extrapolated vehicle.
 
