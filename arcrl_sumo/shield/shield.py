@@ -294,7 +294,7 @@ class Shield:
         """
         start = time.perf_counter()
         cpu_start = time.thread_time()
-        cfg, inp = self.config, shield_input
+        inp = shield_input
         a_t = np.asarray(proposal, dtype=float).reshape(-1)
         if a_t.shape != (2,):
             raise ValueError(f"proposal must have two entries, got shape {a_t.shape}")
@@ -310,17 +310,7 @@ class Shield:
         # per-call overhead exceeds the arithmetic).
         a0 = box.clip(a_t)
         cycle = _Cycle(self, inp, arrays, multiplier)
-        c_rate, c_accel = self._correction.tolist()
-        releasing = c_rate != 0.0 or c_accel != 0.0
-        if releasing:
-            # While releasing, last cycle's correction is the better guess of the solution:
-            # linearise there, and check the proposal itself in the same batch.
-            guess = box.clip(a_t + self._correction)
-            rows, (h_proposal,) = cycle.linearise(guess, also=a0[None, :])
-            violation = violation_of(cycle.h_now, h_proposal, cfg.alpha_h)
-        else:
-            rows, _ = cycle.linearise(a0)
-            violation = rows.violation
+        rows, violation, releasing = self._linearise_proposal(cycle, box, a_t, a0)
         summary = cycle.summary()
         violated = violation > VIOLATION_TOLERANCE_M
         any_violated = bool(violated.any())
@@ -329,6 +319,45 @@ class Shield:
             return self._finish(ACCEPTED, a_t, a_t.copy(), (), start, summary=summary)
 
         # Projection. Rate limits yield to safety: without them if they cost slack.
+        result, qp, lower, upper = self._project(a_t, box, cycle, rows)
+        reason = self._failure_reason(result, start, cpu_start)
+        if reason:
+            violated_names = self._named(np.flatnonzero(violated), cycle, violation)
+            return self._emergency(a_t, inp, start, reason, violated_names, result, summary)
+
+        action = box.clip(result.action)
+        active = self._active(a_t, action, box, cycle, qp, result, violated, violation)
+        rate_limited = _rate_limited(action, lower, upper, box)
+        if not any_violated and in_box and _unchanged(action, a_t):
+            return self._finish(ACCEPTED, a_t, a_t.copy(), (), start, result, summary)
+        return self._finish(
+            PROJECTED, a_t, action, tuple(active), start, result, summary, "", rate_limited
+        )
+
+    # -- steps of the cycle ------------------------------------------------------------
+
+    def _linearise_proposal(
+        self, cycle: _Cycle, box: _Box, a_t: np.ndarray, a0: np.ndarray
+    ) -> tuple[Linearised, np.ndarray, bool]:
+        """The linearised barrier rows, the proposal's violation and whether releasing."""
+        c_rate, c_accel = self._correction.tolist()
+        releasing = c_rate != 0.0 or c_accel != 0.0
+        if releasing:
+            # While releasing, last cycle's correction is the better guess of the solution:
+            # linearise there, and check the proposal itself in the same batch.
+            guess = box.clip(a_t + self._correction)
+            rows, (h_proposal,) = cycle.linearise(guess, also=a0[None, :])
+            violation = violation_of(cycle.h_now, h_proposal, self.config.alpha_h)
+        else:
+            rows, _ = cycle.linearise(a0)
+            violation = rows.violation
+        return rows, violation, releasing
+
+    def _project(
+        self, a_t: np.ndarray, box: _Box, cycle: _Cycle, rows: Linearised
+    ) -> tuple[QPResult, _QPRows, np.ndarray, np.ndarray]:
+        """The QP solution (with SQP refinement), its rows and the bounds it was solved in."""
+        cfg = self.config
         lower, upper = self._rate_box(a_t, box)
         qp = cycle.qp_rows(rows)
         result = self.solver.solve(a_t, qp.gradient, qp.rhs, lower, upper)
@@ -354,6 +383,11 @@ class Shield:
                 break
             result = refined
         result = QPResult(result.action, result.slack, result.ok, result.status, solve_time)
+        return result, qp, lower, upper
+
+    def _failure_reason(self, result: QPResult, start: float, cpu_start: float) -> str:
+        """Why the solution must be replaced (the cycle's time is taken now), or ""."""
+        cfg = self.config
         elapsed = (
             time.thread_time() - cpu_start
             if cfg.budget_on_cpu_time
@@ -368,11 +402,20 @@ class Shield:
             reason = "infeasible"
         elif elapsed > cfg.budget_s:
             reason = "over_budget"
-        if reason:
-            violated_names = self._named(np.flatnonzero(violated), cycle, violation)
-            return self._emergency(a_t, inp, start, reason, violated_names, result, summary)
+        return reason
 
-        action = box.clip(result.action)
+    def _active(
+        self,
+        a_t: np.ndarray,
+        action: np.ndarray,
+        box: _Box,
+        cycle: _Cycle,
+        qp: _QPRows,
+        result: QPResult,
+        violated: np.ndarray,
+        violation: np.ndarray,
+    ) -> list[ActiveConstraint]:
+        """The barriers and actuator limits active at the projected ``action``."""
         # Barriers binding at the solution (row within the tolerance of equality, or on its
         # slack) or violated by the proposal, in barrier order.
         indices = np.empty(cycle.count, dtype=np.int64)
@@ -390,12 +433,7 @@ class Shield:
         )
         active = self._named(indices[:count], cycle, violation)
         active += self._actuator_active(a_t, action, box)
-        rate_limited = _rate_limited(action, lower, upper, box)
-        if not any_violated and in_box and _unchanged(action, a_t):
-            return self._finish(ACCEPTED, a_t, a_t.copy(), (), start, result, summary)
-        return self._finish(
-            PROJECTED, a_t, action, tuple(active), start, result, summary, "", rate_limited
-        )
+        return active
 
     # -- pieces ------------------------------------------------------------------------
 
@@ -582,40 +620,9 @@ class _Cycle:
         ego = inp.ego
         dt = float(inp.dt_s)
         speed_bound = max(ego.vx_mps, 0.0) + params.max_accel_mps2 * (dt + cfg.delay_s)
-        # The prefilter and the tubes of the tracks it keeps, in one compiled call.
         origin = (float(ego.x_m), float(ego.y_m))
-        setup = interaction_setup(
-            ego,
-            speed_bound,
-            self.backup,
-            params,
-            cfg,
-            dt,
-            shield.interaction,
-            (*origin, self.agent_brake),
-        )
-        index = np.empty(len(arrays), dtype=np.int64)
-        rows = np.empty((len(arrays), len(kernels.TUBE_FIELDS)))
-        kept = kernels.cycle_tracks(arrays.matrix(), multiplier, setup, index, rows)
-        self.index = index[:kept]
-        self.track_ids = [arrays.ids[k] for k in self.index.tolist()]
-        self._lane_window: tuple[int, int] | None = None
-        self.lane_barrier = None
-        if inp.lane is not None:  # the lane segments the footprint can reach
-            lane = inp.lane
-            reach = speed_bound * (dt + cfg.delay_s + cfg.horizon_s)
-            reach += speed_bound * speed_bound / (2.0 * self.backup) + self.params.length_m + 5.0
-            lo, hi = kernels.lane_window(
-                np.asarray(lane.x, dtype=float),
-                np.asarray(lane.y, dtype=float),
-                float(ego.x_m),
-                float(ego.y_m),
-                float(reach),
-            )
-            self._lane_window = (lo, hi)
-            self.lane_barrier = LaneBarrier.of_window(
-                lane, lo, hi, shield.corners, cfg.lane_allowance_m
-            )
+        rows, kept = self._keep_tracks(shield, arrays, multiplier, speed_bound, dt, origin)
+        self._window_lane(shield, speed_bound, dt)
         self.n_tracks = len(arrays)
         self.predictor = EgoPredictor(
             ego, params, cfg, dt, self.backup, understeer=shield.understeer
@@ -641,8 +648,66 @@ class _Cycle:
         self.h_now: np.ndarray | None = None
         lane = self.lane_barrier
         self._lane_arrays = (lane.x, lane.y, lane.edge) if lane is not None else _NO_LANE
+        self._scalars = self._pack_scalars()
+        self._names: list[str] | None = None
+        self._causes: list[str] | None = None
+        self._slots_after: np.ndarray | None = None
+
+    def _keep_tracks(
+        self,
+        shield: Shield,
+        arrays: TrackArrays,
+        multiplier: np.ndarray,
+        speed_bound: float,
+        dt: float,
+        origin: tuple[float, float],
+    ) -> tuple[np.ndarray, int]:
+        """Prefilter the tracks: sets ``index`` and ``track_ids``; the tube rows, kept count."""
+        cfg, params, ego = self.config, self.params, self.inp.ego
+        # The prefilter and the tubes of the tracks it keeps, in one compiled call.
+        setup = interaction_setup(
+            ego,
+            speed_bound,
+            self.backup,
+            params,
+            cfg,
+            dt,
+            shield.interaction,
+            (*origin, self.agent_brake),
+        )
+        index = np.empty(len(arrays), dtype=np.int64)
+        rows = np.empty((len(arrays), len(kernels.TUBE_FIELDS)))
+        kept = kernels.cycle_tracks(arrays.matrix(), multiplier, setup, index, rows)
+        self.index = index[:kept]
+        self.track_ids = [arrays.ids[k] for k in self.index.tolist()]
+        return rows, kept
+
+    def _window_lane(self, shield: Shield, speed_bound: float, dt: float) -> None:
+        """Set the lane window and its barrier (both None without a lane)."""
+        cfg, inp, ego = self.config, self.inp, self.inp.ego
+        self._lane_window: tuple[int, int] | None = None
+        self.lane_barrier = None
+        if inp.lane is not None:  # the lane segments the footprint can reach
+            lane = inp.lane
+            reach = speed_bound * (dt + cfg.delay_s + cfg.horizon_s)
+            reach += speed_bound * speed_bound / (2.0 * self.backup) + self.params.length_m + 5.0
+            lo, hi = kernels.lane_window(
+                np.asarray(lane.x, dtype=float),
+                np.asarray(lane.y, dtype=float),
+                float(ego.x_m),
+                float(ego.y_m),
+                float(reach),
+            )
+            self._lane_window = (lo, hi)
+            self.lane_barrier = LaneBarrier.of_window(
+                lane, lo, hi, shield.corners, cfg.lane_allowance_m
+            )
+
+    def _pack_scalars(self) -> np.ndarray:
+        """The scalar pack of :func:`~.kernels.linearised_batch` for this cycle."""
+        cfg = self.config
         _, _, candidate_start, delay, _, _ = self.predictor.kernel_state
-        self._scalars = pack(
+        return pack(
             kernels.SCALARS,
             {
                 "candidate_start": candidate_start,
@@ -658,9 +723,6 @@ class _Cycle:
                 "alpha_h": cfg.alpha_h,
             },
         )
-        self._names: list[str] | None = None
-        self._causes: list[str] | None = None
-        self._slots_after: np.ndarray | None = None
 
     @property
     def lane(self) -> LaneGeometry | None:
