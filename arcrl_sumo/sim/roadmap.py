@@ -161,62 +161,7 @@ class ReferencePath:
         """Build the path of ``edges`` (consecutive edges must be connected)."""
         self.edges = tuple(edges)
         lanes = _choose_lanes(net, self.edges)
-        xs: list[float] = []
-        ys: list[float] = []
-        zs: list[float] = []
-        lane_ids: list[str] = []
-        speed: list[float] = []
-        widths: list[float] = []
-        stops: list[tuple[int, str, str, int, bool, bool]] = []
-        changes: list[tuple[int, float, float, float, object, object]] = []
-
-        def add(shape, lane_id: str, lane) -> int:
-            # Points closer than 5 cm to the last one (a lane's start is the previous
-            # lane's end) are skipped; each point is labelled by the lane that added it.
-            # Returns the index of the shape's first point.
-            first = len(xs)
-            if xs and math.hypot(shape[0][0] - xs[-1], shape[0][1] - ys[-1]) < 0.05:
-                first -= 1
-            for x, y, z in shape:
-                if xs and math.hypot(x - xs[-1], y - ys[-1]) < 0.05:
-                    continue
-                xs.append(x)
-                ys.append(y)
-                zs.append(z)
-                lane_ids.append(lane_id)
-                speed.append(lane.getSpeed())
-                widths.append(lane.getWidth())
-            return first
-
-        for k, edge_id in enumerate(self.edges):
-            lane, entry_lane = lanes[k]
-            edge = net.getEdge(edge_id)
-            shape, window = _edge_lane_shape(entry_lane, lane)
-            first = add(shape, lane.getID(), lane)
-            if window is not None:
-                changes.append((first, *window, entry_lane, lane))
-            if k + 1 == len(self.edges):
-                break
-            connection = _connection(
-                lane, net.getEdge(self.edges[k + 1]), lanes[k + 1][1].getIndex()
-            )
-            stops.append(
-                (
-                    len(xs) - 1,
-                    edge.getToNode().getID(),
-                    connection.getTLSID(),
-                    connection.getTLLinkIndex() if connection.getTLSID() else -1,
-                    (connection.getTLSID() != "" and connection.getState() == "o")
-                    or connection.getState() in ("m", "=", "s", "w"),
-                    connection.getState() in ("s", "w"),
-                )
-            )
-            via = connection.getViaLaneID()
-            while via:
-                internal = net.getLane(via)
-                add(_shape3(internal), via, internal)
-                outgoing = internal.getOutgoing()
-                via = outgoing[0].getViaLaneID() if outgoing else ""
+        xs, ys, zs, lane_ids, speed, widths, stops, changes = _trace_route(net, self.edges, lanes)
         self.x = xs
         self.y = ys
         self.z = zs
@@ -244,18 +189,28 @@ class ReferencePath:
             + [0.0]
         )
         self.vertex_turn_array = np.array(self.vertex_turn)
-        self.stops: list[StopPoint] = []
+        self.stops: list[StopPoint] = self._stop_points(stops)
+        self._stop_s = [p.s_m for p in self.stops]
+        self.lane_changes = self._lane_changes(changes)
+
+    def _stop_points(self, stops) -> list[StopPoint]:
+        """The traced stops as :class:`StopPoint` records (needs :attr:`s`, :attr:`lane_ids`)."""
+        lane_ids = self.lane_ids
+        points: list[StopPoint] = []
         for index, junction, tls, link, must_yield, stop in stops:
             # Points are labelled by the lane whose shape added them; the junction ends at
             # the last point added by an internal lane.
             last = index
             while last + 1 < len(lane_ids) and lane_ids[last + 1].startswith(":"):
                 last += 1
-            self.stops.append(
+            points.append(
                 StopPoint(self.s[index], junction, tls, link, must_yield, stop, self.s[last])
             )
-        self._stop_s = [p.s_m for p in self.stops]
-        self.lane_changes = [
+        return points
+
+    def _lane_changes(self, changes) -> list[LaneChange]:
+        """The traced lane changes as :class:`LaneChange` records (needs :attr:`s`)."""
+        return [
             LaneChange(
                 self.s[first] + start,
                 self.s[first] + end,
@@ -377,6 +332,70 @@ class ReferencePath:
         if k >= 0 and s < self.stops[k].junction_s_m:
             return self.stops[k]
         return None
+
+
+def _trace_route(net, edges: tuple[str, ...], lanes):
+    """The path's points of ``edges`` on the chosen ``lanes``, its stops and lane changes.
+
+    Returns the point lists (x, y, z, lane id, speed limit, width), the stops (index of the
+    last point before the junction, junction, signal, link, must yield, stop sign) and the
+    lane changes (index of the edge's first point, blend window, entry and target lane).
+    """
+    xs: list[float] = []
+    ys: list[float] = []
+    zs: list[float] = []
+    lane_ids: list[str] = []
+    speed: list[float] = []
+    widths: list[float] = []
+    stops: list[tuple[int, str, str, int, bool, bool]] = []
+    changes: list[tuple[int, float, float, float, object, object]] = []
+
+    def add(shape, lane_id: str, lane) -> int:
+        # Points closer than 5 cm to the last one (a lane's start is the previous
+        # lane's end) are skipped; each point is labelled by the lane that added it.
+        # Returns the index of the shape's first point.
+        first = len(xs)
+        if xs and math.hypot(shape[0][0] - xs[-1], shape[0][1] - ys[-1]) < 0.05:
+            first -= 1
+        for x, y, z in shape:
+            if xs and math.hypot(x - xs[-1], y - ys[-1]) < 0.05:
+                continue
+            xs.append(x)
+            ys.append(y)
+            zs.append(z)
+            lane_ids.append(lane_id)
+            speed.append(lane.getSpeed())
+            widths.append(lane.getWidth())
+        return first
+
+    for k, edge_id in enumerate(edges):
+        lane, entry_lane = lanes[k]
+        edge = net.getEdge(edge_id)
+        shape, window = _edge_lane_shape(entry_lane, lane)
+        first = add(shape, lane.getID(), lane)
+        if window is not None:
+            changes.append((first, *window, entry_lane, lane))
+        if k + 1 == len(edges):
+            break
+        connection = _connection(lane, net.getEdge(edges[k + 1]), lanes[k + 1][1].getIndex())
+        stops.append(
+            (
+                len(xs) - 1,
+                edge.getToNode().getID(),
+                connection.getTLSID(),
+                connection.getTLLinkIndex() if connection.getTLSID() else -1,
+                (connection.getTLSID() != "" and connection.getState() == "o")
+                or connection.getState() in ("m", "=", "s", "w"),
+                connection.getState() in ("s", "w"),
+            )
+        )
+        via = connection.getViaLaneID()
+        while via:
+            internal = net.getLane(via)
+            add(_shape3(internal), via, internal)
+            outgoing = internal.getOutgoing()
+            via = outgoing[0].getViaLaneID() if outgoing else ""
+    return xs, ys, zs, lane_ids, speed, widths, stops, changes
 
 
 def _shape3(lane) -> list[tuple[float, float, float]]:
