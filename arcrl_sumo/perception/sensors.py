@@ -595,7 +595,6 @@ class SensorSuite:
             signal_truth: True (SUMO state char, distance [m]) of the next signal, or None.
             settings: Sensor settings of this cycle.
         """
-        n = len(ids)
         det_range = effective_detection_range(settings)
         geo = geometry(boxes, ego_x, ego_y, ego_yaw)
         r, vis = geo.range_m, geo.visible_fraction
@@ -604,6 +603,22 @@ class SensorSuite:
         occ_noise = 1.0 + OCCLUSION_NOISE_GAIN * (1.0 - vis)
         radial = np.column_stack((geo.dx / r, geo.dy / r))
         axes = _Axes(radial)
+        lidar, hit = self._detect_lidar(ids, boxes, r, in_range, occ, occ_noise, axes, settings)
+        camera, lost, blur_centre, blur_half = self._detect_camera(
+            ids, boxes, geo, in_range, occ, occ_noise, axes, settings
+        )
+        lidar = self._add_ghosts(lidar, hit, boxes, radial, ego_x, ego_y, settings)
+        lane = self._measure_lane(lane_truth, lost, blur_centre, blur_half, settings)
+        likelihood, present, distance = self._read_signal(
+            signal_truth, lost, det_range, blur_centre, blur_half, settings
+        )
+        return SensorFrame(det_range, lidar, camera, lost, vis, lane, likelihood, present, distance)
+
+    def _detect_lidar(
+        self, ids, boxes, r, in_range, occ, occ_noise, axes: _Axes, settings: SensorSettings
+    ) -> tuple[Detections, np.ndarray]:
+        """Lidar detections and the hit mask (before ghosts)."""
+        n = len(ids)
         rain = settings.rain_intensity
 
         # lidar
@@ -621,6 +636,22 @@ class SensorSuite:
             z_lidar,
             _LIDAR_SHAPE_STD,
         )
+        return lidar, hit
+
+    def _detect_camera(
+        self,
+        ids,
+        boxes,
+        geo: Geometry,
+        in_range,
+        occ,
+        occ_noise,
+        axes: _Axes,
+        settings: SensorSettings,
+    ) -> tuple[Detections, bool, float, float]:
+        """Camera detections, whether the frame was lost, the blurred sector's centre, half."""
+        n = len(ids)
+        r = geo.range_m
 
         # camera: frame loss, blurred sector, detections
         u_cam = self._camera.random(n + 2)
@@ -650,13 +681,7 @@ class SensorSuite:
                 z_cam,
                 _CAMERA_SHAPE_STD,
             )
-
-        lidar = self._add_ghosts(lidar, hit, boxes, radial, ego_x, ego_y, settings)
-        lane = self._measure_lane(lane_truth, lost, blur_centre, blur_half, settings)
-        likelihood, present, distance = self._read_signal(
-            signal_truth, lost, det_range, blur_centre, blur_half, settings
-        )
-        return SensorFrame(det_range, lidar, camera, lost, vis, lane, likelihood, present, distance)
+        return camera, lost, blur_centre, blur_half
 
     def _add_ghosts(self, lidar, hit, boxes, radial, ego_x, ego_y, settings) -> Detections:
         u = self._ghost.random(len(hit))
