@@ -16,6 +16,7 @@ import sumolib
 from arcrl_sumo.networks.graph import RoadGraph
 from arcrl_sumo.networks.registry import (
     JsonCache,
+    NetworkSummary,
     cache_dir,
     file_digest,
     infer_category,
@@ -95,6 +96,31 @@ def validate(
         interactions: Interaction count that must be possible; category default when None.
     """
     path = Path(path)
+    opened = _read_network(path)
+    if isinstance(opened, Verdict):
+        return opened
+    net, summary = opened
+    category = category or infer_category(summary)
+    graph = RoadGraph(net, path)
+    problems: list[str] = []
+    warnings: list[str] = []
+    facts: dict[str, object] = {"category": category, "passenger_edges": len(graph.edge_ids)}
+    if not graph.edge_ids:
+        problems.append("no lane allows passenger cars")
+        return Verdict(path, False, tuple(problems), facts=facts)
+    if not any(e.getFunction() == "internal" for e in net.getEdges(withInternal=True)):
+        problems.append(
+            "no junction-internal lanes (built with --no-internal-links?): the ego inside a "
+            "junction would be off-road; rebuild with internal links"
+        )
+    _check_core(graph, problems, warnings, facts)
+    if not problems:
+        _check_route(graph, category, length_km, interactions, problems, facts)
+    return Verdict(path, not problems, tuple(problems), tuple(warnings), facts)
+
+
+def _read_network(path: Path) -> tuple[sumolib.net.Net, NetworkSummary] | Verdict:
+    """The network and its summary, or the failing verdict of a file that is not one."""
     if not path.is_file():
         return Verdict(path, False, ("file not found",))
     try:
@@ -124,19 +150,13 @@ def validate(
         net = sumolib.net.readNet(str(path), withInternal=True)
     except Exception as error:  # sumolib raises many kinds on a broken net
         return Verdict(path, False, (f"sumolib cannot read the network: {error}",))
-    category = category or infer_category(summary)
-    graph = RoadGraph(net, path)
-    problems: list[str] = []
-    warnings: list[str] = []
-    facts: dict[str, object] = {"category": category, "passenger_edges": len(graph.edge_ids)}
-    if not graph.edge_ids:
-        problems.append("no lane allows passenger cars")
-        return Verdict(path, False, tuple(problems), facts=facts)
-    if not any(e.getFunction() == "internal" for e in net.getEdges(withInternal=True)):
-        problems.append(
-            "no junction-internal lanes (built with --no-internal-links?): the ego inside a "
-            "junction would be off-road; rebuild with internal links"
-        )
+    return net, summary
+
+
+def _check_core(
+    graph: RoadGraph, problems: list[str], warnings: list[str], facts: dict[str, object]
+) -> None:
+    """Check that the drivable core holds most passenger lane length (records its facts)."""
     components = graph.components()
     total = sum(graph.length_m)
     core_share = sum(graph.length_m[k] for k in components[0]) / total if total else 0.0
@@ -150,18 +170,25 @@ def validate(
     elif len(components) > 1:
         outside = len(graph.edge_ids) - len(components[0])
         warnings.append(f"{outside} passenger edges outside the drivable core")
-    if not problems:
-        length_km = length_km or DEFAULT_LENGTH_KM.get(category, DEFAULT_LENGTH_KM["towns"])
-        interactions = interactions or DEFAULT_INTERACTIONS.get(
-            category, DEFAULT_INTERACTIONS["towns"]
-        )
-        try:
-            route = sample_routes(graph, 1, 0, length_km, interactions)[0]
-            facts["route_km"] = round(route.length_m / 1000.0, 3)
-        except NoRouteError as error:
-            detail = str(error).split(": ", 1)[-1]
-            problems.append(f"no route of the requested length: {detail}")
-    return Verdict(path, not problems, tuple(problems), tuple(warnings), facts)
+
+
+def _check_route(
+    graph: RoadGraph,
+    category: str,
+    length_km: Range | None,
+    interactions: Range | None,
+    problems: list[str],
+    facts: dict[str, object],
+) -> None:
+    """Check that a route of the requested length and interaction count exists."""
+    length_km = length_km or DEFAULT_LENGTH_KM.get(category, DEFAULT_LENGTH_KM["towns"])
+    interactions = interactions or DEFAULT_INTERACTIONS.get(category, DEFAULT_INTERACTIONS["towns"])
+    try:
+        route = sample_routes(graph, 1, 0, length_km, interactions)[0]
+        facts["route_km"] = round(route.length_m / 1000.0, 3)
+    except NoRouteError as error:
+        detail = str(error).split(": ", 1)[-1]
+        problems.append(f"no route of the requested length: {detail}")
 
 
 def validate_cached(
