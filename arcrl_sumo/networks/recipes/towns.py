@@ -105,6 +105,22 @@ def grid_town(name: str, description: str, plan: GridPlan) -> NetworkSource:
     """Build a grid-like town from a :class:`GridPlan`."""
     rng = random.Random(plan.seed)
     source = NetworkSource(name, CATEGORY, description, netconvert_options=plan.extra_options)
+    positions = _grid_positions(plan, rng)
+    segments = _grid_segments(len(plan.xs), len(plan.ys))
+    kept = _thin_out(plan, rng, segments, positions)
+    roundabouts = _add_junctions(source, plan, rng, kept, positions)
+    ring_legs, plain_segments = _attach_legs(name, plan, kept, positions, roundabouts)
+    _add_streets(source, plan, plain_segments)
+    _add_roundabouts(source, plan, ring_legs, roundabouts, positions)
+    if plan.pockets:
+        _add_pockets(source)
+    return source
+
+
+def _grid_positions(
+    plan: GridPlan, rng: random.Random
+) -> dict[tuple[int, int], tuple[float, float]]:
+    """Junction positions, inner ones jittered by up to ``plan.jitter_m``."""
     nx, ny = len(plan.xs), len(plan.ys)
     positions: dict[tuple[int, int], tuple[float, float]] = {}
     for i in range(nx):
@@ -113,7 +129,11 @@ def grid_town(name: str, description: str, plan: GridPlan) -> NetworkSource:
             jx = 0.0 if border else rng.uniform(-plan.jitter_m, plan.jitter_m)
             jy = 0.0 if border else rng.uniform(-plan.jitter_m, plan.jitter_m)
             positions[i, j] = (plan.xs[i] + jx, plan.ys[j] + jy)
+    return positions
 
+
+def _grid_segments(nx: int, ny: int) -> list[tuple[tuple[int, int], tuple[int, int], str, int]]:
+    """Every street segment between neighbouring junctions, east-west streets first."""
     # Segments: ((i, j), (i2, j2), axis-of-street, street-index).
     segments = []
     for j in range(ny):
@@ -122,6 +142,11 @@ def grid_town(name: str, description: str, plan: GridPlan) -> NetworkSource:
     for i in range(nx):
         for j in range(ny - 1):
             segments.append(((i, j), (i, j + 1), "x", i))
+    return segments
+
+
+def _thin_out(plan: GridPlan, rng: random.Random, segments, positions) -> list:
+    """Remove ``plan.removed_fraction`` of the local segments, keeping the town connected."""
 
     def arcs_of(segment):
         a, b, axis, index = segment
@@ -155,7 +180,11 @@ def grid_town(name: str, description: str, plan: GridPlan) -> NetworkSource:
         if _strongly_connected(all_nodes, arc_set(trial)):
             kept = trial
             removed += 1
+    return kept
 
+
+def _add_junctions(source: NetworkSource, plan: GridPlan, rng: random.Random, kept, positions):
+    """Add the junction nodes; returns the radius of each roundabout junction (not added)."""
     # Junction control from the classes of the streets that actually meet there.
     meeting: dict[tuple[int, int], list[RoadClass]] = {p: [] for p in positions}
     for a, b, axis, index in kept:
@@ -173,7 +202,11 @@ def grid_town(name: str, description: str, plan: GridPlan) -> NetworkSource:
         if len(classes) >= 3:
             node_type, tls = plan.control(plan.street_class("y", j), plan.street_class("x", i), rng)
         source.add_node(Node(f"n{i}_{j}", x, y, plan.elevation(x, y), node_type, tls))
+    return roundabouts
 
+
+def _attach_legs(name: str, plan: GridPlan, kept, positions, roundabouts):
+    """The roundabout legs of each roundabout junction, and the segments between plain ones."""
     # Roundabout junctions: their legs attach to ring nodes, not to the centre.
     ring_legs: dict[tuple[int, int], list[tuple[float, tuple[int, int], RoadClass]]] = {}
     plain_segments = []
@@ -189,7 +222,11 @@ def grid_town(name: str, description: str, plan: GridPlan) -> NetworkSource:
                 raise ValueError(f"{name}: adjacent roundabouts at {a} and {b}")
             continue
         plain_segments.append((a, b, axis, index, cls))
+    return ring_legs, plain_segments
 
+
+def _add_streets(source: NetworkSource, plan: GridPlan, plain_segments) -> None:
+    """Add the roads between plain junctions (one-way ones in their direction)."""
     for a, b, axis, index, cls in plain_segments:
         direction = plan.oneway(axis, index)
         na, nb = f"n{a[0]}_{a[1]}", f"n{b[0]}_{b[1]}"
@@ -197,6 +234,9 @@ def grid_town(name: str, description: str, plan: GridPlan) -> NetworkSource:
             na, nb = nb, na
         source.add_road(na, nb, cls.lanes, cls.speed_mps, cls.priority, oneway=direction != 0)
 
+
+def _add_roundabouts(source: NetworkSource, plan: GridPlan, ring_legs, roundabouts, positions):
+    """Add each roundabout with its legs (two ring lanes for big ones on 2+ lane streets)."""
     for (i, j), legs in sorted(ring_legs.items()):
         radius = roundabouts[i, j]
         ring_lanes = 2 if max(c.lanes for _, _, c in legs) >= 2 and radius >= 25 else 1
@@ -211,14 +251,15 @@ def grid_town(name: str, description: str, plan: GridPlan) -> NetworkSource:
             elevation=plan.elevation,
         )
 
-    if plan.pockets:
-        pockets = []
-        for edge in list(source.edges.values()):
-            end = source.nodes[edge.to_node]
-            if end.node_type == "traffic_light" and edge.lanes >= 2 and not edge.shape:
-                pockets.append(add_turn_pocket(source, edge.edge_id, 50.0))
-        connect_pockets(source, pockets)
-    return source
+
+def _add_pockets(source: NetworkSource) -> None:
+    """Give signalised approaches of 2+ lane streets a left-turn pocket."""
+    pockets = []
+    for edge in list(source.edges.values()):
+        end = source.nodes[edge.to_node]
+        if end.node_type == "traffic_light" and edge.lanes >= 2 and not edge.shape:
+            pockets.append(add_turn_pocket(source, edge.edge_id, 50.0))
+    connect_pockets(source, pockets)
 
 
 def _spacing(total_m: float, step_m: float) -> list[float]:
