@@ -336,6 +336,34 @@ def add_interchange(
     on_points = on_ramp_points(plan, offset)
     off_points = off_ramp_points(plan, offset)
 
+    east, west, east_terminal, west_terminal = _place_ramps(
+        source, eastbound, east_node, west_node, on_points, off_points, profile
+    )
+    x_road = east_terminal[0]
+    south, north = _add_local_road(source, prefix, x_road, east_terminal, west_terminal, profile)
+
+    east_ramp, west_ramp = _add_ramps(
+        source, eastbound, east_node, west_node, south, north, east, west
+    )
+    return {
+        "east_ramp": east_ramp,
+        "west_ramp": west_ramp,
+        "ramp_length_m": round(_ramp_length(on_points), 1),
+        "local_road_x_m": round(x_road, 1),
+    }
+
+
+def _place_ramps(
+    source: NetworkSource,
+    eastbound: str,
+    east_node: str,
+    west_node: str,
+    on_points,
+    off_points,
+    profile: Profile,
+):
+    """The ramps' points in the world, and the local-road terminal of each (east, west)."""
+
     # The westbound carriageway is the eastbound one turned by 180 degrees.
     def place(points, carriageway_node, direction):
         node = source.nodes[carriageway_node]
@@ -353,7 +381,18 @@ def add_interchange(
         east = place(off_points, east_node, +1)
         west = place(on_points, west_node, -1)
         east_terminal, west_terminal = east[-1], west[0]
-    x_road = east_terminal[0]
+    return east, west, east_terminal, west_terminal
+
+
+def _add_local_road(
+    source: NetworkSource,
+    prefix: str,
+    x_road: float,
+    east_terminal: Point,
+    west_terminal: Point,
+    profile: Profile,
+) -> tuple[str, str]:
+    """Add the two-way local road over the bridge; returns its south and north node ids."""
     z_bridge = profile(x_road) + BRIDGE_CLEARANCE_M
     south, north = f"{prefix}_s", f"{prefix}_n"
     south_end, north_end = f"{south}_end", f"{north}_end"
@@ -363,6 +402,20 @@ def add_interchange(
     source.add_node(Node(north_end, x_road, LOCAL_REACH_M, profile(x_road), "dead_end"))
     for a, b in ((south_end, south), (south, north), (north, north_end)):
         source.add_road(a, b, LOCAL.lanes, LOCAL.speed_mps, LOCAL.priority)
+    return south, north
+
+
+def _add_ramps(
+    source: NetworkSource,
+    eastbound: str,
+    east_node: str,
+    west_node: str,
+    south: str,
+    north: str,
+    east,
+    west,
+) -> tuple[str, str]:
+    """Add the ramp edges between the carriageway nodes and the local road (east, west ids)."""
 
     def ramp(start: str, end: str, shape: Sequence[Point]) -> str:
         edge = Edge(
@@ -383,12 +436,7 @@ def add_interchange(
     else:
         east_ramp = ramp(east_node, south, east[:-1])
         west_ramp = ramp(north, west_node, west[1:])
-    return {
-        "east_ramp": east_ramp,
-        "west_ramp": west_ramp,
-        "ramp_length_m": round(_ramp_length(on_points), 1),
-        "local_road_x_m": round(x_road, 1),
-    }
+    return east_ramp, west_ramp
 
 
 # -- recipes ----------------------------------------------------------------------------
