@@ -34,6 +34,16 @@ def build_parser() -> argparse.ArgumentParser:
     )
     top = parser.add_subparsers(dest="command", required=True)
 
+    dirs = _networks_parser(top)
+    _simulate_parser(top, dirs)
+    _train_parser(top)
+    _eval_shift_parser(top)
+    _report_parser(top)
+    return parser
+
+
+def _networks_parser(top) -> argparse.ArgumentParser:
+    """``arcrl networks list|check|routes|build``; returns the shared ``--networks-dir`` parent."""
     networks = top.add_parser("networks", help="the network library: list, check, routes, build")
     sub = networks.add_subparsers(dest="action", required=True)
     dirs = argparse.ArgumentParser(add_help=False)
@@ -69,6 +79,14 @@ def build_parser() -> argparse.ArgumentParser:
     routes.add_argument("--seed", type=int, default=0, help="sampling seed")
     routes.add_argument("--json", action="store_true", help="print JSON")
 
+    build = sub.add_parser("build", help="rebuild library networks from their recipes")
+    build.add_argument("names", nargs="*", help="networks to build (default: all)")
+    build.add_argument("--root", type=Path, help="library root to write (default: networks/)")
+    return dirs
+
+
+def _simulate_parser(top, dirs: argparse.ArgumentParser) -> None:
+    """``arcrl simulate``."""
     simulate = top.add_parser("simulate", parents=[dirs], help="run episodes with a controller")
     simulate.add_argument("--controller", default="expert", help="controller name (see --list)")
     simulate.add_argument("--family", default="nominal-urban", help="scenario family")
@@ -94,10 +112,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="pass every action through the safety shield (status counts in the rows)",
     )
 
-    build = sub.add_parser("build", help="rebuild library networks from their recipes")
-    build.add_argument("names", nargs="*", help="networks to build (default: all)")
-    build.add_argument("--root", type=Path, help="library root to write (default: networks/)")
 
+def _train_parser(top) -> None:
+    """``arcrl train``."""
     train = top.add_parser("train", help="train a method (sac, csac, drsac, bc)")
     train.add_argument("--method", default="csac", choices=("sac", "csac", "drsac", "bc"))
     train.add_argument("--town", default="all", help="all, or one network name")
@@ -112,6 +129,9 @@ def build_parser() -> argparse.ArgumentParser:
     resume.add_argument("--fresh", action="store_true", help="start over, ignoring a checkpoint")
     train.add_argument("--no-progress", action="store_true", help="no progress bar")
 
+
+def _eval_shift_parser(top) -> None:
+    """``arcrl eval-shift``."""
     evaluate = top.add_parser("eval-shift", help="evaluate checkpoints and references under shift")
     evaluate.add_argument(
         "--shift", default="combined", help="nominal, weather, behaviour, sensor or combined"
@@ -132,10 +152,12 @@ def build_parser() -> argparse.ArgumentParser:
     evaluate.add_argument("--out", type=Path, help="results directory (results/eval-SHIFT)")
     evaluate.add_argument("--no-progress", action="store_true", help="no progress bar")
 
+
+def _report_parser(top) -> None:
+    """``arcrl report``."""
     report = top.add_parser("report", help="rewrite the report of a results directory")
     report.add_argument("results", type=Path, help="results directory of an eval-shift run")
     report.add_argument("--reference", help="method the others are compared with")
-    return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -163,97 +185,109 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _networks(args: argparse.Namespace) -> int:
+    actions = {
+        "list": _networks_list,
+        "check": _networks_check,
+        "routes": _networks_routes,
+        "build": _networks_build,
+    }
+    return actions[args.action](args)
+
+
+def _networks_list(args: argparse.Namespace) -> int:
     from arcrl_sumo.networks import registry, validation
 
-    if args.action == "list":
-        entries = registry.discover(args.networks_dir)
-        cache = registry.JsonCache(registry.cache_dir() / "verdicts.json")
-        rows = []
-        for entry in tqdm(entries, desc="inspecting", unit="net", file=sys.stderr, leave=False):
-            summary = registry.summarise(entry.path)
-            row = {
-                "name": entry.name,
-                "category": entry.category,
-                "category_source": entry.category_source,
-                "path": str(entry.path),
-                "lane_km": round(summary.lane_km, 2),
-                "junctions": summary.junctions,
-                "signalised_junctions": summary.signalised,
-            }
-            if not args.no_validate:
-                verdict = validation.validate_cached(entry.path, entry.category, cache)
-                row["valid"] = verdict.ok
-                row["problems"] = list(verdict.problems)
-            rows.append(row)
-        cache.save()
-        if args.json:
-            print(json.dumps(rows, indent=2))
-        else:
-            _print_table(rows)
-        return 0
+    entries = registry.discover(args.networks_dir)
+    cache = registry.JsonCache(registry.cache_dir() / "verdicts.json")
+    rows = []
+    for entry in tqdm(entries, desc="inspecting", unit="net", file=sys.stderr, leave=False):
+        summary = registry.summarise(entry.path)
+        row = {
+            "name": entry.name,
+            "category": entry.category,
+            "category_source": entry.category_source,
+            "path": str(entry.path),
+            "lane_km": round(summary.lane_km, 2),
+            "junctions": summary.junctions,
+            "signalised_junctions": summary.signalised,
+        }
+        if not args.no_validate:
+            verdict = validation.validate_cached(entry.path, entry.category, cache)
+            row["valid"] = verdict.ok
+            row["problems"] = list(verdict.problems)
+        rows.append(row)
+    cache.save()
+    if args.json:
+        print(json.dumps(rows, indent=2))
+    else:
+        _print_table(rows)
+    return 0
 
-    if args.action == "check":
-        verdicts = [
-            validation.validate(path, None, args.length, args.interactions)
-            for path in tqdm(args.paths, desc="checking", unit="net", file=sys.stderr, leave=False)
-        ]
-        if args.json:
-            print(json.dumps([v.as_dict() for v in verdicts], indent=2))
-        else:
-            for verdict in verdicts:
-                print(verdict.line())
-        return 0 if all(v.ok for v in verdicts) else 1
 
-    if args.action == "routes":
-        from arcrl_sumo.networks.routes import (
-            DEFAULT_INTERACTIONS,
-            DEFAULT_LENGTH_KM,
-            NoRouteError,
-            sample_routes,
-        )
+def _networks_check(args: argparse.Namespace) -> int:
+    from arcrl_sumo.networks import validation
 
-        entry = registry.find(args.name, args.networks_dir)
-        length = args.length or DEFAULT_LENGTH_KM[entry.category]
-        interactions = args.interactions or DEFAULT_INTERACTIONS[entry.category]
-        try:
-            routes = sample_routes(entry.path, args.n, args.seed, length, interactions)
-        except NoRouteError as error:
-            print(f"arcrl: {error}", file=sys.stderr)
-            return 1
-        if args.json:
-            print(
-                json.dumps(
-                    {
-                        "network": entry.name,
-                        "seed": args.seed,
-                        "length_km": str(length),
-                        "interactions": str(interactions),
-                        "routes": [r.as_dict() for r in routes],
-                    },
-                    indent=2,
-                )
+    verdicts = [
+        validation.validate(path, None, args.length, args.interactions)
+        for path in tqdm(args.paths, desc="checking", unit="net", file=sys.stderr, leave=False)
+    ]
+    if args.json:
+        print(json.dumps([v.as_dict() for v in verdicts], indent=2))
+    else:
+        for verdict in verdicts:
+            print(verdict.line())
+    return 0 if all(v.ok for v in verdicts) else 1
+
+
+def _networks_routes(args: argparse.Namespace) -> int:
+    from arcrl_sumo.networks import registry
+    from arcrl_sumo.networks.routes import (
+        DEFAULT_INTERACTIONS,
+        DEFAULT_LENGTH_KM,
+        NoRouteError,
+        sample_routes,
+    )
+
+    entry = registry.find(args.name, args.networks_dir)
+    length = args.length or DEFAULT_LENGTH_KM[entry.category]
+    interactions = args.interactions or DEFAULT_INTERACTIONS[entry.category]
+    try:
+        routes = sample_routes(entry.path, args.n, args.seed, length, interactions)
+    except NoRouteError as error:
+        print(f"arcrl: {error}", file=sys.stderr)
+        return 1
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "network": entry.name,
+                    "seed": args.seed,
+                    "length_km": str(length),
+                    "interactions": str(interactions),
+                    "routes": [r.as_dict() for r in routes],
+                },
+                indent=2,
             )
-        else:
-            print(f"{entry.name} ({entry.category}), seed {args.seed}:")
-            for k, route in enumerate(routes):
-                kinds = ", ".join(
-                    f"{n} {kind}" for kind, n in sorted(route.interaction_kinds.items())
-                )
-                print(
-                    f"  {k}: {route.length_m / 1000:.2f} km, {route.junctions} junctions, "
-                    f"{route.interactions} interactions ({kinds or 'none'}), "
-                    f"{len(route.edges)} edges: {route.edges[0]} .. {route.edges[-1]}"
-                )
-        return 0
+        )
+    else:
+        print(f"{entry.name} ({entry.category}), seed {args.seed}:")
+        for k, route in enumerate(routes):
+            kinds = ", ".join(f"{n} {kind}" for kind, n in sorted(route.interaction_kinds.items()))
+            print(
+                f"  {k}: {route.length_m / 1000:.2f} km, {route.junctions} junctions, "
+                f"{route.interactions} interactions ({kinds or 'none'}), "
+                f"{len(route.edges)} edges: {route.edges[0]} .. {route.edges[-1]}"
+            )
+    return 0
 
-    if args.action == "build":
-        from arcrl_sumo.networks.library import LIBRARY_ROOT, build_library
 
-        root = args.root or LIBRARY_ROOT
-        built = build_library(root, args.names or None)
-        print(f"built {len(built)} networks under {root}")
-        return 0
-    raise AssertionError(args.action)
+def _networks_build(args: argparse.Namespace) -> int:
+    from arcrl_sumo.networks.library import LIBRARY_ROOT, build_library
+
+    root = args.root or LIBRARY_ROOT
+    built = build_library(root, args.names or None)
+    print(f"built {len(built)} networks under {root}")
+    return 0
 
 
 def _simulate(args: argparse.Namespace) -> int:

@@ -354,6 +354,39 @@ def write_report(
     )
     verdicts: dict[tuple[str, str], SuperiorityVerdict] = {}
 
+    lines = _preamble(frame, methods, reference, has_reference, n_resamples, level, seed)
+    for condition in [*conditions, "all"]:
+        pooled_view = condition == "all"
+        part = frame if pooled_view else frame[frame[_CONDITION] == condition]
+        summary = pooled if pooled_view else by_condition[by_condition[_CONDITION] == condition]
+        present = [m for m in methods if (part["method"] == m).any()]
+        lines += [f"## {'All families, pooled' if pooled_view else condition}", ""]
+        lines += _endpoint_table(part, summary, present, pooled_cluster if pooled_view else None)
+        lines.append("")
+        if has_reference and reference in present:
+            table = _comparison_table(
+                part, present, reference, condition, verdicts, n_resamples, level, seed
+            )
+            if table:
+                lines += [*table, ""]
+
+    report_path = atomic_write(
+        out / REPORT_FILE, lambda tmp: tmp.write_text("\n".join(lines).rstrip() + "\n")
+    )
+    figures = _figures(by_condition, pooled, conditions, methods, out)
+    return Report(report_path, figures, verdicts)
+
+
+def _preamble(
+    frame: pd.DataFrame,
+    methods: list[str],
+    reference: str | None,
+    has_reference: bool,
+    n_resamples: int,
+    level: float,
+    seed: int,
+) -> list[str]:
+    """The report's head: counts, how every interval and endpoint is made, the figures."""
     pct = f"{round(100 * level)}%"
     lines = [
         "# Evaluation report",
@@ -384,26 +417,12 @@ def write_report(
         lines += [f"No reference method `{reference}` in the results: no comparisons.", ""]
     names = {"completion": "(a) completion", "collisions": "(b) collisions", "pareto": "(c)"}
     lines += [f"![{names[k]}]({v})" for k, v in FIGURES.items()] + [""]
+    return lines
 
-    for condition in [*conditions, "all"]:
-        pooled_view = condition == "all"
-        part = frame if pooled_view else frame[frame[_CONDITION] == condition]
-        summary = pooled if pooled_view else by_condition[by_condition[_CONDITION] == condition]
-        present = [m for m in methods if (part["method"] == m).any()]
-        lines += [f"## {'All families, pooled' if pooled_view else condition}", ""]
-        lines += _endpoint_table(part, summary, present, pooled_cluster if pooled_view else None)
-        lines.append("")
-        if has_reference and reference in present:
-            table = _comparison_table(
-                part, present, reference, condition, verdicts, n_resamples, level, seed
-            )
-            if table:
-                lines += [*table, ""]
 
-    report_path = atomic_write(
-        out / REPORT_FILE, lambda tmp: tmp.write_text("\n".join(lines).rstrip() + "\n")
-    )
-    figures = {
+def _figures(by_condition, pooled, conditions, methods, out: Path) -> dict[str, Path]:
+    """The Figure 3 analogues: completion and collisions by scenario, travel time vs energy."""
+    return {
         "completion": _bars(
             by_condition,
             conditions,
@@ -422,7 +441,6 @@ def write_report(
         ),
         "pareto": _pareto(pooled, methods, out / FIGURES["pareto"]),
     }
-    return Report(report_path, figures, verdicts)
 
 
 def report_results(results_dir: str | os.PathLike[str], reference: str | None = None) -> Path:
