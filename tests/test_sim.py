@@ -215,12 +215,13 @@ def test_follower_whose_way_parts_from_the_egos_stays_behind_it_in_the_junction(
 
 def _gap_to_ego_rear(ego, car) -> float:
     """From ``car``'s front bumper to the part of the ego ahead in its lane band [m]."""
-    from arcrl_sumo.sim.events import Box, follower_gap
+    from arcrl_sumo.sim.events import Box
+    from arcrl_sumo.sim.kernels import follower_gap
 
     back = 0.5 * 4.8 - (1.2 + 0.95)  # the box centre behind the CG (CG to front bumper)
     c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
     box = Box(ego.x_m - back * c, ego.y_m - back * s, ego.yaw_rad, 4.8, 1.85)
-    return follower_gap(box, car.x, car.y, car.yaw, car.length, 0.5 * car.width + 0.3)
+    return follower_gap(*box, car.x, car.y, car.yaw, car.length, 0.5 * car.width + 0.3)
 
 
 def test_follower_in_a_lane_the_ego_straddles_into_brakes_for_it():
@@ -1047,7 +1048,10 @@ def test_compiled_scalar_helpers_match_python_and_numpy():
 
 
 def test_compiled_follower_gaps_match_the_python_reference_and_a_hand_case():
-    from arcrl_sumo.sim.events import Box, follower_gap
+    from reference.sim import follower_gap
+
+    from arcrl_sumo.sim import kernels
+    from arcrl_sumo.sim.events import Box
     from arcrl_sumo.sim.kernels import follower_gaps, remainder
 
     # By hand: a car 1.7 m to the left of the ego's centre line, 20 m behind it, heading
@@ -1080,6 +1084,8 @@ def test_compiled_follower_gaps_match_the_python_reference_and_a_hand_case():
             if abs((ego.y - y) * math.cos(yaw) - (ego.x - x) * math.sin(yaw)) < 1.0:
                 continue
             gap = follower_gap(ego, x, y, yaw, length, 0.5 * width + 0.3)
+            # The one-vehicle kernel (the give-way's) is the same arithmetic.
+            assert kernels.follower_gap(*ego, x, y, yaw, length, 0.5 * width + 0.3) == gap
             if math.isfinite(gap):
                 expected.append((k, gap))
         assert 20 < len(expected) < 400  # both verdicts are exercised

@@ -14,8 +14,8 @@ import math
 import numpy as np
 
 from arcrl_sumo.sim import conflicts
-from arcrl_sumo.sim.events import Box, ego_box, follower_gap
-from arcrl_sumo.sim.kernels import follower_gaps
+from arcrl_sumo.sim.events import Box, ego_box
+from arcrl_sumo.sim.kernels import follower_gap, follower_gaps
 from arcrl_sumo.sim.roadmap import PathProjection, ReferencePath
 from arcrl_sumo.sim.traffic import EGO_TYPE, TrafficManager
 from arcrl_sumo.sim.world import EGO_ID, Agent
@@ -202,7 +202,7 @@ class GiveWay:
                         self._follow(targets, agent, gap, 0.0)
                 elif body_gap is None and f < zone.foe_out_m + agent.length:
                     band = 0.5 * agent.width + FOLLOWER_MARGIN_M
-                    body_gap = follower_gap(box, agent.x, agent.y, agent.yaw, agent.length, band)
+                    body_gap = follower_gap(*box, agent.x, agent.y, agent.yaw, agent.length, band)
                     if body_gap < INSIDE_GAP_MAX_M:
                         self._follow(targets, agent, body_gap - INSIDE_MARGIN_M, 0.0)
 

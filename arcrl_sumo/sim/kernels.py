@@ -4,7 +4,7 @@ Path search and projection, agents' Frenet rows, contact boxes, the ego in the w
 followers that SUMO does not show it to, the leader's time to collision, and the
 observation's assembly. The tests check each bitwise against an independent plain-Python
 reference (``tests/reference/sim.py`` for the path search and projection, the Frenet rows
-and the contact test; :func:`arcrl_sumo.sim.events.follower_gap`; ``np.interp``). numba
+the contact test and the follower gap; ``np.interp``). numba
 compiles without fast-math, so the operations run in the references' order with the same C
 library functions; ``math.remainder``, which numba lacks, is re-implemented exactly
 (:func:`remainder`), and ``math.hypot`` is CPython's algorithm
@@ -200,6 +200,66 @@ def overlapping(
 
 
 @njit(cache=True)
+def _band_gap(
+    corners: np.ndarray, ox: float, oy: float, ux: float, uy: float, length: float, band: float
+) -> float:
+    """Gap from a vehicle's front bumper to the part of a box inside its lane band.
+
+    The vehicle: centre ox, oy, heading unit vector ux, uy, ``length``; the box: its
+    ``corners``. Inf, or not above 0, when no part of the box in the band lies ahead.
+    """
+    nearest = math.inf
+    for k in range(4):
+        j = (k + 1) % 4
+        a0 = (corners[k, 0] - ox) * ux + (corners[k, 1] - oy) * uy
+        l0 = (corners[k, 1] - oy) * ux - (corners[k, 0] - ox) * uy
+        a1 = (corners[j, 0] - ox) * ux + (corners[j, 1] - oy) * uy
+        l1 = (corners[j, 1] - oy) * ux - (corners[j, 0] - ox) * uy
+        t0, t1 = 0.0, 1.0  # the part of the side within -band <= lateral <= band
+        dl = l1 - l0
+        if dl == 0.0:
+            if abs(l0) > band:
+                continue
+        else:
+            lo, hi = (-band - l0) / dl, (band - l0) / dl
+            if lo > hi:
+                lo, hi = hi, lo
+            t0, t1 = max(t0, lo), min(t1, hi)
+            if t0 > t1:
+                continue
+        nearest = min(nearest, a0 + t0 * (a1 - a0), a0 + t1 * (a1 - a0))
+    return nearest - 0.5 * length
+
+
+@njit(cache=True)
+def follower_gap(
+    x: float,
+    y: float,
+    yaw: float,
+    length: float,
+    width: float,
+    ox: float,
+    oy: float,
+    oyaw: float,
+    olength: float,
+    band: float,
+) -> float:
+    """Gap from a vehicle's front bumper to the part of a box ahead of it in its lane.
+
+    The box is (centre x, y, heading yaw, length, width); the vehicle (centre ox, oy,
+    heading oyaw, length olength) drives along a band ``band`` to either side of its centre
+    line; each side of the box is clipped to the band and the nearest clipped point ahead
+    of the front bumper gives the gap.
+
+    Returns:
+        The gap [m]; inf when no part of the box inside the band lies ahead of the front.
+    """
+    corners = _corners(x, y, yaw, length, width)
+    gap = _band_gap(corners, ox, oy, math.cos(oyaw), math.sin(oyaw), olength, band)
+    return gap if gap > 0.0 else math.inf
+
+
+@njit(cache=True)
 def follower_gaps(
     objects: np.ndarray,
     x: float,
@@ -215,7 +275,7 @@ def follower_gaps(
 ) -> int:
     """The objects that have the box (x, y, yaw, length, width) ahead in their lane.
 
-    :func:`~arcrl_sumo.sim.events.follower_gap` over the objects heading within
+    :func:`follower_gap` over the objects heading within
     ``max_heading`` of the box whose centre lines pass farther than ``same_lane`` from
     the box centre, with their lane band half their width plus ``margin``; same
     arithmetic.
@@ -246,27 +306,7 @@ def follower_gaps(
         if abs((y - oy) * ux - (x - ox) * uy) < same_lane:
             continue
         band = 0.5 * objects[i, 5] + margin
-        nearest = math.inf
-        for k in range(4):
-            j = (k + 1) % 4
-            a0 = (corners[k, 0] - ox) * ux + (corners[k, 1] - oy) * uy
-            l0 = (corners[k, 1] - oy) * ux - (corners[k, 0] - ox) * uy
-            a1 = (corners[j, 0] - ox) * ux + (corners[j, 1] - oy) * uy
-            l1 = (corners[j, 1] - oy) * ux - (corners[j, 0] - ox) * uy
-            t0, t1 = 0.0, 1.0
-            dl = l1 - l0
-            if dl == 0.0:
-                if abs(l0) > band:
-                    continue
-            else:
-                lo, hi = (-band - l0) / dl, (band - l0) / dl
-                if lo > hi:
-                    lo, hi = hi, lo
-                t0, t1 = max(t0, lo), min(t1, hi)
-                if t0 > t1:
-                    continue
-            nearest = min(nearest, a0 + t0 * (a1 - a0), a0 + t1 * (a1 - a0))
-        gap = nearest - 0.5 * objects[i, 4]
+        gap = _band_gap(corners, ox, oy, ux, uy, objects[i, 4], band)
         if gap > 0.0 and gap < math.inf:
             out[count] = i
             gaps[count] = gap

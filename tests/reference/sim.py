@@ -168,3 +168,38 @@ def boxes_overlap(a: Box, b: Box) -> bool:
         if max(pa) < min(pb) or max(pb) < min(pa):
             return False
     return True
+
+
+def follower_gap(box, x: float, y: float, yaw: float, length: float, band: float) -> float:
+    """Gap from a vehicle's front bumper to the part of ``box`` ahead of it in its lane.
+
+    The vehicle (centre x, y, heading yaw, length) drives along a band ``band`` to either
+    side of its centre line; each side of ``box`` is clipped to the band and the nearest
+    clipped point ahead of the front bumper gives the gap.
+
+    Returns:
+        The gap [m]; inf when no part of the box inside the band lies ahead of the front.
+    """
+    ux, uy = math.cos(yaw), math.sin(yaw)
+    local = [
+        ((cx - x) * ux + (cy - y) * uy, (cy - y) * ux - (cx - x) * uy) for cx, cy in box.corners()
+    ]
+    nearest = math.inf
+    for k in range(4):
+        a0, l0 = local[k]
+        a1, l1 = local[(k + 1) % 4]
+        t0, t1 = 0.0, 1.0  # the part of the side within -band <= lateral <= band
+        dl = l1 - l0
+        if dl == 0.0:
+            if abs(l0) > band:
+                continue
+        else:
+            lo, hi = (-band - l0) / dl, (band - l0) / dl
+            if lo > hi:
+                lo, hi = hi, lo
+            t0, t1 = max(t0, lo), min(t1, hi)
+            if t0 > t1:
+                continue
+        nearest = min(nearest, a0 + t0 * (a1 - a0), a0 + t1 * (a1 - a0))
+    gap = nearest - 0.5 * length
+    return gap if gap > 0.0 else math.inf
