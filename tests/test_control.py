@@ -107,6 +107,23 @@ def test_simulate_cli_prints_one_json_row_per_episode():
         assert row["network"] == "x4_signal_fixed_1x1"
 
 
+@pytest.mark.slow
+def test_the_expert_completes_nine_of_ten_held_out_nominal_urban_routes():
+    # The fast suite drives the expert on one town route and on intersections; this is the
+    # first tenth of the README's 120-route run (all 10 completed there, towns included).
+    import json
+
+    result = run_cli(
+        "simulate", "--controller", "expert", "--family", "nominal-urban", "--episodes", "10",
+        "--seed", "0", "--json", "--perception", "truth",
+    )  # fmt: skip
+    assert result.returncode == 0, result.stderr
+    rows = [json.loads(line) for line in result.stdout.splitlines()]
+    assert [r["episode"] for r in rows] == list(range(10))
+    assert sum(r["completed"] for r in rows) >= 9, [r["outcome"] for r in rows]
+    assert sum(r["collisions"] + r["road_departures"] for r in rows) <= 1
+
+
 class _StraightPath:
     """A reference path along the x axis with one junction between s = 10 and 25 m."""
 

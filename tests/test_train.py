@@ -111,6 +111,33 @@ def test_resume_after_kill_matches_an_uninterrupted_run(tmp_path):
         }
 
 
+def test_ray_workers_collect_the_same_steps_as_the_local_pool():
+    # The fast case of the Ray backend (the whole training run on Ray is the slow test
+    # below): same spec, seed and worker count, the same transitions bit for bit.
+    pytest.importorskip("ray")
+    import numpy as np
+
+    from arcrl_sumo.experiment.policies import RandomPolicy
+    from arcrl_sumo.experiment.rollout import EnvSpec, flatten, make_pool
+    from arcrl_sumo.experiment.train import action_bounds
+
+    spec = EnvSpec(families={"nominal-urban": 1.0}, networks=("x4_signal_fixed_1x1",))
+    low, high = action_bounds()
+    collected = {}
+    for backend in ("local", "ray"):
+        pool = make_pool(spec, 1, seed=3, backend=backend)
+        try:
+            collected[backend], _ = flatten(pool.collect(RandomPolicy(low, high, seed=5), 60))
+        finally:
+            pool.close()
+    local, ray = collected["local"], collected["ray"]
+    assert len(local) == len(ray) == 60
+    for a, b in zip(local, ray, strict=True):
+        assert np.array_equal(a.obs, b.obs) and np.array_equal(a.action, b.action)
+        assert (a.reward, a.costs, a.terminated) == (b.reward, b.costs, b.terminated)
+
+
+@pytest.mark.slow
 def test_ray_backend_trains_like_the_local_pool(tmp_path):
     pytest.importorskip("ray")
     local = _train("--method", "csac", "--profile", "smoke", "--runs-dir", str(tmp_path / "l"))
