@@ -88,7 +88,17 @@ def _networks_parser(top) -> argparse.ArgumentParser:
 def _simulate_parser(top, dirs: argparse.ArgumentParser) -> None:
     """``arcrl simulate``."""
     simulate = top.add_parser("simulate", parents=[dirs], help="run episodes with a controller")
-    simulate.add_argument("--controller", default="expert", help="controller name (see --list)")
+    simulate.add_argument(
+        "--controller",
+        default="expert",
+        help="constant, random, expert, policy (with --checkpoint) or a plugin's name",
+    )
+    simulate.add_argument(
+        "--checkpoint",
+        type=Path,
+        metavar="PATH",
+        help="training checkpoint to drive with (--controller policy)",
+    )
     simulate.add_argument("--family", default="nominal-urban", help="scenario family")
     simulate.add_argument("--network", help="network name (default: sampled from the family)")
     simulate.add_argument("--episodes", type=_positive_int, default=5, help="episodes to run")
@@ -299,7 +309,10 @@ def _simulate(args: argparse.Namespace) -> int:
 
     if args.networks_dir:
         os.environ["ARCRL_NETWORKS_DIR"] = os.pathsep.join(map(str, args.networks_dir))
-    controller = make(args.controller)
+    if (args.controller == "policy") != (args.checkpoint is not None):
+        raise ValueError("--controller policy and --checkpoint PATH go together")
+    kwargs = {"checkpoint": args.checkpoint} if args.checkpoint is not None else {}
+    controller = make(args.controller, **kwargs)
     if args.shield == "on":
         from arcrl_sumo.control.shielded import ShieldedController
 

@@ -49,7 +49,7 @@ ALLOWED = {
         "agents", "contract", "control", "env", "networks", "results", "scenarios", "sim",
         "vehicle",
     },
-    "control": {"contract", "shield", "sim", "vehicle"},
+    "control": {"agents", "contract", "shield", "sim", "vehicle"},
     "env": {"contract", "perception", "scenarios", "sim", "vehicle"},
     "shield": {"contract", "perception", "vehicle"},
     "sim": {"contract", "networks", "vehicle"},
@@ -213,6 +213,6 @@ def test_importing_a_package_loads_only_its_allowed_closure(package, forbidden):
 def test_the_controller_registry_finds_its_builtins_without_importing_them():
     loaded = _loaded_after(
         "from arcrl_sumo.control.base import available; names = available(); "
-        "assert {'constant', 'random', 'expert', 'shielded'} <= set(names), names"
+        "assert {'constant', 'random', 'expert', 'shielded', 'policy'} <= set(names), names"
     )
     assert "arcrl_sumo.control.expert" not in loaded and "arcrl_sumo.shield" not in loaded

@@ -160,3 +160,47 @@ def test_bad_profile_is_a_clear_error(tmp_path):
         load_profile(bad)
     result = run_cli("train", "--profile", "nonexistent", "--runs-dir", str(tmp_path))
     assert result.returncode == 2 and "no such profile" in result.stderr
+
+
+def test_a_trained_checkpoint_drives_in_simulate_with_and_without_the_shield(tmp_path):
+    # The policy as a controller plugin: the same deterministic actor eval-shift runs.
+    from arcrl_sumo.control.base import make
+    from arcrl_sumo.env import DriveEnv
+    from arcrl_sumo.experiment.episode import run_episode
+
+    out = _train("--method", "sac", "--profile", "smoke", "--runs-dir", str(tmp_path))
+    checkpoint = out["checkpoint"]
+    args = (
+        "simulate", "--controller", "policy", "--checkpoint", checkpoint,
+        "--network", "x4_signal_fixed_1x1", "--episodes", "1", "--seed", "4", "--json",
+    )  # fmt: skip
+    rows = {}
+    for shield in ("off", "on"):
+        result = run_cli(*args, "--shield", shield)
+        assert result.returncode == 0, result.stderr[-2000:]
+        (line,) = result.stdout.splitlines()
+        rows[shield] = json.loads(line)
+        assert rows[shield]["controller"] == "policy" and rows[shield]["steps"] > 0
+    assert sum(rows["on"]["shield"].values()) == rows["on"]["steps"]
+    # The CLI's episode is the one the loop gives in-process with the same controller.
+    env = DriveEnv(family="nominal-urban", network="x4_signal_fixed_1x1", split="eval")
+    try:
+        result = run_episode(env, make("policy", checkpoint=checkpoint), 4)
+    finally:
+        env.close()
+    assert result.steps == rows["off"]["steps"]
+    assert result.metrics.as_dict()["distance_km"] == rows["off"]["distance_km"]
+
+
+def test_the_policy_controller_refuses_a_missing_or_foreign_checkpoint(tmp_path):
+    foreign = tmp_path / "notes.pt"
+    foreign.write_text("not a checkpoint", encoding="utf-8")
+    for args, message in (
+        (("--controller", "policy"), "go together"),
+        (("--controller", "policy", "--checkpoint", str(tmp_path / "none.pt")), "no such"),
+        (("--controller", "policy", "--checkpoint", str(foreign)), "not a training checkpoint"),
+        (("--controller", "expert", "--checkpoint", str(foreign)), "go together"),
+    ):
+        result = run_cli("simulate", *args, "--network", "x4_signal_fixed_1x1", "--episodes", "1")
+        assert result.returncode == 2, result.stderr
+        assert message in result.stderr and "Traceback" not in result.stderr

@@ -71,11 +71,12 @@ _LAZY = {
     "constant": "arcrl_sumo.control.builtin",
     "random": "arcrl_sumo.control.builtin",
     "expert": "arcrl_sumo.control.expert",
+    "policy": "arcrl_sumo.control.policy",
     "shielded": "arcrl_sumo.control.shielded",
 }
 """Built-in controllers by the module that registers them, imported on first use (the
 registry imports none of them: no import circle, and the shield's cvxpy loads only when
-asked for)."""
+asked for, torch only for a trained policy)."""
 
 
 def available() -> list[str]:

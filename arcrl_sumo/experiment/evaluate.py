@@ -181,7 +181,7 @@ class EvalWorker:
             if task.checkpoint is None:
                 controller = make(task.method)
             else:
-                controller = load_policy(task.checkpoint)
+                controller = make("policy", checkpoint=task.checkpoint)
             if task.shield:
                 from arcrl_sumo.control.shielded import ShieldedController
 
@@ -211,24 +211,6 @@ class EvalWorker:
     def close(self) -> None:
         """Stop SUMO."""
         self.env.close()
-
-
-def load_policy(checkpoint: str):
-    """The deterministic policy of a training checkpoint (any method)."""
-    import torch
-
-    from arcrl_sumo.agents.bc import BehaviourCloning
-    from arcrl_sumo.agents.csac import CSAC
-    from arcrl_sumo.agents.sac import SAC
-    from arcrl_sumo.experiment.policies import ActorPolicy
-
-    saved = torch.load(checkpoint, weights_only=True)
-    kinds = {"sac": SAC, "drsac": SAC, "csac": CSAC, "bc": BehaviourCloning}
-    cls = kinds.get(saved["method"])
-    if cls is None:
-        raise ValueError(f"{checkpoint}: unknown method {saved['method']!r}")
-    agent = cls.from_state_dict(saved["agent"])
-    return ActorPolicy(agent, deterministic=True)
 
 
 _WORKER: EvalWorker | None = None
@@ -344,6 +326,5 @@ __all__ = [
     "Task",
     "evaluate",
     "find_checkpoints",
-    "load_policy",
     "plan",
 ]

@@ -1,54 +1,21 @@
-"""Policies as controllers: a trained actor, uniform random actions, a registered controller.
+"""Rollout policies as controllers: uniform random actions, a registered controller.
 
-Each is a :class:`~arcrl_sumo.control.base.Controller`, run by the episode loop like any
-other controller, and picklable: a policy travels to the rollout workers with every
-collection call (a registered controller is built by name where it first acts). Before a
-call the worker binds it to its index (:meth:`bind`), so stochastic policies draw from a
-generator seeded by (seed, worker): runs are reproducible for a fixed worker count.
+With :class:`~arcrl_sumo.control.policy.ActorPolicy` (a trained actor) these are what the
+training runner sends to its workers. Each is a :class:`~arcrl_sumo.control.base.Controller`,
+run by the episode loop like any other controller, and picklable: a policy travels to the
+rollout workers with every collection call (a registered controller is built by name where
+it first acts). Before a call the worker binds it to its index (``bind``), so stochastic
+policies draw from a generator seeded by (seed, worker): runs are reproducible for a fixed
+worker count.
 """
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
-import torch
 
-from arcrl_sumo.agents.common import policy_action
 from arcrl_sumo.contract import StepContext
 from arcrl_sumo.control.base import Controller, make
-
-
-def _seed(seed: int, worker: int) -> int:
-    return (int(seed) * 1_000_003 + int(worker) * 7919 + 17) % (2**63 - 1)
-
-
-class ActorPolicy(Controller):
-    """An agent's actor, observation normaliser and action scaler, detached for rollouts."""
-
-    def __init__(self, agent, deterministic: bool = False, seed: int = 0) -> None:
-        """Snapshot ``agent``'s acting parts (copies: later updates do not leak in)."""
-        self.actor = copy.deepcopy(agent.actor).cpu().eval()
-        self.normalizer = copy.deepcopy(agent.obs_normalizer).cpu()
-        self.scaler = agent.scaler
-        self.deterministic = deterministic
-        self.seed = seed
-        self._generator: torch.Generator | None = None
-
-    def bind(self, worker: int) -> None:
-        """Seed the exploration noise for worker ``worker``."""
-        if not self.deterministic:
-            self._generator = torch.Generator().manual_seed(_seed(self.seed, worker))
-
-    def reset(self, episode) -> None:
-        """Nothing to reset (the actor is memoryless)."""
-
-    def act(self, observation: np.ndarray, context: StepContext | None = None) -> np.ndarray:
-        """The actor's action for one observation (the context is not used)."""
-        if not self.deterministic and self._generator is None:
-            self.bind(0)
-        generator = None if self.deterministic else self._generator
-        return policy_action(self.actor, self.normalizer, self.scaler, observation, generator)
+from arcrl_sumo.control.policy import worker_seed
 
 
 class RandomPolicy(Controller):
@@ -59,11 +26,11 @@ class RandomPolicy(Controller):
         self.low = np.asarray(low, dtype=np.float32)
         self.high = np.asarray(high, dtype=np.float32)
         self.seed = seed
-        self._rng = np.random.default_rng(_seed(seed, 0))
+        self._rng = np.random.default_rng(worker_seed(seed, 0))
 
     def bind(self, worker: int) -> None:
         """Seed the draws for worker ``worker``."""
-        self._rng = np.random.default_rng(_seed(self.seed, worker))
+        self._rng = np.random.default_rng(worker_seed(self.seed, worker))
 
     def reset(self, episode) -> None:
         """Nothing to reset."""

@@ -34,8 +34,9 @@ from arcrl_sumo.agents.common import BCConfig, CSACConfig, SACConfig, seed_every
 from arcrl_sumo.agents.csac import CSAC
 from arcrl_sumo.agents.replay import ReplayBuffer
 from arcrl_sumo.agents.sac import SAC
+from arcrl_sumo.control.policy import ActorPolicy
 from arcrl_sumo.experiment.metrics_log import MetricsLog
-from arcrl_sumo.experiment.policies import ActorPolicy, RandomPolicy, RegisteredController
+from arcrl_sumo.experiment.policies import RandomPolicy, RegisteredController
 from arcrl_sumo.experiment.profiles import Profile, load_profile
 from arcrl_sumo.experiment.rollout import (
     EnvSpec,
