@@ -93,3 +93,12 @@ def with_field(data: dict, dotted: str, value) -> dict:
     else:
         node[last] = value
     return data
+
+
+def park_car(api, position_m: float, vehicle_id: str = "parked") -> None:
+    """A standing car on the ego's route, ``position_m`` along its first edge's lane 0."""
+    api.vehicle.add(
+        vehicle_id, "ego_route", typeID="car__nominal__0", depart="now", departLane="0",
+        departPos=str(position_m), departSpeed="0",
+    )  # fmt: skip
+    api.vehicle.setSpeed(vehicle_id, 0.0)

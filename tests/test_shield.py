@@ -8,7 +8,7 @@ import math
 import cvxpy as cp
 import numpy as np
 import pytest
-from helpers import fixed_source, library_net, quiet_setup
+from helpers import fixed_source, library_net, park_car, quiet_setup
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from reference import shield as ref
@@ -714,11 +714,7 @@ def test_full_throttle_towards_a_stopped_car_is_braked_in_time():
     try:
         obs, info = env.reset(seed=0)
         api = env.sim.api
-        api.vehicle.add(
-            "parked", "ego_route", typeID="car__nominal__0", depart="now", departLane="0",
-            departPos="90", departSpeed="0",
-        )  # fmt: skip
-        api.vehicle.setSpeed("parked", 0.0)
+        park_car(api, 90.0)
         controller.reset(info["episode"])
         top_speed = 0.0
         for _ in range(300):

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from helpers import fixed_source, library_net, quiet_setup
+from helpers import fixed_source, library_net, park_car, quiet_setup
 
 from arcrl_sumo.contract import StepContext
 from arcrl_sumo.control.base import Controller
@@ -102,11 +102,7 @@ def test_a_shielded_run_across_a_friction_shift_tightens_and_stops_short_of_a_pa
     try:
         obs, info = env.reset(seed=0)
         api = env.sim.api
-        api.vehicle.add(
-            "parked", "ego_route", typeID="car__nominal__0", depart="now", departLane="0",
-            departPos="170", departSpeed="0",
-        )  # fmt: skip
-        api.vehicle.setSpeed("parked", 0.0)
+        park_car(api, 170.0)
         controller.reset(info["episode"])
         for _ in range(500):
             obs, _, terminated, truncated, info = env.step(controller.act(obs, info["context"]))
