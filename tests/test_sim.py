@@ -14,7 +14,13 @@ from gymnasium.utils.env_checker import check_env
 from helpers import fixed_source, library_net, quiet_setup
 
 import arcrl_sumo
-from arcrl_sumo.contract import OBSERVATION_LAYOUT, OBSERVATION_SIZE, decode
+from arcrl_sumo.contract import (
+    COST_CHANNELS,
+    OBSERVATION_LAYOUT,
+    OBSERVATION_SIZE,
+    REWARD_TERMS,
+    decode,
+)
 from arcrl_sumo.control.base import make
 from arcrl_sumo.env import DriveEnv
 from arcrl_sumo.networks.graph import load_graph
@@ -648,6 +654,19 @@ def test_observation_layout_is_named_and_consistent():
         assert np.all(np.diff(preview[:, 0]) > 0)
         # the only junction ahead: its stop line lies between the ego and the route end
         assert 0.0 < parts["stop"][0] < 200.0 and parts["stop"][1] == 0.0
+        # The scalar pack is built by name: exactly the layout's scalar entries, in order,
+        # each where the layout puts it.
+        from arcrl_sumo.contract.observation import SCALAR_NAMES
+        from arcrl_sumo.env.observation import scalar_values
+
+        named = scalar_values(env.world, env.sim.path, env.perception, 0, 120.0)
+        assert tuple(named) == SCALAR_NAMES
+        index = {name: k for k, name in enumerate(names)}
+        assert obs[index["ego.vx_mps"]] == np.float32(named["ego.vx_mps"])
+        assert obs[index["stop.distance_m"]] == np.float32(named["stop.distance_m"])
+        assert obs[index["perception.signal_confidence"]] == np.float32(
+            named["perception.signal_confidence"]
+        )
     finally:
         env.close()
 
@@ -660,8 +679,10 @@ def test_reward_terms_and_costs_are_named_dicts():
         _, reward, _, _, info = env.step((0.0, 1.0))
     finally:
         env.close()
-    assert set(info["reward_terms"]) == {"progress", "speed", "lawful", "comfort", "completion"}
-    assert set(info["costs"]) == {"collision", "road_departure", "red_light", "jerk"}
+    assert tuple(info["reward_terms"]) == REWARD_TERMS
+    assert set(REWARD_TERMS) == {"progress", "speed", "lawful", "comfort", "completion"}
+    assert tuple(info["costs"]) == COST_CHANNELS
+    assert set(COST_CHANNELS) == {"collision", "road_departure", "red_light", "jerk"}
     assert reward == pytest.approx(sum(info["reward_terms"].values()))
     assert info["reward_terms"]["progress"] > 0.0
 
