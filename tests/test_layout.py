@@ -57,7 +57,7 @@ ALLOWED = {
     "vehicle": {"contract"},
     "agents": {"contract"},
     "networks": set(),
-    "perception": set(),
+    "perception": {"contract"},
     "contract": set(),
     "results": set(),
 }  # fmt: skip

@@ -35,6 +35,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from arcrl_sumo.contract.control import CONTROL_PERIOD_S
 from arcrl_sumo.perception.sensors import (
     NOMINAL,
     Detections,
@@ -395,7 +396,7 @@ class FusionStack:
         ego_yaw: float,
         lane_truth: tuple[float, float, float],
         signal_truth: tuple[str, float] | None,
-        dt: float = 0.05,
+        dt: float = CONTROL_PERIOD_S,
     ) -> Perception:
         """One control cycle: sense the ground truth, fuse, report.
 

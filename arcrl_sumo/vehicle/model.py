@@ -38,6 +38,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from arcrl_sumo.contract.control import CONTROL_PERIOD_S
 from arcrl_sumo.contract.packs import check_fields, check_reader
 from arcrl_sumo.vehicle.kernels import STATE_FIELDS, advance_kernel, pack_params
 from arcrl_sumo.vehicle.params import AIR_DENSITY, GRAVITY, VehicleParams
@@ -298,7 +299,7 @@ class VehicleModel:
     def step(
         self,
         action: VehicleAction | Sequence[float],
-        dt: float = 0.05,
+        dt: float = CONTROL_PERIOD_S,
         mu: float = 1.0,
         grade: float = 0.0,
     ) -> VehicleState:
@@ -309,7 +310,7 @@ class VehicleModel:
     def predict(
         self,
         actions: Sequence[VehicleAction | Sequence[float]],
-        dt: float = 0.05,
+        dt: float = CONTROL_PERIOD_S,
         mu: float = 1.0,
         grade: float = 0.0,
         state: VehicleState | None = None,
