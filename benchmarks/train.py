@@ -84,6 +84,13 @@ def _mlp_step():
 def _cases(low: list[float], high: list[float], buffer: ReplayBuffer) -> list[tuple[str, object]]:
     sac = SAC(OBSERVATION_SIZE, low, high, SACConfig(hidden_sizes=HIDDEN))
     csac = CSAC(OBSERVATION_SIZE, low, high, CSACConfig(hidden_sizes=HIDDEN))
+    heads = CSAC(OBSERVATION_SIZE, low, high, CSACConfig(hidden_sizes=HIDDEN, cost_critic="heads"))
+    heads_128 = CSAC(
+        OBSERVATION_SIZE,
+        low,
+        high,
+        CSACConfig(hidden_sizes=HIDDEN, cost_critic="heads", cost_hidden_sizes=(128, 128)),
+    )
     bc = BehaviourCloning(OBSERVATION_SIZE, low, high, BCConfig(hidden_sizes=HIDDEN))
     batches = itertools.cycle([buffer.sample(BATCH) for _ in range(8)])
 
@@ -95,6 +102,11 @@ def _cases(low: list[float], high: list[float], buffer: ReplayBuffer) -> list[tu
         ("baseline: MLP forward+backward", _mlp_step()),
         ("SAC update", lambda: sac.update(next(batches))),
         ("constrained SAC update (4 channels x 3)", lambda: csac.update(next(batches))),
+        ("constrained SAC update (3 critics x 4 heads)", lambda: heads.update(next(batches))),
+        (
+            "constrained SAC update (3 critics x 4 heads, cost hidden 128)",
+            lambda: heads_128.update(next(batches)),
+        ),
         ("BC update (nll)", bc_update),
         ("replay sample", lambda: buffer.sample(BATCH)),
     ]
@@ -110,6 +122,7 @@ def run() -> dict:
     finally:
         torch.set_num_threads(threads)
     reference = statistics.median(next(iter(timings.values())))
+    shipped = statistics.median(timings["constrained SAC update (4 channels x 3)"])
     rows = []
     for name, samples in timings.items():
         median = statistics.median(samples)
@@ -120,6 +133,9 @@ def run() -> dict:
                 "median_ms": round(1e3 * median, 3),
                 "mean_ms": round(1e3 * statistics.fmean(samples), 3),
                 "over_mlp_fwd_bwd": round(median / reference, 2),
+                "speed_over_csac_ensemble": round(shipped / median, 2)
+                if name.startswith("constrained")
+                else None,
             }
         )
     return {

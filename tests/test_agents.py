@@ -19,6 +19,7 @@ from arcrl_sumo.agents import (
     Batch,
     BCConfig,
     BehaviourCloning,
+    CostCriticHeads,
     CSACConfig,
     Dataset,
     ReplayBuffer,
@@ -278,6 +279,61 @@ def test_csac_update_on_random_batches_gives_finite_losses_and_moves_the_cost_cr
     assert any(not torch.equal(a, b) for a, b in zip(before, after, strict=True))
     with pytest.raises(KeyError, match="jerk"):
         agent.update(_random_batch(8, 4, [-0.5, -6.0], [0.5, 3.0], ("collision",)))
+
+
+def test_multi_head_cost_critics_fit_the_same_data_as_the_ensemble_they_replace():
+    # The same regression (4 channels, each its own function of state and action) for the
+    # K x E ensemble and for E critics with K heads: both fit it to within 1 % of the
+    # targets' variance (measured: 0.01 % and 0.1 %), the heads with a quarter of the weights.
+    from arcrl_sumo.agents import CostCriticEnsemble, CostCriticHeads
+
+    g = torch.Generator().manual_seed(0)
+    obs, action = torch.randn(512, 6, generator=g), torch.rand(512, 2, generator=g) * 2 - 1
+    targets = torch.stack(
+        [
+            torch.sin(obs[:, 0]) + action[:, 0],
+            (obs[:, 1] * action[:, 1]).clamp(min=0.0),
+            0.5 * obs[:, 2].square(),
+            torch.tanh(obs[:, 3] - obs[:, 4]),
+        ]
+    )  # (K, B)
+    errors = {}
+    for name, cls in (("ensemble", CostCriticEnsemble), ("heads", CostCriticHeads)):
+        torch.manual_seed(1)
+        critic = cls(6, 2, num_costs=4, ensemble_size=3, hidden_sizes=(64, 64))
+        assert critic(obs, action).shape == (4, 3, 512)
+        optimizer = torch.optim.Adam(critic.parameters(), lr=3e-3)
+        for _ in range(600):
+            loss = (critic(obs, action) - targets[:, None]).square().mean()
+            optimizer.zero_grad()
+            loss.backward()
+            optimizer.step()
+        with torch.no_grad():
+            errors[name] = float((critic(obs, action) - targets[:, None]).square().mean())
+    variance = float(targets.var(dim=1).mean())
+    assert errors["ensemble"] < 0.01 * variance and errors["heads"] < 0.01 * variance, errors
+    heads = CostCriticHeads(6, 2, num_costs=4, ensemble_size=3, hidden_sizes=(64, 64))
+    ensemble = CostCriticEnsemble(6, 2, num_costs=4, ensemble_size=3, hidden_sizes=(64, 64))
+    count = lambda m: sum(p.numel() for p in m.parameters())  # noqa: E731
+    assert count(heads) < 0.3 * count(ensemble)  # E networks, not K x E
+
+
+def test_csac_with_multi_head_cost_critics_learns_and_restores_from_a_checkpoint():
+    agent = _csac(cost_critic="heads", cost_hidden_sizes=(16, 16))
+    assert isinstance(agent.cost_critic, CostCriticHeads)
+    batch = _random_batch(64, 4, [-0.5, -6.0], [0.5, 3.0], ("collision", "jerk"))
+    before = [p.clone() for p in agent.cost_critic.parameters()]
+    for _ in range(3):
+        stats = agent.update(batch)
+    assert all(math.isfinite(v) for v in stats.values()), stats
+    assert any(
+        not torch.equal(a, b) for a, b in zip(before, agent.cost_critic.parameters(), strict=True)
+    )
+    restored = CSAC.from_state_dict(agent.state_dict())
+    obs, action = batch.obs, batch.action / 6.0
+    assert torch.equal(restored.cost_critic(obs, action), agent.cost_critic(obs, action))
+    with pytest.raises(ValueError, match="cost_critic"):
+        CSACConfig(cost_critic="shared")  # type: ignore[arg-type]
 
 
 def test_cost_target_takes_the_larger_ensemble_estimate():

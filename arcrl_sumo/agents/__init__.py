@@ -18,6 +18,7 @@ from arcrl_sumo.agents.common import (
 from arcrl_sumo.agents.csac import CSAC, pessimistic_value, upper_confidence
 from arcrl_sumo.agents.networks import (
     CostCriticEnsemble,
+    CostCriticHeads,
     EnsembleLinear,
     QEnsemble,
     TanhGaussianActor,
@@ -35,6 +36,7 @@ __all__ = [
     "BehaviourCloning",
     "CSACConfig",
     "CostCriticEnsemble",
+    "CostCriticHeads",
     "Dataset",
     "EnsembleLinear",
     "QEnsemble",

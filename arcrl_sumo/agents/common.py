@@ -168,6 +168,11 @@ class CSACConfig(SACConfig):
             target: None for all E members, 2 for the larger of two members drawn at random
             per update and channel.
         cost_critic_lr: Adam learning rate of the cost critics.
+        cost_critic: ``ensemble``: K x E independent critics (one network per channel and
+            member, :class:`~arcrl_sumo.agents.networks.CostCriticEnsemble`); ``heads``: E
+            critics with one head per channel (:class:`~arcrl_sumo.agents.networks.
+            CostCriticHeads`), about K times cheaper to update.
+        cost_hidden_sizes: Hidden layer widths of the cost critics (None: ``hidden_sizes``).
         lambda_lr: Step size eta_lambda of the projected multiplier update (Eq. 10), per unit
             of episode-budget violation.
         lambda_max: Upper end of the multiplier interval [0, lambda_max] (Eq. 10).
@@ -182,6 +187,8 @@ class CSACConfig(SACConfig):
     kappa_u: float = field(default=1.0, metadata=_range(0.0, 100.0))
     cost_target_members: int | None = field(default=None, metadata=_range(1, 64))
     cost_critic_lr: float = field(default=3e-4, metadata=_range(0.0, 1.0))
+    cost_critic: Literal["ensemble", "heads"] = "ensemble"
+    cost_hidden_sizes: tuple[int, ...] | None = field(default=None, metadata=_range(1, 1 << 16))
     lambda_lr: float = field(default=0.01, metadata=_range(0.0, math.inf))
     lambda_max: float = field(default=100.0, metadata=_range(0.0, math.inf))
     initial_lambda: float = field(default=0.0, metadata=_range(0.0, math.inf))
@@ -196,6 +203,10 @@ class CSACConfig(SACConfig):
             raise ValueError(
                 f"{name}.cost_target_members: {members} is above ensemble_size {self.ensemble_size}"
             )
+        if self.cost_critic not in ("ensemble", "heads"):
+            raise ValueError(f"{name}.cost_critic: ensemble or heads, not {self.cost_critic!r}")
+        if self.cost_hidden_sizes is not None and not self.cost_hidden_sizes:
+            raise ValueError(f"{name}.cost_hidden_sizes: needs at least one layer")
         if self.initial_lambda > self.lambda_max:
             raise ValueError(f"{name}.initial_lambda: above lambda_max {self.lambda_max:g}")
 

@@ -45,7 +45,7 @@ from arcrl_sumo.agents.common import (
     make_generator,
     seeded_initialisation,
 )
-from arcrl_sumo.agents.networks import CostCriticEnsemble
+from arcrl_sumo.agents.networks import CostCriticEnsemble, CostCriticHeads
 from arcrl_sumo.agents.replay import Batch
 from arcrl_sumo.agents.sac import SAC, frozen, optimizer_step, soft_update, td_target
 
@@ -119,10 +119,12 @@ class CSAC(SAC):
         super().__init__(obs_dim, action_low, action_high, config, device)
         config = self.config
         self.cost_names = config.cost_names
-        k, e, hidden = len(self.cost_names), config.ensemble_size, config.hidden_sizes
+        k, e = len(self.cost_names), config.ensemble_size
+        hidden = config.cost_hidden_sizes or config.hidden_sizes
+        critic = CostCriticHeads if config.cost_critic == "heads" else CostCriticEnsemble
         with seeded_initialisation(self._spare_seeds[0]):
-            self.cost_critic = CostCriticEnsemble(obs_dim, self.action_dim, k, e, hidden)
-            self.cost_critic_target = CostCriticEnsemble(obs_dim, self.action_dim, k, e, hidden)
+            self.cost_critic = critic(obs_dim, self.action_dim, k, e, hidden)
+            self.cost_critic_target = critic(obs_dim, self.action_dim, k, e, hidden)
         self.cost_critic_target.load_state_dict(self.cost_critic.state_dict())
         self.cost_critic_target.requires_grad_(False)
         self.cost_critic.to(self.device)

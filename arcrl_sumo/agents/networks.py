@@ -204,3 +204,44 @@ class CostCriticEnsemble(nn.Module):
         """(B, O), (B, A) -> (K, E, B); member m of channel k is flat member k * E + m."""
         values = self.members(obs, action)
         return values.reshape(self.num_costs, self.ensemble_size, -1)
+
+
+class CostCriticHeads(nn.Module):
+    """E cost critics, each one network with a head per cost channel; output (K, E, B).
+
+    The members stay independent (the ensemble's spread is Eq. 8's uncertainty); within a
+    member the K channels share the hidden layers, so an update costs about what E critics
+    cost instead of K x E: the faster learner beside :class:`CostCriticEnsemble`.
+    """
+
+    def __init__(
+        self,
+        obs_dim: int,
+        action_dim: int,
+        num_costs: int,
+        ensemble_size: int = 3,
+        hidden_sizes: Sequence[int] = (128, 128),
+    ) -> None:
+        """Create E critics with K heads.
+
+        Args:
+            obs_dim: Observation size.
+            action_dim: Action size.
+            num_costs: Number of cost channels K (heads per member).
+            ensemble_size: Critics E.
+            hidden_sizes: Hidden layer widths of every member.
+        """
+        super().__init__()
+        self.num_costs, self.ensemble_size = int(num_costs), int(ensemble_size)
+        widths = [obs_dim + action_dim, *hidden_sizes]
+        self.layers = nn.ModuleList(
+            EnsembleLinear(self.ensemble_size, a, b) for a, b in itertools.pairwise(widths)
+        )
+        self.heads = EnsembleLinear(self.ensemble_size, widths[-1], self.num_costs)
+
+    def forward(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+        """(B, O), (B, A) -> (K, E, B): head k of member m is channel k's m-th critic."""
+        x = torch.cat([obs, action], dim=-1).expand(self.ensemble_size, -1, -1)
+        for layer in self.layers:
+            x = F.relu(layer(x))
+        return self.heads(x).permute(2, 0, 1)
