@@ -162,6 +162,64 @@ def test_bad_profile_is_a_clear_error(tmp_path):
     assert result.returncode == 2 and "no such profile" in result.stderr
 
 
+def test_the_profile_sets_agent_hyperparameters_checked_by_name_and_recorded(tmp_path):
+    from arcrl_sumo.experiment.profiles import agent_config
+    from arcrl_sumo.experiment.train import make_agent
+
+    good = tmp_path / "tuned.yaml"
+    agent = (
+        "agent:\n"
+        "  csac: {gamma: 0.995, cost_critic: heads, cost_budgets: {collision: 2.0, jerk: 50.0}}\n"
+        "  sac: {initial_alpha: 0.05}\n"
+    )
+    good.write_text(TINY.format(name="tuned", steps=300) + agent, encoding="utf-8")
+    profile = load_profile(good)
+    config = agent_config(profile, "csac")
+    assert (config.gamma, config.cost_critic, config.cost_budgets) == (
+        0.995,
+        "heads",
+        {"collision": 2.0, "jerk": 50.0},
+    )
+    assert config.hidden_sizes == (32, 32) and config.learning_starts == 200  # the profile's
+    assert agent_config(profile, "sac").initial_alpha == 0.05
+    assert agent_config(profile, "drsac").initial_alpha == 1.0  # its own section: none
+    assert make_agent("csac", profile, 3, 10).config.cost_critic == "heads"
+    for section, field in (
+        ("agent: {csac: {gama: 0.9}}", "agent.csac.gama"),  # a typo
+        ("agent: {csac: {gamma: 1.5}}", "agent.csac.gamma"),  # out of range
+        ("agent: {csac: {cost_critic: shared}}", "agent.csac.cost_critic"),
+        ("agent: {csac: {hidden_sizes: [8]}}", "agent.csac.hidden_sizes"),  # the profile's
+        ("agent: {ppo: {gamma: 0.9}}", "agent.ppo"),
+    ):
+        bad = tmp_path / "broken.yaml"
+        bad.write_text(TINY.format(name="broken", steps=300) + section + "\n", encoding="utf-8")
+        with pytest.raises(ScenarioConfigError, match=r"broken\.yaml") as error:
+            load_profile(bad)
+        assert error.value.field == field, error.value
+    # A run records the resolved agent config beside the profile.
+    out = _train("--method", "csac", "--profile", str(good), "--runs-dir", str(tmp_path / "r"))
+    recorded = json.loads((Path(out["run_dir"]) / "config.json").read_text(encoding="utf-8"))
+    assert recorded["agent"]["gamma"] == 0.995 and recorded["agent"]["cost_critic"] == "heads"
+    assert recorded["profile"]["agent"]["sac"] == {"initial_alpha": 0.05}
+
+
+def test_csac_multipliers_do_not_move_on_the_random_warm_up(tmp_path):
+    # Budgets of zero: any cost is a violation. The two warm-up rounds (200 random steps)
+    # leave every multiplier at 0; the first round of the learnt policy moves them.
+    profile = tmp_path / "strict.yaml"
+    agent = (
+        "agent: {csac: {lambda_lr: 0.01, cost_budgets: "
+        "{collision: 0.0, road_departure: 0.0, red_light: 0.0, jerk: 0.0}}}\n"
+    )
+    profile.write_text(TINY.format(name="strict", steps=400) + agent, encoding="utf-8")
+    out = _train("--method", "csac", "--profile", str(profile), "--runs-dir", str(tmp_path))
+    rows = read_metrics(Path(out["run_dir"]))
+    lambdas = [sum(float(v) for k, v in row.items() if k.startswith("lambda_")) for row in rows]
+    steps = [int(float(row["env_steps"])) for row in rows]
+    assert steps == [100, 200, 300, 400]
+    assert lambdas[:2] == [0.0, 0.0] and lambdas[2] > 0.0 and lambdas[3] >= lambdas[2]
+
+
 def test_a_trained_checkpoint_drives_in_simulate_with_and_without_the_shield(tmp_path):
     # The policy as a controller plugin: the same deterministic actor eval-shift runs.
     from arcrl_sumo.control.base import make

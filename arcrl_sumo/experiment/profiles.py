@@ -7,15 +7,20 @@ strict: an unknown key or an out-of-range value is an error naming the file and 
 
 from __future__ import annotations
 
+import dataclasses
 import random
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
+from arcrl_sumo.agents.common import BCConfig, CSACConfig, SACConfig
 from arcrl_sumo.scenarios.config import (
     SHIFT_NAMES,
     FieldProblem,
     ScenarioConfigError,
     Uniform,
+    display_path,
+    from_mapping,
     load_yaml,
 )
 
@@ -23,6 +28,18 @@ EXPERIMENTS_DIR = Path(__file__).resolve().parents[2] / "experiments"
 """The repository's ``experiments/`` folder."""
 
 PROFILES = ("smoke", "small", "paper")
+
+AGENT_CONFIGS = {"sac": SACConfig, "drsac": SACConfig, "csac": CSACConfig, "bc": BCConfig}
+"""Training method -> the config class its ``agent:`` section of a profile sets."""
+
+SIZED_BY_PROFILE = {
+    "hidden_sizes": "hidden",
+    "batch_size": "batch_size",
+    "buffer_capacity": "replay_capacity",
+    "learning_starts": "random_steps",
+    "seed": "the --seed of the run",
+}
+"""Agent config fields the profile's own fields (or the run) set: not in ``agent:``."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -48,6 +65,11 @@ class Profile:
         seeds: Training seeds the profile is meant for (documentation; ``--seed`` runs one).
         eval_episodes_per_family: Evaluation episodes per scenario family and policy.
         eval_expected_duration: What an evaluation of this size takes (for humans).
+        agent: Per method (``sac``, ``csac``, ``drsac``, ``bc``), the agent hyperparameters
+            that differ from the config defaults (:class:`~arcrl_sumo.agents.common.
+            SACConfig`, ``CSACConfig``, ``BCConfig``), e.g. ``agent: {csac: {gamma: 0.995,
+            cost_critic: heads, cost_budgets: {collision: 1.0, ...}}}``; checked when the
+            profile is loaded, recorded in the run's ``config.json``.
     """
 
     profile: str
@@ -68,8 +90,19 @@ class Profile:
     seeds: tuple[int, ...] = (0,)
     eval_episodes_per_family: int = field(default=25, metadata={"range": (1, 10**7)})
     eval_expected_duration: str = ""
+    agent: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
+        for method, overrides in self.agent.items():
+            if method not in AGENT_CONFIGS:
+                raise FieldProblem(
+                    f"agent.{method}", f"unknown method; known: {list(AGENT_CONFIGS)}"
+                )
+            for name in overrides:
+                if name in SIZED_BY_PROFILE:
+                    raise FieldProblem(
+                        f"agent.{method}.{name}", f"set by the profile ({SIZED_BY_PROFILE[name]})"
+                    )
         if not self.families or sum(self.families.values()) <= 0:
             raise FieldProblem("families", "must give at least one family a positive weight")
         if not self.hidden:
@@ -114,7 +147,38 @@ def load_profile(name_or_path: str | Path) -> Profile:
         raise ScenarioConfigError(
             str(path), "profile", f"{profile.profile!r} does not match the file name"
         )
+    for method in profile.agent:
+        agent_config(profile, method, display_path(path))
     return profile
+
+
+def agent_config(profile: Profile, method: str, source: str = "<profile>"):
+    """The agent config of ``method`` under ``profile``.
+
+    The config defaults, the profile's ``agent.<method>`` overrides, and the fields the
+    profile sizes (hidden widths, batch, replay capacity, random warm-up steps); the seed
+    is the run's.
+
+    Raises:
+        ScenarioConfigError: naming ``source`` and the ``agent.<method>.<field>`` at fault.
+    """
+    cls = AGENT_CONFIGS[method]
+    overrides = profile.agent.get(method, {})
+    try:
+        config = from_mapping(cls, overrides, source)
+    except ScenarioConfigError as error:
+        raise ScenarioConfigError(
+            source, f"agent.{method}.{error.field}".rstrip("."), error.problem
+        ) from None
+    except ValueError as error:  # the config's own cross-field checks
+        raise ScenarioConfigError(source, f"agent.{method}", str(error)) from None
+    sized = {"hidden_sizes": tuple(profile.hidden), "batch_size": profile.batch_size}
+    if cls is not BCConfig:
+        sized |= {
+            "buffer_capacity": profile.replay_capacity,
+            "learning_starts": profile.random_steps,
+        }
+    return dataclasses.replace(config, **sized)
 
 
 def load_randomisation(path: str | Path | None = None) -> Randomisation:

@@ -30,14 +30,14 @@ import torch
 
 from arcrl_sumo import contract
 from arcrl_sumo.agents.bc import BehaviourCloning, Dataset
-from arcrl_sumo.agents.common import BCConfig, CSACConfig, SACConfig, seed_everything
+from arcrl_sumo.agents.common import config_to_dict, seed_everything
 from arcrl_sumo.agents.csac import CSAC
 from arcrl_sumo.agents.replay import ReplayBuffer
 from arcrl_sumo.agents.sac import SAC
 from arcrl_sumo.control.policy import ActorPolicy
 from arcrl_sumo.experiment.metrics_log import MetricsLog
 from arcrl_sumo.experiment.policies import RandomPolicy, RegisteredController
-from arcrl_sumo.experiment.profiles import Profile, load_profile
+from arcrl_sumo.experiment.profiles import Profile, agent_config, load_profile
 from arcrl_sumo.experiment.rollout import (
     EnvSpec,
     Transition,
@@ -125,23 +125,13 @@ def env_spec(request: TrainRequest, profile: Profile) -> EnvSpec:
 
 
 def make_agent(method: str, profile: Profile, seed: int, obs_dim: int):
-    """A fresh agent of ``method`` sized by ``profile``."""
+    """A fresh agent of ``method`` configured by ``profile`` (:func:`agent_config`)."""
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     low, high = action_bounds()
-    common = {
-        "hidden_sizes": tuple(profile.hidden),
-        "batch_size": profile.batch_size,
-        "buffer_capacity": profile.replay_capacity,
-        "learning_starts": profile.random_steps,
-        "seed": seed,
-    }
-    if method in ("sac", "drsac"):
-        return SAC(obs_dim, low, high, SACConfig(**common))
-    if method == "csac":
-        return CSAC(obs_dim, low, high, CSACConfig(**common))
-    if method == "bc":
-        config = BCConfig(hidden_sizes=tuple(profile.hidden), batch_size=profile.batch_size)
-        return BehaviourCloning(obs_dim, low, high, dataclasses.replace(config, seed=seed))
-    raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    config = dataclasses.replace(agent_config(profile, method), seed=seed)
+    cls = {"sac": SAC, "drsac": SAC, "csac": CSAC, "bc": BehaviourCloning}[method]
+    return cls(obs_dim, low, high, config)
 
 
 def train(request: TrainRequest) -> TrainResult:
@@ -169,6 +159,7 @@ def train(request: TrainRequest) -> TrainResult:
             "request": {k: str(v) for k, v in dataclasses.asdict(request).items()},
             "workers": workers,
             "profile": dataclasses.asdict(profile),
+            "agent": config_to_dict(agent_config(profile, request.method)),
         },
     )
     seed_everything(request.seed)
@@ -235,8 +226,13 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
             losses = _updates(agent, replay, profile, len(transitions), state)
             row = _round_metrics(transitions, episodes, losses, agent, started)
             if isinstance(agent, CSAC):
-                measured = {n: row[f"cost_{n}_per_step"] for n in contract.COST_CHANNELS}
-                row.update({f"lambda_{k}": v for k, v in agent.update_lagrange(measured).items()})
+                # The multipliers answer the learnt policy's costs, never the warm-up's
+                # uniform random actions (they held no policy to constrain).
+                lambdas = agent.lambda_dict()
+                if isinstance(policy, ActorPolicy):
+                    measured = {n: row[f"cost_{n}_per_step"] for n in contract.COST_CHANNELS}
+                    lambdas = agent.update_lagrange(measured)
+                row.update({f"lambda_{k}": v for k, v in lambdas.items()})
                 row.update({f"budget_{k}": v for k, v in agent.config.cost_budgets.items()})
             skipped = sum(len(r.skipped) for r in results)
             state["skipped"] = state.get("skipped", 0) + skipped  # old checkpoints lack it
