@@ -190,6 +190,27 @@ def test_lagrange_multipliers_rise_over_budget_saturate_and_decay_to_zero():
         agent.update_lagrange({"collision": 0.0})
 
 
+def test_normalised_multipliers_rise_and_fall_at_the_same_rate():
+    agent = _csac(lambda_lr=0.5, lambda_max=3.0, lambda_update="normalised")
+    # Collision: J = 100 * 0.03 = 3 against d = 1, twice over budget (+1 after the clip);
+    # jerk: J = 0 against d = 5, all slack (-1).
+    up = [agent.update_lagrange({"collision": 0.03, "jerk": 0.0})["collision"] for _ in range(4)]
+    assert up == pytest.approx([0.5, 1.0, 1.5, 2.0])
+    assert agent.lambda_dict()["jerk"] == 0.0
+    # No cost at all: down by the same 0.5 a round. Eq. (10) as written falls by eta d at
+    # most: here also 0.5, but for a budget of 0.1 by 0.05 while it rose by 2.45 (below).
+    down = [agent.update_lagrange({"collision": 0.0, "jerk": 0.0})["collision"] for _ in range(5)]
+    assert down == pytest.approx([1.5, 1.0, 0.5, 0.0, 0.0])
+    # Half over budget: half a step.
+    assert agent.update_lagrange({"collision": 0.015, "jerk": 0.0})["collision"] == 0.25
+    tiny = _csac(lambda_lr=0.5, cost_budgets={"collision": 0.1, "jerk": 5.0})
+    risen = tiny.update_lagrange({"collision": 0.05, "jerk": 0.0})["collision"]  # J = 5
+    fallen = tiny.update_lagrange({"collision": 0.0, "jerk": 0.0})["collision"]
+    assert risen == pytest.approx(0.5 * 4.9) and risen - fallen == pytest.approx(0.5 * 0.1)
+    with pytest.raises(ValueError, match="lambda_update"):
+        CSACConfig(lambda_update="pid")  # type: ignore[arg-type]
+
+
 def test_budget_mapping_from_episode_to_step_and_critic_scale():
     agent = _csac(gamma=0.99)
     assert agent.episode_budgets == (1.0, 5.0)

@@ -173,8 +173,12 @@ class CSACConfig(SACConfig):
             critics with one head per channel (:class:`~arcrl_sumo.agents.networks.
             CostCriticHeads`), about K times cheaper to update.
         cost_hidden_sizes: Hidden layer widths of the cost critics (None: ``hidden_sizes``).
-        lambda_lr: Step size eta_lambda of the projected multiplier update (Eq. 10), per unit
-            of episode-budget violation.
+        lambda_lr: Step size eta_lambda of the multiplier update: per unit of episode-budget
+            violation (``projected``), or the largest step a round may take (``normalised``).
+        lambda_update: ``projected``: Eq. (10), lambda_k + eta (J_k - d_k); a multiplier
+            then rises with the violation but falls at most eta d_k a round.
+            ``normalised``: lambda_k + eta clip((J_k - d_k) / d_k, -1, 1) (``d_k`` at least
+            ``1e-6``), which rises and falls at the same rate: eta a round at most.
         lambda_max: Upper end of the multiplier interval [0, lambda_max] (Eq. 10).
         initial_lambda: Multiplier value before any update.
     """
@@ -190,6 +194,7 @@ class CSACConfig(SACConfig):
     cost_critic: Literal["ensemble", "heads"] = "ensemble"
     cost_hidden_sizes: tuple[int, ...] | None = field(default=None, metadata=_range(1, 1 << 16))
     lambda_lr: float = field(default=0.01, metadata=_range(0.0, math.inf))
+    lambda_update: Literal["projected", "normalised"] = "projected"
     lambda_max: float = field(default=100.0, metadata=_range(0.0, math.inf))
     initial_lambda: float = field(default=0.0, metadata=_range(0.0, math.inf))
 
@@ -202,6 +207,10 @@ class CSACConfig(SACConfig):
         if members is not None and members > self.ensemble_size:
             raise ValueError(
                 f"{name}.cost_target_members: {members} is above ensemble_size {self.ensemble_size}"
+            )
+        if self.lambda_update not in ("projected", "normalised"):
+            raise ValueError(
+                f"{name}.lambda_update: projected or normalised, not {self.lambda_update!r}"
             )
         if self.cost_critic not in ("ensemble", "heads"):
             raise ValueError(f"{name}.cost_critic: ensemble or heads, not {self.cost_critic!r}")

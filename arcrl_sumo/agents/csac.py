@@ -12,7 +12,9 @@ The ARCRL paper's constrained machinery without its context parts:
   population standard deviation over the E members (zero for identical members).
 * Actor loss (Eq. 9, no context): E[alpha log pi - min_i Q_Ri + sum_k lambda_k Qbar_Ck].
 * Multipliers (Eq. 10): lambda_k <- clip(lambda_k + eta_lambda (J_Ck - d_k), 0, lambda_max),
-  by :meth:`CSAC.update_lagrange`, called by the training loop with measured costs.
+  by :meth:`CSAC.update_lagrange`, called by the training loop with measured costs; or,
+  with ``lambda_update="normalised"``, the step eta_lambda clip((J_Ck - d_k) / d_k, -1, 1),
+  which can fall as fast as it rises.
 
 Budget mapping. Budgets d_k are given per *episode* (cumulative undiscounted cost, Eq. 2)
 together with ``expected_episode_steps`` T. The scales involved:
@@ -252,6 +254,9 @@ class CSAC(SAC):
     ) -> dict[str, float]:
         """Eq. (10): lambda_k <- clip(lambda_k + eta_lambda (J_Ck - d_k), 0, lambda_max).
 
+        With ``lambda_update="normalised"`` the violation is taken relative to the budget
+        and clipped to [-1, 1], so that a multiplier falls as fast as it rises.
+
         Args:
             measured_costs: Per channel, the measured cost: with ``per="step"`` the mean
                 cost per environment step since the last call (J_Ck is T times it); with
@@ -277,7 +282,10 @@ class CSAC(SAC):
             dtype=self.lambdas.dtype,
             device=self.device,
         )
-        violation = episode_cost - torch.tensor(self.episode_budgets, device=self.device)
+        budgets = torch.tensor(self.episode_budgets, dtype=self.lambdas.dtype, device=self.device)
+        violation = episode_cost - budgets
+        if self.config.lambda_update == "normalised":
+            violation = (violation / budgets.clamp(min=1e-6)).clamp(-1.0, 1.0)
         self.lambdas = (self.lambdas + self.config.lambda_lr * violation).clamp(
             0.0, self.config.lambda_max
         )
