@@ -699,6 +699,30 @@ def test_action_scaler_maps_bounds_to_unit_box_for_arrays_and_tensors():
         ActionScaler([1.0], [1.0])
 
 
+def test_the_centred_action_map_sends_unit_zero_to_no_steering_and_no_acceleration():
+    # The ego's box: [-0.6, 0.6] rad/s x [-11, 4] m/s^2. Affine, unit 0 brakes at -3.5.
+    low, high = [-0.6, -11.0], [0.6, 4.0]
+    affine, centred = ActionScaler(low, high), ActionScaler(low, high, centre=[0.0, 0.0])
+    assert affine.from_unit(np.zeros(2)).tolist() == [0.0, -3.5]
+    assert centred.from_unit(np.zeros(2)).tolist() == [0.0, 0.0]
+    # Both ends and both halves, piecewise linear, for arrays and tensors, and the inverse.
+    units = np.array([[-1.0, -1.0], [1.0, 1.0], [-0.5, -0.5], [0.5, 0.5]])
+    expected = [[-0.6, -11.0], [0.6, 4.0], [-0.3, -5.5], [0.3, 2.0]]
+    assert np.allclose(centred.from_unit(units), expected)
+    tensor = torch.tensor(expected, dtype=torch.float32)
+    assert torch.allclose(centred.to_unit(tensor), torch.tensor(units, dtype=torch.float32))
+    assert centred.to_unit(np.array([0.0, 0.0])).tolist() == [0.0, 0.0]
+    with pytest.raises(ValueError, match="centre"):
+        ActionScaler(low, high, centre=[0.0, 5.0])
+    # An untrained SAC actor with the centred map: its deterministic acceleration is near 0.
+    sac = SAC(4, low, high, SACConfig(hidden_sizes=(16, 16), action_map="centred"))
+    obs = torch.zeros(64, 4)
+    accel = sac.scaler.from_unit(sac.actor.act(obs))[:, 1]
+    assert accel.abs().max() < 1.0
+    with pytest.raises(ValueError, match="action_map"):
+        SACConfig(action_map="polar")  # type: ignore[arg-type]
+
+
 def test_running_normalizer_matches_the_statistics_of_all_data_seen():
     rng = np.random.default_rng(0)
     data = rng.normal(3.0, [1.0, 5.0], size=(1000, 2))

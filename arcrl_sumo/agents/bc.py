@@ -32,9 +32,9 @@ import numpy as np
 import torch
 
 from arcrl_sumo.agents.common import (
-    ActionScaler,
     BCConfig,
     RunningNormalizer,
+    action_scaler,
     check_checkpoint,
     checkpoint_header,
     config_from_dict,
@@ -183,7 +183,7 @@ class BehaviourCloning:
         """
         self.config = config = config if config is not None else BCConfig()
         self.obs_dim, self.device = int(obs_dim), torch.device(device)
-        self.scaler = ActionScaler(action_low, action_high)
+        self.scaler = action_scaler(action_low, action_high, config.action_map)
         self.action_dim = self.scaler.action_dim
         init_seed, sample_seed, act_seed = derive_seeds(config.seed, 3)
         with seeded_initialisation(init_seed):

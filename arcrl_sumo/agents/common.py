@@ -114,6 +114,10 @@ class SACConfig:
         target_entropy: Target policy entropy [nats]; None means -|A| (-2 for driving).
         log_std_min: Lower bound of the actor's pre-tanh log standard deviation.
         log_std_max: Upper bound of the actor's pre-tanh log standard deviation.
+        action_map: How the policy's [-1, 1] maps onto the action box: ``affine`` (unit 0 is
+            the box's middle: -3.5 m/s^2 for the ego) or ``centred`` (piecewise linear,
+            unit 0 is 0 in every dimension: no steering, no acceleration; see
+            :class:`ActionScaler`).
         normalize_observations: Normalise observations with running mean and variance.
         observation_clip: Normalised observations are clipped to +- this [std].
         seed: Seed of every random draw of the agent (initialisation, sampling).
@@ -133,6 +137,7 @@ class SACConfig:
     target_entropy: float | None = None
     log_std_min: float = -5.0
     log_std_max: float = 2.0
+    action_map: Literal["affine", "centred"] = "affine"
     normalize_observations: bool = True
     observation_clip: float = field(default=10.0, metadata=_range(1e-3, math.inf))
     seed: int = field(default=0, metadata=_range(0, 2**63 - 1))
@@ -143,6 +148,7 @@ class SACConfig:
             raise ValueError(f"{type(self).__name__}.hidden_sizes: needs at least one layer")
         if not self.log_std_min < self.log_std_max:
             raise ValueError(f"{type(self).__name__}.log_std_min: must be below log_std_max")
+        check_action_map(self)
 
 
 def _default_budgets() -> dict[str, float]:
@@ -240,6 +246,10 @@ class BCConfig:
             [-1 + eps, 1 - eps] so that atanh stays finite for actions at the bounds.
         log_std_min: Lower bound of the actor's pre-tanh log standard deviation.
         log_std_max: Upper bound of the actor's pre-tanh log standard deviation.
+        action_map: How the policy's [-1, 1] maps onto the action box: ``affine`` (unit 0 is
+            the box's middle: -3.5 m/s^2 for the ego) or ``centred`` (piecewise linear,
+            unit 0 is 0 in every dimension: no steering, no acceleration; see
+            :class:`ActionScaler`).
         normalize_observations: Normalise observations with the dataset's mean and variance.
         observation_clip: Normalised observations are clipped to +- this [std].
         seed: Seed of initialisation and minibatch sampling.
@@ -252,6 +262,7 @@ class BCConfig:
     action_epsilon: float = field(default=1e-3, metadata=_range(1e-7, 0.5))
     log_std_min: float = -5.0
     log_std_max: float = 2.0
+    action_map: Literal["affine", "centred"] = "affine"
     normalize_observations: bool = True
     observation_clip: float = field(default=10.0, metadata=_range(1e-3, math.inf))
     seed: int = field(default=0, metadata=_range(0, 2**63 - 1))
@@ -262,6 +273,7 @@ class BCConfig:
             raise ValueError(f"BCConfig.loss: {self.loss!r} is not one of nll, mse")
         if not self.hidden_sizes:
             raise ValueError("BCConfig.hidden_sizes: needs at least one layer")
+        check_action_map(self)
         if not self.log_std_min < self.log_std_max:
             raise ValueError("BCConfig.log_std_min: must be below log_std_max")
 
@@ -315,21 +327,33 @@ ArrayOrTensor = TypeVar("ArrayOrTensor", np.ndarray, torch.Tensor)
 
 
 class ActionScaler:
-    """Affine map between the environment's action box [low, high] and the policy's [-1, 1].
+    """Map between the environment's action box [low, high] and the policy's [-1, 1].
+
+    ``centre=None``: affine, unit 0 is the middle of the box (for the acceleration box
+    [-11, 4] m/s^2 that is -3.5 m/s^2: the untrained policy brakes). With ``centre`` per
+    dimension: piecewise linear, [-1, 0] onto [low, centre] and [0, 1] onto [centre, high],
+    so unit 0 is ``centre`` (e.g. 0 m/s^2 and 0 rad/s).
 
     Works on NumPy arrays and torch tensors of shape (..., A), keeping type, dtype and device.
     """
 
-    def __init__(self, low: Sequence[float] | np.ndarray, high: Sequence[float] | np.ndarray):
+    def __init__(
+        self,
+        low: Sequence[float] | np.ndarray,
+        high: Sequence[float] | np.ndarray,
+        centre: Sequence[float] | np.ndarray | None = None,
+    ):
         """Create the scaler.
 
         Args:
             low: Lower action bound per dimension, in environment units.
             high: Upper action bound per dimension, in environment units.
+            centre: The action unit 0 maps to, per dimension, strictly inside the box
+                (None: the middle, the affine map).
 
         Raises:
             ValueError: for bounds that are not finite, of different lengths, or not
-                low < high in every dimension.
+                low < high in every dimension; for a centre not strictly inside.
         """
         self.low = np.asarray(low, dtype=np.float64).reshape(-1)
         self.high = np.asarray(high, dtype=np.float64).reshape(-1)
@@ -339,6 +363,14 @@ class ActionScaler:
             raise ValueError("action bounds: must be finite")
         if not np.all(self.low < self.high):
             raise ValueError(f"action bounds: low {self.low} must be below high {self.high}")
+        self.centre = None if centre is None else np.asarray(centre, dtype=np.float64).reshape(-1)
+        if self.centre is not None and (
+            self.centre.shape != self.low.shape
+            or not np.all((self.low < self.centre) & (self.centre < self.high))
+        ):
+            raise ValueError(
+                f"action centre {self.centre} must lie inside ({self.low}, {self.high})"
+            )
         self._tensors: dict[tuple[torch.dtype, torch.device], tuple[torch.Tensor, ...]] = {}
 
     @property
@@ -351,21 +383,52 @@ class ActionScaler:
             key = (like.dtype, like.device)
             if key not in self._tensors:
                 self._tensors[key] = tuple(
-                    torch.as_tensor(b, dtype=like.dtype, device=like.device)
-                    for b in (self.low, self.high)
+                    torch.as_tensor(b, dtype=like.dtype, device=like.device) for b in self._arrays()
                 )
             return self._tensors[key]
-        return self.low.astype(like.dtype, copy=False), self.high.astype(like.dtype, copy=False)
+        return tuple(b.astype(like.dtype, copy=False) for b in self._arrays())
+
+    def _arrays(self) -> tuple[np.ndarray, ...]:
+        return (self.low, self.high) if self.centre is None else (self.low, self.high, self.centre)
 
     def to_unit(self, action: ArrayOrTensor) -> ArrayOrTensor:
         """Environment action -> [-1, 1] (not clipped)."""
-        low, high = self._bounds(action)
-        return 2.0 * (action - low) / (high - low) - 1.0
+        if self.centre is None:
+            low, high = self._bounds(action)
+            return 2.0 * (action - low) / (high - low) - 1.0
+        low, high, centre = self._bounds(action)
+        below = (action - centre) / (centre - low)
+        above = (action - centre) / (high - centre)
+        return _where(action < centre, below, above)
 
     def from_unit(self, unit: ArrayOrTensor) -> ArrayOrTensor:
         """[-1, 1] -> environment action (not clipped)."""
-        low, high = self._bounds(unit)
-        return low + 0.5 * (unit + 1.0) * (high - low)
+        if self.centre is None:
+            low, high = self._bounds(unit)
+            return low + 0.5 * (unit + 1.0) * (high - low)
+        low, high, centre = self._bounds(unit)
+        return _where(unit < 0.0, centre + unit * (centre - low), centre + unit * (high - centre))
+
+
+def check_action_map(config) -> None:
+    """Raise ValueError naming the config class unless its ``action_map`` is known."""
+    if config.action_map not in ("affine", "centred"):
+        raise ValueError(
+            f"{type(config).__name__}.action_map: affine or centred, not {config.action_map!r}"
+        )
+
+
+def action_scaler(low, high, action_map: str) -> ActionScaler:
+    """The scaler of an agent's ``action_map`` (``centred``: unit 0 is the zero action)."""
+    centre = np.zeros(np.asarray(low).size) if action_map == "centred" else None
+    return ActionScaler(low, high, centre)
+
+
+def _where(condition, yes, no):
+    """``torch.where`` or ``np.where`` by the operands' type."""
+    if isinstance(yes, torch.Tensor):
+        return torch.where(condition, yes, no)
+    return np.where(condition, yes, no)
 
 
 class RunningNormalizer(nn.Module):

@@ -23,9 +23,9 @@ import torch
 from torch import nn
 
 from arcrl_sumo.agents.common import (
-    ActionScaler,
     RunningNormalizer,
     SACConfig,
+    action_scaler,
     check_checkpoint,
     checkpoint_header,
     config_from_dict,
@@ -108,7 +108,7 @@ class SAC:
             expected = type(self.default_config()).__name__
             raise TypeError(f"{self.kind} agent: config must be a {expected}")
         self.obs_dim, self.device = int(obs_dim), torch.device(device)
-        self.scaler = ActionScaler(action_low, action_high)
+        self.scaler = action_scaler(action_low, action_high, config.action_map)
         self.action_dim = self.scaler.action_dim
         self.target_entropy = (
             -float(self.action_dim) if config.target_entropy is None else config.target_entropy
