@@ -1165,8 +1165,9 @@ def test_car_already_inside_a_conflict_zone_the_ego_occupies_stops_short_of_its_
     # side has crept past the entry of their conflict zone (1.2 m along its internal lane)
     # with the ego's body ahead of it. SUMO does not register the remote-controlled ego as
     # passing and drove it into the ego's side (route 47); it now brakes for the body.
-    from arcrl_sumo.sim.events import ego_box, follower_gap
+    from arcrl_sumo.sim.events import ego_box
     from arcrl_sumo.sim.giveway import FOLLOWER_MARGIN_M, INSIDE_MARGIN_M
+    from arcrl_sumo.sim.kernels import follower_gap
 
     net = library_net("towns", "mixed_control")
     edges = ("n14_10_n13_10", "n13_10_n12_10")  # straight through n13_10
@@ -1195,7 +1196,7 @@ def test_car_already_inside_a_conflict_zone_the_ego_occupies_stops_short_of_its_
         car = next(a for a in world.agents if a.vehicle_id == "side")
         box = ego_box(env.sim.params, world.ego)
         band = 0.5 * car.width + FOLLOWER_MARGIN_M
-        gap = follower_gap(box, car.x, car.y, car.yaw, car.length, band)
+        gap = follower_gap(*box, car.x, car.y, car.yaw, car.length, band)
     finally:
         env.close()
     assert car.lane_id == ":n13_10_17_0" and car.speed < 0.05
