@@ -31,7 +31,7 @@ import math
 from collections.abc import Sequence
 from typing import NamedTuple
 
-from arcrl_sumo.vehicle.model import VehicleAction, VehicleState
+from arcrl_sumo.vehicle.model import VehicleAction, VehicleState, _checked_inputs
 from arcrl_sumo.vehicle.params import AIR_DENSITY, GRAVITY, TyreParams, VehicleParams
 
 _HALF_PI = 0.5 * math.pi
@@ -166,24 +166,6 @@ def axle_forces(
     return AxleForces(fx, fy, kappa, limited, False)
 
 
-def checked_inputs(params: VehicleParams, action, dt: float, mu: float) -> tuple[float, float]:
-    """The action clipped to the actuator limits, after checking dt, mu and finiteness.
-
-    (The same checks as ``arcrl_sumo.vehicle.model.advance`` makes before its kernel.)
-    """
-    if not dt > 0.0:
-        raise ValueError(f"dt must be > 0, got {dt}")
-    if not mu > 0.0:
-        raise ValueError(f"mu must be > 0, got {mu}")
-    steer_rate_in = float(action[0])
-    accel_in = float(action[1])
-    if not (math.isfinite(steer_rate_in) and math.isfinite(accel_in)):
-        raise ValueError(f"action must be finite, got {tuple(action)}")
-    rate_limit = params.max_steer_rate_rad_s
-    steer_rate_in = min(max(steer_rate_in, -rate_limit), rate_limit)
-    return steer_rate_in, min(max(accel_in, params.min_accel_mps2), params.max_accel_mps2)
-
-
 def advance_reference(
     params: VehicleParams,
     state: VehicleState,
@@ -209,7 +191,8 @@ def advance_reference(
     Returns:
         The state at the end of the cycle.
     """
-    steer_rate_in, accel_in = checked_inputs(params, action, dt, mu)
+    # The input checks are not the arithmetic under test: the package's own.
+    steer_rate_in, accel_in = _checked_inputs(params, action, dt, mu)
     p = params
 
     h = dt / p.substeps
