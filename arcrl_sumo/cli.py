@@ -91,7 +91,7 @@ def _simulate_parser(top, dirs: argparse.ArgumentParser) -> None:
     simulate.add_argument(
         "--controller",
         default="expert",
-        help="constant, random, expert, policy (with --checkpoint) or a plugin's name",
+        help="constant, random, expert, base, policy (with --checkpoint) or a plugin's name",
     )
     simulate.add_argument(
         "--checkpoint",
@@ -150,7 +150,10 @@ def _eval_shift_parser(top) -> None:
     evaluate.add_argument("--runs", type=Path, default=Path("runs"), help="training runs")
     evaluate.add_argument("--methods", help="comma-separated trained methods (default: all found)")
     evaluate.add_argument(
-        "--references", default="expert", help="comma-separated reference controllers"
+        "--references",
+        default="expert,base",
+        help="comma-separated reference controllers (default: the expert and the "
+        "observation-only base driver)",
     )
     evaluate.add_argument("--families", help="comma-separated scenario families (default: all 4)")
     evaluate.add_argument("--episodes", type=_positive_int, help="episodes per family")

@@ -262,3 +262,56 @@ def test_the_policy_controller_refuses_a_missing_or_foreign_checkpoint(tmp_path)
         result = run_cli("simulate", *args, "--network", "x4_signal_fixed_1x1", "--episodes", "1")
         assert result.returncode == 2, result.stderr
         assert message in result.stderr and "Traceback" not in result.stderr
+
+
+def test_a_residual_run_records_its_interface_and_drives_through_the_base(tmp_path):
+    import numpy as np
+
+    from arcrl_sumo import contract
+    from arcrl_sumo.control.base import make
+    from arcrl_sumo.env import DriveEnv
+    from arcrl_sumo.experiment.episode import start, step
+    from arcrl_sumo.vehicle import VehicleParams
+
+    residual = tmp_path / "residual.yaml"
+    interface = "action: {kind: residual, steer_rate_radps: 0.1, accel_mps2: 1.0}\n"
+    residual.write_text(TINY.format(name="residual", steps=300) + interface, encoding="utf-8")
+    out = _train("--method", "sac", "--profile", str(residual), "--runs-dir", str(tmp_path))
+    run_dir = Path(out["run_dir"])
+    recorded = json.loads((run_dir / "config.json").read_text(encoding="utf-8"))
+    assert recorded["profile"]["action"]["kind"] == "residual"
+    saved = torch.load(run_dir / "checkpoint.pt", weights_only=True)
+    assert saved["action"]["kind"] == "residual" and saved["action"]["accel_mps2"] == 1.0
+    # The agent learnt in the correction's box; the replay holds corrections only.
+    assert saved["agent"]["action_low"] == pytest.approx([-0.1, -1.0])
+    stored = saved["replay"]["action"].abs().amax(dim=0)
+    assert float(stored[0]) <= 0.1 + 1e-6 and float(stored[1]) <= 1.0 + 1e-6
+    # The checkpoint's controller executes base + filtered correction.
+    policy = make("policy", checkpoint=str(run_dir / "checkpoint.pt"))
+    base = make("base")
+    low, high = contract.action_bounds(VehicleParams())
+    env = DriveEnv(family="nominal-urban", network="x4_signal_fixed_1x1", split="eval")
+    try:
+        observation, info = start(env, policy, 3)
+        base.reset(info["episode"])
+        for _ in range(40):
+            expected_base = base.act(observation, None)
+            record = step(env, policy, observation, info)
+            diagnostics = policy.diagnostics()
+            assert diagnostics["base_accel"] == pytest.approx(float(expected_base[1]))
+            residual = [diagnostics["residual_steer_rate"], diagnostics["residual_accel"]]
+            executed = np.clip(expected_base + np.asarray(residual), low, high)
+            assert record.action == pytest.approx(executed, abs=1e-5)
+            assert abs(diagnostics["residual_accel"]) <= 1.0
+            observation, info = record.next_observation, record.info
+    finally:
+        env.close()
+    # Resuming the run under another interface is refused, naming both.
+    raw = tmp_path / "raw" / "residual.yaml"
+    raw.parent.mkdir()
+    raw.write_text(TINY.format(name="residual", steps=600), encoding="utf-8")
+    result = run_cli(
+        "train", "--no-progress", "--method", "sac", "--profile", str(raw),
+        "--runs-dir", str(tmp_path), "--resume",
+    )  # fmt: skip
+    assert result.returncode == 2 and "action interface" in result.stderr, result.stderr[-800:]

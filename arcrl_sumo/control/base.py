@@ -70,6 +70,7 @@ def register(name: str) -> Callable[[type[Controller]], type[Controller]]:
 _LAZY = {
     "constant": "arcrl_sumo.control.builtin",
     "random": "arcrl_sumo.control.builtin",
+    "base": "arcrl_sumo.control.base_driver",
     "expert": "arcrl_sumo.control.expert",
     "policy": "arcrl_sumo.control.policy",
     "shielded": "arcrl_sumo.control.shielded",

@@ -2,7 +2,9 @@
 
 ``arcrl simulate --controller policy --checkpoint PATH [--shield on] [--gui]`` runs a
 training checkpoint (any method) the way ``arcrl eval-shift`` does: the deterministic
-action tanh(mean) of its actor, from the observation alone.
+action tanh(mean) of its actor, from the observation alone, through the action interface
+the run learnt in (``residual``: added to the base driver's command; see
+:mod:`arcrl_sumo.control.interface`).
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from arcrl_sumo.agents.csac import CSAC
 from arcrl_sumo.agents.sac import SAC
 from arcrl_sumo.contract import StepContext
 from arcrl_sumo.control.base import Controller, register
+from arcrl_sumo.control.interface import ActionInterface, ComposedController
 
 AGENTS = {"sac": SAC, "drsac": SAC, "csac": CSAC, "bc": BehaviourCloning}
 """Training method -> the agent class of its checkpoints."""
@@ -64,6 +67,16 @@ def load_agent(checkpoint: str | Path):
         FileNotFoundError: No such file.
         ValueError: The file is not a training checkpoint, naming the file and why.
     """
+    return load_policy(checkpoint)[0]
+
+
+def load_policy(checkpoint: str | Path) -> tuple[object, ActionInterface]:
+    """The agent of a training checkpoint and the action interface it learnt in.
+
+    Raises:
+        FileNotFoundError: No such file.
+        ValueError: The file is not a training checkpoint, naming the file and why.
+    """
     path = Path(checkpoint)
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no such checkpoint")
@@ -76,12 +89,21 @@ def load_agent(checkpoint: str | Path):
     cls = AGENTS.get(saved["method"])
     if cls is None:
         raise ValueError(f"{path}: unknown method {saved['method']!r}; known: {sorted(AGENTS)}")
-    return cls.from_state_dict(saved["agent"])
+    try:
+        interface = ActionInterface.from_dict(saved.get("action"))
+    except (TypeError, ValueError) as error:
+        raise ValueError(f"{path}: bad action interface ({error})") from None
+    return cls.from_state_dict(saved["agent"]), interface
 
 
 @register("policy")
-class PolicyController(ActorPolicy):
-    """A training checkpoint's deterministic policy (``--controller policy --checkpoint``)."""
+class PolicyController(Controller):
+    """A training checkpoint's deterministic policy (``--controller policy --checkpoint``).
+
+    Attributes:
+        policy: The checkpoint's actor (:class:`ActorPolicy`, deterministic).
+        interface: The action interface it learnt in (from the checkpoint).
+    """
 
     def __init__(self, checkpoint: str | Path | None = None) -> None:
         """Load ``checkpoint`` (a run's ``checkpoint.pt``).
@@ -92,5 +114,19 @@ class PolicyController(ActorPolicy):
         """
         if checkpoint is None:
             raise ValueError("the policy controller needs a checkpoint (--checkpoint PATH)")
-        super().__init__(load_agent(checkpoint), deterministic=True)
+        agent, self.interface = load_policy(checkpoint)
+        self.policy = ActorPolicy(agent, deterministic=True)
+        self._composed = ComposedController(self.policy, self.interface)
         self.checkpoint = str(checkpoint)
+
+    def reset(self, episode) -> None:
+        """Start an episode (the residual's filter and base driver too)."""
+        self._composed.reset(episode)
+
+    def act(self, observation: np.ndarray, context: StepContext | None) -> np.ndarray:
+        """The executed action: the actor's, through the checkpoint's action interface."""
+        return self._composed.act(observation, context)
+
+    def diagnostics(self) -> dict[str, float]:
+        """The base's and the residual's shares under ``residual`` (else empty)."""
+        return self._composed.diagnostics()

@@ -26,7 +26,7 @@ from pathlib import Path
 from arcrl_sumo.results.store import ResultsStore, episode_key, evaluation_row
 
 FAMILIES = ("nominal-urban", "dense-highway", "adverse-weather", "combined-shift")
-REFERENCES = ("expert",)
+REFERENCES = ("expert", "base")
 CHECKPOINT = "checkpoint.pt"
 
 
@@ -197,6 +197,9 @@ class EvalWorker:
         controller = self._controller(task)
         result = run_episode(self.env, controller, task.index)
         extra = {"shield": dict(controller.counts)} if task.shield and result.started else {}
+        interface = getattr(getattr(controller, "inner", controller), "interface", None)
+        if interface is not None:  # a checkpoint: the action interface it learnt in
+            extra["action"] = interface.kind
         return evaluation_row(
             result.metrics,
             method=task.method,

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from arcrl_sumo.agents.common import BCConfig, CSACConfig, SACConfig
+from arcrl_sumo.control.interface import ActionInterface
 from arcrl_sumo.scenarios.config import (
     SHIFT_NAMES,
     FieldProblem,
@@ -70,6 +71,11 @@ class Profile:
             SACConfig`, ``CSACConfig``, ``BCConfig``), e.g. ``agent: {csac: {gamma: 0.995,
             cost_critic: heads, cost_budgets: {collision: 1.0, ...}}}``; checked when the
             profile is loaded, recorded in the run's ``config.json``.
+        action: The action interface every method of the run learns in
+            (:class:`~arcrl_sumo.control.interface.ActionInterface`): ``{kind: raw}`` (the
+            ego's command) or ``{kind: residual, steer_rate_radps, accel_mps2,
+            time_constant_s}`` (a correction to the observation-only base driver); recorded
+            in ``config.json``, the checkpoint and the evaluation rows.
     """
 
     profile: str
@@ -91,6 +97,7 @@ class Profile:
     eval_episodes_per_family: int = field(default=25, metadata={"range": (1, 10**7)})
     eval_expected_duration: str = ""
     agent: dict[str, dict[str, Any]] = field(default_factory=dict)
+    action: ActionInterface = field(default_factory=ActionInterface)
 
     def __post_init__(self) -> None:
         for method, overrides in self.agent.items():

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from arcrl_sumo.control.base import Controller
+from arcrl_sumo.control.interface import ActionInterface, ComposedController
 
 EPISODES_PER_WORKER = 10**6
 """Episode index stride between workers of one training seed."""
@@ -49,6 +50,10 @@ class EnvSpec:
         perception: ``fused`` or ``truth`` (see :data:`arcrl_sumo.env.PERCEPTION_MODES`).
         randomise: Domain randomisation: each episode also draws a named shift and an
             intensity from ``experiments/domain-randomisation.yaml``, applied from the start.
+        action: The action interface the collected policies act in: with ``residual``
+            each worker composes the policy's action with its base driver
+            (:class:`~arcrl_sumo.control.interface.ComposedController`) and the transitions
+            carry the policy's own action.
     """
 
     families: Mapping[str, float] = field(default_factory=lambda: {"nominal-urban": 1.0})
@@ -56,11 +61,16 @@ class EnvSpec:
     split: str = "train"
     perception: str = "fused"
     randomise: bool = False
+    action: ActionInterface = field(default_factory=ActionInterface)
 
 
 @dataclass
 class Transition:
-    """One control step of experience (numpy arrays; costs keyed by channel)."""
+    """One control step of experience (numpy arrays; costs keyed by channel).
+
+    ``action`` is the policy's own action (under the ``residual`` interface the correction,
+    not the executed command).
+    """
 
     obs: np.ndarray
     action: np.ndarray
@@ -162,6 +172,11 @@ class _Runner:
         self.obs = None
         self.info = None
         self.skipped: list[str] = []
+        # One composer for the worker's life: its filter and base driver run on across
+        # collection rounds while the policy it wraps is replaced.
+        self.composer = (
+            ComposedController(None, spec.action) if spec.action.kind == "residual" else None
+        )
 
     def _reset(self, policy) -> None:
         """Start the next episode.
@@ -189,6 +204,9 @@ class _Runner:
 
         transitions, episodes = [], []
         self.skipped = []
+        if self.composer is not None:
+            self.composer.policy = policy
+            policy = self.composer
         bind = getattr(policy, "bind", None)
         if bind is not None:
             bind(self.worker)
@@ -197,10 +215,11 @@ class _Runner:
         for _ in range(steps):
             record = step(self.env, policy, self.obs, self.info)
             info = record.info
+            action = record.action if self.composer is None else self.composer.policy_action
             transitions.append(
                 Transition(
                     record.observation,
-                    record.action,
+                    action,
                     record.reward,
                     record.next_observation,
                     record.terminated,

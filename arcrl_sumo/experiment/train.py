@@ -34,6 +34,7 @@ from arcrl_sumo.agents.common import config_to_dict, seed_everything
 from arcrl_sumo.agents.csac import CSAC
 from arcrl_sumo.agents.replay import ReplayBuffer
 from arcrl_sumo.agents.sac import SAC
+from arcrl_sumo.control.interface import ActionInterface
 from arcrl_sumo.control.policy import ActorPolicy
 from arcrl_sumo.experiment.metrics_log import MetricsLog
 from arcrl_sumo.experiment.policies import RandomPolicy, RegisteredController
@@ -96,12 +97,14 @@ def run_directory(request: TrainRequest) -> Path:
     return Path(request.runs_dir) / request.method / request.town / f"seed{request.seed}"
 
 
-def action_bounds() -> tuple[np.ndarray, np.ndarray]:
-    """The training ego's action bounds (steering rate, acceleration) as float32 arrays."""
-    from arcrl_sumo.vehicle import VehicleParams
+def action_bounds(profile: Profile | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The policy's action box (float32 low, high) under ``profile``'s action interface.
 
-    low, high = np.asarray(contract.action_bounds(VehicleParams()), dtype=np.float32)
-    return low, high
+    ``raw`` (and no profile): the training ego's bounds (steering rate, acceleration);
+    ``residual``: the correction's box.
+    """
+    interface = profile.action if profile is not None else ActionInterface()
+    return interface.policy_bounds()
 
 
 def env_spec(request: TrainRequest, profile: Profile) -> EnvSpec:
@@ -121,6 +124,7 @@ def env_spec(request: TrainRequest, profile: Profile) -> EnvSpec:
         networks=networks,
         split="train",
         randomise=request.method == "drsac",
+        action=profile.action,
     )
 
 
@@ -128,7 +132,7 @@ def make_agent(method: str, profile: Profile, seed: int, obs_dim: int):
     """A fresh agent of ``method`` configured by ``profile`` (:func:`agent_config`)."""
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
-    low, high = action_bounds()
+    low, high = action_bounds(profile)
     config = dataclasses.replace(agent_config(profile, method), seed=seed)
     cls = {"sac": SAC, "drsac": SAC, "csac": CSAC, "bc": BehaviourCloning}[method]
     return cls(obs_dim, low, high, config)
@@ -175,7 +179,7 @@ def train(request: TrainRequest) -> TrainResult:
 def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: bool):
 
     agent = make_agent(request.method, profile, request.seed, contract.OBSERVATION_SIZE)
-    low, high = action_bounds()
+    low, high = action_bounds(profile)
     replay = ReplayBuffer(
         profile.replay_capacity,
         contract.OBSERVATION_SIZE,
@@ -190,7 +194,7 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
     checkpoint_path = run_dir / CHECKPOINT
     if resume:
         saved = torch.load(checkpoint_path, weights_only=True)
-        _check_checkpoint(saved, request, workers, checkpoint_path)
+        _check_checkpoint(saved, request, workers, checkpoint_path, profile)
         agent.load_state_dict(saved["agent"])
         replay.load_state_dict(saved["replay"])
         state = dict(saved["counters"])
@@ -245,7 +249,9 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
             bar.update(len(transitions))
             done = state["env_steps"] >= profile.env_steps
             if state["env_steps"] >= next_checkpoint or done:
-                _save_checkpoint(checkpoint_path, agent, replay, state, request, workers)
+                _save_checkpoint(
+                    checkpoint_path, agent, replay, state, request, workers, profile.action
+                )
                 next_checkpoint += profile.checkpoint_every
                 restart = True
     finally:
@@ -314,7 +320,12 @@ def _round_metrics(transitions, episodes, losses, agent, started: float) -> dict
 
 def _train_bc(request, profile: Profile, workers: int, run_dir: Path) -> TrainResult:
 
-    low, high = action_bounds()
+    if profile.action.kind != "raw":
+        raise ValueError(
+            f"bc: profile {profile.profile} sets action: {profile.action.kind}; behavioural "
+            "cloning learns the raw command only (action: {kind: raw})"
+        )
+    low, high = action_bounds(profile)
     data_path = run_dir / "demonstrations.npz"
     if data_path.exists():
         dataset = Dataset.load(data_path)
@@ -355,20 +366,23 @@ def _train_bc(request, profile: Profile, workers: int, run_dir: Path) -> TrainRe
     log.close()
     state = {"env_steps": dataset.steps, "updates": agent.updates, "episodes": 0}
     checkpoint_path = run_dir / CHECKPOINT
-    _save_checkpoint(checkpoint_path, agent, None, state, request, workers)
+    _save_checkpoint(checkpoint_path, agent, None, state, request, workers, profile.action)
     return TrainResult(run_dir, dataset.steps, agent.updates, 0, checkpoint_path)
 
 
 # -- checkpoints ---------------------------------------------------------------------------
 
 
-def _save_checkpoint(path: Path, agent, replay, state: dict, request, workers: int) -> None:
+def _save_checkpoint(
+    path: Path, agent, replay, state: dict, request, workers: int, action: ActionInterface
+) -> None:
     """Atomic write: a temporary file in the same folder, then ``os.replace``."""
     payload = {
         "method": request.method,
         "town": request.town,
         "seed": int(request.seed),
         "workers": int(workers),
+        "action": action.as_dict(),
         "agent": agent.state_dict(),
         "counters": {
             k: (list(v) if isinstance(v, list) else v) for k, v in state.items() if v is not None
@@ -383,10 +397,18 @@ def _save_checkpoint(path: Path, agent, replay, state: dict, request, workers: i
     os.replace(tmp, path)
 
 
-def _check_checkpoint(saved: dict, request: TrainRequest, workers: int, path: Path) -> None:
+def _check_checkpoint(
+    saved: dict, request: TrainRequest, workers: int, path: Path, profile: Profile
+) -> None:
     for key, value in (("method", request.method), ("seed", request.seed)):
         if saved.get(key) != value:
             raise ValueError(f"{path}: checkpoint {key} {saved.get(key)!r} != {value!r}")
+    saved_action = ActionInterface.from_dict(saved.get("action"))
+    if saved_action != profile.action:
+        raise ValueError(
+            f"{path}: the run learnt in action interface {saved_action.as_dict()}, the "
+            f"profile {profile.profile} sets {profile.action.as_dict()}"
+        )
     if saved.get("workers") != workers:
         raise ValueError(
             f"{path}: the run used {saved.get('workers')} workers; resume with --workers "

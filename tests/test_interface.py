@@ -1,0 +1,135 @@
+"""The action interfaces and the observation-only base driver, on real SUMO episodes."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from arcrl_sumo import contract
+from arcrl_sumo.control.base import Controller, make
+from arcrl_sumo.control.interface import ActionInterface, ComposedController
+from arcrl_sumo.vehicle import VehicleParams
+
+NETWORK = "x4_signal_fixed_1x1"
+
+
+class _Constant(Controller):
+    """A policy that proposes the same action every cycle."""
+
+    def __init__(self, action) -> None:
+        self.action = np.asarray(action, dtype=np.float32)
+
+    def act(self, observation, context):
+        return self.action
+
+
+class _NoWorld:
+    """A step context whose every attribute access fails: proof that nothing reads it."""
+
+    def __getattr__(self, name):
+        raise AssertionError(f"the base driver read context.{name}")
+
+
+def _env():
+    from arcrl_sumo.env import DriveEnv
+
+    return DriveEnv(family="nominal-urban", network=NETWORK, split="eval")
+
+
+def test_the_interfaces_define_the_policy_box():
+    raw = ActionInterface()
+    low, high = raw.policy_bounds()
+    np.testing.assert_array_equal(
+        np.stack([low, high]), np.asarray(contract.action_bounds(VehicleParams()), np.float32)
+    )
+    residual = ActionInterface(kind="residual", steer_rate_radps=0.2, accel_mps2=1.5)
+    low, high = residual.policy_bounds()
+    np.testing.assert_allclose(low, [-0.2, -1.5])
+    np.testing.assert_allclose(high, [0.2, 1.5])
+    # A symmetric box: the affine map's unit 0 is no correction.
+    assert ActionInterface.from_dict(residual.as_dict()) == residual
+    assert ActionInterface.from_dict(None) == raw  # checkpoints from before interfaces
+    with pytest.raises(ValueError, match=r"action\.kind"):
+        ActionInterface(kind="torque")
+    with pytest.raises(ValueError, match=r"action\.accel_mps2"):
+        ActionInterface(kind="residual", accel_mps2=-1.0)
+
+
+def test_the_base_driver_completes_a_route_from_the_observation_alone():
+    from arcrl_sumo.experiment.episode import start, step
+
+    env = _env()
+    base = make("base")
+    try:
+        observation, info = start(env, base, 1)
+        while True:
+            # Every cycle the base is handed a context it cannot read.
+            record = step(env, base, observation, {**info, "context": _NoWorld()})
+            if record.done:
+                break
+            observation, info = record.next_observation, record.info
+    finally:
+        env.close()
+    metrics = record.info["metrics"]
+    assert metrics.outcome == "completed", metrics.as_dict()
+    assert metrics.signal_violations == 0 and metrics.collisions == 0
+
+
+def test_a_zero_residual_drives_exactly_like_the_base_and_a_constant_one_is_filtered():
+    from arcrl_sumo.experiment.episode import run_episode, start, step
+
+    interface = ActionInterface(kind="residual", time_constant_s=0.2)
+    env = _env()
+    try:
+        base = run_episode(env, make("base"), 2)
+        zero = run_episode(env, ComposedController(_Constant([0.0, 0.0]), interface), 2)
+        assert zero.steps == base.steps
+        assert zero.metrics.as_dict() == base.metrics.as_dict()
+
+        # A constant correction reaches the executed action through the first-order filter:
+        # after n cycles, r (1 - (1 - g)^n) with g = 1 - exp(-dt / tau).
+        residual = np.array([0.05, -0.5])
+        composed = ComposedController(_Constant(residual), interface)
+        observation, info = start(env, composed, 2)
+        gain = 1.0 - math.exp(-contract.CONTROL_PERIOD_S / 0.2)
+        low, high = contract.action_bounds(VehicleParams())
+        for n in range(1, 30):
+            record = step(env, composed, observation, info)
+            expected = residual * (1.0 - (1.0 - gain) ** n)
+            np.testing.assert_allclose(composed.residual, expected, rtol=1e-6)
+            np.testing.assert_allclose(
+                record.action,
+                np.clip(composed.base_action + expected, low, high).astype(np.float32),
+                atol=1e-6,
+            )
+            np.testing.assert_array_equal(composed.policy_action, residual.astype(np.float32))
+            observation, info = record.next_observation, record.info
+    finally:
+        env.close()
+
+
+def test_residual_rollouts_store_the_policy_action_and_keep_the_car_on_the_road():
+    # Uniform exploration over the whole residual box (the warm-up's policy) on top of the
+    # base: the stored actions are the corrections, and the car stays on the road and
+    # completes routes (raw steering-rate noise leaves the road within seconds). Creeping
+    # over a red stop line under +-2 m/s^2 noise does happen: that is what learning is for.
+    from arcrl_sumo.experiment.policies import RandomPolicy
+    from arcrl_sumo.experiment.rollout import EnvSpec, flatten, make_pool
+
+    interface = ActionInterface(kind="residual")
+    low, high = interface.policy_bounds()
+    spec = EnvSpec(families={"nominal-urban": 1.0}, networks=(NETWORK,), action=interface)
+    pool = make_pool(spec, 1, seed=0)
+    try:
+        transitions, episodes = flatten(pool.collect(RandomPolicy(low, high, seed=1), 3000))
+    finally:
+        pool.close()
+    actions = np.stack([t.action for t in transitions])
+    assert np.all(actions >= low) and np.all(actions <= high)
+    assert actions.std(axis=0) == pytest.approx((high - low) / math.sqrt(12.0), rel=0.1)
+    assert episodes, "no episode ended in 3,000 steps"
+    assert any(e["outcome"] == "completed" for e in episodes), episodes
+    assert all(e["road_departures"] == 0 and e["collisions"] == 0 for e in episodes), episodes
+    assert sum(t.costs["road_departure"] for t in transitions) == 0
