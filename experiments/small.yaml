@@ -18,3 +18,22 @@ bc_epochs: 30
 seeds: [0]
 eval_episodes_per_family: 25    # 100 episodes per policy
 eval_expected_duration: about 1-2 hours per policy with 2 workers
+# Every method learns a bounded correction to the observation-only base driver (the
+# README's "Action interfaces" says why: measured, raw actions never complete a route at
+# this budget, the residual keeps the car on the road from the first step).
+action: {kind: residual, steer_rate_radps: 0.15, accel_mps2: 2.0, time_constant_s: 0.15}
+agent:
+  # Temperature on the reward's scale (progress is ~0.05 a step), a 10 s horizon, the
+  # multi-head cost critic, multipliers that fall as fast as they rise, capped on the
+  # reward's scale. Budgets per 6,000 steps, about 1.3-1.5x what the expert and the base
+  # driver cost (measured: collision incl. TTC risk 3.7-4.8, jerk 101-109).
+  csac:
+    gamma: 0.995
+    initial_alpha: 0.01
+    cost_critic: heads
+    lambda_update: normalised
+    lambda_lr: 0.05
+    lambda_max: 10.0
+    cost_budgets: {collision: 6.0, road_departure: 0.5, red_light: 0.5, jerk: 150.0}
+  sac: {gamma: 0.995, initial_alpha: 0.01}
+  drsac: {gamma: 0.995, initial_alpha: 0.01}
