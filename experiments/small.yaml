@@ -15,13 +15,18 @@ families: {nominal-urban: 0.5, dense-highway: 0.3, adverse-weather: 0.2}
 towns: []                  # empty: every network of the families' categories
 bc_demo_steps: 40000
 bc_epochs: 30
+bc_noise_std: [0.1, 0.5]   # DART: noise on the executed expert action, clean labels
 seeds: [0]
 eval_episodes_per_family: 25    # 100 episodes per policy
 eval_expected_duration: about 1-2 hours per policy with 2 workers
 # Every method learns a bounded correction to the observation-only base driver (the
-# README's "Action interfaces" says why: measured, raw actions never complete a route at
-# this budget, the residual keeps the car on the road from the first step).
-action: {kind: residual, steer_rate_radps: 0.15, accel_mps2: 2.0, time_constant_s: 0.15}
+# README's "Action interfaces" says why: with raw actions, SAC and CSAC completed no route
+# at this budget (measured in issue 22), the residual keeps the car on the road from the
+# first step). The 0.5 s
+# filter keeps a full-range flip of the correction (4 m/s^2) below the jerk channel's
+# 8 m/s^3 (0.38 m/s^2 a cycle): exploration alone never trips it (with 0.15 s, measured,
+# the first 10,000 steps cost 0.14-0.24 jerk a step against a budget of 0.025).
+action: {kind: residual, steer_rate_radps: 0.15, accel_mps2: 2.0, time_constant_s: 0.5}
 agent:
   # Temperature on the reward's scale (progress is ~0.05 a step), a 10 s horizon, the
   # multi-head cost critic, multipliers that fall as fast as they rise, capped on the

@@ -133,3 +133,45 @@ def test_residual_rollouts_store_the_policy_action_and_keep_the_car_on_the_road(
     assert any(e["outcome"] == "completed" for e in episodes), episodes
     assert all(e["road_departures"] == 0 and e["collisions"] == 0 for e in episodes), episodes
     assert sum(t.costs["road_departure"] for t in transitions) == 0
+
+
+def test_dart_demonstrations_execute_noise_and_label_the_clean_correction():
+    from arcrl_sumo.experiment.episode import start, step
+    from arcrl_sumo.experiment.policies import Demonstrator
+
+    interface = ActionInterface(kind="residual")
+    noise = np.array([0.1, 0.5])
+    teacher = Demonstrator(interface, noise, seed=4)
+    teacher.bind(0)
+    expert, base = make("expert"), make("base")
+    r_low, r_high = interface.policy_bounds()
+    low, high = np.asarray(contract.action_bounds(VehicleParams()))
+    env = _env()
+    executed_minus_clean, clipped_labels = [], 0
+    try:
+        observation, info = start(env, teacher, 5)
+        expert.reset(info["episode"])
+        base.reset(info["episode"])
+        for _ in range(400):
+            # The same expert and base, run beside the teacher on the same cycle.
+            clean = expert.act(observation, info["context"])
+            correction = clean - base.act(observation, None)
+            record = step(env, teacher, observation, info)
+            label = np.clip(correction, r_low, r_high)
+            np.testing.assert_allclose(teacher.policy_action, label, atol=1e-6)
+            clipped_labels += int(np.any(label != correction))
+            inside = np.all((record.action > low + 1e-3) & (record.action < high - 1e-3))
+            if inside:
+                executed_minus_clean.append(record.action - clean)
+            if record.done:
+                break
+            observation, info = record.next_observation, record.info
+    finally:
+        env.close()
+    # The executed action is the clean one plus N(0, noise^2) (seeded Monte Carlo, 400 draws:
+    # the sample std is within 15% of sigma with overwhelming probability).
+    deviations = np.array(executed_minus_clean)
+    assert len(deviations) > 300
+    np.testing.assert_allclose(deviations.std(axis=0), noise, rtol=0.15)
+    assert np.all(np.abs(deviations.mean(axis=0)) < 4.0 * noise / math.sqrt(len(deviations)))
+    assert clipped_labels < len(deviations)  # most corrections fit the residual box

@@ -73,3 +73,73 @@ class RegisteredController(Controller):
     def diagnostics(self) -> dict[str, float]:
         """The controller's diagnostics."""
         return self._get().diagnostics()
+
+
+class Demonstrator(Controller):
+    """The expert as a teacher for behavioural cloning, with DART noise injection.
+
+    Each cycle it executes the expert's action plus Gaussian noise (standard deviation
+    ``noise_std`` per dimension, clipped to the ego's bounds) and labels the step with the
+    expert's clean action (Laskey et al. 2017, "DART"): the demonstrations then visit the
+    states a cloned policy's own errors lead to, and show how the expert corrects them.
+    Under the ``residual`` interface the label is the correction the policy must learn,
+    clip(expert - base, residual box), with the base driver run alongside on the same
+    observations. :attr:`policy_action` is the label (what the rollout stores).
+    """
+
+    def __init__(self, interface=None, noise_std=(0.0, 0.0), seed: int = 0) -> None:
+        """A demonstrator labelling for ``interface`` (None: ``raw``)."""
+        from arcrl_sumo.control.interface import ActionInterface
+
+        self.interface = interface if interface is not None else ActionInterface()
+        self.noise_std = np.asarray(noise_std, dtype=np.float64)
+        if self.noise_std.shape != (2,) or not np.all(self.noise_std >= 0.0):
+            raise ValueError(f"noise_std: two standard deviations >= 0, got {noise_std!r}")
+        self.seed = seed
+        self._rng = np.random.default_rng(worker_seed(seed, 0))
+        self._expert: Controller | None = None
+        self._base: Controller | None = None
+        self.policy_action = np.zeros(2, dtype=np.float32)
+
+    def __getstate__(self) -> dict:
+        return {"interface": self.interface, "noise_std": self.noise_std, "seed": self.seed}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__init__(state["interface"], state["noise_std"], state["seed"])
+
+    def _controllers(self) -> tuple[Controller, Controller | None]:
+        if self._expert is None:
+            self._expert = make("expert")
+            self._base = make("base") if self.interface.kind == "residual" else None
+        return self._expert, self._base
+
+    def bind(self, worker: int) -> None:
+        """Seed the noise for worker ``worker``."""
+        self._rng = np.random.default_rng(worker_seed(self.seed, worker))
+
+    def reset(self, episode) -> None:
+        """Start an episode (the expert and the base driver)."""
+        expert, base = self._controllers()
+        expert.reset(episode)
+        if base is not None:
+            base.reset(episode)
+
+    def act(self, observation: np.ndarray, context: StepContext | None) -> np.ndarray:
+        """The executed (noisy) action; the clean label goes to :attr:`policy_action`."""
+        from arcrl_sumo.contract import action_bounds
+        from arcrl_sumo.vehicle import VehicleParams
+
+        expert, base = self._controllers()
+        clean = np.asarray(expert.act(observation, context), dtype=np.float64)
+        low, high = action_bounds(VehicleParams())
+        label = clean
+        if base is not None:
+            r_low, r_high = self.interface.policy_bounds()
+            label = np.clip(clean - base.act(observation, None), r_low, r_high)
+        self.policy_action = label.astype(np.float32)
+        noisy = clean + self._rng.normal(0.0, 1.0, 2) * self.noise_std
+        return np.clip(noisy, low, high).astype(np.float32)
+
+    def diagnostics(self) -> dict[str, float]:
+        """The expert's diagnostics."""
+        return self._controllers()[0].diagnostics()

@@ -63,6 +63,10 @@ class Profile:
         towns: Networks ``TOWN=all`` trains on; empty: every network of the families.
         bc_demo_steps: Expert demonstration steps for behavioural cloning.
         bc_epochs: Passes over the demonstrations.
+        bc_noise_std: DART noise of the demonstrations: the expert's executed action gets
+            Gaussian noise of this standard deviation per dimension (steering rate [rad/s],
+            acceleration [m/s^2]); the label stays its clean action
+            (:class:`~arcrl_sumo.experiment.policies.Demonstrator`). (0, 0): plain BC.
         seeds: Training seeds the profile is meant for (documentation; ``--seed`` runs one).
         eval_episodes_per_family: Evaluation episodes per scenario family and policy.
         eval_expected_duration: What an evaluation of this size takes (for humans).
@@ -93,6 +97,7 @@ class Profile:
     towns: tuple[str, ...] = ()
     bc_demo_steps: int = field(metadata={"range": (1, 10**9)})
     bc_epochs: int = field(metadata={"range": (1, 10**6)})
+    bc_noise_std: tuple[float, ...] = field(default=(0.0, 0.0), metadata={"range": (0.0, 10.0)})
     seeds: tuple[int, ...] = (0,)
     eval_episodes_per_family: int = field(default=25, metadata={"range": (1, 10**7)})
     eval_expected_duration: str = ""
@@ -114,6 +119,10 @@ class Profile:
             raise FieldProblem("families", "must give at least one family a positive weight")
         if not self.hidden:
             raise FieldProblem("hidden", "must list at least one layer width")
+        if len(self.bc_noise_std) != 2:
+            raise FieldProblem(
+                "bc_noise_std", "two standard deviations: [steering rate, acceleration]"
+            )
 
 
 @dataclass(frozen=True, kw_only=True)

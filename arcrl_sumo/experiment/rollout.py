@@ -68,8 +68,8 @@ class EnvSpec:
 class Transition:
     """One control step of experience (numpy arrays; costs keyed by channel).
 
-    ``action`` is the policy's own action (under the ``residual`` interface the correction,
-    not the executed command).
+    ``action`` is the policy's own action: under the ``residual`` interface the correction,
+    not the executed command; for a demonstrator, its label (``policy_action``).
     """
 
     obs: np.ndarray
@@ -215,7 +215,10 @@ class _Runner:
         for _ in range(steps):
             record = step(self.env, policy, self.obs, self.info)
             info = record.info
-            action = record.action if self.composer is None else self.composer.policy_action
+            # A controller acting for a learner (a composer, a demonstrator) says which
+            # action the learner stores; otherwise it is the one executed.
+            action = getattr(policy, "policy_action", None)
+            action = record.action if action is None else action.copy()
             transitions.append(
                 Transition(
                     record.observation,

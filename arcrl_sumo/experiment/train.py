@@ -37,7 +37,7 @@ from arcrl_sumo.agents.sac import SAC
 from arcrl_sumo.control.interface import ActionInterface
 from arcrl_sumo.control.policy import ActorPolicy
 from arcrl_sumo.experiment.metrics_log import MetricsLog
-from arcrl_sumo.experiment.policies import RandomPolicy, RegisteredController
+from arcrl_sumo.experiment.policies import Demonstrator, RandomPolicy
 from arcrl_sumo.experiment.profiles import Profile, agent_config, load_profile
 from arcrl_sumo.experiment.rollout import (
     EnvSpec,
@@ -320,24 +320,19 @@ def _round_metrics(transitions, episodes, losses, agent, started: float) -> dict
 
 def _train_bc(request, profile: Profile, workers: int, run_dir: Path) -> TrainResult:
 
-    if profile.action.kind != "raw":
-        raise ValueError(
-            f"bc: profile {profile.profile} sets action: {profile.action.kind}; behavioural "
-            "cloning learns the raw command only (action: {kind: raw})"
-        )
     low, high = action_bounds(profile)
     data_path = run_dir / "demonstrations.npz"
     if data_path.exists():
         dataset = Dataset.load(data_path)
     else:
         per_worker = math.ceil(profile.bc_demo_steps / workers)
-        pool = make_pool(
-            env_spec(request, profile), workers, request.seed, request.backend, request.address
-        )
+        # The demonstrator labels for the profile's interface itself: the workers execute
+        # its (noisy) expert action as it is, with no composer.
+        spec = dataclasses.replace(env_spec(request, profile), action=ActionInterface())
+        teacher = Demonstrator(profile.action, profile.bc_noise_std, seed=request.seed)
+        pool = make_pool(spec, workers, request.seed, request.backend, request.address)
         try:
-            transitions, episodes = flatten(
-                pool.collect(RegisteredController("expert"), per_worker)
-            )
+            transitions, episodes = flatten(pool.collect(teacher, per_worker))
         finally:
             pool.close()
         dataset = Dataset(
@@ -345,7 +340,7 @@ def _train_bc(request, profile: Profile, workers: int, run_dir: Path) -> TrainRe
             action=np.stack([t.action for t in transitions]).astype(np.float32),
             action_low=tuple(float(v) for v in low),
             action_high=tuple(float(v) for v in high),
-            source="expert",
+            source="expert" if not any(profile.bc_noise_std) else "expert+dart",
             seeds=tuple(int(e["seed"]) for e in episodes),
         )
         dataset.save(data_path)
