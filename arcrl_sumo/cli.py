@@ -39,6 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
     _train_parser(top)
     _eval_shift_parser(top)
     _report_parser(top)
+    _budgets_parser(top)
     return parser
 
 
@@ -173,6 +174,46 @@ def _report_parser(top) -> None:
     report.add_argument("--reference", help="method the others are compared with")
 
 
+def _budgets_parser(top) -> None:
+    """``arcrl budgets``."""
+    budgets = top.add_parser(
+        "budgets", help="measure a reference driver's costs and suggest CSAC budgets"
+    )
+    budgets.add_argument("--profile", default="small", help="smoke, small, paper or a YAML path")
+    budgets.add_argument("--controller", default="expert", help="reference controller (or base)")
+    budgets.add_argument("--steps", type=_positive_int, default=20_000, help="steps in all")
+    budgets.add_argument("--workers", type=_positive_int, help="rollout workers (profile's)")
+    budgets.add_argument("--seed", type=int, default=0, help="episode stream seed")
+    budgets.add_argument(
+        "--margin", type=float, default=1.5, help="budget = margin x measured episode cost"
+    )
+    budgets.add_argument("--json", action="store_true", help="one JSON object")
+
+
+def _budgets(args: argparse.Namespace) -> int:
+    from arcrl_sumo.experiment.budgets import calibrate
+
+    result = calibrate(
+        args.profile, args.controller, args.steps, args.workers, args.seed, args.margin
+    )
+    if args.json:
+        print(json.dumps(result.as_dict(), indent=2))
+        return 0
+    print(
+        f"{result.controller}: {result.steps} steps, {result.km:.1f} km, "
+        f"{result.completed}/{result.episodes} episodes completed"
+    )
+    print(f"{'channel':<16}{'per step':>12}{'per episode':>14}{'per 1000 km':>14}{'budget':>10}")
+    for name, value in result.per_step.items():
+        print(
+            f"{name:<16}{value:>12.5f}{result.per_episode[name]:>14.3f}"
+            f"{result.per_1000_km[name]:>14.1f}{result.budgets[name]:>10.3f}"
+        )
+    budgets = ", ".join(f"{k}: {v:g}" for k, v in result.budgets.items())
+    print(f"profile: agent: {{csac: {{cost_budgets: {{{budgets}}}}}}}")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit status."""
     args = build_parser().parse_args(argv)
@@ -185,6 +226,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _train(args)
         if args.command == "eval-shift":
             return _eval_shift(args)
+        if args.command == "budgets":
+            return _budgets(args)
         if args.command == "report":
             from arcrl_sumo.analysis.report import report_results
 

@@ -315,3 +315,65 @@ def test_a_residual_run_records_its_interface_and_drives_through_the_base(tmp_pa
         "--runs-dir", str(tmp_path), "--resume",
     )  # fmt: skip
     assert result.returncode == 2 and "action interface" in result.stderr, result.stderr[-800:]
+
+
+def test_budgets_are_calibrated_from_the_reference_drivers_measured_costs():
+    import numpy as np
+
+    from arcrl_sumo import contract
+    from arcrl_sumo.experiment.budgets import MIN_BUDGET, calibrate, summarise
+
+    # Known answer: 2 steps of jerk in 4, at 2 m a step, margin 2, episodes of 10 steps.
+    costs = np.array([[0, 0, 0, 1], [0.25, 0, 0, 0], [0, 0, 0, 1], [0.25, 0, 0, 0]])
+    result = summarise(costs, 0.008, "expert", [], 10, 2.0)
+    assert result.per_step["jerk"] == 0.5 and result.per_episode["jerk"] == 5.0
+    assert result.per_1000_km["jerk"] == pytest.approx(2 * 1000 / 0.008)
+    assert result.budgets == {
+        "collision": 2.5, "road_departure": MIN_BUDGET, "red_light": MIN_BUDGET, "jerk": 10.0
+    }  # fmt: skip
+    with pytest.raises(ValueError, match="margin"):
+        summarise(costs, 0.008, "expert", [], 10, 0.0)
+    # On real episodes (the seeded random driver, which does incur costs): the rates are
+    # those of its own episodes stepped here (worker 0 of seed 0 starts at training episode
+    # 0 and goes on with 1, 2, ...), and the CLI gives the same numbers.
+    from arcrl_sumo.control.base import make
+    from arcrl_sumo.env import DriveEnv
+    from arcrl_sumo.experiment.episode import start, step
+    from arcrl_sumo.experiment.profiles import load_profile
+    from arcrl_sumo.experiment.rollout import EnvSpec, mixed_source
+
+    first = calibrate("smoke", "random", steps=1000, workers=1)
+    cli = run_cli(
+        "budgets", "--profile", "smoke", "--controller", "random", "--steps", "1000",
+        "--workers", "1", "--json",
+    )  # fmt: skip
+    assert cli.returncode == 0, cli.stderr[-2000:]
+    assert json.loads(cli.stdout) == first.as_dict()  # the same seed, the same numbers
+    bad = run_cli("budgets", "--profile", "smoke", "--controller", "nobody", "--steps", "10")
+    assert bad.returncode == 2 and "unknown controller 'nobody'" in bad.stderr
+    profile = load_profile("smoke")
+    spec = EnvSpec(families=dict(profile.families), networks=tuple(profile.towns))
+    env = DriveEnv(episode_source=mixed_source(spec), split="train")
+    base = make("random")
+    totals = dict.fromkeys(contract.COST_CHANNELS, 0.0)
+    try:
+        observation, info = start(env, base, 0)
+        index = 0
+        for _ in range(1000):
+            record = step(env, base, observation, info)
+            for name in totals:
+                totals[name] += record.info["costs"][name]
+            observation, info = record.next_observation, record.info
+            if record.done:  # the worker goes on with its next episode
+                index += 1
+                observation, info = start(env, base, index)
+    finally:
+        env.close()
+    assert first.steps == 1000 and first.km > 0.0 and first.expected_episode_steps == 6000
+    assert sum(totals.values()) > 0.0
+    for name, total in totals.items():
+        assert first.per_step[name] == pytest.approx(total / 1000)
+        assert first.per_episode[name] == pytest.approx(total / 1000 * 6000)
+        assert first.budgets[name] == pytest.approx(
+            max(1.5 * total / 1000 * 6000, MIN_BUDGET), abs=1e-4
+        )
