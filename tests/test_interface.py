@@ -175,3 +175,31 @@ def test_dart_demonstrations_execute_noise_and_label_the_clean_correction():
     np.testing.assert_allclose(deviations.std(axis=0), noise, rtol=0.15)
     assert np.all(np.abs(deviations.mean(axis=0)) < 4.0 * noise / math.sqrt(len(deviations)))
     assert clipped_labels < len(deviations)  # most corrections fit the residual box
+
+
+def test_the_steering_correction_keeps_its_lateral_jerk_at_speed():
+    # j = v^2 rate / L: with steer_jerk_mps3 the executed steering correction is scaled by
+    # min(1, j L / (v^2 rate_max)); the acceleration correction is not.
+    from arcrl_sumo.experiment.episode import start, step
+
+    params = VehicleParams()
+    interface = ActionInterface(
+        kind="residual", steer_rate_radps=0.15, time_constant_s=0.0, steer_jerk_mps3=2.0
+    )
+    composed = ComposedController(_Constant([0.15, 0.5]), interface)
+    env = _env()
+    scales = []
+    try:
+        observation, info = start(env, composed, 2)
+        for _ in range(60):
+            speed = float(observation[contract.OBSERVATION_LAYOUT["ego"].start])
+            record = step(env, composed, observation, info)
+            scale = min(1.0, 2.0 * params.wheelbase_m / max(speed**2, 1e-6) / 0.15)
+            assert composed.correction == pytest.approx([0.15 * scale, 0.5])
+            lateral_jerk = speed**2 * composed.correction[0] / params.wheelbase_m
+            assert lateral_jerk <= 2.0 * (1.0 + 1e-6)
+            scales.append(scale)
+            observation, info = record.next_observation, record.info
+    finally:
+        env.close()
+    assert min(scales) < 0.5  # the route's speeds are above v_ref = 6.1 m/s

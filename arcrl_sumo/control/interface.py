@@ -25,10 +25,13 @@ from typing import Any, Literal
 
 import numpy as np
 
-from arcrl_sumo.contract import CONTROL_PERIOD_S, StepContext, action_bounds
+from arcrl_sumo.contract import CONTROL_PERIOD_S, OBSERVATION_LAYOUT, StepContext, action_bounds
 from arcrl_sumo.control.base import Controller
 
 INTERFACES = ("raw", "residual")
+
+_VX = OBSERVATION_LAYOUT["ego"].start
+"""Index of the ego's longitudinal speed in the observation."""
 
 
 @dataclass(frozen=True)
@@ -41,12 +44,17 @@ class ActionInterface:
         accel_mps2: Residual: largest acceleration correction [m/s^2].
         time_constant_s: Residual: time constant of the first-order low-pass filter on
             the correction [s] (0: unfiltered).
+        steer_jerk_mps3: Residual: None, or the lateral jerk a full steering correction
+            may cause: above the speed where ``steer_rate_radps`` would (j = v^2 rate / L),
+            the steering correction is scaled by (v_ref / v)^2, so its authority is the
+            same lateral jerk at every speed (at 25 m/s, 0.15 rad/s is ~35 m/s^3) [m/s^3].
     """
 
     kind: Literal["raw", "residual"] = "raw"
     steer_rate_radps: float = field(default=0.15, metadata={"range": (1e-4, 10.0)})
     accel_mps2: float = field(default=2.0, metadata={"range": (1e-3, 20.0)})
     time_constant_s: float = field(default=0.15, metadata={"range": (0.0, 10.0)})
+    steer_jerk_mps3: float | None = field(default=None, metadata={"range": (1e-3, 100.0)})
 
     def __post_init__(self) -> None:
         if self.kind not in INTERFACES:
@@ -54,7 +62,7 @@ class ActionInterface:
         for spec in dataclasses.fields(self):
             low_high = spec.metadata.get("range")
             value = getattr(self, spec.name)
-            if low_high and not low_high[0] <= value <= low_high[1]:
+            if low_high and value is not None and not low_high[0] <= value <= low_high[1]:
                 raise ValueError(
                     f"action.{spec.name}: {value:g} is outside [{low_high[0]:g}, {low_high[1]:g}]"
                 )
@@ -103,10 +111,11 @@ class ComposedController(Controller):
         self._filtered = np.zeros(2)
         self.policy_action = np.zeros(2, dtype=np.float32)
         self.base_action = np.zeros(2, dtype=np.float32)
+        self.correction = np.zeros(2)
 
     @property
     def residual(self) -> np.ndarray:
-        """The filtered correction added to the base this cycle (zeros under ``raw``)."""
+        """The filtered correction this cycle, before any speed scaling (zeros: ``raw``)."""
         return self._filtered.copy()
 
     def bind(self, worker: int) -> None:
@@ -118,6 +127,7 @@ class ComposedController(Controller):
     def reset(self, episode) -> None:
         """Start an episode: the filter at zero, the base and the policy reset."""
         self._filtered = np.zeros(2)
+        self.correction = np.zeros(2)
         if self.base is not None:
             self.base.reset(episode)
         self.policy.reset(episode)
@@ -130,7 +140,14 @@ class ComposedController(Controller):
             return proposed
         self.base_action = self.base.act(observation, None)
         self._filtered += self._gain * (proposed.astype(np.float64) - self._filtered)
-        executed = np.clip(self.base_action + self._filtered, self._low, self._high)
+        correction = self._filtered.copy()
+        jerk = self.interface.steer_jerk_mps3
+        if jerk is not None:
+            speed = abs(float(observation[_VX]))
+            rate = jerk * self.params.wheelbase_m / max(speed * speed, 1e-6)
+            correction[0] *= min(1.0, rate / self.interface.steer_rate_radps)
+        self.correction = correction
+        executed = np.clip(self.base_action + correction, self._low, self._high)
         return executed.astype(np.float32)
 
     def diagnostics(self) -> dict[str, float]:
@@ -140,7 +157,7 @@ class ComposedController(Controller):
             out.update(
                 base_steer_rate=float(self.base_action[0]),
                 base_accel=float(self.base_action[1]),
-                residual_steer_rate=float(self._filtered[0]),
-                residual_accel=float(self._filtered[1]),
+                residual_steer_rate=float(self.correction[0]),
+                residual_accel=float(self.correction[1]),
             )
         return out
