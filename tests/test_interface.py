@@ -62,11 +62,14 @@ def test_the_base_driver_completes_a_route_from_the_observation_alone():
 
     env = _env()
     base = make("base")
+    totals = dict.fromkeys(contract.COST_CHANNELS, 0.0)
     try:
         observation, info = start(env, base, 1)
         while True:
             # Every cycle the base is handed a context it cannot read.
             record = step(env, base, observation, {**info, "context": _NoWorld()})
+            for name in totals:
+                totals[name] += record.info["costs"][name]
             if record.done:
                 break
             observation, info = record.next_observation, record.info
@@ -75,6 +78,8 @@ def test_the_base_driver_completes_a_route_from_the_observation_alone():
     metrics = record.info["metrics"]
     assert metrics.outcome == "completed", metrics.as_dict()
     assert metrics.signal_violations == 0 and metrics.collisions == 0
+    # The episode's row carries each cost channel summed over its steps.
+    assert metrics.costs == pytest.approx(totals) and set(metrics.costs) == set(totals)
 
 
 def test_a_zero_residual_drives_exactly_like_the_base_and_a_constant_one_is_filtered():

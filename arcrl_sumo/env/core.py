@@ -138,7 +138,7 @@ class DriveEnv(gym.Env):
         step_costs = costs(ev, ttc, jerk)
         terms = rewards(world, world.front_s_m - self._prev_s, jerk)
         self._prev_s = world.front_s_m
-        self.recorder.step(world, ttc, jerk)
+        self.recorder.step(world, ttc, jerk, step_costs)
         critical = bool(ev.collision_with) or ev.road_departure or ev.red_light
         terminated = critical or ev.completed
         truncated = not terminated and (

@@ -29,6 +29,8 @@ class EpisodeMetrics:
         longitudinal_jerk_p95: 95th percentile of |longitudinal jerk| [m/s^3].
         min_ttc_s: Smallest time to collision with the leader [s].
         ttc_exposure_s: Time spent with TTC below TTC_EXPOSURE_S [s].
+        costs: Each cost channel summed over the episode (the constrained learner's
+            undiscounted episode cost J_k; empty before the first step).
         outcome: completed, collision, road_departure, red_light, time_limit, stuck or error.
         error: SUMO error message, if any.
         network: Network name.
@@ -47,6 +49,7 @@ class EpisodeMetrics:
     longitudinal_jerk_p95: float = 0.0
     min_ttc_s: float = math.inf
     ttc_exposure_s: float = 0.0
+    costs: dict[str, float] = field(default_factory=dict)
     outcome: str = ""
     error: str = ""
     network: str = ""
@@ -79,9 +82,13 @@ class MetricsRecorder:
         """The episode's first world: the energy count starts here."""
         self._energy0 = world.ego.energy_j
 
-    def step(self, world, ttc: float, jerk: tuple[float, float]) -> None:
-        """Count this step's events, TTC and jerk."""
+    def step(
+        self, world, ttc: float, jerk: tuple[float, float], costs: dict[str, float] | None = None
+    ) -> None:
+        """Count this step's events, TTC, jerk and cost channels."""
         m, ev = self.metrics, world.events
+        for name, value in (costs or {}).items():
+            m.costs[name] = m.costs.get(name, 0.0) + float(value)
         if ev.collision_with:  # (most steps: nothing to count)
             new = set(ev.collision_with) - self._contacts
             m.collisions += len(new)
