@@ -30,8 +30,11 @@ action: {kind: residual, steer_rate_radps: 0.15, accel_mps2: 2.0, time_constant_
 agent:
   # Temperature on the reward's scale (progress is ~0.05 a step), a 10 s horizon, the
   # multi-head cost critic, multipliers that fall as fast as they rise, capped on the
-  # reward's scale. Budgets per 6,000 steps, about 1.3-1.5x what the expert and the base
-  # driver cost (measured: collision incl. TTC risk 3.7-4.8, jerk 101-109).
+  # reward's scale. Budgets per 6,000 steps, 1.5x what the drivers cost on this profile's
+  # training episodes (`arcrl budgets --profile small --controller base|expert --steps
+  # 20000`: base jerk 594, expert jerk 172, expert collision incl. TTC risk 3.3). A jerk
+  # budget below the base's own (150, the first try) made the policy cancel the base's
+  # acceleration and stand (14 of 30 intersection routes stuck).
   csac:
     gamma: 0.995
     initial_alpha: 0.01
@@ -39,6 +42,6 @@ agent:
     lambda_update: normalised
     lambda_lr: 0.05
     lambda_max: 10.0
-    cost_budgets: {collision: 6.0, road_departure: 0.5, red_light: 0.5, jerk: 150.0}
+    cost_budgets: {collision: 6.0, road_departure: 0.5, red_light: 0.5, jerk: 900.0}
   sac: {gamma: 0.995, initial_alpha: 0.01}
   drsac: {gamma: 0.995, initial_alpha: 0.01}
