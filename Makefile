@@ -12,6 +12,7 @@ PROFILE ?= small
 SEED ?= 0
 WORKERS ?=
 BACKEND ?= local
+DEVICE ?= cpu
 PYTEST_ARGS ?=
 
 .PHONY: venv test test-slow lint format networks bench train eval-shift clean
@@ -51,7 +52,7 @@ bench: $(STAMP)
 # Train one method on the towns (TOWN=all: every network of the profile's families).
 train: $(STAMP)
 	$(BIN)/arcrl train --method $(METHOD) --town $(TOWN) --profile $(PROFILE) --seed $(SEED) \
-		--backend $(BACKEND) $(if $(WORKERS),--workers $(WORKERS))
+		--backend $(BACKEND) --device $(DEVICE) $(if $(WORKERS),--workers $(WORKERS))
 
 # Evaluate every trained checkpoint under runs/ plus the expert under a named shift.
 eval-shift: $(STAMP)

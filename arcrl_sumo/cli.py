@@ -139,6 +139,9 @@ def _train_parser(top) -> None:
     resume.add_argument("--resume", action="store_true", help="resume (error if none)")
     resume.add_argument("--fresh", action="store_true", help="start over, ignoring a checkpoint")
     train.add_argument("--no-progress", action="store_true", help="no progress bar")
+    train.add_argument(
+        "--device", default="cpu", help="learner device: cpu or cuda[:k] (rollouts stay on CPU)"
+    )
 
 
 def _eval_shift_parser(top) -> None:
@@ -444,6 +447,7 @@ def _train(args: argparse.Namespace) -> int:
         runs_dir=args.runs_dir,
         resume=True if args.resume else (False if args.fresh else None),
         progress=not args.no_progress,
+        device=args.device,
     )
     result = train(request)
     print(

@@ -377,3 +377,15 @@ def test_budgets_are_calibrated_from_the_reference_drivers_measured_costs():
         assert first.budgets[name] == pytest.approx(
             max(1.5 * total / 1000 * 6000, MIN_BUDGET), abs=1e-4
         )
+
+
+def test_the_learner_device_is_checked_before_anything_runs(tmp_path):
+    if torch.cuda.is_available():
+        pytest.skip("this machine has CUDA; the refusal is for machines without")
+    result = run_cli("train", "--profile", "smoke", "--device", "cuda", "--runs-dir", str(tmp_path))
+    assert result.returncode == 2 and "--device cuda: no CUDA device here" in result.stderr
+    assert not any(tmp_path.iterdir())  # nothing written
+    result = run_cli(
+        "train", "--profile", "smoke", "--device", "abacus", "--runs-dir", str(tmp_path)
+    )
+    assert result.returncode == 2 and "not a torch device" in result.stderr

@@ -67,6 +67,9 @@ class TrainRequest:
         resume: True: resume (error if no checkpoint); False: start over; None: resume when
             a checkpoint exists.
         progress: Show a progress bar.
+        device: Torch device of the learner (``cpu`` or ``cuda[:k]``); rollouts stay on CPU
+            processes and checkpoints hold CPU tensors, so a run resumes and evaluates on
+            any machine. Bitwise determinism is promised on CPU only.
     """
 
     method: str = "csac"
@@ -79,6 +82,7 @@ class TrainRequest:
     runs_dir: Path = RUNS_DIR
     resume: bool | None = None
     progress: bool = True
+    device: str = "cpu"
 
 
 @dataclass(frozen=True)
@@ -128,14 +132,30 @@ def env_spec(request: TrainRequest, profile: Profile) -> EnvSpec:
     )
 
 
-def make_agent(method: str, profile: Profile, seed: int, obs_dim: int):
+def make_agent(method: str, profile: Profile, seed: int, obs_dim: int, device: str = "cpu"):
     """A fresh agent of ``method`` configured by ``profile`` (:func:`agent_config`)."""
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     low, high = action_bounds(profile)
     config = dataclasses.replace(agent_config(profile, method), seed=seed)
     cls = {"sac": SAC, "drsac": SAC, "csac": CSAC, "bc": BehaviourCloning}[method]
-    return cls(obs_dim, low, high, config)
+    return cls(obs_dim, low, high, config, check_device(device))
+
+
+def check_device(device: str) -> torch.device:
+    """The learner's torch device, or a ValueError saying why it cannot be used."""
+    try:
+        resolved = torch.device(device)
+    except (RuntimeError, TypeError) as error:
+        raise ValueError(f"--device {device}: not a torch device ({error})") from None
+    if resolved.type == "cuda" and not torch.cuda.is_available():
+        raise ValueError(
+            f"--device {device}: no CUDA device here (torch {torch.__version__}, "
+            f"CUDA build {torch.version.cuda or 'none'}); use --device cpu"
+        )
+    if resolved.type not in ("cpu", "cuda"):
+        raise ValueError(f"--device {device}: cpu or cuda[:k]")
+    return resolved
 
 
 def train(request: TrainRequest) -> TrainResult:
@@ -147,6 +167,7 @@ def train(request: TrainRequest) -> TrainResult:
     """
     if request.method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {request.method!r}")
+    check_device(request.device)
     profile = load_profile(request.profile)
     workers = request.workers or profile.workers
     run_dir = run_directory(request)
@@ -178,7 +199,9 @@ def train(request: TrainRequest) -> TrainResult:
 
 def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: bool):
 
-    agent = make_agent(request.method, profile, request.seed, contract.OBSERVATION_SIZE)
+    agent = make_agent(
+        request.method, profile, request.seed, contract.OBSERVATION_SIZE, request.device
+    )
     low, high = action_bounds(profile)
     replay = ReplayBuffer(
         profile.replay_capacity,
@@ -344,7 +367,7 @@ def _train_bc(request, profile: Profile, workers: int, run_dir: Path) -> TrainRe
             seeds=tuple(int(e["seed"]) for e in episodes),
         )
         dataset.save(data_path)
-    agent = make_agent("bc", profile, request.seed, contract.OBSERVATION_SIZE)
+    agent = make_agent("bc", profile, request.seed, contract.OBSERVATION_SIZE, request.device)
     log = MetricsLog(run_dir)
     steps = max(1, profile.bc_epochs * math.ceil(dataset.steps / profile.batch_size))
     stats = agent.fit(dataset, steps)
@@ -378,7 +401,7 @@ def _save_checkpoint(
         "seed": int(request.seed),
         "workers": int(workers),
         "action": action.as_dict(),
-        "agent": agent.state_dict(),
+        "agent": _on_cpu(agent.state_dict()),
         "counters": {
             k: (list(v) if isinstance(v, list) else v) for k, v in state.items() if v is not None
         },
@@ -390,6 +413,17 @@ def _save_checkpoint(
     with open(tmp, "rb") as handle:
         os.fsync(handle.fileno())
     os.replace(tmp, path)
+
+
+def _on_cpu(value):
+    """``value`` with every tensor in it moved to the CPU (checkpoints load anywhere)."""
+    if isinstance(value, torch.Tensor):
+        return value.cpu()
+    if isinstance(value, dict):
+        return {k: _on_cpu(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return type(value)(_on_cpu(v) for v in value)
+    return value
 
 
 def _check_checkpoint(
