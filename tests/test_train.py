@@ -389,3 +389,39 @@ def test_the_learner_device_is_checked_before_anything_runs(tmp_path):
         "train", "--profile", "smoke", "--device", "abacus", "--runs-dir", str(tmp_path)
     )
     assert result.returncode == 2 and "not a torch device" in result.stderr
+
+
+def test_the_terminal_penalty_marks_critical_ends_only(tmp_path):
+    import numpy as np
+
+    from arcrl_sumo import contract
+    from arcrl_sumo.agents.replay import ReplayBuffer
+    from arcrl_sumo.experiment.rollout import Transition
+    from arcrl_sumo.experiment.train import _store, critical_ends, make_agent
+
+    def transition(reward, terminated, **costs):
+        full = dict.fromkeys(contract.COST_CHANNELS, 0.0) | costs
+        obs = np.zeros(contract.OBSERVATION_SIZE, np.float32)
+        return Transition(obs, np.zeros(2, np.float32), reward, obs, terminated, False, full)
+
+    steps = [
+        transition(0.3, True, collision=1.0),  # contact: critical
+        transition(0.3, True, collision=0.5),  # TTC risk at completion: not critical
+        transition(0.3, False, road_departure=1.0),  # not the end (cannot happen, but)
+        transition(0.3, True, red_light=1.0),  # critical
+        transition(10.3, True),  # completed
+    ]
+    assert critical_ends(steps).tolist() == [1.0, 0.0, 0.0, 1.0, 0.0]
+    profile = tmp_path / "penal.yaml"
+    profile.write_text(
+        TINY.format(name="penal", steps=300) + "agent: {sac: {terminal_penalty: 20.0}}\n",
+        encoding="utf-8",
+    )
+    for penalty, path in ((20.0, profile), (0.0, "smoke")):
+        agent = make_agent("sac", load_profile(path), 0, contract.OBSERVATION_SIZE)
+        assert agent.config.terminal_penalty == penalty
+        replay = ReplayBuffer(10, contract.OBSERVATION_SIZE, 2, contract.COST_CHANNELS, seed=0)
+        _store(agent, replay, steps)
+        stored = replay.state_dict()["reward"][:5].tolist()
+        expected = [0.3 - penalty, 0.3, 0.3, 0.3 - penalty, 10.3]
+        assert stored == pytest.approx(expected)

@@ -120,6 +120,10 @@ class SACConfig:
             :class:`ActionScaler`).
         normalize_observations: Normalise observations with running mean and variance.
         observation_clip: Normalised observations are clipped to +- this [std].
+        terminal_penalty: Subtracted from the reward of a step that ends the episode with a
+            critical event (contact, road departure, red light) when it goes into the
+            replay; the training loop applies it (0: none, the paper's reward). For the
+            unconstrained methods, for which the cost channels are otherwise invisible.
         seed: Seed of every random draw of the agent (initialisation, sampling).
     """
 
@@ -140,6 +144,7 @@ class SACConfig:
     action_map: Literal["affine", "centred"] = "affine"
     normalize_observations: bool = True
     observation_clip: float = field(default=10.0, metadata=_range(1e-3, math.inf))
+    terminal_penalty: float = field(default=0.0, metadata=_range(0.0, 1e6))
     seed: int = field(default=0, metadata=_range(0, 2**63 - 1))
 
     def __post_init__(self) -> None:

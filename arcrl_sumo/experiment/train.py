@@ -286,15 +286,39 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
     )
 
 
+def critical_ends(transitions: list[Transition]) -> np.ndarray:
+    """1.0 for each transition that ends its episode with a critical event, else 0.0.
+
+    Critical: contact (collision cost 1), a road departure or a red light, the events that
+    terminate an episode without completing it.
+    """
+    return np.array(
+        [
+            float(
+                t.terminated
+                and (
+                    t.costs["collision"] >= 1.0
+                    or t.costs["road_departure"] > 0.0
+                    or t.costs["red_light"] > 0.0
+                )
+            )
+            for t in transitions
+        ],
+        dtype=np.float32,
+    )
+
+
 def _store(agent, replay: ReplayBuffer, transitions: list[Transition]) -> None:
     if not transitions:
         return
+    penalty = float(getattr(agent.config, "terminal_penalty", 0.0))
     obs = np.stack([t.obs for t in transitions])
     agent.observe(obs)
     replay.add_batch(
         obs=obs,
         action=np.stack([t.action for t in transitions]),
-        reward=np.array([t.reward for t in transitions], dtype=np.float32),
+        reward=np.array([t.reward for t in transitions], dtype=np.float32)
+        - penalty * critical_ends(transitions),
         next_obs=np.stack([t.next_obs for t in transitions]),
         terminated=np.array([t.terminated for t in transitions]),
         costs=np.array(
