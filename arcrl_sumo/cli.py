@@ -102,6 +102,11 @@ def _simulate_parser(top, dirs: argparse.ArgumentParser) -> None:
     )
     simulate.add_argument("--family", default="nominal-urban", help="scenario family")
     simulate.add_argument("--network", help="network name (default: sampled from the family)")
+    simulate.add_argument(
+        "--category",
+        choices=("towns", "intersections", "highways"),
+        help="sample only the family's networks of this category",
+    )
     simulate.add_argument("--episodes", type=_positive_int, default=5, help="episodes to run")
     simulate.add_argument("--seed", type=int, default=0, help="first episode index")
     simulate.add_argument("--split", choices=("train", "eval"), default="eval")
@@ -366,13 +371,23 @@ def _simulate(args: argparse.Namespace) -> int:
         from arcrl_sumo.control.shielded import ShieldedController
 
         controller = ShieldedController(controller)
-    env = DriveEnv(
-        family=args.family,
-        network=args.network,
-        split=args.split,
-        gui=args.gui,
-        perception=args.perception,
-    )
+    if args.category is not None:
+        if args.network is not None:
+            raise ValueError("--network and --category: give one")
+        env = DriveEnv(
+            episode_source=_category_source(args.family, args.category, args.split),
+            split=args.split,
+            gui=args.gui,
+            perception=args.perception,
+        )
+    else:
+        env = DriveEnv(
+            family=args.family,
+            network=args.network,
+            split=args.split,
+            gui=args.gui,
+            perception=args.perception,
+        )
     log = args.step_log.open("w", encoding="utf-8") if args.step_log else None
     try:
         for index in range(args.seed, args.seed + args.episodes):
@@ -394,6 +409,17 @@ def _simulate(args: argparse.Namespace) -> int:
         if log is not None:
             log.close()
     return 0
+
+
+def _category_source(family: str, category: str, split: str):
+    """The episodes of ``family`` on its networks of ``category`` (each drawn uniformly)."""
+    from arcrl_sumo.experiment.rollout import EnvSpec, mixed_source
+    from arcrl_sumo.networks.registry import discover
+
+    networks = tuple(sorted(n.name for n in discover() if n.category == category))
+    if not networks:
+        raise ValueError(f"--category {category}: no such networks")
+    return mixed_source(EnvSpec(families={family: 1.0}, networks=networks, split=split))
 
 
 def _step_logger(log, env, controller, index: int, shielded: bool):

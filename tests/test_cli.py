@@ -73,3 +73,18 @@ def test_gui_path_through_traci_gives_the_libsumo_episode():
     row_gui = json.loads(gui.stdout.strip().splitlines()[-1])
     assert row_plain["completed"] and row_gui["steps"] == row_plain["steps"]
     assert row_gui["distance_km"] == pytest.approx(row_plain["distance_km"], abs=1e-9)
+
+
+def test_simulate_can_sample_one_category_of_a_family():
+    from arcrl_sumo.networks.registry import find
+
+    args = ("simulate", "--controller", "base", "--family", "nominal-urban", "--json")
+    result = run_cli(*args, "--category", "intersections", "--episodes", "2", "--seed", "5")
+    assert result.returncode == 0, result.stderr[-2000:]
+    rows = [json.loads(line) for line in result.stdout.splitlines()]
+    assert [r["episode"] for r in rows] == [5, 6]
+    assert all(find(r["network"]).category == "intersections" for r in rows)
+    clash = run_cli(*args, "--category", "towns", "--network", "old_town")
+    assert clash.returncode == 2 and "give one" in clash.stderr
+    empty = run_cli("simulate", "--family", "dense-highway", "--category", "towns")
+    assert empty.returncode == 2 and "fits none" in empty.stderr
