@@ -371,23 +371,13 @@ def _simulate(args: argparse.Namespace) -> int:
         from arcrl_sumo.control.shielded import ShieldedController
 
         controller = ShieldedController(controller)
+    if args.category is not None and args.network is not None:
+        raise ValueError("--network and --category: give one")
     if args.category is not None:
-        if args.network is not None:
-            raise ValueError("--network and --category: give one")
-        env = DriveEnv(
-            episode_source=_category_source(args.family, args.category, args.split),
-            split=args.split,
-            gui=args.gui,
-            perception=args.perception,
-        )
+        episodes = {"episode_source": _category_source(args.family, args.category, args.split)}
     else:
-        env = DriveEnv(
-            family=args.family,
-            network=args.network,
-            split=args.split,
-            gui=args.gui,
-            perception=args.perception,
-        )
+        episodes = {"family": args.family, "network": args.network}
+    env = DriveEnv(**episodes, split=args.split, gui=args.gui, perception=args.perception)
     log = args.step_log.open("w", encoding="utf-8") if args.step_log else None
     try:
         for index in range(args.seed, args.seed + args.episodes):
