@@ -88,8 +88,8 @@ def test_a_zero_residual_drives_exactly_like_the_base_and_a_constant_one_is_filt
     interface = ActionInterface(kind="residual", time_constant_s=0.2)
     env = _env()
     try:
-        base = run_episode(env, make("base"), 2)
-        zero = run_episode(env, ComposedController(_Constant([0.0, 0.0]), interface), 2)
+        base = run_episode(env, make("base"), 0)
+        zero = run_episode(env, ComposedController(_Constant([0.0, 0.0]), interface), 0)
         assert zero.steps == base.steps
         assert zero.metrics.as_dict() == base.metrics.as_dict()
 
