@@ -215,11 +215,15 @@ def _budgets(args: argparse.Namespace) -> int:
     for name, value in result.per_step.items():
         print(
             f"{name:<16}{value:>12.5f}{result.per_episode[name]:>14.3f}"
-            f"{result.per_1000_km[name]:>14.1f}{result.budgets[name]:>10.3f}"
+            f"{_number(result.per_1000_km[name]):>14}{result.budgets[name]:>10.3f}"
         )
     budgets = ", ".join(f"{k}: {v:g}" for k, v in result.budgets.items())
     print(f"profile: agent: {{csac: {{cost_budgets: {{{budgets}}}}}}}")
     return 0
+
+
+def _number(value: float | None) -> str:
+    return "-" if value is None else f"{value:.1f}"
 
 
 def main(argv: Sequence[str] | None = None) -> int:

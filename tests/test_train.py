@@ -333,6 +333,8 @@ def test_budgets_are_calibrated_from_the_reference_drivers_measured_costs():
     }  # fmt: skip
     with pytest.raises(ValueError, match="margin"):
         summarise(costs, 0.008, "expert", [], 10, 0.0)
+    standing = summarise(costs, 0.0, "expert", [], 10, 2.0)  # no distance: no rate per km
+    assert set(standing.per_1000_km.values()) == {None}
     # On real episodes (the seeded random driver, which does incur costs): the rates are
     # those of its own episodes stepped here (worker 0 of seed 0 starts at training episode
     # 0 and goes on with 1, 2, ...), and the CLI gives the same numbers.

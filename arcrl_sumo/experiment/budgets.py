@@ -37,7 +37,7 @@ class Calibration:
         km: Distance driven over the measured steps [km].
         per_step: Mean cost per step, per channel.
         per_episode: ``per_step`` times ``expected_episode_steps`` (the budgets' unit).
-        per_1000_km: Cost summed over the steps per 1,000 km driven.
+        per_1000_km: Cost summed over the steps per 1,000 km driven (None: no distance).
         expected_episode_steps: The episode length the budgets refer to [steps].
         margin: Suggested budget = margin x ``per_episode``, at least :data:`MIN_BUDGET`.
         budgets: The suggested budgets.
@@ -50,7 +50,7 @@ class Calibration:
     km: float
     per_step: dict[str, float]
     per_episode: dict[str, float]
-    per_1000_km: dict[str, float]
+    per_1000_km: dict[str, float | None]
     expected_episode_steps: int
     margin: float
     budgets: dict[str, float]
@@ -80,8 +80,7 @@ def summarise(
     per_episode = {n: v * expected_episode_steps for n, v in per_step.items()}
     totals = costs.sum(axis=0)
     per_km = {
-        n: float(t) * 1000.0 / km if km > 0 else math.inf
-        for n, t in zip(names, totals, strict=True)
+        n: float(t) * 1000.0 / km if km > 0 else None for n, t in zip(names, totals, strict=True)
     }
     return Calibration(
         controller=controller,
