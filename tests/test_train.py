@@ -427,3 +427,18 @@ def test_the_terminal_penalty_marks_critical_ends_only(tmp_path):
         stored = replay.state_dict()["reward"][:5].tolist()
         expected = [0.3 - penalty, 0.3, 0.3, 0.3 - penalty, 10.3]
         assert stored == pytest.approx(expected)
+
+
+def test_recorded_demonstrations_are_not_reused_for_another_action_box(tmp_path):
+    raw = tmp_path / "raw" / "demo.yaml"
+    residual = tmp_path / "residual" / "demo.yaml"
+    for path, extra in ((raw, ""), (residual, "action: {kind: residual}\n")):
+        path.parent.mkdir()
+        path.write_text(TINY.format(name="demo", steps=300) + extra, encoding="utf-8")
+    runs = str(tmp_path / "runs")
+    _train("--method", "bc", "--profile", str(raw), "--runs-dir", runs)
+    result = run_cli(
+        "train", "--no-progress", "--method", "bc", "--profile", str(residual), "--runs-dir", runs
+    )
+    assert result.returncode == 2 and "demonstrations.npz" in result.stderr
+    assert "delete the file" in result.stderr

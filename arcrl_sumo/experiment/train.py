@@ -371,6 +371,13 @@ def _train_bc(request, profile: Profile, workers: int, run_dir: Path) -> TrainRe
     data_path = run_dir / "demonstrations.npz"
     if data_path.exists():
         dataset = Dataset.load(data_path)
+        box = (tuple(float(v) for v in low), tuple(float(v) for v in high))
+        if (dataset.action_low, dataset.action_high) != box:
+            raise ValueError(
+                f"{data_path}: demonstrations labelled for the action box "
+                f"{dataset.action_low}..{dataset.action_high}, the profile's interface "
+                f"({profile.action.kind}) has {box[0]}..{box[1]}; delete the file to record anew"
+            )
     else:
         per_worker = math.ceil(profile.bc_demo_steps / workers)
         # The demonstrator labels for the profile's interface itself: the workers execute
