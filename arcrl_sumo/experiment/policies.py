@@ -1,4 +1,4 @@
-"""Rollout policies as controllers: uniform random actions, a registered controller.
+"""Rollout policies as controllers: random actions, a registered controller, a demonstrator.
 
 With :class:`~arcrl_sumo.control.policy.ActorPolicy` (a trained actor) these are what the
 training runner sends to its workers. Each is a :class:`~arcrl_sumo.control.base.Controller`,
@@ -13,9 +13,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from arcrl_sumo.contract import StepContext
+from arcrl_sumo.contract import StepContext, action_bounds
 from arcrl_sumo.control.base import Controller, make
+from arcrl_sumo.control.interface import ActionInterface
 from arcrl_sumo.control.policy import worker_seed
+from arcrl_sumo.vehicle import VehicleParams
 
 
 class RandomPolicy(Controller):
@@ -89,9 +91,9 @@ class Demonstrator(Controller):
 
     def __init__(self, interface=None, noise_std=(0.0, 0.0), seed: int = 0) -> None:
         """A demonstrator labelling for ``interface`` (None: ``raw``)."""
-        from arcrl_sumo.control.interface import ActionInterface
-
         self.interface = interface if interface is not None else ActionInterface()
+        self._low, self._high = np.asarray(action_bounds(VehicleParams()), dtype=np.float64)
+        self._label_low, self._label_high = self.interface.policy_bounds()
         self.noise_std = np.asarray(noise_std, dtype=np.float64)
         if self.noise_std.shape != (2,) or not np.all(self.noise_std >= 0.0):
             raise ValueError(f"noise_std: two standard deviations >= 0, got {noise_std!r}")
@@ -126,19 +128,15 @@ class Demonstrator(Controller):
 
     def act(self, observation: np.ndarray, context: StepContext | None) -> np.ndarray:
         """The executed (noisy) action; the clean label goes to :attr:`policy_action`."""
-        from arcrl_sumo.contract import action_bounds
-        from arcrl_sumo.vehicle import VehicleParams
-
         expert, base = self._controllers()
         clean = np.asarray(expert.act(observation, context), dtype=np.float64)
-        low, high = action_bounds(VehicleParams())
         label = clean
         if base is not None:
-            r_low, r_high = self.interface.policy_bounds()
-            label = np.clip(clean - base.act(observation, None), r_low, r_high)
+            correction = clean - base.act(observation, None)
+            label = np.clip(correction, self._label_low, self._label_high)
         self.policy_action = label.astype(np.float32)
         noisy = clean + self._rng.normal(0.0, 1.0, 2) * self.noise_std
-        return np.clip(noisy, low, high).astype(np.float32)
+        return np.clip(noisy, self._low, self._high).astype(np.float32)
 
     def diagnostics(self) -> dict[str, float]:
         """The expert's diagnostics."""
