@@ -78,8 +78,8 @@ class Profile:
         action: The action interface every method of the run learns in
             (:class:`~arcrl_sumo.control.interface.ActionInterface`): ``{kind: raw}`` (the
             ego's command) or ``{kind: residual, steer_rate_radps, accel_mps2,
-            time_constant_s, steer_jerk_mps3}`` (a correction to the observation-only base driver); recorded
-            in ``config.json``, the checkpoint and the evaluation rows.
+            time_constant_s, steer_jerk_mps3}`` (a correction to the observation-only base
+            driver); recorded in ``config.json``, the checkpoint and the evaluation rows.
     """
 
     profile: str
