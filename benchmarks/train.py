@@ -7,7 +7,8 @@ batch already sampled; replay sampling is timed as its own row. Baseline in the 
 one forward + backward pass of a plain MLP of the critic's size (obs + action -> 256 -> 256
 -> 1) on the same batch, so ``over_mlp_fwd_bwd`` compares across machines. ``per_s`` is
 1 / median (robust to other load on shared machines); ``mean_ms`` shows that load. One
-torch thread, so that the numbers do not depend on how many cores are free.
+torch thread, so that the numbers do not depend on how many cores are free, except the
+last row: the `small` profile's learner with 2 threads.
 """
 
 from __future__ import annotations
@@ -37,6 +38,7 @@ HIDDEN = (256, 256)
 WARMUP = 10
 UPDATES = 100
 TRANSITIONS = 20_000
+LEARNER_THREADS = 2
 
 
 def _bounds() -> tuple[list[float], list[float]]:
@@ -118,7 +120,15 @@ def run() -> dict:
     threads = torch.get_num_threads()
     torch.set_num_threads(1)  # one learner per core; more threads only measure the load
     try:
-        timings = {name: _time(step, UPDATES) for name, step in _cases(low, high, buffer)}
+        cases = _cases(low, high, buffer)
+        timings = {name: _time(step, UPDATES) for name, step in cases}
+        # The `small` profile's learner (learner_threads: 2): both cores on the updates,
+        # which the workers leave idle while the learner updates.
+        torch.set_num_threads(LEARNER_THREADS)
+        heads = dict(cases)["constrained SAC update (3 critics x 4 heads)"]
+        timings[f"constrained SAC update (3 critics x 4 heads), {LEARNER_THREADS} threads"] = _time(
+            heads, UPDATES
+        )
     finally:
         torch.set_num_threads(threads)
     reference = statistics.median(next(iter(timings.values())))
@@ -142,7 +152,8 @@ def run() -> dict:
         "name": "train",
         "notes": f"gradient updates only (no environment): batch {BATCH}, hidden {HIDDEN}, "
         f"observation {OBSERVATION_SIZE}, action 2, {UPDATES} timed calls after {WARMUP} "
-        "warm-up, CPU, one torch thread; environment steps per second with 1 and 2 workers "
-        "are the runner's benchmark",
+        "warm-up, CPU, one torch thread unless the case says otherwise; environment steps per "
+        "second with 1 and 2 workers are the runner's benchmark, and a training run's "
+        "metrics.csv reports its steps/s and cpu_utilisation per round",
         "rows": rows,
     }

@@ -43,5 +43,11 @@ agent:
     lambda_lr: 0.05
     lambda_max: 10.0
     cost_budgets: {collision: 6.0, road_departure: 0.5, red_light: 0.5, jerk: 900.0}
+    # Warm start from the DART demonstrations (the actor, its normaliser, the replay)
+    # with a BC term that fades out over two thirds of the updates, and 5-step returns.
+    init: bc
+    bc_weight: 0.4
+    bc_decay_updates: 10000
+    n_step: 5
   sac: {gamma: 0.995, initial_alpha: 0.01}
   drsac: {gamma: 0.995, initial_alpha: 0.01}

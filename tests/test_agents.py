@@ -767,3 +767,105 @@ def test_agent_constants_match_the_environment():
     assert tuple(step_costs) == COST_CHANNELS
     world = SimpleNamespace(events=quiet, speed_limit_mps=10.0, ego=SimpleNamespace(vx_mps=5.0))
     assert tuple(rewards(world, 0.25, (0.0, 0.0))) == REWARD_TERMS
+
+
+# ---------------------------------------------------------------------------------------
+# n-step targets and the BC term of a warm start
+# ---------------------------------------------------------------------------------------
+
+
+def test_an_n_step_batch_bootstraps_with_gamma_to_its_horizon():
+    agent = SAC(2, LOW, HIGH, SACConfig(**SMALL, seed=3))
+    rng = np.random.default_rng(0)
+    obs, next_obs = rng.normal(size=(2, 4, 2)).astype(np.float32)
+    batch = Batch(
+        obs=torch.from_numpy(obs),
+        action=torch.tensor([[0.5], [-1.0], [1.5], [0.0]]),
+        reward=torch.tensor([1.0, 2.0, -1.0, 0.5]),
+        next_obs=torch.from_numpy(next_obs),
+        done=torch.tensor([0.0, 0.0, 1.0, 0.0]),
+        costs=torch.zeros(4, 0),
+        horizon=torch.tensor([1.0, 3.0, 2.0, 5.0]),
+    )
+    discount = batch.discount(0.9)
+    assert discount.tolist() == pytest.approx([0.9, 0.729, 0.81, 0.59049])
+    # The agent's target, recomputed from the same draw of next actions.
+    generator = torch.Generator().manual_seed(0)
+    generator.set_state(agent.generator.get_state())
+    with torch.no_grad():
+        x_next = agent.obs_normalizer(batch.next_obs)
+        next_action, next_log_pi = agent.actor.sample(x_next, generator)
+        next_q = agent.critic_target(x_next, next_action).min(dim=0).values
+        soft = next_q - agent.alpha * next_log_pi
+    expected = batch.reward + discount * (1 - batch.done) * soft
+    one_step = batch.reward + 0.9 * (1 - batch.done) * soft
+    stats = agent.update(batch)
+    assert stats["target_q"] == pytest.approx(float(expected.mean()), rel=1e-5)
+    assert stats["target_q"] != pytest.approx(float(one_step.mean()), rel=1e-3)
+
+
+def test_replay_keeps_the_horizon_and_reads_old_checkpoints_as_one_step():
+    buffer = ReplayBuffer(10, 3, 2, cost_names=("collision", "jerk"), seed=1)
+    for k in range(4):
+        buffer.add(*_transition(k), horizon=k + 1)
+    state = buffer.state_dict()
+    assert state["horizon"].tolist() == [1.0, 2.0, 3.0, 4.0]
+    assert buffer.batch_at(np.array([3, 0])).horizon.tolist() == [4.0, 1.0]
+    old = {k: v for k, v in state.items() if k != "horizon"}
+    restored = ReplayBuffer(10, 3, 2, cost_names=("collision", "jerk"), seed=0)
+    restored.load_state_dict(old)
+    assert restored.batch_at(np.arange(4)).horizon.tolist() == [1.0] * 4
+
+
+def test_the_bc_term_pulls_the_actor_to_the_demonstrations_and_fades_out():
+    with pytest.raises(ValueError, match="bc_weight: needs demonstrations"):
+        SACConfig(bc_weight=1.0)
+    config = SACConfig(**SMALL, init="bc", bc_weight=1.0, bc_decay_updates=300, seed=4)
+    assert [config.bc_weight_at(k) for k in (0, 150, 300, 400)] == [1.0, 0.5, 0.0, 0.0]
+    # Replay of random actions with reward 1: Q grows; nothing in it prefers any action.
+    buffer = ReplayBuffer(2000, 2, 1, seed=0)
+    rng = np.random.default_rng(1)
+    obs = rng.uniform(-1, 1, (2000, 2)).astype(np.float32)
+    buffer.add_batch(
+        obs,
+        rng.uniform(-2, 2, (2000, 1)).astype(np.float32),
+        np.ones(2000, np.float32),
+        obs,
+        np.zeros(2000, bool),
+    )
+    # The demonstrator always commands 1.5 (unit 0.75).
+    demo_obs = torch.from_numpy(rng.uniform(-1, 1, (256, 2)).astype(np.float32))
+    demo_action = torch.full((256, 1), 1.5)
+    cloned, plain = SAC(2, LOW, HIGH, config), SAC(2, LOW, HIGH, config)
+    errors = []
+    for _ in range(200):
+        stats = cloned.update(buffer.sample(64), (demo_obs, demo_action))
+        errors.append(stats["bc_mse"])
+        plain.update(buffer.sample(64))
+    assert errors[-1] < 0.5 * errors[0]
+    gap = {
+        name: float(np.abs(agent.act(demo_obs.numpy(), deterministic=True) - 1.5).mean())
+        for name, agent in (("cloned", cloned), ("plain", plain))
+    }
+    assert gap["cloned"] < 0.5 * gap["plain"], gap
+    # Past the decay the term is gone: no statistics, no demonstrations needed.
+    for _ in range(101):
+        stats = cloned.update(buffer.sample(64), (demo_obs, demo_action))
+    assert "bc_mse" not in stats and cloned.config.bc_weight_at(cloned.updates) == 0.0
+
+
+def test_the_demonstration_sampler_is_seeded_and_resumes_its_draws():
+    from arcrl_sumo.agents import DemonstrationSampler
+
+    obs = np.arange(20, dtype=np.float32).reshape(10, 2)
+    action = np.arange(10, dtype=np.float32).reshape(10, 1)
+    sampler = DemonstrationSampler(obs, action, seed=5)
+    first_obs, first_action = sampler.sample(6)
+    assert torch.equal(first_obs[:, 0] / 2, first_action[:, 0])  # pairs stay together
+    state = sampler.state_dict()
+    expected = sampler.sample(4)[1]
+    restored = DemonstrationSampler(obs, action, seed=0)
+    restored.load_state_dict(state)
+    assert torch.equal(restored.sample(4)[1], expected)
+    with pytest.raises(ValueError, match="for 10 demonstrations"):
+        DemonstrationSampler(obs[:5], action[:5]).load_state_dict(state)

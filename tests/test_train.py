@@ -55,6 +55,14 @@ def test_smoke_profile_trains_every_method(tmp_path, method):
     assert losses and all(math.isfinite(v) for v in losses)
     if method == "csac":
         assert any(k.startswith("lambda_") for k in rows[-1])
+    if method != "bc":  # where each round's time went, and how busy the cores were
+        previous = 0
+        for row in rows:
+            steps, previous = int(row["env_steps"]) - previous, int(row["env_steps"])
+            collect, update = float(row["collect_s"]), float(row["update_s"])
+            assert collect > 0 and update >= 0
+            assert steps / (collect + update) == pytest.approx(float(row["steps_per_s"]), rel=0.05)
+            assert 0 < float(row["cpu_utilisation"]) <= 1.05
     if method == "bc":
         assert float(rows[-1]["driving_hours"]) == pytest.approx(
             int(rows[-1]["demo_steps"]) * 0.05 / 3600
@@ -72,11 +80,21 @@ def _tensors(state, prefix=""):
             yield from _tensors(item, f"{prefix}[{k}]")
 
 
+WARM_START = "agent: {csac: {init: bc, bc_weight: 0.4, bc_decay_updates: 500, n_step: 3}}\n"
+
+
 def test_resume_after_kill_matches_an_uninterrupted_run(tmp_path):
+    # A warm-started run with n-step returns: the demonstrations' sampler, the cloned start
+    # and the n-step replay must all resume exactly.
     profile = tmp_path / "resume.yaml"
-    profile.write_text(TINY.format(name="resume", steps=900), encoding="utf-8")
+    profile.write_text(TINY.format(name="resume", steps=900) + WARM_START, encoding="utf-8")
     common = ("--method", "csac", "--profile", str(profile))
     _train(*common, "--runs-dir", str(tmp_path / "a"))
+    run_a = tmp_path / "a" / "csac" / "all" / "seed0"
+    first = read_metrics(run_a)[0]
+    # No random warm-up: the cloned policy acts and learns from the first round on.
+    assert int(first["env_steps"]) == 100 and int(first["updates"]) == 25
+    assert float(first["bc_weight"]) > 0 and (run_a / "demonstrations.npz").exists()
     # The same run, killed with SIGKILL after its first checkpoint, then resumed.
     runs_b = tmp_path / "b"
     checkpoint = runs_b / "csac" / "all" / "seed0" / "checkpoint.pt"
@@ -94,9 +112,12 @@ def test_resume_after_kill_matches_an_uninterrupted_run(tmp_path):
     killed_at = torch.load(checkpoint, weights_only=True)["counters"]["env_steps"]
     assert killed_at < 900
     _train(*common, "--runs-dir", str(runs_b))  # resumes automatically
-    a = torch.load(tmp_path / "a" / "csac" / "all" / "seed0" / "checkpoint.pt", weights_only=True)
+    a = torch.load(run_a / "checkpoint.pt", weights_only=True)
     b = torch.load(checkpoint, weights_only=True)
     assert a["counters"] == b["counters"]
+    # The replay holds the demonstrations and the run's steps, as 1- to 3-step returns.
+    assert a["replay"]["size"] == a["counters"]["demo_steps"] + 900
+    assert set(a["replay"]["horizon"].tolist()) == {1.0, 2.0, 3.0}
     pairs = list(zip(_tensors(a["agent"]), _tensors(b["agent"]), strict=True))
     assert pairs
     for (name, x), (_, y) in pairs:
@@ -398,7 +419,7 @@ def test_the_terminal_penalty_marks_critical_ends_only(tmp_path):
 
     from arcrl_sumo import contract
     from arcrl_sumo.agents.replay import ReplayBuffer
-    from arcrl_sumo.experiment.rollout import Transition
+    from arcrl_sumo.experiment.rollout import Collected, Transition
     from arcrl_sumo.experiment.train import _store, critical_ends, make_agent
 
     def transition(reward, terminated, **costs):
@@ -423,7 +444,7 @@ def test_the_terminal_penalty_marks_critical_ends_only(tmp_path):
         agent = make_agent("sac", load_profile(path), 0, contract.OBSERVATION_SIZE)
         assert agent.config.terminal_penalty == penalty
         replay = ReplayBuffer(10, contract.OBSERVATION_SIZE, 2, contract.COST_CHANNELS, seed=0)
-        _store(agent, replay, steps)
+        _store(agent, replay, [Collected(steps, [], 0)])
         stored = replay.state_dict()["reward"][:5].tolist()
         expected = [0.3 - penalty, 0.3, 0.3, 0.3 - penalty, 10.3]
         assert stored == pytest.approx(expected)
@@ -442,3 +463,37 @@ def test_recorded_demonstrations_are_not_reused_for_another_action_box(tmp_path)
     )
     assert result.returncode == 2 and "demonstrations.npz" in result.stderr
     assert "delete the file" in result.stderr
+
+
+def test_n_step_returns_sum_discounted_steps_and_stop_at_episode_ends():
+    import numpy as np
+
+    from arcrl_sumo.experiment.train import n_step_returns
+
+    reward = np.array([1.0, 2.0, 3.0, 4.0, 5.0, 6.0], np.float32)
+    costs = np.stack([reward, 10 * reward], axis=1)
+    terminated = np.array([0, 0, 0, 0, 0, 1], bool)
+    ends = terminated | np.array([0, 0, 1, 0, 0, 0], bool)  # step 2 is truncated
+    total, cost_total, last, horizon = n_step_returns(reward, costs, terminated, ends, 3, 0.5)
+    assert total.tolist() == [2.75, 3.5, 3.0, 8.0, 8.0, 6.0]
+    assert cost_total[:, 1].tolist() == [27.5, 35.0, 30.0, 80.0, 80.0, 60.0]
+    assert last.tolist() == [2, 2, 2, 5, 5, 5] and horizon.tolist() == [3, 2, 1, 3, 2, 1]
+    # Against a step-by-step loop on random episodes, and n = 1 is the identity.
+    rng = np.random.default_rng(0)
+    reward = rng.normal(size=200).astype(np.float32)
+    ends = rng.random(200) < 0.1
+    terminated = ends & (rng.random(200) < 0.5)
+    costs = rng.random((200, 2)).astype(np.float32)
+    total, cost_total, last, horizon = n_step_returns(reward, costs, terminated, ends, 5, 0.9)
+    for t in range(200):
+        expected, k = 0.0, t
+        while True:
+            expected += 0.9 ** (k - t) * reward[k]
+            if ends[k] or k - t == 4 or k == 199:
+                break
+            k += 1
+        assert total[t] == pytest.approx(expected, rel=1e-5, abs=1e-6)
+        assert last[t] == k and horizon[t] == k - t + 1
+    one = n_step_returns(reward, costs, terminated, ends, 1, 0.9)
+    assert np.array_equal(one[0], reward) and np.array_equal(one[1], costs)
+    assert np.array_equal(one[2], np.arange(200)) and set(one[3].tolist()) == {1.0}

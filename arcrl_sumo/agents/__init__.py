@@ -24,7 +24,7 @@ from arcrl_sumo.agents.networks import (
     TanhGaussianActor,
     mlp,
 )
-from arcrl_sumo.agents.replay import Batch, ReplayBuffer
+from arcrl_sumo.agents.replay import Batch, DemonstrationSampler, ReplayBuffer
 from arcrl_sumo.agents.sac import SAC
 
 __all__ = [
@@ -38,6 +38,7 @@ __all__ = [
     "CostCriticEnsemble",
     "CostCriticHeads",
     "Dataset",
+    "DemonstrationSampler",
     "EnsembleLinear",
     "QEnsemble",
     "ReplayBuffer",

@@ -45,6 +45,7 @@ def check_config(config: object) -> None:
     Raises:
         ValueError: naming the class, the field and the offending value.
     """
+    name = type(config).__name__
     for spec in dataclasses.fields(config):  # type: ignore[arg-type]
         if "range" not in spec.metadata:
             continue
@@ -60,11 +61,9 @@ def check_config(config: object) -> None:
             if item is None:
                 continue
             if isinstance(item, bool) or not isinstance(item, (int, float)):
-                raise ValueError(f"{type(config).__name__}.{spec.name}: {item!r} is not a number")
+                raise ValueError(f"{name}.{spec.name}: {item!r} is not a number")
             if not low <= item <= high:  # also rejects NaN
-                raise ValueError(
-                    f"{type(config).__name__}.{spec.name}: {item:g} is outside [{low:g}, {high:g}]"
-                )
+                raise ValueError(f"{name}.{spec.name}: {item:g} is outside [{low:g}, {high:g}]")
 
 
 def config_to_dict(config: object) -> dict[str, Any]:
@@ -124,6 +123,21 @@ class SACConfig:
             critical event (contact, road departure, red light) when it goes into the
             replay; the training loop applies it (0: none, the paper's reward). For the
             unconstrained methods, for which the cost channels are otherwise invisible.
+        init: How the training loop starts the agent. ``none``: fresh networks, then
+            ``learning_starts`` steps of uniform random actions. ``bc``: a warm start from
+            demonstrations: the loop records the profile's DART demonstrations, clones them
+            (the profile's ``bc`` agent settings), copies the cloned actor and its
+            observation normaliser into this agent, seeds the replay with the demonstrated
+            transitions and skips the random warm-up.
+        bc_weight: Weight w of a behaviour-cloning term in the actor loss,
+            w x mean|Q| x E_demo[|tanh(mean(s)) - a_demo|^2] in [-1, 1] action units on a
+            minibatch of the demonstrations (TD3+BC's scaling by the critic's magnitude,
+            Fujimoto & Gu 2021: w = 0.4 is their alpha = 2.5); needs ``init: bc``.
+        bc_decay_updates: The BC weight falls linearly from ``bc_weight`` to 0 over this
+            many updates (0: it stays constant).
+        n_step: Length of the n-step returns of the critics' targets: the training loop
+            stores sum_i gamma^i r_(t+i) over up to n steps of one episode with the
+            observation n steps on, and the target bootstraps with gamma^n (1: one-step TD).
         seed: Seed of every random draw of the agent (initialisation, sampling).
     """
 
@@ -145,15 +159,30 @@ class SACConfig:
     normalize_observations: bool = True
     observation_clip: float = field(default=10.0, metadata=_range(1e-3, math.inf))
     terminal_penalty: float = field(default=0.0, metadata=_range(0.0, 1e6))
+    init: Literal["none", "bc"] = "none"
+    bc_weight: float = field(default=0.0, metadata=_range(0.0, 1e3))
+    bc_decay_updates: int = field(default=0, metadata=_range(0, 1 << 34))
+    n_step: int = field(default=1, metadata=_range(1, 1000))
     seed: int = field(default=0, metadata=_range(0, 2**63 - 1))
 
     def __post_init__(self) -> None:
         check_config(self)
+        name = type(self).__name__
         if not self.hidden_sizes:
-            raise ValueError(f"{type(self).__name__}.hidden_sizes: needs at least one layer")
+            raise ValueError(f"{name}.hidden_sizes: needs at least one layer")
         if not self.log_std_min < self.log_std_max:
-            raise ValueError(f"{type(self).__name__}.log_std_min: must be below log_std_max")
+            raise ValueError(f"{name}.log_std_min: must be below log_std_max")
         check_action_map(self)
+        if self.init not in ("none", "bc"):
+            raise ValueError(f"{name}.init: none or bc, not {self.init!r}")
+        if self.bc_weight > 0 and self.init != "bc":
+            raise ValueError(f"{name}.bc_weight: needs demonstrations (init: bc)")
+
+    def bc_weight_at(self, updates: int) -> float:
+        """The BC term's weight after ``updates`` updates (linear decay to 0)."""
+        if self.bc_decay_updates == 0:
+            return self.bc_weight
+        return self.bc_weight * max(0.0, 1.0 - updates / self.bc_decay_updates)
 
 
 def _default_budgets() -> dict[str, float]:

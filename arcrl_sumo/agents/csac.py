@@ -163,6 +163,7 @@ class CSAC(SAC):
         done: torch.Tensor,
         next_obs: torch.Tensor,
         next_action: torch.Tensor,
+        discount: torch.Tensor | float | None = None,
     ) -> torch.Tensor:
         """TD targets of the cost critics, taking the larger target estimate: (K, B).
 
@@ -171,13 +172,15 @@ class CSAC(SAC):
             done: Termination flags (B,).
             next_obs: Normalised next observations (B, O).
             next_action: Next actions in [-1, 1] (B, A), sampled from the policy.
+            discount: Per-transition gamma^n (B,) of n-step transitions (None: gamma).
         """
         with torch.no_grad():
             next_values = self.cost_critic_target(next_obs, next_action)  # (K, E, B)
             larger = pessimistic_value(
                 next_values, self.config.cost_target_members, self.cost_generator
             )
-            return td_target(costs, done, larger, self.config.gamma)
+            gamma = self.config.gamma if discount is None else discount
+            return td_target(costs, done, larger, gamma)
 
     def upper_confidence_cost(self, obs: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
         """Eq. (8) for normalised observations and [-1, 1] actions: (K, B)."""
@@ -187,8 +190,12 @@ class CSAC(SAC):
     # Learning
     # -----------------------------------------------------------------------------------
 
-    def update(self, batch: Batch) -> dict[str, float]:
+    def update(
+        self, batch: Batch, demonstrations: tuple[torch.Tensor, torch.Tensor] | None = None
+    ) -> dict[str, float]:
         """One gradient step of reward critics, cost critics, actor and temperature.
+
+        ``demonstrations``: as for :meth:`SAC.update` (the BC term of the actor loss).
 
         Returns:
             SAC's keys (see :meth:`SAC.update`) plus ``cost_critic_loss``, ``penalty``
@@ -200,17 +207,18 @@ class CSAC(SAC):
         obs, next_obs, action = self.prepare(batch)
         reward, done = batch.reward.to(self.device), batch.done.to(self.device)
         costs = batch.select_costs(self.cost_names).to(self.device).T  # (K, B)
+        discount = self.discount(batch)
         alpha = self.log_alpha.detach().exp()
 
         # Reward critics: clipped double-Q soft target.
         with torch.no_grad():
             next_action, next_log_pi = self.actor.sample(next_obs, self.generator)
         stats = self.reward_critic_step(
-            obs, action, reward, done, next_obs, next_action, next_log_pi, alpha
+            obs, action, reward, done, next_obs, next_action, next_log_pi, alpha, discount
         )
 
         # Cost critics: every member regresses onto the larger target estimate.
-        target_cost = self.cost_targets(costs, done, next_obs, next_action)  # (K, B)
+        target_cost = self.cost_targets(costs, done, next_obs, next_action, discount)  # (K, B)
         cost_q = self.cost_critic(obs, action)  # (K, E, B)
         cost_critic_loss = (cost_q - target_cost[:, None]).square().mean(dim=-1).sum()
         optimizer_step(self.cost_critic_optimizer, cost_critic_loss)
@@ -221,7 +229,8 @@ class CSAC(SAC):
             q_pi = self.critic(obs, pi).min(dim=0).values
             cost_ucb = self.upper_confidence_cost(obs, pi)  # (K, B)
         penalty = (self.lambdas[:, None] * cost_ucb).sum(dim=0)
-        actor_loss = (alpha * log_pi - q_pi + penalty).mean()
+        bc_loss, bc_stats = self.demonstration_loss(q_pi, demonstrations)
+        actor_loss = (alpha * log_pi - q_pi + penalty).mean() + bc_loss
         optimizer_step(self.actor_optimizer, actor_loss)
 
         # Temperature, target critics (reward and cost), counter.
@@ -235,7 +244,7 @@ class CSAC(SAC):
             self.lambdas.tolist(),
             strict=True,
         )
-        stats |= {
+        stats |= bc_stats | {
             "actor_loss": actor_loss.item(),
             "cost_critic_loss": cost_critic_loss.item(),
             "penalty": float(penalty.detach().mean()),

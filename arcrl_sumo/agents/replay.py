@@ -2,9 +2,12 @@
 
 Stored per transition: observation, the action executed in environment units (after any
 shield projection: what the environment actually received), reward, next observation,
-``terminated`` and one value per named cost channel. ``truncated`` is not stored: a
-time-limit or stuck truncation is not a terminal state, so targets bootstrap through it
-(gymnasium's terminated / truncated contract).
+``terminated``, one value per named cost channel and the ``horizon``: how many environment
+steps lie between the observation and the next observation (1 for a one-step transition;
+n for an n-step return, whose reward and costs are then discounted sums and whose target
+bootstraps with gamma^n). ``truncated`` is not stored: a time-limit or stuck truncation is
+not a terminal state, so targets bootstrap through it (gymnasium's terminated / truncated
+contract).
 """
 
 from __future__ import annotations
@@ -31,6 +34,8 @@ class Batch:
             not termination.
         costs: Cost per channel (B, K), columns in the order of ``cost_names``.
         cost_names: Names of the K cost channels.
+        horizon: Environment steps from ``obs`` to ``next_obs`` (B,), float; None means 1
+            for every transition.
     """
 
     obs: torch.Tensor
@@ -40,6 +45,7 @@ class Batch:
     done: torch.Tensor
     costs: torch.Tensor
     cost_names: tuple[str, ...] = ()
+    horizon: torch.Tensor | None = None
 
     def __post_init__(self) -> None:
         size = self.obs.shape[0]
@@ -51,6 +57,8 @@ class Batch:
             "done": (size,),
             "costs": (size, len(self.cost_names)),
         }
+        if self.horizon is not None:
+            expected["horizon"] = (size,)
         for name, shape in expected.items():
             actual = tuple(getattr(self, name).shape)
             if actual != shape:
@@ -87,12 +95,18 @@ class Batch:
             return self.costs
         return self.costs[:, [self.cost_names.index(n) for n in names]]
 
+    def discount(self, gamma: float) -> torch.Tensor | float:
+        """The bootstrap discount of each transition: gamma^horizon (B,), or ``gamma``."""
+        if self.horizon is None:
+            return gamma
+        return torch.pow(torch.as_tensor(gamma, dtype=self.reward.dtype), self.horizon)
+
     def to(self, device: torch.device | str) -> Batch:
         """The batch on ``device``."""
         moved = {
             f.name: getattr(self, f.name).to(device)
             for f in dataclasses.fields(self)
-            if f.name != "cost_names"
+            if f.name != "cost_names" and getattr(self, f.name) is not None
         }
         return Batch(**moved, cost_names=self.cost_names)
 
@@ -136,6 +150,7 @@ class ReplayBuffer:
         self._reward = np.zeros(self.capacity, dtype=np.float32)
         self._done = np.zeros(self.capacity, dtype=bool)
         self._costs = np.zeros((self.capacity, len(self.cost_names)), dtype=np.float32)
+        self._horizon = np.ones(self.capacity, dtype=np.float32)
         self._position = 0
         self._size = 0
         self._rng = np.random.default_rng(seed)
@@ -151,6 +166,7 @@ class ReplayBuffer:
         next_obs: np.ndarray,
         terminated: bool,
         costs: Mapping[str, float] | None = None,
+        horizon: int = 1,
     ) -> None:
         """Store one transition.
 
@@ -162,6 +178,7 @@ class ReplayBuffer:
             terminated: The step ended the episode in a terminal state (not truncation).
             costs: ``info["costs"]``: a value for every channel of the buffer (extra
                 channels are ignored).
+            horizon: Environment steps from ``obs`` to ``next_obs``.
 
         Raises:
             KeyError: when a channel of the buffer is missing from ``costs``.
@@ -177,6 +194,7 @@ class ReplayBuffer:
         self._next_obs[k] = next_obs
         self._done[k] = bool(terminated)
         self._costs[k] = [costs[n] for n in self.cost_names]
+        self._horizon[k] = horizon
         self._position = (k + 1) % self.capacity
         self._size = min(self._size + 1, self.capacity)
 
@@ -188,15 +206,20 @@ class ReplayBuffer:
         next_obs: np.ndarray,
         terminated: np.ndarray,
         costs: np.ndarray | None = None,
+        horizon: np.ndarray | None = None,
     ) -> None:
-        """Store N transitions at once (arrays with a leading N; costs (N, K) by column).
+        """Store N transitions at once.
+
+        Arrays have a leading N; costs are (N, K) by column; ``horizon`` (N,) is None for
+        one-step transitions.
 
         Raises:
             ValueError: when the arrays disagree in length.
         """
         n = len(obs)
         costs = np.zeros((n, len(self.cost_names)), np.float32) if costs is None else costs
-        arrays = (action, reward, next_obs, terminated, costs)
+        horizon = np.ones(n, np.float32) if horizon is None else horizon
+        arrays = (action, reward, next_obs, terminated, costs, horizon)
         if any(len(a) != n for a in arrays):
             raise ValueError("ReplayBuffer.add_batch: arrays of different lengths")
         index = (self._position + np.arange(n)) % self.capacity
@@ -210,6 +233,7 @@ class ReplayBuffer:
         self._next_obs[index] = next_obs[keep]
         self._done[index] = terminated[keep]
         self._costs[index] = costs[keep]
+        self._horizon[index] = horizon[keep]
         self._position = int((self._position + n) % self.capacity)
         self._size = min(self._size + n, self.capacity)
 
@@ -238,6 +262,7 @@ class ReplayBuffer:
             done=tensor(self._done.astype(np.float32)),
             costs=tensor(self._costs),
             cost_names=self.cost_names,
+            horizon=tensor(self._horizon),
         )
 
     def state_dict(self) -> dict[str, Any]:
@@ -256,6 +281,7 @@ class ReplayBuffer:
             "next_obs": torch.from_numpy(self._next_obs[filled].copy()),
             "done": torch.from_numpy(self._done[filled].copy()),
             "costs": torch.from_numpy(self._costs[filled].copy()),
+            "horizon": torch.from_numpy(self._horizon[filled].copy()),
             "rng": self._rng.bit_generator.state,
         }
 
@@ -272,5 +298,57 @@ class ReplayBuffer:
         size = int(state["size"])
         for name in ("obs", "action", "reward", "next_obs", "done", "costs"):
             getattr(self, f"_{name}")[:size] = state[name].numpy()
+        self._horizon[:] = 1.0  # checkpoints before n-step returns hold one-step transitions
+        if "horizon" in state:
+            self._horizon[:size] = state["horizon"].numpy()
         self._size, self._position = size, int(state["position"])
+        self._rng.bit_generator.state = state["rng"]
+
+
+class DemonstrationSampler:
+    """Seeded minibatches of demonstrated (observation, action) pairs for a BC term.
+
+    The arrays are the run's demonstrations (kept in their own file); :meth:`state_dict`
+    holds only the sampler's generator state, so a resumed run draws the same minibatches.
+    """
+
+    def __init__(self, obs: np.ndarray, action: np.ndarray, seed: int = 0) -> None:
+        """Sample from ``obs`` (N, O) and ``action`` (N, A), environment units.
+
+        Raises:
+            ValueError: for no demonstrations or arrays of different lengths.
+        """
+        if len(obs) == 0 or len(obs) != len(action):
+            raise ValueError(
+                f"DemonstrationSampler: {len(obs)} observations and {len(action)} actions"
+            )
+        self._obs = torch.from_numpy(np.ascontiguousarray(obs, dtype=np.float32))
+        self._action = torch.from_numpy(np.ascontiguousarray(action, dtype=np.float32))
+        self._rng = np.random.default_rng(seed)
+
+    def __len__(self) -> int:
+        return int(self._obs.shape[0])
+
+    def sample(
+        self, batch_size: int, device: torch.device | str = "cpu"
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """Raw observations (B, O) and actions (B, A), drawn uniformly with replacement."""
+        index = torch.from_numpy(self._rng.integers(0, len(self), size=batch_size))
+        return self._obs[index].to(device), self._action[index].to(device)
+
+    def state_dict(self) -> dict[str, Any]:
+        """The generator state (plain data)."""
+        return {"steps": len(self), "rng": self._rng.bit_generator.state}
+
+    def load_state_dict(self, state: Mapping[str, Any]) -> None:
+        """Restore the generator state of a sampler over the same demonstrations.
+
+        Raises:
+            ValueError: when the number of demonstrations differs.
+        """
+        if int(state["steps"]) != len(self):
+            raise ValueError(
+                f"DemonstrationSampler: the state is for {state['steps']} demonstrations, "
+                f"this sampler has {len(self)}"
+            )
         self._rng.bit_generator.state = state["rng"]

@@ -41,9 +41,16 @@ from arcrl_sumo.agents.replay import Batch
 
 
 def td_target(
-    reward: torch.Tensor, done: torch.Tensor, next_value: torch.Tensor, gamma: float
+    reward: torch.Tensor,
+    done: torch.Tensor,
+    next_value: torch.Tensor,
+    gamma: float | torch.Tensor,
 ) -> torch.Tensor:
-    """One-step target r + gamma (1 - done) V(s'); ``next_value`` may have leading dims."""
+    """Target r + gamma (1 - done) V(s'); ``next_value`` may have leading dims.
+
+    ``gamma`` is a number or a per-transition discount (B,), gamma^n for n-step returns
+    (:meth:`~arcrl_sumo.agents.replay.Batch.discount`).
+    """
     return reward + gamma * (1.0 - done) * next_value
 
 
@@ -189,34 +196,74 @@ class SAC:
         action = self.scaler.to_unit(batch.action).clamp(-1.0, 1.0)
         return self.obs_normalizer(batch.obs), self.obs_normalizer(batch.next_obs), action
 
-    def update(self, batch: Batch) -> dict[str, float]:
+    def update(
+        self, batch: Batch, demonstrations: tuple[torch.Tensor, torch.Tensor] | None = None
+    ) -> dict[str, float]:
         """One gradient step of critics, actor and temperature, then the target critics.
+
+        Args:
+            batch: Replay minibatch.
+            demonstrations: Raw observations and demonstrated actions (environment units)
+                for the BC term of the actor loss (``bc_weight``); None: no BC term.
 
         Returns:
             ``critic_loss``, ``q`` (mean of both critics on the batch), ``target_q``,
             ``actor_loss``, ``alpha_loss``, ``alpha``, ``entropy`` (mean -log pi of the
-            current policy) and ``updates`` (count after this one).
+            current policy) and ``updates`` (count after this one); with demonstrations
+            also ``bc_mse`` and ``bc_weight``.
         """
         obs, next_obs, action = self.prepare(batch)
         reward, done = batch.reward.to(self.device), batch.done.to(self.device)
+        discount = self.discount(batch)
         alpha = self.log_alpha.detach().exp()
 
         # Critics: regress both onto the clipped double-Q soft target.
         with torch.no_grad():
             next_action, next_log_pi = self.actor.sample(next_obs, self.generator)
         stats = self.reward_critic_step(
-            obs, action, reward, done, next_obs, next_action, next_log_pi, alpha
+            obs, action, reward, done, next_obs, next_action, next_log_pi, alpha, discount
         )
 
-        # Actor: minimise E[alpha log pi - min_i Q_i(s, pi(s))].
+        # Actor: minimise E[alpha log pi - min_i Q_i(s, pi(s))] (+ the BC term).
         pi, log_pi = self.actor.sample(obs, self.generator)
         with frozen(self.critic):
             q_pi = self.critic(obs, pi).min(dim=0).values
-        actor_loss = (alpha * log_pi - q_pi).mean()
+        bc_loss, bc_stats = self.demonstration_loss(q_pi, demonstrations)
+        actor_loss = (alpha * log_pi - q_pi).mean() + bc_loss
         optimizer_step(self.actor_optimizer, actor_loss)
 
         # Temperature, target critics, counter.
-        return stats | {"actor_loss": actor_loss.item()} | self.finish_update(log_pi.detach())
+        stats |= {"actor_loss": actor_loss.item()} | bc_stats
+        return stats | self.finish_update(log_pi.detach())
+
+    def discount(self, batch: Batch) -> torch.Tensor | float:
+        """The bootstrap discount of each transition, gamma^horizon, on the agent's device."""
+        discount = batch.discount(self.config.gamma)
+        return discount.to(self.device) if isinstance(discount, torch.Tensor) else discount
+
+    def demonstration_loss(
+        self, q_pi: torch.Tensor, demonstrations: tuple[torch.Tensor, torch.Tensor] | None
+    ) -> tuple[torch.Tensor | float, dict[str, float]]:
+        """The BC term w x mean|Q| x E_demo[|tanh(mean(s)) - a|^2] of the actor loss.
+
+        ``w`` is :meth:`~arcrl_sumo.agents.common.SACConfig.bc_weight_at` the update count;
+        the scale mean|Q| of the policy's values on the replay batch (no gradient) keeps
+        ``w`` independent of the reward's scale. Actions are compared in [-1, 1] units.
+
+        Returns:
+            The term (0.0 without demonstrations or at weight 0) and its statistics
+            ``bc_mse`` and ``bc_weight``.
+        """
+        weight = self.config.bc_weight_at(self.updates)
+        if demonstrations is None or weight <= 0.0:
+            return 0.0, {}
+        obs, action = demonstrations
+        x = self.obs_normalizer(obs.to(self.device))
+        target = self.scaler.to_unit(action.to(self.device)).clamp(-1.0, 1.0)
+        mean, _ = self.actor(x)
+        mse = (torch.tanh(mean) - target).square().sum(dim=-1).mean()
+        scale = q_pi.detach().abs().mean()
+        return weight * scale * mse, {"bc_mse": mse.item(), "bc_weight": weight}
 
     def reward_critic_step(
         self,
@@ -228,18 +275,21 @@ class SAC:
         next_action: torch.Tensor,
         next_log_pi: torch.Tensor,
         alpha: torch.Tensor,
+        discount: torch.Tensor | float | None = None,
     ) -> dict[str, float]:
         """Gradient step of the twin critics towards the clipped double-Q soft target.
 
         y = r + gamma (1 - done) (min_i Q'_i(s', a') - alpha log pi(a'|s')), a' ~ pi(s'),
-        with Q' the target critics; both critics regress to the same y.
+        with Q' the target critics; both critics regress to the same y. ``discount``:
+        per-transition gamma^n of n-step transitions (None: ``config.gamma``).
 
         Returns:
             ``critic_loss``, ``q`` and ``target_q`` (batch means).
         """
         with torch.no_grad():
             next_q = self.critic_target(next_obs, next_action).min(dim=0).values
-            target_q = td_target(reward, done, next_q - alpha * next_log_pi, self.config.gamma)
+            gamma = self.config.gamma if discount is None else discount
+            target_q = td_target(reward, done, next_q - alpha * next_log_pi, gamma)
         q = self.critic(obs, action)  # (2, B)
         critic_loss = (q - target_q).square().mean(dim=1).sum()
         optimizer_step(self.critic_optimizer, critic_loss)

@@ -55,6 +55,10 @@ class Profile:
         steps_per_collect: Steps each worker collects between update phases.
         random_steps: Uniform-random actions before the policy acts (SAC family) [steps].
         updates_per_step: Gradient updates per collected environment step [-].
+        learner_threads: Torch threads of the learner's updates. Collection and updates
+            alternate, so during the update phase the workers' cores are idle; 2 on a
+            2-core machine puts both to work on the updates (``benchmarks/train.py``
+            measures the gain).
         batch_size: Minibatch size.
         replay_capacity: Replay buffer size [transitions].
         hidden: Hidden layer widths of every network.
@@ -89,6 +93,7 @@ class Profile:
     steps_per_collect: int = field(metadata={"range": (1, 10**6)})
     random_steps: int = field(metadata={"range": (0, 10**9)})
     updates_per_step: float = field(metadata={"range": (0.0, 64.0)})
+    learner_threads: int = field(default=1, metadata={"range": (1, 256)})
     batch_size: int = field(metadata={"range": (1, 65536)})
     replay_capacity: int = field(metadata={"range": (1, 10**8)})
     hidden: tuple[int, ...] = field(metadata={"range": (1, 65536)})

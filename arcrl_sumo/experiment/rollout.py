@@ -18,6 +18,7 @@ import contextlib
 import dataclasses
 import multiprocessing as mp
 import random
+import time
 import traceback
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -91,6 +92,7 @@ class Collected:
         worker: Worker index.
         next_index: Episode index the worker starts next (for resuming).
         skipped: Episodes that failed to start during this call, with the reason.
+        cpu_s: CPU time the worker process spent in this call (SUMO included) [s].
     """
 
     transitions: list[Transition]
@@ -98,6 +100,7 @@ class Collected:
     worker: int
     next_index: int = 0
     skipped: list[str] = field(default_factory=list)
+    cpu_s: float = 0.0
 
 
 def mixed_source(spec: EnvSpec):
@@ -204,6 +207,7 @@ class _Runner:
 
         transitions, episodes = [], []
         self.skipped = []
+        cpu_started = time.process_time()
         if self.composer is not None:
             self.composer.policy = policy
             policy = self.composer
@@ -240,7 +244,8 @@ class _Runner:
                 row.update({f"cost_{k}": v for k, v in self._costs.items()})
                 episodes.append(row)
                 self._reset(policy)
-        return Collected(transitions, episodes, self.worker, self.next_index, self.skipped)
+        cpu_s = time.process_time() - cpu_started
+        return Collected(transitions, episodes, self.worker, self.next_index, self.skipped, cpu_s)
 
     def close(self) -> None:
         self.env.close()

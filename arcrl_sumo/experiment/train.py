@@ -8,7 +8,8 @@ A run directory per (method, town set, seed): ``<runs>/<method>/<town>/seed<k>/`
   with ``torch.load(..., weights_only=True)``;
 - ``metrics.csv`` and ``tensorboard/``: one row per update phase (see
   :mod:`~arcrl_sumo.experiment.metrics_log`);
-- ``demonstrations.npz`` (behavioural cloning): the expert's steps and driving hours.
+- ``demonstrations.npz`` (behavioural cloning, and SAC-family runs with ``init: bc``): the
+  expert's steps and driving hours.
 
 A killed run resumes from its last checkpoint (automatically, or ``--resume``; ``--fresh``
 starts over). At every checkpoint the workers start new episodes, in an uninterrupted run as
@@ -32,7 +33,7 @@ from arcrl_sumo import contract
 from arcrl_sumo.agents.bc import BehaviourCloning, Dataset
 from arcrl_sumo.agents.common import config_to_dict, seed_everything
 from arcrl_sumo.agents.csac import CSAC
-from arcrl_sumo.agents.replay import ReplayBuffer
+from arcrl_sumo.agents.replay import DemonstrationSampler, ReplayBuffer
 from arcrl_sumo.agents.sac import SAC
 from arcrl_sumo.control.interface import ActionInterface
 from arcrl_sumo.control.policy import ActorPolicy
@@ -40,6 +41,7 @@ from arcrl_sumo.experiment.metrics_log import MetricsLog
 from arcrl_sumo.experiment.policies import Demonstrator, RandomPolicy
 from arcrl_sumo.experiment.profiles import Profile, agent_config, load_profile
 from arcrl_sumo.experiment.rollout import (
+    Collected,
     EnvSpec,
     Transition,
     flatten,
@@ -188,7 +190,7 @@ def train(request: TrainRequest) -> TrainResult:
         },
     )
     seed_everything(request.seed)
-    torch.set_num_threads(1)
+    torch.set_num_threads(profile.learner_threads)
     if request.method == "bc":
         return _train_bc(request, profile, workers, run_dir)
     return _train_sac(request, profile, workers, run_dir, resume)
@@ -215,12 +217,19 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
         "next_indices": None,
     }  # fmt: skip
     checkpoint_path = run_dir / CHECKPOINT
+    demonstrations = None
     if resume:
         saved = torch.load(checkpoint_path, weights_only=True)
         _check_checkpoint(saved, request, workers, checkpoint_path, profile)
         agent.load_state_dict(saved["agent"])
         replay.load_state_dict(saved["replay"])
         state = dict(saved["counters"])
+        if agent.config.init == "bc":
+            demonstrations = _saved_demonstrations(run_dir, saved, request.seed)
+    elif agent.config.init == "bc":
+        demonstrations = _warm_start(agent, replay, request, profile, workers, run_dir, state)
+    # A warm-started agent acts with its cloned policy from the first step.
+    warm_up = 0 if agent.config.init == "bc" else profile.random_steps
     log = MetricsLog(run_dir, resume_step=state["env_steps"] if resume else None)
     pool = make_pool(
         env_spec(request, profile),
@@ -237,21 +246,23 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
     ) * profile.checkpoint_every
     try:
         while state["env_steps"] < profile.env_steps:
-            started = time.perf_counter()
-            if state["env_steps"] < profile.random_steps:
+            started, cpu_started = time.perf_counter(), time.process_time()
+            if state["env_steps"] < warm_up:
                 policy = RandomPolicy(low, high, seed=request.seed * 1000 + state["rounds"])
             else:
                 policy = ActorPolicy(agent, seed=request.seed * 1000 + state["rounds"])
             results = pool.collect(policy, profile.steps_per_collect, restart=restart)
             restart = False
+            collected = time.perf_counter()
             transitions, episodes = flatten(results)
-            _store(agent, replay, transitions)
+            _store(agent, replay, results)
             state["env_steps"] += len(transitions)
             state["episodes"] += len(episodes)
             state["rounds"] += 1
             state["next_indices"] = [r.next_index for r in results]
-            losses = _updates(agent, replay, profile, len(transitions), state)
+            losses = _updates(agent, replay, profile, state, warm_up, demonstrations)
             row = _round_metrics(transitions, episodes, losses, agent, started)
+            row.update(_utilisation(results, started, collected, cpu_started))
             if isinstance(agent, CSAC):
                 # The multipliers answer the learnt policy's costs, never the warm-up's
                 # uniform random actions (they held no policy to constrain).
@@ -273,7 +284,14 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
             done = state["env_steps"] >= profile.env_steps
             if state["env_steps"] >= next_checkpoint or done:
                 _save_checkpoint(
-                    checkpoint_path, agent, replay, state, request, workers, profile.action
+                    checkpoint_path,
+                    agent,
+                    replay,
+                    state,
+                    request,
+                    workers,
+                    profile.action,
+                    demonstrations,
                 )
                 next_checkpoint += profile.checkpoint_every
                 restart = True
@@ -308,40 +326,128 @@ def critical_ends(transitions: list[Transition]) -> np.ndarray:
     )
 
 
-def _store(agent, replay: ReplayBuffer, transitions: list[Transition]) -> None:
-    if not transitions:
-        return
+def n_step_returns(
+    reward: np.ndarray,
+    costs: np.ndarray,
+    terminated: np.ndarray,
+    ends: np.ndarray,
+    n: int,
+    gamma: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """n-step sums over consecutive steps of one worker, never across an episode's end.
+
+    For each step t: R_t = sum_(i<k) gamma^i r_(t+i) and the same for every cost column,
+    over the k <= n steps up to the first step that ends its episode (``ends``: terminated
+    or truncated) or the end of the arrays (a later call continues the episode; a shorter
+    return is still a valid target).
+
+    Args:
+        reward: Rewards (T,).
+        costs: Costs (T, K).
+        terminated: Terminal flags (T,).
+        ends: Flags of the steps that end their episode, terminated or truncated (T,).
+        n: Longest return.
+        gamma: Discount per step.
+
+    Returns:
+        ``reward`` (T,), ``costs`` (T, K), ``last`` (T,): the index of the step whose next
+        observation and ``terminated`` flag the return bootstraps from, and ``horizon``
+        (T,): k.
+    """
+    steps = len(reward)
+    total = np.zeros(steps, np.float64)
+    cost_total = np.zeros(costs.shape, np.float64)
+    last = np.arange(steps)
+    horizon = np.zeros(steps, np.float32)
+    alive = np.ones(steps, dtype=bool)
+    for i in range(n):
+        index = np.arange(steps) + i
+        alive &= index < steps
+        taken = np.minimum(index, steps - 1)[alive]
+        total[alive] += gamma**i * reward[taken]
+        cost_total[alive] += gamma**i * costs[taken]
+        last[alive] = taken
+        horizon[alive] += 1
+        alive[alive] = ~ends[taken]
+    return total.astype(np.float32), cost_total.astype(np.float32), last, horizon
+
+
+def _store(agent, replay: ReplayBuffer, results: list[Collected], observe: bool = True) -> None:
+    """Each worker's steps into the replay, as n-step transitions (``config.n_step``)."""
     penalty = float(getattr(agent.config, "terminal_penalty", 0.0))
-    obs = np.stack([t.obs for t in transitions])
-    agent.observe(obs)
-    replay.add_batch(
-        obs=obs,
-        action=np.stack([t.action for t in transitions]),
-        reward=np.array([t.reward for t in transitions], dtype=np.float32)
-        - penalty * critical_ends(transitions),
-        next_obs=np.stack([t.next_obs for t in transitions]),
-        terminated=np.array([t.terminated for t in transitions]),
-        costs=np.array(
-            [[t.costs[n] for n in contract.COST_CHANNELS] for t in transitions], np.float32
-        ),
-    )
+    n_step = int(getattr(agent.config, "n_step", 1))
+    for result in results:
+        transitions = result.transitions
+        if not transitions:
+            continue
+        obs = np.stack([t.obs for t in transitions])
+        if observe:
+            agent.observe(obs)
+        terminated = np.array([t.terminated for t in transitions])
+        reward, costs, last, horizon = n_step_returns(
+            np.array([t.reward for t in transitions], dtype=np.float32)
+            - penalty * critical_ends(transitions),
+            np.array(
+                [[t.costs[n] for n in contract.COST_CHANNELS] for t in transitions], np.float32
+            ),
+            terminated,
+            np.array([t.terminated or t.truncated for t in transitions]),
+            n_step,
+            agent.config.gamma,
+        )
+        replay.add_batch(
+            obs=obs,
+            action=np.stack([t.action for t in transitions]),
+            reward=reward,
+            next_obs=np.stack([t.next_obs for t in transitions])[last],
+            terminated=terminated[last],
+            costs=costs,
+            horizon=horizon,
+        )
 
 
-def _updates(agent, replay: ReplayBuffer, profile: Profile, collected: int, state: dict):
+def _updates(
+    agent,
+    replay: ReplayBuffer,
+    profile: Profile,
+    state: dict,
+    warm_up: int,
+    demonstrations: DemonstrationSampler | None = None,
+):
     """The update phase after a collection round: ``updates_per_step`` per new step."""
-    if state["env_steps"] < profile.random_steps or len(replay) < profile.batch_size:
+    if state["env_steps"] < warm_up or len(replay) < profile.batch_size:
         return {}
     target = math.floor(state["env_steps"] * profile.updates_per_step)
     done = state["updates"]
     sums: dict[str, float] = {}
     count = 0
     for _ in range(max(target - done, 0)):
-        stats = agent.update(replay.sample(profile.batch_size))
+        demo = None
+        if demonstrations is not None and agent.config.bc_weight_at(agent.updates) > 0:
+            demo = demonstrations.sample(profile.batch_size)
+        stats = agent.update(replay.sample(profile.batch_size), demo)
         for key, value in stats.items():
             sums[key] = sums.get(key, 0.0) + float(value)
         count += 1
     state["updates"] = done + count
     return {k: v / count for k, v in sums.items()} if count else {}
+
+
+def _utilisation(results, started: float, collected: float, cpu_started: float) -> dict:
+    """Where a round's time went.
+
+    ``collect_s`` and ``update_s``: wall-clock of the two phases; ``cpu_utilisation``: the
+    CPU time of the learner and of every worker over the round's wall-clock time on all the
+    cores this process may use (1.0: every core busy throughout).
+    """
+    now = time.perf_counter()
+    cpu = time.process_time() - cpu_started + sum(r.cpu_s for r in results)
+    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    return {
+        "collect_s": collected - started,
+        "update_s": now - collected,
+        "cpu_utilisation": cpu / max((now - started) * (cores or 1), 1e-9),
+    }
 
 
 def _round_metrics(transitions, episodes, losses, agent, started: float) -> dict[str, float]:
@@ -368,7 +474,7 @@ def _round_metrics(transitions, episodes, losses, agent, started: float) -> dict
 def _train_bc(request, profile: Profile, workers: int, run_dir: Path) -> TrainResult:
 
     low, high = action_bounds(profile)
-    data_path = run_dir / "demonstrations.npz"
+    data_path = run_dir / DEMONSTRATIONS
     if data_path.exists():
         dataset = Dataset.load(data_path)
         box = (tuple(float(v) for v in low), tuple(float(v) for v in high))
@@ -379,39 +485,11 @@ def _train_bc(request, profile: Profile, workers: int, run_dir: Path) -> TrainRe
                 f"({profile.action.kind}) has {box[0]}..{box[1]}; delete the file to record anew"
             )
     else:
-        per_worker = math.ceil(profile.bc_demo_steps / workers)
-        # The demonstrator labels for the profile's interface itself: the workers execute
-        # its (noisy) expert action as it is, with no composer.
-        spec = dataclasses.replace(env_spec(request, profile), action=ActionInterface())
-        teacher = Demonstrator(profile.action, profile.bc_noise_std, seed=request.seed)
-        pool = make_pool(spec, workers, request.seed, request.backend, request.address)
-        try:
-            transitions, episodes = flatten(pool.collect(teacher, per_worker))
-        finally:
-            pool.close()
-        dataset = Dataset(
-            obs=np.stack([t.obs for t in transitions]).astype(np.float32),
-            action=np.stack([t.action for t in transitions]).astype(np.float32),
-            action_low=tuple(float(v) for v in low),
-            action_high=tuple(float(v) for v in high),
-            source="expert" if not any(profile.bc_noise_std) else "expert+dart",
-            seeds=tuple(int(e["seed"]) for e in episodes),
-        )
+        dataset, _ = _record_demonstrations(request, profile, workers)
         dataset.save(data_path)
-    agent = make_agent("bc", profile, request.seed, contract.OBSERVATION_SIZE, request.device)
+    agent, stats = _clone(dataset, request, profile)
     log = MetricsLog(run_dir)
-    steps = max(1, profile.bc_epochs * math.ceil(dataset.steps / profile.batch_size))
-    stats = agent.fit(dataset, steps)
-    log.log(
-        dataset.steps,
-        {
-            "demo_steps": dataset.steps,
-            "driving_hours": dataset.driving_hours,
-            "updates": agent.updates,
-            "action_error": agent.action_error(dataset),
-            **stats,
-        },
-    )
+    log.log(dataset.steps, stats)
     log.close()
     state = {"env_steps": dataset.steps, "updates": agent.updates, "episodes": 0}
     checkpoint_path = run_dir / CHECKPOINT
@@ -419,11 +497,123 @@ def _train_bc(request, profile: Profile, workers: int, run_dir: Path) -> TrainRe
     return TrainResult(run_dir, dataset.steps, agent.updates, 0, checkpoint_path)
 
 
+def _record_demonstrations(
+    request, profile: Profile, workers: int
+) -> tuple[Dataset, list[Collected]]:
+    """The profile's DART demonstrations: the dataset and each worker's transitions.
+
+    The demonstrator labels for the profile's interface itself (under ``residual`` the
+    label is the correction to the base); the workers execute its (noisy) expert action as
+    it is, with no composer.
+    """
+    low, high = action_bounds(profile)
+    per_worker = math.ceil(profile.bc_demo_steps / workers)
+    spec = dataclasses.replace(env_spec(request, profile), action=ActionInterface())
+    teacher = Demonstrator(profile.action, profile.bc_noise_std, seed=request.seed)
+    pool = make_pool(spec, workers, request.seed, request.backend, request.address)
+    try:
+        results = pool.collect(teacher, per_worker)
+    finally:
+        pool.close()
+    transitions, episodes = flatten(results)
+    dataset = Dataset(
+        obs=np.stack([t.obs for t in transitions]).astype(np.float32),
+        action=np.stack([t.action for t in transitions]).astype(np.float32),
+        action_low=tuple(float(v) for v in low),
+        action_high=tuple(float(v) for v in high),
+        source="expert" if not any(profile.bc_noise_std) else "expert+dart",
+        seeds=tuple(int(e["seed"]) for e in episodes),
+    )
+    return dataset, results
+
+
+def _clone(dataset: Dataset, request, profile: Profile) -> tuple[BehaviourCloning, dict]:
+    """A BC learner fitted to ``dataset`` for ``bc_epochs`` passes, and its statistics."""
+    agent = make_agent("bc", profile, request.seed, contract.OBSERVATION_SIZE, request.device)
+    steps = max(1, profile.bc_epochs * math.ceil(dataset.steps / profile.batch_size))
+    stats = agent.fit(dataset, steps)
+    return agent, {
+        "demo_steps": dataset.steps,
+        "driving_hours": dataset.driving_hours,
+        "updates": agent.updates,
+        "action_error": agent.action_error(dataset),
+        **stats,
+    }
+
+
+DEMONSTRATIONS = "demonstrations.npz"
+"""The run's demonstrations file (BC, and SAC-family runs with ``init: bc``)."""
+
+WARM_START_FIELDS = ("hidden_sizes", "action_map", "log_std_min", "log_std_max")
+"""Actor settings a warm-started agent must share with the ``bc`` settings of the profile."""
+
+
+def _warm_start(
+    agent, replay: ReplayBuffer, request, profile: Profile, workers: int, run_dir: Path, state
+) -> DemonstrationSampler:
+    """``init: bc``: clone fresh demonstrations into ``agent`` and seed its replay.
+
+    The cloned actor and its observation normaliser (fitted to the demonstrations) are
+    copied into the agent; the demonstrated transitions go into the replay labelled with
+    the demonstrator's clean action, their rewards and costs those of the executed noisy
+    action. Returns the sampler of the actor loss's BC term.
+
+    Raises:
+        ValueError: when the profile's ``bc`` actor settings differ from the agent's.
+    """
+    bc_config = agent_config(profile, "bc")
+    differ = [
+        f"{name} {getattr(bc_config, name)} vs {getattr(agent.config, name)}"
+        for name in WARM_START_FIELDS
+        if getattr(bc_config, name) != getattr(agent.config, name)
+    ]
+    if differ:
+        raise ValueError(
+            f"init: bc: the profile's agent.bc and agent.{request.method} actors differ "
+            f"({'; '.join(differ)}); the cloned actor cannot be copied"
+        )
+    dataset, results = _record_demonstrations(request, profile, workers)
+    dataset.save(run_dir / DEMONSTRATIONS)
+    cloned, stats = _clone(dataset, request, profile)
+    agent.actor.load_state_dict(cloned.actor.state_dict())
+    agent.obs_normalizer.load_state_dict(cloned.obs_normalizer.state_dict())
+    _store(agent, replay, results, observe=False)  # the normaliser has seen them
+    state["demo_steps"] = dataset.steps
+    state["bc_action_error"] = stats["action_error"]
+    return DemonstrationSampler(dataset.obs, dataset.action, seed=request.seed)
+
+
+def _saved_demonstrations(run_dir: Path, saved: dict, seed: int) -> DemonstrationSampler:
+    """The sampler of a resumed ``init: bc`` run, over its recorded demonstrations.
+
+    Raises:
+        FileNotFoundError: when the run's demonstrations file is gone.
+    """
+    path = run_dir / DEMONSTRATIONS
+    if not path.exists():
+        raise FileNotFoundError(
+            f"{path}: the demonstrations of this init: bc run are missing; they cannot be "
+            "recorded again without changing the run (start over with --fresh)"
+        )
+    dataset = Dataset.load(path)
+    sampler = DemonstrationSampler(dataset.obs, dataset.action, seed=seed)
+    if "demonstrations" in saved:
+        sampler.load_state_dict(saved["demonstrations"])
+    return sampler
+
+
 # -- checkpoints ---------------------------------------------------------------------------
 
 
 def _save_checkpoint(
-    path: Path, agent, replay, state: dict, request, workers: int, action: ActionInterface
+    path: Path,
+    agent,
+    replay,
+    state: dict,
+    request,
+    workers: int,
+    action: ActionInterface,
+    demonstrations: DemonstrationSampler | None = None,
 ) -> None:
     """Atomic write: a temporary file in the same folder, then ``os.replace``."""
     payload = {
@@ -439,6 +629,8 @@ def _save_checkpoint(
     }
     if replay is not None:
         payload["replay"] = replay.state_dict()
+    if demonstrations is not None:
+        payload["demonstrations"] = demonstrations.state_dict()
     tmp = path.with_name(path.name + ".tmp")
     torch.save(payload, tmp)
     with open(tmp, "rb") as handle:
