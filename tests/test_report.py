@@ -162,3 +162,18 @@ def test_from_a_results_directory_at_full_resamples(tmp_path):
     assert markdown == from_frame.markdown.read_text()
     assert "10,000 resamples" in markdown
     assert cells(section(markdown, "dense-highway"), "expert", occurrence=1)[1] == "15"
+
+
+def test_the_report_says_how_each_method_acts_and_whether_it_had_demonstrations(tmp_path):
+    frame = results(methods=("sac", "arcrl", "expert"), seeds=(0,), routes=10)
+    learnt = frame["method"] != "expert"
+    frame.loc[learnt, "action"] = "residual"
+    frame.loc[learnt, "demonstrations"] = frame.loc[learnt, "method"] == "arcrl"
+    markdown = write_report(frame, tmp_path, n_resamples=200).markdown.read_text()
+    line = next(x for x in markdown.splitlines() if x.startswith("How each method"))
+    assert "`sac`: residual actions, no demonstrations" in line
+    assert "`arcrl`: residual actions, expert demonstrations" in line
+    assert "`expert`: a reference driver" in line
+    # Rows from before either column: no such line.
+    plain = write_report(results(seeds=(0,), routes=10), tmp_path / "plain", n_resamples=200)
+    assert "How each method" not in plain.markdown.read_text()

@@ -403,6 +403,7 @@ def _preamble(
         "episodes ended by a SUMO error (counted as not completed).",
         "",
     ]
+    lines += _provenance(frame, methods)
     if has_reference:
         lines += [
             f"Comparisons: method − `{reference}` paired on shared scenario instances "
@@ -418,6 +419,32 @@ def _preamble(
     names = {"completion": "(a) completion", "collisions": "(b) collisions", "pareto": "(c)"}
     lines += [f"![{names[k]}]({v})" for k, v in FIGURES.items()] + [""]
     return lines
+
+
+def _provenance(frame: pd.DataFrame, methods: list[str]) -> list[str]:
+    """One line on how each method acts and learnt.
+
+    From the rows' ``action`` and ``demonstrations`` columns (written for checkpoints);
+    nothing when the rows have neither.
+    """
+    if "action" not in frame and "demonstrations" not in frame:
+        return []
+    parts = []
+    for method in methods:
+        rows = frame[frame["method"] == method]
+        actions = sorted(rows["action"].dropna().astype(str).unique()) if "action" in rows else []
+        if not actions:
+            parts.append(f"`{method}`: a reference driver")
+            continue
+        taught = rows["demonstrations"].dropna() if "demonstrations" in rows else pd.Series()
+        if taught.empty:
+            teacher = "demonstrations not recorded"
+        elif taught.astype(bool).all():
+            teacher = "expert demonstrations"
+        else:
+            teacher = "no demonstrations"
+        parts.append(f"`{method}`: {'/'.join(actions)} actions, {teacher}")
+    return ["How each method acts and learnt: " + "; ".join(parts) + ".", ""]
 
 
 def _figures(by_condition, pooled, conditions, methods, out: Path) -> dict[str, Path]:

@@ -115,6 +115,8 @@ class PolicyController(Controller):
         if checkpoint is None:
             raise ValueError("the policy controller needs a checkpoint (--checkpoint PATH)")
         agent, self.interface = load_policy(checkpoint)
+        self.demonstrations = agent.kind == "bc" or getattr(agent.config, "init", "") == "bc"
+        """Whether the policy learnt from expert demonstrations (BC, or a BC warm start)."""
         self.policy = ActorPolicy(agent, deterministic=True)
         self._composed = ComposedController(self.policy, self.interface)
         self.checkpoint = str(checkpoint)

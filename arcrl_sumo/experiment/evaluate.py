@@ -197,9 +197,11 @@ class EvalWorker:
         controller = self._controller(task)
         result = run_episode(self.env, controller, task.index)
         extra = {"shield": dict(controller.counts)} if task.shield and result.started else {}
-        interface = getattr(getattr(controller, "inner", controller), "interface", None)
-        if interface is not None:  # a checkpoint: the action interface it learnt in
+        policy = getattr(controller, "inner", controller)
+        interface = getattr(policy, "interface", None)
+        if interface is not None:  # a checkpoint: its action interface, its teacher
             extra["action"] = interface.kind
+            extra["demonstrations"] = bool(policy.demonstrations)
         return evaluation_row(
             result.metrics,
             method=task.method,
