@@ -33,6 +33,7 @@ from arcrl_sumo.perception.sensors import (
 from arcrl_sumo.perception.types import (
     NO_SIGNAL,
     TRACK_STATE,
+    FusedPerception,
     LaneEstimate,
     Perception,
     SignalEstimate,
@@ -51,6 +52,7 @@ __all__ = [
     "TENTATIVE_DROP_AFTER_MISSES",
     "TRACK_STATE",
     "Detections",
+    "FusedPerception",
     "FusionStack",
     "LaneEstimate",
     "LaneFilter",

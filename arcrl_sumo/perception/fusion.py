@@ -36,7 +36,10 @@ from collections.abc import Sequence
 import numpy as np
 
 from arcrl_sumo.contract.control import CONTROL_PERIOD_S
+from arcrl_sumo.contract.packs import pack
+from arcrl_sumo.perception import kernels
 from arcrl_sumo.perception.sensors import (
+    MODEL_PACK,
     NOMINAL,
     Detections,
     LaneMeasurement,
@@ -46,11 +49,11 @@ from arcrl_sumo.perception.sensors import (
 )
 from arcrl_sumo.perception.types import (
     NO_SIGNAL,
+    FusedPerception,
     LaneEstimate,
     Perception,
     SignalEstimate,
     Track,
-    new_track,
 )
 
 ACCEL_NOISE_STD_MPS2 = 3.0
@@ -93,8 +96,43 @@ SIGNAL_NEW_LIGHT_JUMP_M = 5.0
 """Increase of the signal distance that means a new light [m]."""
 
 
-_COFACTOR_SIGNS = np.array([[1.0, -1.0], [-1.0, 1.0]])
-_SHAPE_SMOOTHING = np.array([YAW_SMOOTHING, SIZE_SMOOTHING, SIZE_SMOOTHING])
+FILTER = pack(
+    kernels.FILTER_FIELDS,
+    {
+        "birth_velocity_std_mps": BIRTH_VELOCITY_STD_MPS,
+        "existence_prior": EXISTENCE_PRIOR,
+        "existence_hit_ratio": EXISTENCE_HIT_RATIO,
+        "existence_assumed_pd": EXISTENCE_ASSUMED_PD,
+        "existence_min": EXISTENCE_BOUNDS[0],
+        "existence_max": EXISTENCE_BOUNDS[1],
+        "confirm_hits": float(CONFIRM_HITS),
+        "drop_after_misses": float(DROP_AFTER_MISSES),
+        "tentative_drop_after_misses": float(TENTATIVE_DROP_AFTER_MISSES),
+        "yaw_smoothing": YAW_SMOOTHING,
+        "size_smoothing": SIZE_SMOOTHING,
+        "heading_min_speed_mps": HEADING_MIN_SPEED_MPS,
+    },
+)
+"""The track filter's constants the kernels take (:data:`~.kernels.FILTER_FIELDS`)."""
+
+TrackReport = tuple[tuple[str, ...], np.ndarray, np.ndarray, np.ndarray]
+"""What :meth:`Tracker.advance` reports, nearest first: the ids, the ``(n, 9)`` rows
+(:data:`~.kernels.REPORT_FIELDS`), the read-only ``(n, 4, 4)`` covariances and the missed
+frames (int64)."""
+
+
+_warm = False
+
+
+def warm_up() -> None:
+    """Compile (or load from the cache) the sensor and track kernels now, not in a cycle.
+
+    :class:`FusionStack` calls it on construction; only the first call in a process works.
+    """
+    global _warm
+    if not _warm:
+        kernels.warm_up(MODEL_PACK, FILTER)
+        _warm = True
 
 
 def _process_noise(dt: float) -> np.ndarray:
@@ -103,27 +141,23 @@ def _process_noise(dt: float) -> np.ndarray:
     return np.array([[a, 0, b, 0], [0, a, 0, b], [b, 0, c, 0], [0, b, 0, c]], dtype=float)
 
 
-def _transition(dt: float) -> np.ndarray:
-    return np.array([[1, 0, dt, 0], [0, 1, 0, dt], [0, 0, 1, 0], [0, 0, 0, 1]], dtype=float)
-
-
 class Tracker:
-    """Constant-velocity Kalman tracks of the detected objects (batched over tracks)."""
+    """Constant-velocity Kalman tracks of the detected objects (compiled over the tracks).
+
+    The filter state lives in one array of track rows (:data:`~.kernels.TRACK_FIELDS`);
+    :func:`~.kernels.track_cycle` runs a whole cycle on it. Association is by id, here.
+    """
 
     def __init__(self) -> None:
         self.clear()
 
     def clear(self) -> None:
         """Drop every track."""
-        self._x = np.zeros((0, 4))
-        self._p = np.zeros((0, 4, 4))
-        self._shape = np.zeros((0, 3))  # measured yaw, length, width (smoothed)
-        self._hits = np.zeros(0, dtype=np.int64)
-        self._missed = np.zeros(0, dtype=np.int64)
-        self._existence = np.zeros(0)
+        self._state = np.zeros((16, len(kernels.TRACK_FIELDS)))
         self._ids: list[str] = []
         self._index: dict[str, int] = {}
         self._dt = -1.0
+        self._q = np.zeros((4, 4))
 
     def __len__(self) -> int:
         return len(self._ids)
@@ -148,134 +182,56 @@ class Tracker:
         Returns:
             The tracks, nearest first.
         """
+        report = self.advance(dt, detections, ego_x, ego_y, max_range_m)
+        return FusedPerception.of(report, LANE_PRIOR, NO_SIGNAL, 0.0, False).tracks
+
+    def advance(
+        self,
+        dt: float,
+        detections: Sequence[Detections],
+        ego_x: float,
+        ego_y: float,
+        max_range_m: float,
+    ) -> TrackReport:
+        """:meth:`step`, reporting the tracks as arrays (:data:`TrackReport`)."""
         if dt != self._dt:
             self._dt = dt
-            self._f = _transition(dt)
             self._q = _process_noise(dt)
-        if self._ids:
-            self._x[:, :2] += dt * self._x[:, 2:]
-            self._p = self._f @ self._p @ self._f.T + self._q
-        detected = np.zeros(len(self._ids), dtype=bool)
+        index, ids = self._index, self._ids
+        count = len(ids)
+        slots = []
         for det in detections:
-            if len(det):
-                detected = self._update(det, detected)
-        if self._ids:
-            self._manage(detected, ego_x, ego_y, max_range_m)
-        return self._tracks(ego_x, ego_y)
-
-    def _update(self, det: Detections, detected: np.ndarray) -> np.ndarray:
-        index = self._index
-        rows, tracks, new = [], [], []
-        for k, tid in enumerate(det.ids):
-            i = index.get(tid)
-            if i is None:
-                new.append(k)
-            else:
-                rows.append(k)
-                tracks.append(i)
-        if rows:
-            if new:
-                cov, xy, measured = det.covariance[rows], det.xy[rows], det.shape[rows]
-            else:
-                cov, xy, measured = det.covariance, det.xy, det.shape
-            # every track, in order (the common case): whole arrays, no gather / scatter
-            idx = slice(None) if tracks == list(range(len(self._ids))) else np.array(tracks)
-            p = self._p[idx]
-            s = p[:, :2, :2] + cov
-            det_s = s[:, 0, 0] * s[:, 1, 1] - s[:, 0, 1] * s[:, 1, 0]
-            # 2x2 inverse: swap the diagonal, negate the off-diagonal, divide by det
-            gain = p[:, :, :2] @ (s[:, ::-1, ::-1] * _COFACTOR_SIGNS / det_s[:, None, None])
-            innovation = xy - self._x[idx, :2]
-            self._x[idx] += (gain @ innovation[:, :, None])[:, :, 0]
-            p = p - gain @ p[:, :2, :]
-            self._p[idx] = 0.5 * (p + p.transpose(0, 2, 1))
-            shape = self._shape[idx]
-            err = measured - shape
-            err[:, 0] = (err[:, 0] + np.pi) % (2.0 * np.pi) - np.pi
-            self._shape[idx] = shape + _SHAPE_SMOOTHING * err
-            detected[idx] = True
-        if new:
-            m = len(new)
-            x = np.zeros((m, 4))
-            x[:, :2] = det.xy[new]
-            p = np.zeros((m, 4, 4))
-            p[:, :2, :2] = det.covariance[new]
-            p[:, 2, 2] = p[:, 3, 3] = BIRTH_VELOCITY_STD_MPS**2
-            self._x = np.concatenate((self._x, x))
-            self._p = np.concatenate((self._p, p))
-            self._shape = np.concatenate((self._shape, det.shape[new]))
-            self._hits = np.concatenate((self._hits, np.zeros(m, dtype=np.int64)))
-            self._missed = np.concatenate((self._missed, np.zeros(m, dtype=np.int64)))
-            self._existence = np.concatenate((self._existence, np.full(m, EXISTENCE_PRIOR)))
-            for k in new:
-                index[det.ids[k]] = len(self._ids)
-                self._ids.append(det.ids[k])
-            detected = np.concatenate((detected, np.ones(m, dtype=bool)))
-        return detected
-
-    def _manage(self, detected: np.ndarray, ego_x: float, ego_y: float, max_range: float):
-        e = self._existence
-        ratio, pd = EXISTENCE_HIT_RATIO, EXISTENCE_ASSUMED_PD
-        e = np.where(detected, e * ratio / (e * ratio + 1.0 - e), e * (1.0 - pd) / (1.0 - e * pd))
-        self._existence = np.clip(e, *EXISTENCE_BOUNDS)
-        self._hits += detected
-        self._missed = np.where(detected, 0, self._missed + 1)
-        limit = np.where(self._hits >= CONFIRM_HITS, DROP_AFTER_MISSES, TENTATIVE_DROP_AFTER_MISSES)
-        reach = max_range + RANGE_MARGIN_M
-        near = (self._x[:, 0] - ego_x) ** 2 + (self._x[:, 1] - ego_y) ** 2 <= reach * reach
-        keep = (self._missed < limit) & near
-        if not keep.all():
-            self._x = self._x[keep]
-            self._p = self._p[keep]
-            self._shape = self._shape[keep]
-            self._hits = self._hits[keep]
-            self._missed = self._missed[keep]
-            self._existence = self._existence[keep]
-            self._ids = [tid for tid, k in zip(self._ids, keep.tolist(), strict=True) if k]
-            self._index = {tid: i for i, tid in enumerate(self._ids)}
-
-    def _tracks(self, ego_x: float, ego_y: float) -> tuple[Track, ...]:
-        if not self._ids:
-            return ()
-        cov = self._p.copy()
-        cov.flags.writeable = False
-        states = self._x.tolist()
-        shapes = self._shape.tolist()
-        existence = self._existence.tolist()
-        missed = self._missed.tolist()
-        var_v = (cov[:, 2, 2] + cov[:, 3, 3]).tolist()
-        order = sorted(
-            range(len(states)),
-            key=lambda i: (states[i][0] - ego_x) ** 2 + (states[i][1] - ego_y) ** 2,
+            for tid in det.ids:
+                i = index.get(tid)
+                if i is None:  # a birth: the next free row
+                    i = index[tid] = len(ids)
+                    ids.append(tid)
+                slots.append(i)
+        if len(ids) > len(self._state):
+            grown = np.zeros((2 * len(ids), len(kernels.TRACK_FIELDS)))
+            grown[:count] = self._state[:count]
+            self._state = grown
+        rows = [det.rows for det in detections if len(det)]
+        kept, keep, report, covariance, missed, order = kernels.track_cycle(
+            self._state,
+            count,
+            dt,
+            self._q,
+            np.array(slots, dtype=np.int64),
+            rows[0] if len(rows) == 1 else _EMPTY_ROWS if not rows else np.concatenate(rows),
+            ego_x,
+            ego_y,
+            max_range_m + RANGE_MARGIN_M,
+            FILTER,
         )
-        out = []
-        for i in order:
-            x, y, vx, vy = states[i]
-            yaw, length, width = shapes[i]
-            yaw = (yaw + math.pi) % (2.0 * math.pi) - math.pi
-            speed = math.hypot(vx, vy)
-            if speed > max(HEADING_MIN_SPEED_MPS, 2.0 * math.sqrt(var_v[i])):
-                yaw = math.atan2(vy, vx)
-            # new_track: Track(...) without the frozen dataclass's per-field setattr (a
-            # few us per track, every cycle).
-            out.append(
-                new_track(
-                    (
-                        self._ids[i],
-                        x,
-                        y,
-                        vx,
-                        vy,
-                        yaw,
-                        length,
-                        width,
-                        cov[i],
-                        existence[i],
-                        missed[i],
-                    )
-                )
-            )
-        return tuple(out)
+        if kept != len(ids):
+            ids = self._ids = [tid for tid, k in zip(ids, keep.tolist(), strict=True) if k]
+            self._index = {tid: i for i, tid in enumerate(ids)}
+        covariance.flags.writeable = False
+        return tuple([ids[i] for i in order.tolist()]), report, covariance, missed
+
+
+_EMPTY_ROWS = np.zeros((0, len(kernels.DETECTION_FIELDS)))
 
 
 class LaneFilter:
@@ -357,6 +313,7 @@ class FusionStack:
     def __init__(self, settings: SensorSettings = NOMINAL, seed: int = 0) -> None:
         if not isinstance(settings, SensorSettings):
             raise TypeError(f"settings must be SensorSettings, not {type(settings).__name__}")
+        warm_up()
         self._settings = settings
         self.sensors = SensorSuite(seed)
         self.tracker = Tracker()
@@ -397,6 +354,8 @@ class FusionStack:
         lane_truth: tuple[float, float, float],
         signal_truth: tuple[str, float] | None,
         dt: float = CONTROL_PERIOD_S,
+        *,
+        boxes: np.ndarray | None = None,
     ) -> Perception:
         """One control cycle: sense the ground truth, fuse, report.
 
@@ -411,28 +370,37 @@ class FusionStack:
             signal_truth: True (SUMO link-state char, distance [m]) of the next signal, or
                 None where there is none.
             dt: Time since the last update [s].
+            boxes: The agents' ``(n, 5)`` float64 (x, y, yaw, length, width), C-contiguous,
+                where the caller has them (else built from ``agents``).
+
+        Returns:
+            A :class:`~.types.FusedPerception` (its Track objects built on first use).
 
         Raises:
-            ValueError: for an unknown signal state or a non-positive dt.
+            ValueError: for an unknown signal state, a non-positive dt, or boxes of
+                another shape than (len(agents), 5).
         """
         if not dt > 0:
             raise ValueError(f"dt must be positive, not {dt!r}")
         ids = [a.vehicle_id for a in agents]
-        boxes = np.array([(a.x, a.y, a.yaw, a.length, a.width) for a in agents], dtype=float)
-        boxes = boxes.reshape(len(ids), 5)
+        if boxes is None:
+            boxes = np.array([(a.x, a.y, a.yaw, a.length, a.width) for a in agents], dtype=float)
+            boxes = boxes.reshape(len(ids), 5)
+        elif boxes.shape != (len(ids), 5):
+            raise ValueError(f"boxes must have the shape {(len(ids), 5)}, not {boxes.shape}")
+        else:  # the kernels are compiled for C-contiguous float64 (a no-op for such boxes)
+            boxes = np.ascontiguousarray(boxes, dtype=np.float64)
         frame = self.sensors.observe(
             ids, boxes, ego_x, ego_y, ego_yaw, lane_truth, signal_truth, self._settings
         )
         self.last_frame = frame
-        tracks = self.tracker.step(
+        report = self.tracker.advance(
             dt, (frame.lidar, frame.camera), ego_x, ego_y, frame.detection_range_m
         )
-        return Perception(
-            tracks=tracks,
-            lane=self.lane.step(frame.lane),
-            signal=self.signal.step(
-                frame.signal_present, frame.signal_distance_m, frame.signal_likelihood
-            ),
-            detection_range_m=frame.detection_range_m,
-            camera_frame_lost=frame.camera_frame_lost,
+        signal = self.signal.step(
+            frame.signal_present, frame.signal_distance_m, frame.signal_likelihood
+        )
+        lane = self.lane.step(frame.lane)
+        return FusedPerception.of(
+            report, lane, signal, frame.detection_range_m, frame.camera_frame_lost
         )

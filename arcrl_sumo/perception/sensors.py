@@ -73,6 +73,9 @@ from typing import Protocol
 
 import numpy as np
 
+from arcrl_sumo.contract.packs import pack
+from arcrl_sumo.perception import kernels
+
 # -- range --------------------------------------------------------------------------------
 
 MAX_RANGE_M = 120.0
@@ -205,10 +208,9 @@ SIGNAL_BEARING_RAD = 0.0
 _SIGNAL_CLASS = {"r": 0, "u": 0, "s": 0, "y": 1, "Y": 1, "G": 2, "g": 2}
 _NO_SIGNAL_CHARS = ("", "o", "O")
 
-_RAY_OFFSETS = (np.arange(OCCLUSION_RAYS) + 0.5) / OCCLUSION_RAYS
-_CORNER_L = 0.5 * np.array([1.0, 1.0, -1.0, -1.0])
-_CORNER_W = 0.5j * np.array([1.0, -1.0, 1.0, -1.0])
 _TANGENT_SIGNS = np.array([-1.0, 1.0])
+_SHAPE_FLOOR_M = (0.5, 0.3)
+"""Smallest measured length and width [m]."""
 
 
 @dataclass(frozen=True)
@@ -404,28 +406,15 @@ def geometry(boxes: np.ndarray, ego_x: float, ego_y: float, ego_yaw: float) -> G
         ego_y: Sensor northing [m].
         ego_yaw: Ego heading [rad].
     """
-    dx = boxes[:, 0] - ego_x
-    dy = boxes[:, 1] - ego_y
-    z = dx + 1j * dy  # positions as complex numbers: rotations are products
-    r = np.abs(z)
-    if r.min(initial=1.0) < 0.1:  # an object on the sensor: keep its bearing defined
-        z = np.where(r < 0.1, 0.1 + 0j, z)
-        r = np.maximum(r, 0.1)
-    bearing = np.angle(z)
-    if len(r) < 2:
-        visible = np.ones(len(r))
-    else:
-        heading = np.exp(1j * boxes[:, 2])[:, None]
-        corners = heading * (boxes[:, 3:4] * _CORNER_L + boxes[:, 4:5] * _CORNER_W)
-        rel = np.angle(1.0 + corners / z[:, None])  # corner bearings from the centre's
-        lo, hi = rel.min(axis=1), rel.max(axis=1)
-        rays = lo[:, None] + (hi - lo)[:, None] * _RAY_OFFSETS  # (n, k), rel. to own centre
-        delta = _wrap(bearing[None, :] - bearing[:, None])  # [i, j]: j's centre from i's
-        nearer = (r[None, :] < r[:, None])[:, None, :]  # [i, j]: j is nearer than i
-        ray = rays[:, :, None]
-        blocked = (ray >= (delta + lo)[:, None, :]) & (ray <= (delta + hi)[:, None, :])
-        visible = 1.0 - (blocked & nearer).any(axis=2).mean(axis=1)
-    return Geometry(dx, dy, r, bearing, _wrap(bearing - ego_yaw), visible)
+    boxes = np.ascontiguousarray(boxes, dtype=np.float64).reshape(-1, 5)
+    geo = np.empty((len(boxes), len(kernels.GEOMETRY_FIELDS)))
+    kernels.geometry_rows(boxes, ego_x, ego_y, ego_yaw, OCCLUSION_RAYS, geo)
+    return _geometry(geo)
+
+
+def _geometry(geo: np.ndarray) -> Geometry:
+    """The :class:`Geometry` of the kernels' geometry rows (columns, not copies)."""
+    return Geometry(*(geo[:, k] for k in range(6)))
 
 
 @dataclass(frozen=True)
@@ -434,21 +423,42 @@ class Detections:
 
     Attributes:
         ids: Id of each detected object (``ghost...`` for spurious ones).
-        xy: ``(k, 2)`` measured centre positions [m].
-        covariance: ``(k, 2, 2)`` covariance the front-end reports for each position [m^2].
-        shape: ``(k, 3)`` measured orientation [rad], length [m] and width [m].
+        rows: ``(k, 9)`` one row per detection (:data:`~.kernels.DETECTION_FIELDS`): the
+            measured centre [m], the covariance the front-end reports for it (row major)
+            [m^2], the measured orientation [rad], length and width [m].
     """
 
     ids: tuple[str, ...]
-    xy: np.ndarray
-    covariance: np.ndarray
-    shape: np.ndarray
+    rows: np.ndarray
 
     def __len__(self) -> int:
         return len(self.ids)
 
+    @property
+    def xy(self) -> np.ndarray:
+        """``(k, 2)`` measured centre positions [m] (a view of the rows)."""
+        return self.rows[:, 0:2]
 
-EMPTY_DETECTIONS = Detections((), np.zeros((0, 2)), np.zeros((0, 2, 2)), np.zeros((0, 3)))
+    @property
+    def covariance(self) -> np.ndarray:
+        """``(k, 2, 2)`` covariance the front-end reports for each position [m^2]."""
+        return self.rows[:, 2:6].reshape(-1, 2, 2)
+
+    @property
+    def shape(self) -> np.ndarray:
+        """``(k, 3)`` measured orientation [rad], length [m] and width [m]."""
+        return self.rows[:, 6:9]
+
+
+EMPTY_DETECTIONS = Detections((), np.zeros((0, len(kernels.DETECTION_FIELDS))))
+_DETECTION_FIELDS = ("ids", "rows")
+
+
+def _detections(ids: tuple[str, ...], rows: np.ndarray) -> Detections:
+    """``Detections(ids, rows)`` without the frozen dataclass's per-field setattr."""
+    detections = object.__new__(Detections)
+    detections.__dict__.update(zip(_DETECTION_FIELDS, (ids, rows), strict=True))
+    return detections
 
 
 @dataclass(frozen=True)
@@ -571,6 +581,9 @@ class SensorSuite:
             np.random.Generator(np.random.PCG64(s)) for s in streams
         )
         self._ghosts = 0
+        self._settings: SensorSettings | None = None  # the settings self._sensor packs
+        self._sensor = np.empty(0)
+        self._range_m = 0.0
 
     def observe(
         self,
@@ -595,100 +608,44 @@ class SensorSuite:
             signal_truth: True (SUMO state char, distance [m]) of the next signal, or None.
             settings: Sensor settings of this cycle.
         """
-        det_range = effective_detection_range(settings)
-        geo = geometry(boxes, ego_x, ego_y, ego_yaw)
-        r, vis = geo.range_m, geo.visible_fraction
-        in_range = r <= det_range
-        occ = occlusion_factor(vis)
-        occ_noise = 1.0 + OCCLUSION_NOISE_GAIN * (1.0 - vis)
-        radial = np.column_stack((geo.dx / r, geo.dy / r))
-        axes = _Axes(radial)
-        lidar, hit = self._detect_lidar(ids, boxes, r, in_range, occ, occ_noise, axes, settings)
-        camera, lost, blur_centre, blur_half = self._detect_camera(
-            ids, boxes, geo, in_range, occ, occ_noise, axes, settings
-        )
-        lidar = self._add_ghosts(lidar, hit, boxes, radial, ego_x, ego_y, settings)
+        n = len(ids)
+        if settings is not self._settings:
+            self._settings, self._sensor = settings, _sensor_pack(settings)
+            self._range_m = effective_detection_range(settings)
+        # The draws of each stream, in the order and number of the models' definitions.
+        u_lidar = self._lidar.random(n)
+        z_lidar = self._lidar.standard_normal((n, 5))
+        u_camera = self._camera.random(n + 2)
+        z_camera = self._camera.standard_normal((n, 5))
+        geo, lidar_index, camera_index, rows, lost, blur_centre, blur_half = kernels.sense(
+            boxes, ego_x, ego_y, ego_yaw, self._sensor, MODEL_PACK, u_lidar, z_lidar, u_camera,
+            z_camera,
+        )  # fmt: skip
+        n_lidar = len(lidar_index)
+        lidar = camera = EMPTY_DETECTIONS
+        if n_lidar:
+            lidar = _detections(tuple([ids[k] for k in lidar_index.tolist()]), rows[:n_lidar])
+        if len(camera_index):
+            camera = _detections(tuple([ids[k] for k in camera_index.tolist()]), rows[n_lidar:])
+        lidar = self._add_ghosts(lidar, lidar_index, boxes, geo, ego_x, ego_y, settings)
         lane = self._measure_lane(lane_truth, lost, blur_centre, blur_half, settings)
+        det_range = self._range_m
         likelihood, present, distance = self._read_signal(
             signal_truth, lost, det_range, blur_centre, blur_half, settings
         )
-        return SensorFrame(det_range, lidar, camera, lost, vis, lane, likelihood, present, distance)
+        values = (det_range, lidar, camera, lost, geo[:, _VISIBLE], lane, likelihood, present)
+        return _frozen(SensorFrame, _FRAME_FIELDS, (*values, distance))
 
-    def _detect_lidar(
-        self, ids, boxes, r, in_range, occ, occ_noise, axes: _Axes, settings: SensorSettings
-    ) -> tuple[Detections, np.ndarray]:
-        """Lidar detections and the hit mask (before ghosts)."""
-        n = len(ids)
-        rain = settings.rain_intensity
-
-        # lidar
-        u_lidar = self._lidar.random(n)
-        z_lidar = self._lidar.standard_normal((n, 5))
-        p_lidar = (1.0 - lidar_dropout_probability(r, settings)) * occ
-        hit = in_range & (u_lidar < p_lidar)
-        noise = (1.0 + LIDAR_RAIN_NOISE_GAIN * rain) * occ_noise
-        lidar = axes.detections(
-            ids,
-            boxes,
-            hit,
-            (LIDAR_RANGE_STD_M[0] + LIDAR_RANGE_STD_M[1] * r) * noise,
-            (LIDAR_TANGENTIAL_STD_M[0] + LIDAR_TANGENTIAL_STD_M[1] * r) * noise,
-            z_lidar,
-            _LIDAR_SHAPE_STD,
-        )
-        return lidar, hit
-
-    def _detect_camera(
-        self,
-        ids,
-        boxes,
-        geo: Geometry,
-        in_range,
-        occ,
-        occ_noise,
-        axes: _Axes,
-        settings: SensorSettings,
-    ) -> tuple[Detections, bool, float, float]:
-        """Camera detections, whether the frame was lost, the blurred sector's centre, half."""
-        n = len(ids)
-        r = geo.range_m
-
-        # camera: frame loss, blurred sector, detections
-        u_cam = self._camera.random(n + 2)
-        z_cam = self._camera.standard_normal((n, 5))
-        lost = bool(u_cam[0] < settings.camera_dropout)
-        blur_centre = float(2.0 * u_cam[1] - 1.0) * CAMERA_HALF_FOV_RAD
-        blur_half = BLUR_MAX_HALF_WIDTH_RAD * settings.camera_blur
-        if lost or n == 0:
-            camera = EMPTY_DETECTIONS
-        else:
-            rel = geo.relative_bearing_rad
-            in_blur = np.abs(rel - blur_centre) <= blur_half
-            in_fov = np.abs(rel) <= CAMERA_HALF_FOV_RAD
-            p_cam = _camera_probability(r, settings, in_blur, occ)
-            seen = in_range & in_fov & (u_cam[2:] < p_cam)
-            noise = (
-                (1.0 + CAMERA_LUMINANCE_NOISE_GAIN * (1.0 - settings.camera_luminance))
-                * np.where(in_blur, 1.0 + BLUR_NOISE_GAIN * settings.camera_blur, 1.0)
-                * occ_noise
-            )
-            camera = axes.detections(
-                ids,
-                boxes,
-                seen,
-                (CAMERA_RANGE_STD_M[0] + CAMERA_RANGE_STD_M[1] * r) * noise,
-                (CAMERA_TANGENTIAL_STD_M[0] + CAMERA_TANGENTIAL_STD_M[1] * r) * noise,
-                z_cam,
-                _CAMERA_SHAPE_STD,
-            )
-        return camera, lost, blur_centre, blur_half
-
-    def _add_ghosts(self, lidar, hit, boxes, radial, ego_x, ego_y, settings) -> Detections:
-        u = self._ghost.random(len(hit))
+    def _add_ghosts(self, lidar, lidar_index, boxes, geo, ego_x, ego_y, settings) -> Detections:
+        """The lidar detections with this frame's rain ghosts after them (see module doc)."""
+        u = self._ghost.random(len(boxes))
         rain = settings.rain_intensity
         if rain <= GHOST_RAIN_THRESHOLD:
             return lidar
         p = GHOST_MAX_PROBABILITY * (rain - GHOST_RAIN_THRESHOLD) / (1.0 - GHOST_RAIN_THRESHOLD)
+        hit = np.zeros(len(boxes), dtype=bool)
+        hit[lidar_index] = True
+        radial = geo[:, _RADIAL]
         source = np.flatnonzero(hit & (u < p))
         g = len(source)
         if g == 0:
@@ -706,12 +663,8 @@ class SensorSuite:
         shape[:, 1:] *= shrink
         ids = tuple(f"ghost{self._ghosts + k}" for k in range(g))
         self._ghosts += g
-        return Detections(
-            lidar.ids + ids,
-            np.concatenate((lidar.xy, xy)),
-            np.concatenate((lidar.covariance, axes.covariance(sr, st))),
-            np.concatenate((lidar.shape, shape)),
-        )
+        ghosts = np.column_stack((xy, axes.covariance(sr, st).reshape(g, 4), shape))
+        return _detections(lidar.ids + ids, np.concatenate((lidar.rows, ghosts)))
 
     def _measure_lane(
         self, truth, lost: bool, blur_centre: float, blur_half: float, settings
@@ -728,9 +681,10 @@ class SensorSuite:
         if u < LANE_FAIL_MAX * (1.0 - quality):
             return None
         std = LANE_STD_NOMINAL_M * (1.0 + LANE_NOISE_GAIN * d)
-        return LaneMeasurement(
+        values = (
             max(0.0, left + std * float(z[0])), max(0.0, right + std * float(z[1])), std, quality
-        )
+        )  # fmt: skip
+        return _frozen(LaneMeasurement, _LANE_FIELDS, values)
 
     def _read_signal(self, truth, lost, det_range, blur_centre, blur_half, settings):
         u = self._signal.random()
@@ -744,24 +698,93 @@ class SensorSuite:
         if lost or distance > det_range:
             return None, True, distance
         in_blur = abs(SIGNAL_BEARING_RAD - blur_centre) <= blur_half
-        confusion = signal_confusion(signal_error_probability(distance, settings, in_blur))
+        error = signal_error_probability(distance, settings, in_blur)
+        # signal_confusion(error) in floats, the same numbers: (1 - e) on the diagonal (plus
+        # e * 0), e * shape off it (plus (1 - e) * 0).
+        right = 1.0 - error
+        row = [right if k == true_class else error * s for k, s in enumerate(_SHAPE[true_class])]
         # inverse CDF with the true class first: a larger error only turns right into wrong
-        order = (true_class, *(k for k in range(3) if k != true_class))
+        order = _CDF_ORDER[true_class]
         cumulative = 0.0
         label = order[-1]
         for k in order:
-            cumulative += confusion[true_class, k]
+            cumulative += row[k]
             if u < cumulative:
                 label = k
                 break
-        column = confusion[:, label]
-        return (float(column[0]), float(column[1]), float(column[2])), True, distance
+        column = tuple(right if t == label else error * _SHAPE[t][label] for t in range(3))
+        return column, True, distance
 
 
-_LIDAR_SHAPE_STD = np.array([LIDAR_YAW_STD_RAD, LIDAR_SIZE_STD_M, LIDAR_SIZE_STD_M])
-_CAMERA_SHAPE_STD = np.array([CAMERA_YAW_STD_RAD, CAMERA_SIZE_STD_M, CAMERA_SIZE_STD_M])
-_SHAPE_FLOOR = np.array([-np.inf, 0.5, 0.3])
-"""Smallest measured orientation, length [m] and width [m]."""
+MODEL_PACK = pack(
+    kernels.MODEL_FIELDS,
+    {
+        "max_range_m": MAX_RANGE_M,
+        "lidar_nominal_dropout": LIDAR_NOMINAL_DROPOUT,
+        "lidar_max_dropout": LIDAR_MAX_DROPOUT,
+        "lidar_range_exponent": LIDAR_RANGE_EXPONENT,
+        "lidar_range_std_m": LIDAR_RANGE_STD_M[0],
+        "lidar_range_std_per_m": LIDAR_RANGE_STD_M[1],
+        "lidar_tangential_std_m": LIDAR_TANGENTIAL_STD_M[0],
+        "lidar_tangential_std_per_m": LIDAR_TANGENTIAL_STD_M[1],
+        "lidar_rain_noise_gain": LIDAR_RAIN_NOISE_GAIN,
+        "lidar_yaw_std_rad": LIDAR_YAW_STD_RAD,
+        "lidar_size_std_m": LIDAR_SIZE_STD_M,
+        "camera_half_fov_rad": CAMERA_HALF_FOV_RAD,
+        "camera_range_m": CAMERA_RANGE_M,
+        "camera_near_detection": CAMERA_NEAR_DETECTION,
+        "camera_rain_loss": CAMERA_RAIN_LOSS,
+        "camera_range_std_m": CAMERA_RANGE_STD_M[0],
+        "camera_range_std_per_m": CAMERA_RANGE_STD_M[1],
+        "camera_tangential_std_m": CAMERA_TANGENTIAL_STD_M[0],
+        "camera_tangential_std_per_m": CAMERA_TANGENTIAL_STD_M[1],
+        "camera_luminance_noise_gain": CAMERA_LUMINANCE_NOISE_GAIN,
+        "camera_yaw_std_rad": CAMERA_YAW_STD_RAD,
+        "camera_size_std_m": CAMERA_SIZE_STD_M,
+        "blur_max_half_width_rad": BLUR_MAX_HALF_WIDTH_RAD,
+        "blur_detection_loss": BLUR_DETECTION_LOSS,
+        "blur_noise_gain": BLUR_NOISE_GAIN,
+        "occluded_detection_floor": OCCLUDED_DETECTION_FLOOR,
+        "visible_fraction_full": VISIBLE_FRACTION_FULL,
+        "occlusion_noise_gain": OCCLUSION_NOISE_GAIN,
+        "min_length_m": _SHAPE_FLOOR_M[0],
+        "min_width_m": _SHAPE_FLOOR_M[1],
+        "occlusion_rays": float(OCCLUSION_RAYS),
+    },
+)
+"""The model constants the kernels take (:data:`~.kernels.MODEL_FIELDS`)."""
+_SHAPE = tuple(tuple(row) for row in SIGNAL_CONFUSION_SHAPE.tolist())
+_CDF_ORDER = tuple((t, *(k for k in range(3) if k != t)) for t in range(3))
+"""Per true class, the classes in the order of the classifier's inverse CDF."""
+_FRAME_FIELDS = tuple(f.name for f in fields(SensorFrame))
+_LANE_FIELDS = tuple(f.name for f in fields(LaneMeasurement))
+
+
+def _frozen(cls: type, names: tuple[str, ...], values: tuple):
+    """``cls(*values)`` for a frozen dataclass without post-init, without its setattrs."""
+    record = object.__new__(cls)
+    record.__dict__.update(zip(names, values, strict=True))
+    return record
+
+
+_VISIBLE = kernels.GEOMETRY_FIELDS.index("visible_fraction")
+_RADIAL_X = kernels.GEOMETRY_FIELDS.index("radial_x")
+_RADIAL = slice(_RADIAL_X, _RADIAL_X + 2)  # radial_x, radial_y
+
+
+def _sensor_pack(settings: SensorSettings) -> np.ndarray:
+    """What ``settings`` fix for the kernels (:data:`~.kernels.SENSOR_FIELDS`)."""
+    return pack(
+        kernels.SENSOR_FIELDS,
+        {
+            "detection_range_m": effective_detection_range(settings),
+            "lidar_gain": _lidar_gain(settings),
+            "rain_intensity": settings.rain_intensity,
+            "camera_luminance": settings.camera_luminance,
+            "camera_blur": settings.camera_blur,
+            "camera_dropout": settings.camera_dropout,
+        },
+    )
 
 
 class _Axes:
@@ -779,18 +802,3 @@ class _Axes:
     def covariance(self, sr: np.ndarray, st: np.ndarray) -> np.ndarray:
         """``(n, 2, 2)`` covariances of radial std ``sr`` and tangential std ``st``."""
         return (sr * sr)[:, None, None] * self._rr + (st * st)[:, None, None] * self._tt
-
-    def detections(self, ids, boxes, mask, sr, st, z, shape_std) -> Detections:
-        """Noisy detections of the objects in ``mask`` (standard normals ``z``, (n, 5))."""
-        idx = np.flatnonzero(mask)
-        if len(idx) == 0:
-            return EMPTY_DETECTIONS
-        xy = boxes[:, :2] + (z[:, 0] * sr)[:, None] * self.radial
-        xy += (z[:, 1] * st)[:, None] * self.tangential
-        shape = np.maximum(boxes[:, 2:5] + z[:, 2:5] * shape_std, _SHAPE_FLOOR)
-        return Detections(
-            tuple(ids[k] for k in idx.tolist()),
-            xy[idx],
-            self.covariance(sr, st)[idx],
-            shape[idx],
-        )

@@ -196,3 +196,61 @@ class TruthPerception(Perception):
             _agents=agents,
         )
         return perception
+
+
+class FusedPerception(Perception):
+    """The fusion stack's report, its Track objects built on first use.
+
+    The tracker reports its tracks as arrays (:meth:`~arcrl_sumo.perception.Tracker.
+    advance`); the observation reads them as such (:attr:`track_rows`), and the Track
+    objects are only built when someone reads ``tracks`` (a controller, the shield, the
+    step log), as :class:`TruthPerception` does. Otherwise it is a Perception: same fields,
+    repr and ``dataclasses`` behaviour.
+    """
+
+    @cached_property
+    def tracks(self) -> tuple[Track, ...]:  # type: ignore[override]
+        """The fused tracks, nearest first."""
+        ids, rows, covariance, missed = self.__dict__["_report"]
+        return tuple(
+            new_track((tid, x, y, vx, vy, yaw, length, width, cov, existence, m))
+            for tid, (x, y, vx, vy, yaw, length, width, _, existence), cov, m in zip(
+                ids, rows.tolist(), covariance, missed.tolist(), strict=True
+            )
+        )
+
+    @property
+    def track_rows(self) -> np.ndarray:
+        """The tracks as ``(n, 9)`` rows, nearest first.
+
+        Columns: x, y [m], vx, vy [m/s], yaw [rad], length, width, position std [m],
+        existence [-] (:data:`~.kernels.REPORT_FIELDS`).
+        """
+        report = self.__dict__.get("_report")
+        if report is not None:
+            return report[1]
+        fields_ = ("x_m", "y_m", "vx_mps", "vy_mps", "yaw_rad", "length_m", "width_m")
+        rows = [
+            (*(getattr(t, f) for f in fields_), t.position_std_m, t.existence) for t in self.tracks
+        ]
+        return np.array(rows, dtype=np.float64).reshape(len(rows), 9)
+
+    @classmethod
+    def of(
+        cls,
+        report: tuple[tuple[str, ...], np.ndarray, np.ndarray, np.ndarray],
+        lane: LaneEstimate,
+        signal: SignalEstimate,
+        detection_range_m: float,
+        camera_frame_lost: bool,
+    ) -> FusedPerception:
+        """The perception of a tracker report (ids, rows, read-only covariances, missed)."""
+        perception = object.__new__(cls)
+        perception.__dict__.update(
+            lane=lane,
+            signal=signal,
+            detection_range_m=detection_range_m,
+            camera_frame_lost=camera_frame_lost,
+            _report=report,
+        )
+        return perception
