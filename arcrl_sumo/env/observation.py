@@ -24,7 +24,7 @@ from arcrl_sumo.contract import (
 )
 from arcrl_sumo.contract.observation import SCALAR_HEAD, SCALAR_NAMES
 from arcrl_sumo.perception import NO_SIGNAL, LaneEstimate, Perception, SignalEstimate, Track
-from arcrl_sumo.perception.types import TruthPerception
+from arcrl_sumo.perception.types import FusedPerception, TruthPerception
 from arcrl_sumo.sim.kernels import fill_observation, frenet_rows, leader_ttc
 from arcrl_sumo.sim.roadmap import field_names, new_frozen
 from arcrl_sumo.sim.world import CONTEXT_RADIUS_M, World
@@ -32,6 +32,9 @@ from arcrl_sumo.sim.world import CONTEXT_RADIUS_M, World
 FRENET_REACH_M = CONTEXT_RADIUS_M + 20.0
 """An agent's Frenet position is searched for along this much of the path on each side of
 the ego (beyond the context radius: a path's arc is no shorter than its chord) [m]."""
+
+_BOX_COLUMNS = np.array([0, 1, 2, 4, 5])
+"""The agent table's x, y, yaw, length and width: the boxes the sensor models take."""
 
 PERCEPTION_MODES = ("fused", "truth")
 """``fused``: the onboard fusion stack (corruption applies); ``truth``: ground truth through
@@ -167,8 +170,17 @@ class ObservationFiller:
         _, _, heading_ahead = path.point_at(world.front_s_m + 10.0)
         curvature = math.remainder(heading_ahead - heading_here, 2.0 * math.pi) / 10.0
         lane_truth = (half - proj.lateral_m, half + proj.lateral_m, curvature)
+        table = world.agent_table
+        boxes = None if table is None else table.take(_BOX_COLUMNS, axis=1)  # C order
         return self.fusion.update(
-            world.agents, ego.x_m, ego.y_m, ego.yaw_rad, lane_truth, signal_truth, CONTROL_PERIOD_S
+            world.agents,
+            ego.x_m,
+            ego.y_m,
+            ego.yaw_rad,
+            lane_truth,
+            signal_truth,
+            CONTROL_PERIOD_S,
+            boxes=boxes,
         )
 
     def _perceived_rows(self, world: World, path) -> np.ndarray:
@@ -180,7 +192,10 @@ class ObservationFiller:
         """
         if self.fusion is None:
             return self._agent_rows(world, path)
-        return self._frenet(world, path, self.perception.tracks)
+        seen = self.perception
+        if isinstance(seen, FusedPerception):  # the tracker's arrays, no Track objects
+            return self._frenet_rows(world, path, seen.track_rows, polar=False)
+        return self._frenet(world, path, seen.tracks)
 
     def _frenet(self, world: World, path, tracks: tuple[Track, ...]) -> np.ndarray:
         """Each track relative to the ego, nearest first, as an (n, 9) array.
