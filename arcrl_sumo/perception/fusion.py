@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from dataclasses import fields
 
 import numpy as np
 
@@ -54,6 +55,7 @@ from arcrl_sumo.perception.types import (
     Perception,
     SignalEstimate,
     Track,
+    new_record,
 )
 
 ACCEL_NOISE_STD_MPS2 = 3.0
@@ -212,7 +214,7 @@ class Tracker:
             grown[:count] = self._state[:count]
             self._state = grown
         rows = [det.rows for det in detections if len(det)]
-        kept, keep, report, covariance, missed, order = kernels.track_cycle(
+        kept, keep, report, covariance, counts = kernels.track_cycle(
             self._state,
             count,
             dt,
@@ -228,10 +230,14 @@ class Tracker:
             ids = self._ids = [tid for tid, k in zip(ids, keep.tolist(), strict=True) if k]
             self._index = {tid: i for i, tid in enumerate(ids)}
         covariance.flags.writeable = False
-        return tuple([ids[i] for i in order.tolist()]), report, covariance, missed
+        return tuple([ids[i] for i in counts[1].tolist()]), report, covariance, counts[0]
 
 
 _EMPTY_ROWS = np.zeros((0, len(kernels.DETECTION_FIELDS)))
+
+
+_LANE_FIELDS = tuple(f.name for f in fields(LaneEstimate))
+_SIGNAL_FIELDS = tuple(f.name for f in fields(SignalEstimate))
 
 
 class LaneFilter:
@@ -247,17 +253,13 @@ class LaneFilter:
     def step(self, measurement: LaneMeasurement | None) -> LaneEstimate:
         """Take a measurement (None: lost frame or no markings found)."""
         if measurement is not None:
-            self.estimate = LaneEstimate(
-                measurement.left_m, measurement.right_m, measurement.quality, measurement.std_m
-            )
+            m = measurement
+            values = (m.left_m, m.right_m, m.quality, m.std_m)
         else:
             e = self.estimate
-            self.estimate = LaneEstimate(
-                e.left_m,
-                e.right_m,
-                e.confidence * LANE_HOLD_DECAY,
-                e.std_m + LANE_HOLD_STD_GROWTH_M,
-            )
+            held = (e.confidence * LANE_HOLD_DECAY, e.std_m + LANE_HOLD_STD_GROWTH_M)
+            values = (e.left_m, e.right_m, *held)
+        self.estimate = new_record(LaneEstimate, _LANE_FIELDS, values)
         return self.estimate
 
 
@@ -299,7 +301,8 @@ class SignalFilter:
             total = b[0] + b[1] + b[2]
             b = [p / total for p in b] if total > 0 else [1.0 / 3.0] * 3
         self._belief = (b[0], b[1], b[2])
-        return SignalEstimate(b[0], b[1], b[2], max(b), likelihood is not None)
+        values = (b[0], b[1], b[2], max(b), likelihood is not None)
+        return new_record(SignalEstimate, _SIGNAL_FIELDS, values)
 
 
 class FusionStack:

@@ -322,9 +322,9 @@ def sense(
         z_camera: ``(n, 5)`` standard normals of the camera stream.
 
     Returns:
-        (geometry rows ``(n, 8)``, the lidar-detected objects' indices, the camera-detected
-        objects' indices, detection rows (lidar then camera), frame lost, blur centre
-        [rad], blur half-width [rad]).
+        (geometry rows ``(n, 8)``, the detected objects' indices, their detection rows (both
+        lidar then camera), the number of lidar detections, frame lost, blur centre [rad],
+        blur half-width [rad]).
     """
     n = boxes.shape[0]
     geo = np.empty((n, len(GEOMETRY_FIELDS)))
@@ -349,8 +349,7 @@ def sense(
     blur_noise = 1.0 + model[_M_BLUR_NOISE] * blur
 
     rows = np.empty((2 * n, len(DETECTION_FIELDS)))
-    lidar_index = np.empty(n, dtype=np.int64)
-    camera_index = np.empty(n, dtype=np.int64)
+    detected = np.empty(2 * n, dtype=np.int64)
     camera_hit = np.zeros(n, dtype=np.bool_)
     n_lidar = 0
     for i in range(n):
@@ -373,7 +372,7 @@ def sense(
                 rows, n_lidar, boxes, i, geo, sr, st, z_lidar, model[_M_L_YAW_STD],
                 model[_M_L_SIZE_STD], model,
             )  # fmt: skip
-            lidar_index[n_lidar] = i
+            detected[n_lidar] = i
             n_lidar += 1
         # camera (the rows follow once the lidar's are known)
         if not lost:
@@ -400,17 +399,10 @@ def sense(
                 rows, n_lidar + n_camera, boxes, i, geo, sr, st, z_camera,
                 model[_M_C_YAW_STD], model[_M_C_SIZE_STD], model,
             )  # fmt: skip
-            camera_index[n_camera] = i
+            detected[n_lidar + n_camera] = i
             n_camera += 1
-    return (
-        geo,
-        lidar_index[:n_lidar],
-        camera_index[:n_camera],
-        rows[: n_lidar + n_camera],
-        lost,
-        blur_centre,
-        blur_half,
-    )
+    k = n_lidar + n_camera
+    return geo, detected[:k], rows[:k], n_lidar, lost, blur_centre, blur_half
 
 
 @njit(cache=True, inline="always")
@@ -517,8 +509,8 @@ def track_cycle(
 
     Returns:
         (kept count, keep mask over the tracks before management, reported rows
-        ``(m, len(REPORT_FIELDS))`` nearest first, their ``(m, 4, 4)`` covariances and
-        missed frames, their rows in ``state``).
+        ``(m, len(REPORT_FIELDS))`` nearest first, their ``(m, 4, 4)`` covariances, and
+        ``(2, m)`` their missed frames (row 0) and rows in ``state`` (row 1)).
 
     Raises:
         ValueError: for a slot past the next free row.
@@ -562,12 +554,12 @@ def track_cycle(
     for t in range(kept):
         dx, dy = state[t, _T_X] - ego_x, state[t, _T_X + 1] - ego_y
         distance2[t] = dx * dx + dy * dy
-    order = np.argsort(distance2, kind="mergesort")  # stable: ties keep the track order
+    counts = np.empty((2, kept), dtype=np.int64)  # the missed frames, the rows in state
+    counts[1] = np.argsort(distance2, kind="mergesort")  # stable: ties keep the track order
     report = np.empty((kept, len(REPORT_FIELDS)))
     covariance = np.empty((kept, 4, 4))
-    missed = np.empty(kept, dtype=np.int64)
     for k in range(kept):
-        t = order[k]
+        t = counts[1, k]
         for a in range(4):
             report[k, a] = state[t, _T_X + a]
             for b in range(4):
@@ -586,8 +578,8 @@ def track_cycle(
         spread = 0.5 * (a + c) + math.sqrt(half * half + b * b)
         report[k, _R_POSITION_STD] = math.sqrt(max(spread, 0.0))
         report[k, _R_EXISTENCE] = state[t, _T_EXISTENCE]
-        missed[k] = int(state[t, _T_MISSED])
-    return kept, keep, report, covariance, missed, order
+        counts[0, k] = int(state[t, _T_MISSED])
+    return kept, keep, report, covariance, counts
 
 
 def warm_up(model: np.ndarray, filt: np.ndarray) -> None:
@@ -601,7 +593,7 @@ def warm_up(model: np.ndarray, filt: np.ndarray) -> None:
     sensor = np.array([120.0, 0.05, 0.0, 1.0, 0.0, 0.0])
     half = np.full(2, 0.5)
     zeros = np.zeros((2, 5))
-    _, _, _, rows, _, _, _ = sense(
+    _, _, rows, _, _, _, _ = sense(
         boxes, 0.0, 0.0, 0.0, sensor, model, half, zeros, np.full(4, 0.5), zeros
     )
     state = np.zeros((len(rows), len(TRACK_FIELDS)))

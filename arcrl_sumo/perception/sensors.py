@@ -75,6 +75,7 @@ import numpy as np
 
 from arcrl_sumo.contract.packs import pack
 from arcrl_sumo.perception import kernels
+from arcrl_sumo.perception.types import new_record
 
 # -- range --------------------------------------------------------------------------------
 
@@ -617,24 +618,24 @@ class SensorSuite:
         z_lidar = self._lidar.standard_normal((n, 5))
         u_camera = self._camera.random(n + 2)
         z_camera = self._camera.standard_normal((n, 5))
-        geo, lidar_index, camera_index, rows, lost, blur_centre, blur_half = kernels.sense(
+        geo, detected, rows, n_lidar, lost, blur_centre, blur_half = kernels.sense(
             boxes, ego_x, ego_y, ego_yaw, self._sensor, MODEL_PACK, u_lidar, z_lidar, u_camera,
             z_camera,
         )  # fmt: skip
-        n_lidar = len(lidar_index)
+        names = [ids[k] for k in detected.tolist()]
         lidar = camera = EMPTY_DETECTIONS
         if n_lidar:
-            lidar = _detections(tuple([ids[k] for k in lidar_index.tolist()]), rows[:n_lidar])
-        if len(camera_index):
-            camera = _detections(tuple([ids[k] for k in camera_index.tolist()]), rows[n_lidar:])
-        lidar = self._add_ghosts(lidar, lidar_index, boxes, geo, ego_x, ego_y, settings)
+            lidar = _detections(tuple(names[:n_lidar]), rows[:n_lidar])
+        if len(names) > n_lidar:
+            camera = _detections(tuple(names[n_lidar:]), rows[n_lidar:])
+        lidar = self._add_ghosts(lidar, detected[:n_lidar], boxes, geo, ego_x, ego_y, settings)
         lane = self._measure_lane(lane_truth, lost, blur_centre, blur_half, settings)
         det_range = self._range_m
         likelihood, present, distance = self._read_signal(
             signal_truth, lost, det_range, blur_centre, blur_half, settings
         )
         values = (det_range, lidar, camera, lost, geo[:, _VISIBLE], lane, likelihood, present)
-        return _frozen(SensorFrame, _FRAME_FIELDS, (*values, distance))
+        return new_record(SensorFrame, _FRAME_FIELDS, (*values, distance))
 
     def _add_ghosts(self, lidar, lidar_index, boxes, geo, ego_x, ego_y, settings) -> Detections:
         """The lidar detections with this frame's rain ghosts after them (see module doc)."""
@@ -684,7 +685,7 @@ class SensorSuite:
         values = (
             max(0.0, left + std * float(z[0])), max(0.0, right + std * float(z[1])), std, quality
         )  # fmt: skip
-        return _frozen(LaneMeasurement, _LANE_FIELDS, values)
+        return new_record(LaneMeasurement, _LANE_FIELDS, values)
 
     def _read_signal(self, truth, lost, det_range, blur_centre, blur_half, settings):
         u = self._signal.random()
@@ -758,13 +759,6 @@ _CDF_ORDER = tuple((t, *(k for k in range(3) if k != t)) for t in range(3))
 """Per true class, the classes in the order of the classifier's inverse CDF."""
 _FRAME_FIELDS = tuple(f.name for f in fields(SensorFrame))
 _LANE_FIELDS = tuple(f.name for f in fields(LaneMeasurement))
-
-
-def _frozen(cls: type, names: tuple[str, ...], values: tuple):
-    """``cls(*values)`` for a frozen dataclass without post-init, without its setattrs."""
-    record = object.__new__(cls)
-    record.__dict__.update(zip(names, values, strict=True))
-    return record
 
 
 _VISIBLE = kernels.GEOMETRY_FIELDS.index("visible_fraction")

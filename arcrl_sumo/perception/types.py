@@ -82,6 +82,17 @@ def new_track(values: tuple) -> Track:
     return track
 
 
+def new_record(cls: type, names: tuple[str, ...], values: tuple):
+    """``cls(*values)`` for a frozen dataclass without post-init (``names``: its fields).
+
+    The per-cycle records (lane and signal estimates, sensor frames) are built every control
+    cycle; this fills the instance dictionary at once instead of the per-field setattr.
+    """
+    record = object.__new__(cls)
+    record.__dict__.update(zip(names, values, strict=True))
+    return record
+
+
 @dataclass(frozen=True)
 class LaneEstimate:
     """Camera lane-boundary estimate around the ego.
