@@ -242,25 +242,31 @@ def geometry_rows(
     for i in range(n):
         c, s = math.cos(boxes[i, 2]), math.sin(boxes[i, 2])
         half_l, half_w = 0.5 * boxes[i, 3], 0.5 * boxes[i, 4]
-        low, high = math.inf, -math.inf
+        lowest, highest = math.inf, -math.inf
         for k in range(4):  # corners (+l, +w), (+l, -w), (-l, +w), (-l, -w) in the box frame
             a = half_l if k < 2 else -half_l
             b = half_w if k % 2 == 0 else -half_w
             angle = _corner_bearing(c * a - s * b, c * b + s * a, zr[i], zi[i])
-            low = min(low, angle)
-            high = max(high, angle)
-        lo[i], hi[i] = low, high
+            lowest = min(lowest, angle)
+            highest = max(highest, angle)
+        lo[i], hi[i] = lowest, highest
+    low = np.empty(n)  # the nearer boxes' extents seen from box i's bearing
+    high = np.empty(n)
     for i in range(n):
         r_i, bearing_i = geo[i, _G_R], geo[i, _G_BEARING]
+        m = 0
+        for j in range(n):
+            if geo[j, _G_R] < r_i:  # j is nearer than i: it can block i's rays
+                delta = _wrap(geo[j, _G_BEARING] - bearing_i)
+                low[m], high[m] = delta + lo[j], delta + hi[j]
+                m += 1
         blocked = 0
         for k in range(rays):
             ray = lo[i] + (hi[i] - lo[i]) * ((k + 0.5) / rays)
-            for j in range(n):
-                if geo[j, _G_R] < r_i:
-                    delta = _wrap(geo[j, _G_BEARING] - bearing_i)
-                    if ray >= delta + lo[j] and ray <= delta + hi[j]:
-                        blocked += 1
-                        break
+            for j in range(m):
+                if ray >= low[j] and ray <= high[j]:
+                    blocked += 1
+                    break
         geo[i, _G_VISIBLE] = 1.0 - blocked / rays
 
 
