@@ -7,6 +7,7 @@ workers: 2
 steps_per_collect: 500
 random_steps: 5000
 updates_per_step: 0.25
+learner_threads: 2         # both cores on the updates (the workers idle meanwhile)
 batch_size: 256
 replay_capacity: 200000
 hidden: [256, 256]
@@ -43,11 +44,13 @@ agent:
     lambda_lr: 0.05
     lambda_max: 10.0
     cost_budgets: {collision: 6.0, road_departure: 0.5, red_light: 0.5, jerk: 900.0}
-    # Warm start from the DART demonstrations (the actor, its normaliser, the replay)
-    # with a BC term that fades out over two thirds of the updates, and 5-step returns.
+    # Warm start from the DART demonstrations (the actor, its normaliser, the replay), a
+    # constant BC term (TD3+BC's weight) and 5-step returns. Measured (issue 22): with the
+    # BC term fading out over 10,000 updates, 24 of 30 held-out intersection routes; kept
+    # constant, 44 of 45 intersections and 26 of 55 towns on 100 held-out episodes.
     init: bc
     bc_weight: 0.4
-    bc_decay_updates: 10000
+    bc_decay_updates: 0
     n_step: 5
   sac: {gamma: 0.995, initial_alpha: 0.01}
   drsac: {gamma: 0.995, initial_alpha: 0.01}

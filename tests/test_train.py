@@ -126,9 +126,10 @@ def test_resume_after_kill_matches_an_uninterrupted_run(tmp_path):
     rows_b = read_metrics(runs_b / "csac" / "all" / "seed0")
     steps = [int(r["env_steps"]) for r in rows_b]
     assert steps == sorted(set(steps)) == [int(r["env_steps"]) for r in rows_a]
+    timings = {"steps_per_s", "collect_s", "update_s", "cpu_utilisation"}  # wall-clock
     for ra, rb in zip(rows_a, rows_b, strict=True):
-        assert {k: v for k, v in ra.items() if k != "steps_per_s"} == {
-            k: v for k, v in rb.items() if k != "steps_per_s"
+        assert {k: v for k, v in ra.items() if k not in timings} == {
+            k: v for k, v in rb.items() if k not in timings
         }
 
 
