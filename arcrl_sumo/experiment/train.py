@@ -22,6 +22,7 @@ import dataclasses
 import json
 import math
 import os
+import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -571,6 +572,13 @@ def _warm_start(
         raise ValueError(
             f"init: bc: the profile's agent.bc and agent.{request.method} actors differ "
             f"({'; '.join(differ)}); the cloned actor cannot be copied"
+        )
+    if request.progress:  # the bar starts after this phase
+        print(
+            f"init: bc: recording {profile.bc_demo_steps:,} demonstration steps on {workers} "
+            f"worker(s), then cloning them ({profile.bc_epochs} passes)",
+            file=sys.stderr,
+            flush=True,
         )
     dataset, results = _record_demonstrations(request, profile, workers)
     dataset.save(run_dir / DEMONSTRATIONS)
