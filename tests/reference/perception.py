@@ -159,18 +159,7 @@ class ReferenceSensorSuite(SensorSuite):
         signal_truth: tuple[str, float] | None,
         settings: SensorSettings,
     ) -> SensorFrame:
-        """One cycle of all sensors.
-
-        Args:
-            ids: Object ids.
-            boxes: ``(n, 5)`` array of centre x, centre y, yaw, length, width.
-            ego_x: Sensor easting [m].
-            ego_y: Sensor northing [m].
-            ego_yaw: Ego heading [rad].
-            lane_truth: True (left offset [m], right offset [m], curvature [1/m]).
-            signal_truth: True (SUMO state char, distance [m]) of the next signal, or None.
-            settings: Sensor settings of this cycle.
-        """
+        """:meth:`arcrl_sumo.perception.sensors.SensorSuite.observe`, in numpy."""
         det_range = effective_detection_range(settings)
         geo = geometry_reference(boxes, ego_x, ego_y, ego_yaw)
         r, vis = geo.range_m, geo.visible_fraction
@@ -409,18 +398,7 @@ class ReferenceTracker:
         ego_y: float,
         max_range_m: float,
     ) -> tuple[Track, ...]:
-        """Predict, update with each sensor's detections in turn, manage the tracks.
-
-        Args:
-            dt: Time since the last step [s].
-            detections: Detections per sensor, in fusion order.
-            ego_x: Sensor easting [m] (for ranges).
-            ego_y: Sensor northing [m].
-            max_range_m: Tracks beyond this plus :data:`RANGE_MARGIN_M` are dropped [m].
-
-        Returns:
-            The tracks, nearest first.
-        """
+        """:meth:`arcrl_sumo.perception.fusion.Tracker.step`, in numpy."""
         if dt != self._dt:
             self._dt = dt
             self._f = _transition(dt)
