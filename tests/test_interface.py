@@ -57,6 +57,66 @@ def test_the_interfaces_define_the_policy_box():
         ActionInterface(kind="residual", accel_mps2=-1.0)
 
 
+class _Counting(Controller):
+    """A policy whose k-th action is (0.01 k, 0.1 k): tells which call an action came from."""
+
+    def __init__(self) -> None:
+        self.calls = 0
+
+    def act(self, observation, context):
+        self.calls += 1
+        return np.array([0.01 * self.calls, 0.1 * self.calls], dtype=np.float32)
+
+
+def test_a_slower_policy_holds_its_action_and_a_raw_command_is_filtered():
+    observation = np.zeros(contract.OBSERVATION_SIZE, np.float32)
+    # 10 Hz over the 20 Hz plant: asked every other cycle, its action held in between.
+    held = ComposedController(_Counting(), ActionInterface(policy_hz=10.0))
+    executed, decisions = [], []
+    held.reset(None)
+    for _ in range(6):
+        executed.append(held.act(observation, None))
+        decisions.append(held.decision)
+    assert held.policy.calls == 3
+    assert decisions == [True, False] * 3
+    for k in range(3):
+        expected = np.array([0.01 * (k + 1), 0.1 * (k + 1)], np.float32)
+        np.testing.assert_array_equal(executed[2 * k], expected)
+        np.testing.assert_array_equal(executed[2 * k + 1], expected)
+    held.reset(None)  # a new episode starts with a decision
+    held.act(observation, None)
+    assert held.decision and held.policy.calls == 4
+
+    # A raw command through the filter: a step to a constant command reaches the plant as
+    # c (1 - (1 - g)^n), g = 1 - exp(-dt / tau); a zero command stays zero acceleration.
+    tau, command = 0.3, np.array([0.2, 2.0])
+    gain = 1.0 - math.exp(-contract.CONTROL_PERIOD_S / tau)
+    filtered = ComposedController(
+        _Constant(command), ActionInterface(time_constant_s=tau, policy_hz=20.0)
+    )
+    filtered.reset(None)
+    for n in range(1, 40):
+        np.testing.assert_allclose(
+            filtered.act(observation, None), command * (1.0 - (1.0 - gain) ** n), rtol=1e-5
+        )
+        assert filtered.decision
+    still = ComposedController(_Constant([0.0, 0.0]), ActionInterface(time_constant_s=tau))
+    still.reset(None)
+    assert not np.any(still.act(observation, None))
+
+    assert ActionInterface().filter_s == 0.0 and not ActionInterface().composes
+    assert ActionInterface(kind="residual").filter_s == 0.15
+    assert ActionInterface(policy_hz=10.0).composes
+    assert ActionInterface(policy_hz=5.0).hold_steps == 4
+    with pytest.raises(ValueError, match=r"action\.policy_hz: 7 does not divide"):
+        ActionInterface(policy_hz=7.0)
+    # A raw record from before policy_hz stored the residual's filter it never applied.
+    old = {"kind": "raw", "steer_rate_radps": 0.15, "accel_mps2": 2.0,
+           "time_constant_s": 0.15, "steer_jerk_mps3": None}  # fmt: skip
+    assert ActionInterface.from_dict(old).filter_s == 0.0
+    assert ActionInterface.from_dict({**old, "kind": "residual"}).filter_s == 0.15
+
+
 def test_the_base_driver_completes_a_route_from_the_observation_alone():
     from arcrl_sumo.experiment.episode import start, step
 

@@ -82,12 +82,23 @@ def _tensors(state, prefix=""):
 
 WARM_START = "agent: {csac: {init: bc, bc_weight: 0.4, bc_decay_updates: 500, n_step: 3}}\n"
 
+CURRICULUM = """\
+curriculum:
+  window: 1
+  stages:
+    - {name: short, categories: [intersections],
+       train_length_km: {intersections: {low: 0.42, high: 0.435}},
+       advance: {completion: 0.0, violations: 1.0}}
+    - {name: whole, categories: [intersections]}
+"""
+
 
 def test_resume_after_kill_matches_an_uninterrupted_run(tmp_path):
-    # A warm-started run with n-step returns: the demonstrations' sampler, the cloned start
-    # and the n-step replay must all resume exactly.
+    # A warm-started run with n-step returns and a curriculum: the demonstrations' sampler,
+    # the cloned start, the n-step replay and the curriculum's stage must all resume exactly.
     profile = tmp_path / "resume.yaml"
-    profile.write_text(TINY.format(name="resume", steps=900) + WARM_START, encoding="utf-8")
+    text = TINY.format(name="resume", steps=900) + WARM_START + CURRICULUM
+    profile.write_text(text, encoding="utf-8")
     common = ("--method", "csac", "--profile", str(profile))
     _train(*common, "--runs-dir", str(tmp_path / "a"))
     run_a = tmp_path / "a" / "csac" / "all" / "seed0"
@@ -115,6 +126,10 @@ def test_resume_after_kill_matches_an_uninterrupted_run(tmp_path):
     a = torch.load(run_a / "checkpoint.pt", weights_only=True)
     b = torch.load(checkpoint, weights_only=True)
     assert a["counters"] == b["counters"]
+    # The first finished episode passed the first stage's (empty) test.
+    assert a["counters"]["curriculum"]["stage"] == 1
+    stages = [int(float(r["curriculum_stage"])) for r in read_metrics(run_a)]
+    assert stages[0] == 0 and stages[-1] == 1 and stages == sorted(stages)
     # The replay holds the demonstrations and the run's steps, as 1- to 3-step returns.
     assert a["replay"]["size"] == a["counters"]["demo_steps"] + 900
     assert set(a["replay"]["horizon"].tolist()) == {1.0, 2.0, 3.0}
@@ -498,3 +513,58 @@ def test_n_step_returns_sum_discounted_steps_and_stop_at_episode_ends():
     one = n_step_returns(reward, costs, terminated, ends, 1, 0.9)
     assert np.array_equal(one[0], reward) and np.array_equal(one[1], costs)
     assert np.array_equal(one[2], np.arange(200)) and set(one[3].tolist()) == {1.0}
+
+
+def test_a_held_policy_stores_decision_transitions_spanning_n_decisions():
+    import numpy as np
+
+    from arcrl_sumo import contract
+    from arcrl_sumo.agents.common import SACConfig
+    from arcrl_sumo.agents.replay import ReplayBuffer
+    from arcrl_sumo.agents.sac import SAC
+    from arcrl_sumo.experiment.rollout import Collected, Transition
+    from arcrl_sumo.experiment.train import _store
+
+    size = contract.OBSERVATION_SIZE
+    zero = dict.fromkeys(contract.COST_CHANNELS, 0.0)
+
+    def steps(count, end_at=None, first=0):
+        # Plant step t: obs filled with t, reward t; a decision every other step from the
+        # episode's first step, the action that decision's index.
+        out = []
+        for t in range(first, first + count):
+            out.append(
+                Transition(
+                    np.full(size, t, np.float32), np.full(2, t // 2, np.float32), float(t),
+                    np.full(size, t + 1, np.float32), t == end_at, False, dict(zero),
+                    decision=t % 2 == 0,
+                )
+            )  # fmt: skip
+        return out
+
+    gamma = 0.9
+    agent = SAC(size, np.array([-1, -1]), np.array([1, 1]), SACConfig(gamma=gamma, n_step=2))
+    replay = ReplayBuffer(100, size, 2, contract.COST_CHANNELS, seed=0)
+    # An episode terminating at step 8, then 3 steps of the next one when the call ends:
+    # their windows (0 -> 3, 2 -> 3) end between two decisions and are dropped.
+    transitions = steps(9, end_at=8) + steps(3)
+    _store(agent, replay, [Collected(transitions, [], 0)], observe=False, hold=2)
+    stored = replay.state_dict()
+    count = len(replay)
+    obs = np.asarray(stored["obs"])[:count, 0]
+    assert obs.tolist() == [0, 2, 4, 6, 8]
+    # Each spans 2 decisions = 4 plant steps, never past the terminal step 8, and
+    # bootstraps from the state of the next decision but one.
+    horizon = np.asarray(stored["horizon"])[:count]
+    assert horizon.tolist() == [4, 4, 4, 3, 1]
+    next_obs = np.asarray(stored["next_obs"])[:count, 0]
+    assert next_obs.tolist() == [4, 6, 8, 9, 9]
+    reward = np.asarray(stored["reward"])[:count]
+    expected = [sum(gamma**i * (t + i) for i in range(k)) for t, k in ((0, 4), (2, 4), (4, 4))]
+    np.testing.assert_allclose(reward[:3], expected, rtol=1e-6)
+    assert np.asarray(stored["done"])[:count].tolist() == [0, 0, 0, 1, 1]
+    assert np.asarray(stored["action"])[:count, 0].tolist() == [0, 1, 2, 3, 4]
+    # At 20 Hz (hold 1) every step is stored, 2-step.
+    replay = ReplayBuffer(100, size, 2, contract.COST_CHANNELS, seed=0)
+    _store(agent, replay, [Collected(transitions, [], 0)], observe=False)
+    assert len(replay) == len(transitions)

@@ -15,6 +15,7 @@ from typing import Any
 
 from arcrl_sumo.agents.common import BCConfig, CSACConfig, SACConfig
 from arcrl_sumo.control.interface import ActionInterface
+from arcrl_sumo.experiment.curriculum import Curriculum
 from arcrl_sumo.scenarios.config import (
     SHIFT_NAMES,
     FieldProblem,
@@ -83,7 +84,12 @@ class Profile:
             (:class:`~arcrl_sumo.control.interface.ActionInterface`): ``{kind: raw}`` (the
             ego's command) or ``{kind: residual, steer_rate_radps, accel_mps2,
             time_constant_s, steer_jerk_mps3}`` (a correction to the observation-only base
-            driver); recorded in ``config.json``, the checkpoint and the evaluation rows.
+            driver), each with its ``policy_hz`` and filter; recorded in ``config.json``,
+            the checkpoint and the evaluation rows.
+        curriculum: None (every episode drawn from ``families`` and ``towns``) or the
+            stages the SAC-family methods move through by outcome
+            (:class:`~arcrl_sumo.experiment.curriculum.Curriculum`); BC's demonstrations
+            (and those of ``init: bc``) cover the whole distribution.
     """
 
     profile: str
@@ -108,6 +114,7 @@ class Profile:
     eval_expected_duration: str = ""
     agent: dict[str, dict[str, Any]] = field(default_factory=dict)
     action: ActionInterface = field(default_factory=ActionInterface)
+    curriculum: Curriculum | None = None
 
     def __post_init__(self) -> None:
         for method, overrides in self.agent.items():

@@ -51,10 +51,10 @@ class EnvSpec:
         perception: ``fused`` or ``truth`` (see :data:`arcrl_sumo.env.PERCEPTION_MODES`).
         randomise: Domain randomisation: each episode also draws a named shift and an
             intensity from ``experiments/domain-randomisation.yaml``, applied from the start.
-        action: The action interface the collected policies act in: with ``residual``
-            each worker composes the policy's action with its base driver
-            (:class:`~arcrl_sumo.control.interface.ComposedController`) and the transitions
-            carry the policy's own action.
+        action: The action interface the collected policies act in: with ``residual``, a
+            policy rate below 20 Hz or a filter, each worker composes the policy's action
+            (:class:`~arcrl_sumo.control.interface.ComposedController`: added to its base
+            driver's, held, filtered) and the transitions carry the policy's own action.
     """
 
     families: Mapping[str, float] = field(default_factory=lambda: {"nominal-urban": 1.0})
@@ -71,6 +71,8 @@ class Transition:
 
     ``action`` is the policy's own action: under the ``residual`` interface the correction,
     not the executed command; for a demonstrator, its label (``policy_action``).
+    ``decision``: the policy chose ``action`` at this step (False while it holds an
+    earlier one, a policy rate below 20 Hz).
     """
 
     obs: np.ndarray
@@ -80,6 +82,7 @@ class Transition:
     terminated: bool
     truncated: bool
     costs: dict[str, float]
+    decision: bool = True
 
 
 @dataclass
@@ -103,61 +106,106 @@ class Collected:
     cpu_s: float = 0.0
 
 
-def mixed_source(spec: EnvSpec):
+def mixed_source(spec: EnvSpec) -> MixedSource:
     """An episode source over ``spec``'s families, networks and randomisation.
 
-    Seeded by the episode index: the same index gives the same episode.
+    Seeded by the episode index: the same index (and stage) gives the same episode.
 
     Raises:
         ValueError: if a listed network fits none of the families.
     """
-    from arcrl_sumo.env.episode import episode_source
-    from arcrl_sumo.networks.registry import find
-    from arcrl_sumo.scenarios.sampler import load_family
+    return MixedSource(spec)
 
-    configs = {n: load_family(n) for n in sorted(spec.families) if spec.families[n] > 0}
-    pairs: list[tuple[str, str | None]] = []
-    for network in spec.networks:
-        category = find(network).category
-        fitting = [n for n, c in configs.items() if category in c.categories]
-        if not fitting:
-            raise ValueError(f"network {network} ({category}) fits none of {sorted(configs)}")
-        pairs += [(n, network) for n in fitting]
-    if not spec.networks:
-        pairs = [(n, None) for n in configs]
-    randomisation = None
-    if spec.randomise:
-        from arcrl_sumo.experiment.profiles import load_randomisation
 
-        randomisation = load_randomisation()
-    cache: dict[tuple, object] = {}
+class MixedSource:
+    """``(split, index) -> EpisodeInfo`` over an :class:`EnvSpec`, optionally staged.
 
-    def family_source(name: str, network: str | None, rng: random.Random):
-        key: tuple = (name, network)
-        config = configs[name]
-        if randomisation is not None:
+    ``stage`` (a :class:`~arcrl_sumo.experiment.curriculum.Stage` or None) restricts the
+    draw from the next episode on: only the (family, network) pairs of the stage's
+    categories, each family restricted to them and to the stage's route lengths.
+    """
+
+    def __init__(self, spec: EnvSpec, stages: Sequence = ()) -> None:
+        """Load the families; ``stages`` are checked to leave something to draw.
+
+        Raises:
+            ValueError: a listed network fits none of the families, or a stage shares no
+                category with the families and networks.
+        """
+        from arcrl_sumo.networks.registry import find
+        from arcrl_sumo.scenarios.sampler import load_family
+
+        self.spec = spec
+        self.configs = {n: load_family(n) for n in sorted(spec.families) if spec.families[n] > 0}
+        self.pairs: list[tuple[str, str | None, str | None]] = []  # family, network, category
+        for network in spec.networks:
+            category = find(network).category
+            fitting = [n for n, c in self.configs.items() if category in c.categories]
+            if not fitting:
+                raise ValueError(
+                    f"network {network} ({category}) fits none of {sorted(self.configs)}"
+                )
+            self.pairs += [(n, network, category) for n in fitting]
+        if not spec.networks:
+            self.pairs = [(n, None, None) for n in self.configs]
+        self.randomisation = None
+        if spec.randomise:
+            from arcrl_sumo.experiment.profiles import load_randomisation
+
+            self.randomisation = load_randomisation()
+        self.stage = None
+        self._cache: dict[tuple, object] = {}
+        for stage in stages:
+            if not self._choices(stage):
+                raise ValueError(
+                    f"curriculum stage {stage.name}: none of the run's families "
+                    f"({', '.join(self.configs)}) and networks is in its categories "
+                    f"({', '.join(stage.categories)})"
+                )
+
+    def _choices(self, stage) -> list[tuple[str, str | None, float]]:
+        """(family, network, weight) the stage may draw."""
+        out = []
+        for name, network, category in self.pairs:
+            weight = float(self.spec.families[name])
+            if stage is not None:
+                if network is not None and category not in stage.categories:
+                    continue
+                if network is None and stage.family(self.configs[name]) is None:
+                    continue
+            out.append((name, network, weight))
+        return out
+
+    def _family_source(self, name: str, network: str | None, rng):
+        from arcrl_sumo.env.episode import episode_source
+
+        stage = self.stage
+        key: tuple = (name, network, None if stage is None else stage.name)
+        config = self.configs[name]
+        if stage is not None:
+            config = stage.family(config)
+        if self.randomisation is not None:
             from arcrl_sumo.scenarios.shifts import apply_shift
 
-            shift, intensity = randomisation.draw(rng)
+            shift, intensity = self.randomisation.draw(rng)
             intensity = round(intensity, 1)  # a bounded set of families to cache
             key += (shift, intensity)
-            if key not in cache:
+            if key not in self._cache:
                 shifted = apply_shift(config, shift, intensity)
                 # Randomised conditions hold for the whole episode (no mid-episode switch).
                 config = dataclasses.replace(
                     shifted, shift=dataclasses.replace(shifted.shift, at_step=None)
                 )
-        if key not in cache:
-            cache[key] = episode_source(config, network)
-        return cache[key]
+        if key not in self._cache:
+            self._cache[key] = episode_source(config, network)
+        return self._cache[key]
 
-    def source(split: str, index: int):
+    def __call__(self, split: str, index: int):
+        """The episode ``index`` of ``split`` (under the current stage)."""
         rng = random.Random(index * 2654435761 % 2**32)
-        weights = [float(spec.families[n]) for n, _ in pairs]
-        name, network = rng.choices(pairs, weights)[0]
-        return family_source(name, network, rng)(split, index)
-
-    return source
+        choices = self._choices(self.stage)
+        name, network, _ = rng.choices(choices, [w for _, _, w in choices])[0]
+        return self._family_source(name, network, rng)(split, index)
 
 
 class _Runner:
@@ -166,9 +214,11 @@ class _Runner:
     def __init__(self, spec: EnvSpec, worker: int, seed: int, next_index: int | None) -> None:
         from arcrl_sumo.env import DriveEnv
 
+        self.source = mixed_source(spec)
         self.env = DriveEnv(
-            episode_source=mixed_source(spec), split=spec.split, perception=spec.perception
+            episode_source=self.source, split=spec.split, perception=spec.perception
         )
+        self._episode_stage: str | None = None
         self.worker = worker
         first = seed * EPISODES_PER_SEED + worker * EPISODES_PER_WORKER
         self.next_index = first if next_index is None else next_index
@@ -177,9 +227,7 @@ class _Runner:
         self.skipped: list[str] = []
         # One composer for the worker's life: its filter and base driver run on across
         # collection rounds while the policy it wraps is replaced.
-        self.composer = (
-            ComposedController(None, spec.action) if spec.action.kind == "residual" else None
-        )
+        self.composer = ComposedController(None, spec.action) if spec.action.composes else None
 
     def _reset(self, policy) -> None:
         """Start the next episode.
@@ -194,6 +242,8 @@ class _Runner:
             self.next_index += 1
             try:
                 self.obs, self.info = start(self.env, policy, index)
+                stage = self.source.stage
+                self._episode_stage = None if stage is None else stage.name
                 break
             except EpisodeStartError as error:
                 self.skipped.append(str(error))
@@ -202,11 +252,14 @@ class _Runner:
         self._return = 0.0
         self._costs = dict.fromkeys(self.info.get("costs") or (), 0.0)
 
-    def collect(self, policy: Controller, steps: int, restart: bool = False) -> Collected:
+    def collect(
+        self, policy: Controller, steps: int, restart: bool = False, stage=None
+    ) -> Collected:
         from arcrl_sumo.experiment.episode import step
 
         transitions, episodes = [], []
         self.skipped = []
+        self.source.stage = stage
         cpu_started = time.process_time()
         if self.composer is not None:
             self.composer.policy = policy
@@ -223,6 +276,7 @@ class _Runner:
             # action the learner stores; otherwise it is the one executed.
             action = getattr(policy, "policy_action", None)
             action = record.action if action is None else action.copy()
+            decision = bool(getattr(policy, "decision", True))
             transitions.append(
                 Transition(
                     record.observation,
@@ -232,6 +286,7 @@ class _Runner:
                     record.terminated,
                     record.truncated,
                     dict(info["costs"]),
+                    decision,
                 )
             )
             self.obs, self.info = record.next_observation, info
@@ -242,6 +297,8 @@ class _Runner:
                 row = info["metrics"].as_dict()
                 row["return"] = self._return
                 row.update({f"cost_{k}": v for k, v in self._costs.items()})
+                if self._episode_stage is not None:
+                    row["stage"] = self._episode_stage
                 episodes.append(row)
                 self._reset(policy)
         cpu_s = time.process_time() - cpu_started
@@ -260,8 +317,7 @@ def _serve(connection, spec: EnvSpec, worker: int, seed: int, next_index: int | 
         while True:
             command, payload = connection.recv()
             if command == "collect":
-                policy, steps, restart = payload
-                connection.send(("ok", runner.collect(policy, steps, restart)))
+                connection.send(("ok", runner.collect(*payload)))
             elif command == "close":
                 break
     except Exception:
@@ -318,14 +374,19 @@ class LocalPool:
         """Number of workers."""
         return len(self._connections)
 
-    def collect(self, policy: Controller, steps: int, restart: bool = False) -> list[Collected]:
+    def collect(
+        self, policy: Controller, steps: int, restart: bool = False, stage=None
+    ) -> list[Collected]:
         """``steps`` environment steps on every worker under ``policy`` (worker order).
 
         ``restart`` abandons the workers' running episodes first (at checkpoints, so that a
-        resumed run continues exactly like an uninterrupted one).
+        resumed run continues exactly like an uninterrupted one). ``stage`` (a curriculum
+        :class:`~arcrl_sumo.experiment.curriculum.Stage`, or None) restricts the episodes
+        the workers start from now on; running ones go on, and their rows say the stage
+        they started in (``stage``).
         """
         for connection in self._connections:
-            connection.send(("collect", (policy, steps, restart)))
+            connection.send(("collect", (policy, steps, restart, stage)))
         return [self._receive(connection) for connection in self._connections]
 
     def close(self) -> None:
@@ -384,11 +445,13 @@ class RayPool:
         """Number of workers."""
         return len(self._actors)
 
-    def collect(self, policy: Controller, steps: int, restart: bool = False) -> list[Collected]:
+    def collect(
+        self, policy: Controller, steps: int, restart: bool = False, stage=None
+    ) -> list[Collected]:
         """``steps`` environment steps on every worker under ``policy`` (worker order)."""
         ray = self._ray
         try:
-            return ray.get([a.collect.remote(policy, steps, restart) for a in self._actors])
+            return ray.get([a.collect.remote(policy, steps, restart, stage) for a in self._actors])
         except ray.exceptions.RayError as error:
             raise WorkerError(f"rollout worker failed: {error}") from error
 

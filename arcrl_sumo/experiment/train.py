@@ -38,12 +38,14 @@ from arcrl_sumo.agents.replay import DemonstrationSampler, ReplayBuffer
 from arcrl_sumo.agents.sac import SAC
 from arcrl_sumo.control.interface import ActionInterface
 from arcrl_sumo.control.policy import ActorPolicy
+from arcrl_sumo.experiment import curriculum as staging
 from arcrl_sumo.experiment.metrics_log import MetricsLog
 from arcrl_sumo.experiment.policies import Demonstrator, RandomPolicy
 from arcrl_sumo.experiment.profiles import Profile, agent_config, load_profile
 from arcrl_sumo.experiment.rollout import (
     Collected,
     EnvSpec,
+    MixedSource,
     Transition,
     flatten,
     make_pool,
@@ -173,6 +175,11 @@ def train(request: TrainRequest) -> TrainResult:
     check_device(request.device)
     profile = load_profile(request.profile)
     workers = request.workers or profile.workers
+    if profile.curriculum is not None and request.method != "bc":
+        try:  # every stage must have episodes to draw, before anything is written
+            MixedSource(env_spec(request, profile), profile.curriculum.stages)
+        except ValueError as error:
+            raise ValueError(f"profile {request.profile}: {error}") from None
     run_dir = run_directory(request)
     checkpoint_path = run_dir / CHECKPOINT
     resume = request.resume
@@ -231,9 +238,13 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
         demonstrations = _warm_start(agent, replay, request, profile, workers, run_dir, state)
     # A warm-started agent acts with its cloned policy from the first step.
     warm_up = 0 if agent.config.init == "bc" else profile.random_steps
+    spec = env_spec(request, profile)
+    curriculum, progress = profile.curriculum, None
+    if curriculum is not None:
+        progress = staging.Progress.from_dict(state.get("curriculum"))
     log = MetricsLog(run_dir, resume_step=state["env_steps"] if resume else None)
     pool = make_pool(
-        env_spec(request, profile),
+        spec,
         workers,
         request.seed,
         request.backend,
@@ -252,11 +263,12 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
                 policy = RandomPolicy(low, high, seed=request.seed * 1000 + state["rounds"])
             else:
                 policy = ActorPolicy(agent, seed=request.seed * 1000 + state["rounds"])
-            results = pool.collect(policy, profile.steps_per_collect, restart=restart)
+            stage = None if progress is None else curriculum.stages[progress.stage]
+            results = pool.collect(policy, profile.steps_per_collect, restart, stage)
             restart = False
             collected = time.perf_counter()
             transitions, episodes = flatten(results)
-            _store(agent, replay, results)
+            _store(agent, replay, results, hold=profile.action.hold_steps)
             state["env_steps"] += len(transitions)
             state["episodes"] += len(episodes)
             state["rounds"] += 1
@@ -273,6 +285,23 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
                     lambdas = agent.update_lagrange(measured)
                 row.update({f"lambda_{k}": v for k, v in lambdas.items()})
                 row.update({f"budget_{k}": v for k, v in agent.config.cost_budgets.items()})
+            if progress is not None:
+                row["curriculum_stage"] = progress.stage  # the stage this round drew from
+                # The stage answers the learnt policy's outcomes, as the multipliers do.
+                if isinstance(policy, ActorPolicy) and staging.observe(
+                    curriculum, progress, episodes, state["env_steps"]
+                ):
+                    bar.write(
+                        f"curriculum: {stage.name} -> "
+                        f"{curriculum.stages[progress.stage].name} at "
+                        f"{state['env_steps']:,} steps"
+                    )
+                state["curriculum"] = progress.as_dict()
+                completion, violations = staging.window_rates(progress)
+                row.update(
+                    curriculum_completion=completion,
+                    curriculum_violations=violations,
+                )
             skipped = sum(len(r.skipped) for r in results)
             state["skipped"] = state.get("skipped", 0) + skipped  # old checkpoints lack it
             row.update(
@@ -373,10 +402,20 @@ def n_step_returns(
     return total.astype(np.float32), cost_total.astype(np.float32), last, horizon
 
 
-def _store(agent, replay: ReplayBuffer, results: list[Collected], observe: bool = True) -> None:
-    """Each worker's steps into the replay, as n-step transitions (``config.n_step``)."""
+def _store(
+    agent, replay: ReplayBuffer, results: list[Collected], observe: bool = True, hold: int = 1
+) -> None:
+    """Each worker's steps into the replay, as n-step transitions (``config.n_step``).
+
+    With a policy that holds each action for ``hold`` plant steps (``policy_hz`` below 20),
+    a transition starts at a step where the policy chose (``Transition.decision``) and
+    spans ``n_step`` decisions (``n_step * hold`` plant steps), so it bootstraps from a
+    state where the policy chooses again: the replay holds the decision process the policy
+    acts in. A window cut between two decisions by the end of a collection call is dropped
+    (the next call continues the episode, the window's later starts are stored).
+    """
     penalty = float(getattr(agent.config, "terminal_penalty", 0.0))
-    n_step = int(getattr(agent.config, "n_step", 1))
+    n_step = int(getattr(agent.config, "n_step", 1)) * hold
     for result in results:
         transitions = result.transitions
         if not transitions:
@@ -385,6 +424,7 @@ def _store(agent, replay: ReplayBuffer, results: list[Collected], observe: bool 
         if observe:
             agent.observe(obs)
         terminated = np.array([t.terminated for t in transitions])
+        ends = np.array([t.terminated or t.truncated for t in transitions])
         reward, costs, last, horizon = n_step_returns(
             np.array([t.reward for t in transitions], dtype=np.float32)
             - penalty * critical_ends(transitions),
@@ -392,18 +432,22 @@ def _store(agent, replay: ReplayBuffer, results: list[Collected], observe: bool 
                 [[t.costs[n] for n in contract.COST_CHANNELS] for t in transitions], np.float32
             ),
             terminated,
-            np.array([t.terminated or t.truncated for t in transitions]),
+            ends,
             n_step,
             agent.config.gamma,
         )
+        keep = np.ones(len(transitions), dtype=bool)
+        if hold > 1:
+            decided = np.array([t.decision for t in transitions])
+            keep = decided & ((horizon.astype(np.int64) % hold == 0) | ends[last])
         replay.add_batch(
-            obs=obs,
-            action=np.stack([t.action for t in transitions]),
-            reward=reward,
-            next_obs=np.stack([t.next_obs for t in transitions])[last],
-            terminated=terminated[last],
-            costs=costs,
-            horizon=horizon,
+            obs=obs[keep],
+            action=np.stack([t.action for t in transitions])[keep],
+            reward=reward[keep],
+            next_obs=np.stack([t.next_obs for t in transitions])[last][keep],
+            terminated=terminated[last][keep],
+            costs=costs[keep],
+            horizon=horizon[keep],
         )
 
 
@@ -585,7 +629,8 @@ def _warm_start(
     cloned, stats = _clone(dataset, request, profile)
     agent.actor.load_state_dict(cloned.actor.state_dict())
     agent.obs_normalizer.load_state_dict(cloned.obs_normalizer.state_dict())
-    _store(agent, replay, results, observe=False)  # the normaliser has seen them
+    # The normaliser has seen them.
+    _store(agent, replay, results, observe=False, hold=profile.action.hold_steps)
     state["demo_steps"] = dataset.steps
     state["bc_action_error"] = stats["action_error"]
     return DemonstrationSampler(dataset.obs, dataset.action, seed=request.seed)
