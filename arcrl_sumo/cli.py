@@ -109,6 +109,12 @@ def _simulate_parser(top, dirs: argparse.ArgumentParser) -> None:
     )
     simulate.add_argument("--episodes", type=_positive_int, default=5, help="episodes to run")
     simulate.add_argument("--seed", type=int, default=0, help="first episode index")
+    simulate.add_argument(
+        "--max-steps",
+        type=_positive_int,
+        metavar="N",
+        help="end each episode after N control cycles (outcome step_limit)",
+    )
     simulate.add_argument("--split", choices=("train", "eval"), default="eval")
     simulate.add_argument("--json", action="store_true", help="one JSON row per episode")
     simulate.add_argument("--gui", action="store_true", help="sumo-gui through traci")
@@ -388,7 +394,7 @@ def _simulate(args: argparse.Namespace) -> int:
             on_step = None
             if log is not None:
                 on_step = _step_logger(log, env, controller, index, args.shield == "on")
-            result = run_episode(env, controller, index, on_step)
+            result = run_episode(env, controller, index, on_step, args.max_steps)
             row = {
                 "episode": index,
                 "controller": args.controller,

@@ -90,8 +90,9 @@ def _conditions_hold(proposal: np.ndarray, inp: ShieldInput) -> bool:
     limit = friction_decel(1.0, inp.friction, inp.grade_rad)
     brake = max(PARAMS.min_accel_mps2, -limit)
     candidates = candidates_for(proposal, brake)
-    prediction = predict_ego(inp.ego, PARAMS, CONFIG, candidates, 0.05, backup)
     arrays = TrackArrays.from_tracks(inp.tracks)
+    keep = _Cycle(FAST, inp, arrays, np.ones(len(arrays))).keep_steer  # the lane's angle
+    prediction = predict_ego(inp.ego, PARAMS, CONFIG, candidates, 0.05, backup, keep)
     multiplier = np.full(len(arrays), CONFIG.margin_max)  # a fresh shield knows no track
     speed_bound = inp.ego.vx_mps + PARAMS.max_accel_mps2 * (0.05 + CONFIG.delay_s)
     index = interacting(arrays, inp.ego, speed_bound, backup, multiplier, PARAMS, CONFIG, 0.05)
@@ -105,7 +106,8 @@ def _conditions_hold(proposal: np.ndarray, inp: ShieldInput) -> bool:
     signal = signal_barrier(prediction, inp.stop_distance_m, inp.p_red, 0.0, CONFIG, limit)
     if signal is not None:
         columns.append(signal[:, None])
-    rows = linearise(np.concatenate(columns, axis=1), proposal, CONFIG.alpha_h, brake)
+    h = np.concatenate(columns, axis=1)
+    rows = linearise(h, proposal, CONFIG.alpha_h, brake, CONFIG.barrier_cap_m)
     return bool(np.all(rows.violation <= 1e-9))
 
 
@@ -164,20 +166,23 @@ def test_output_always_respects_the_actuator_limits(scenario, proposal):
     assert report.status in (ACCEPTED, PROJECTED, REPLACED)
 
 
-@settings(max_examples=60, deadline=None)
-@given(scenarios, proposals)
+@settings(max_examples=80, deadline=None)
+@given(scenarios, st.one_of(proposals, st.tuples(st.floats(-2.0, 2.0), st.floats(-15.0, 8.0))))
 def test_a_proposal_satisfying_every_barrier_comes_back_unchanged(scenario, proposal):
+    """Accepted: the proposal, clipped to the actuator box only, meets every barrier."""
     inp = _scenario_input(scenario)
     a = np.array(proposal)
-    holds = _conditions_hold(a, inp)
+    clipped = np.clip(a, *_box(inp))
+    holds = _conditions_hold(clipped, inp)
     FAST.reset()
     action, report = FAST.filter(a, inp)
-    in_box = bool(np.all(a >= _box(inp)[0]) and np.all(a <= _box(inp)[1]))
-    if holds and in_box:
-        assert report.status == ACCEPTED and np.array_equal(action, a)
-        assert report.active == () and report.causes == ()
+    in_box = bool(np.array_equal(clipped, a))
+    if holds:
+        assert report.status == ACCEPTED and np.array_equal(action, clipped)
+        assert {c.cause for c in report.active} == (set() if in_box else {"actuator"})
     if report.status == ACCEPTED:
-        assert holds and np.array_equal(action, a)
+        assert holds and np.array_equal(action, clipped)
+        assert report.causes == (() if in_box else ("actuator",))
     else:
         assert report.causes, report  # an intervention always names its cause
 
@@ -375,8 +380,9 @@ def test_the_ego_prediction_matches_the_reference(seed):
     state = _random_state(rng)
     candidates = rng.uniform([-1.0, -12.0], [1.0, 5.0], size=(int(rng.integers(1, 9)), 2))
     backup = rng.uniform(2.0, 9.0)
-    fast = predict_ego(state, PARAMS, CONFIG, candidates, 0.05, backup)
-    reference = ref.predict_ego(state, PARAMS, CONFIG, candidates, 0.05, backup)
+    keep = None if rng.random() < 0.3 else float(rng.uniform(-0.3, 0.3))
+    fast = predict_ego(state, PARAMS, CONFIG, candidates, 0.05, backup, keep)
+    reference = ref.predict_ego(state, PARAMS, CONFIG, candidates, 0.05, backup, keep)
     for name, expected in reference.items():
         np.testing.assert_allclose(
             getattr(fast, name), expected, rtol=0, atol=REFERENCE_TOLERANCE_M, err_msg=name
@@ -431,7 +437,9 @@ def test_a_shield_cycle_evaluates_the_reference_barriers(scenario, proposal, see
     h_after = cycle._after(candidates)
     fast = np.vstack((cycle.h_now, h_after))
 
-    reference = ref.predict_ego(inp.ego, PARAMS, CONFIG, candidates, 0.05, cycle.backup)
+    reference = ref.predict_ego(
+        inp.ego, PARAMS, CONFIG, candidates, 0.05, cycle.backup, cycle.keep_steer
+    )
     prediction = EgoPrediction(backup_decel=cycle.backup, **reference)
     n = len(cycle.index)
     collision = ref.collision_barriers(
@@ -454,10 +462,120 @@ def test_a_shield_cycle_evaluates_the_reference_barriers(scenario, proposal, see
     # there (~1e-14 m). Where that happens the reference itself changes on the fast
     # footprint; everywhere else the lane barriers agree.
     lane = ref.lane_barriers(prediction, cycle.lane, PARAMS, CONFIG)
-    fast_prediction = predict_ego(inp.ego, PARAMS, CONFIG, candidates, 0.05, cycle.backup)
+    fast_prediction = predict_ego(
+        inp.ego, PARAMS, CONFIG, candidates, 0.05, cycle.backup, cycle.keep_steer
+    )
     on_fast = ref.lane_barriers(fast_prediction, cycle.lane, PARAMS, CONFIG)
     if np.allclose(lane, on_fast, rtol=0, atol=REFERENCE_TOLERANCE_M):
         np.testing.assert_allclose(fast[:, n : n + 2], lane, rtol=0, atol=REFERENCE_TOLERANCE_M)
+
+
+# -- forward invariance and the closed loop -----------------------------------------------
+#
+# The shield against the vehicle model it protects, stepped at 20 Hz on a fixed straight
+# lane (half width 1.75 m along y = 0): whatever the proposal, the ego's corners stay
+# within the lane edge plus the allowance (the barrier's own boundary), and it never
+# touches a standing car.
+
+LANE_HALF_WIDTH_M = 1.75
+MODEL_TOLERANCE_M = 0.05
+"""How far the vehicle model may go past the barrier's boundary: the shield predicts a
+kinematic single-track model with first-order actuator lags, the plant has tyres."""
+STRAIGHT_LANE = LaneGeometry(
+    np.arange(-100.0, 3000.0, 2.0), np.zeros(1550), np.full(1549, LANE_HALF_WIDTH_M)
+)
+
+
+def _corners_lateral(state: VehicleState) -> np.ndarray:
+    """Lateral positions (y) of the ego box's four corners."""
+    length, width = PARAMS.length_m, PARAMS.width_m
+    centre = PARAMS.cg_to_front_m + PARAMS.front_overhang_m - 0.5 * length
+    along = centre + 0.5 * length * np.array([1.0, 1.0, -1.0, -1.0])
+    across = 0.5 * width * np.array([1.0, -1.0, -1.0, 1.0])
+    c, s = math.cos(state.yaw_rad), math.sin(state.yaw_rad)
+    return state.y_m + s * along + c * across
+
+
+def _closed_loop(state: VehicleState, proposal, seconds: float, tracks=()):
+    """Drive the vehicle model under the shield; the states and the reports, per cycle."""
+    shield = Shield(PARAMS)
+    model = VehicleModel(PARAMS)
+    state = model.reset(state)
+    states, reports = [state], []
+    for k in range(round(seconds / 0.05)):
+        inp = ShieldInput(ego=state, lane=STRAIGHT_LANE, tracks=tuple(tracks), time_s=0.05 * k)
+        action, report = shield.filter(proposal(state), inp)
+        state = model.step(action)
+        states.append(state)
+        reports.append(report)
+    return states, reports
+
+
+def _edge_reach(states) -> float:
+    """Farthest any corner came beyond the lane edge, over all states [m] (< 0: inside)."""
+    return max(float(np.abs(_corners_lateral(s)).max()) for s in states) - LANE_HALF_WIDTH_M
+
+
+def test_a_standstill_with_turned_wheels_does_not_start_off_the_road():
+    """Standing 0.8 m left of the centre, the wheel at full lock to the left, full throttle."""
+    lock = PARAMS.max_steer_rad
+    start = VehicleState(y_m=0.8, steer_rad=lock)
+    states, reports = _closed_loop(start, lambda s: (PARAMS.max_steer_rate_rad_s, 3.0), 20.0)
+    assert _edge_reach(states) <= CONFIG.lane_allowance_m + MODEL_TOLERANCE_M
+    assert any(r.status != ACCEPTED for r in reports)
+    # With the wheel straightened it does drive off along the lane.
+    straight = VehicleState(y_m=0.8, steer_rad=lock)
+    states, _ = _closed_loop(straight, lambda s: (-8.0 * s.steer_rad, 2.0), 20.0)
+    assert _edge_reach(states) <= CONFIG.lane_allowance_m + MODEL_TOLERANCE_M
+    assert states[-1].x_m > 100.0
+
+
+@pytest.mark.parametrize("speed", [5.0, 15.0, 30.0])
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_full_rate_steering_towards_the_edge_never_leaves_the_lane(speed, side):
+    rate = side * PARAMS.max_steer_rate_rad_s
+    states, reports = _closed_loop(VehicleState(vx_mps=speed), lambda s: (rate, 0.0), 12.0)
+    assert _edge_reach(states) <= CONFIG.lane_allowance_m + MODEL_TOLERANCE_M
+    assert "lane_boundary" in {c for r in reports for c in r.causes}
+    assert abs(states[-1].yaw_rad) < 0.5  # it was held along the lane, not stopped across it
+
+
+@pytest.mark.parametrize("speed", [5.0, 15.0, 30.0])
+def test_accelerating_into_a_standing_car_stops_short(speed):
+    gap = 15.0 + 0.5 * speed + speed * speed / 12.0  # room to stop at 6 m/s^2, no more
+    parked = _track("parked", gap + 4.5, 0.0)
+    states, reports = _closed_loop(
+        VehicleState(vx_mps=speed), lambda s: (0.0, PARAMS.max_accel_mps2), 25.0, (parked,)
+    )
+    front = PARAMS.cg_to_front_m + PARAMS.front_overhang_m
+    clearance = min(parked.x_m - 2.25 - (s.x_m + front) for s in states)
+    assert clearance > 0.0
+    assert states[-1].vx_mps < 0.1
+    assert max(s.vx_mps for s in states) > speed  # it did accelerate first
+    assert "collision" in {c for r in reports for c in r.causes}
+
+
+@settings(max_examples=150, deadline=None)
+@given(scenarios, st.one_of(proposals, st.tuples(st.floats(-5.0, 5.0), st.floats(-30.0, 30.0))),
+       st.integers(0, 2**32 - 1))  # fmt: skip
+def test_the_final_action_keeps_nonnegative_hard_barriers_nonnegative(scenario, proposal, seed):
+    """Forward invariance of h >= 0 under the shield's own predictor and backup.
+
+    On random states with traffic: where every collision and lane barrier is >= 0 now, the
+    final action (projected, or the emergency command) keeps each >= 0 one cycle later
+    (h(f(s, a)), down to the hand-over tolerance).
+    """
+    rng = np.random.default_rng(seed)
+    inp = _scenario_with_traffic(scenario, rng, 12)
+    FAST.reset()
+    action, report = FAST.filter(proposal, inp)
+    FAST.reset()
+    arrays = TrackArrays.from_tracks(inp.tracks)
+    cycle = _Cycle(FAST, inp, arrays, FAST.margins.update(arrays, inp.time_s))
+    (h_after,) = cycle._after(np.array([action]))
+    hard = len(cycle.track_ids) + 2
+    if float(cycle.h_now[:hard].min()) >= 0.0:
+        assert float(h_after[:hard].min()) >= -CONFIG.handover_tolerance_m, report
 
 
 # -- the compiled kernels against plain numpy ---------------------------------------------
@@ -545,7 +663,12 @@ def test_the_compiled_linearisation_and_qp_rows_match_numpy(scenario, proposal, 
         candidates = np.concatenate((also, candidates_for(point, cycle.full_brake)))
         h = reference._after(candidates)
         expected = linearise_rows(
-            reference.h_now, h[len(also) :], point, CONFIG.alpha_h, cycle.full_brake
+            reference.h_now,
+            h[len(also) :],
+            point,
+            CONFIG.alpha_h,
+            cycle.full_brake,
+            CONFIG.barrier_cap_m,
         )
         np.testing.assert_array_equal(cycle.h_now, reference.h_now)
         np.testing.assert_array_equal(h_also, h[: len(also)])

@@ -1201,3 +1201,45 @@ def test_car_already_inside_a_conflict_zone_the_ego_occupies_stops_short_of_its_
         env.close()
     assert car.lane_id == ":n13_10_17_0" and car.speed < 0.05
     assert INSIDE_MARGIN_M - 0.5 < gap < INSIDE_MARGIN_M + 1.5  # short of the side, unhurt
+
+
+def test_the_drivable_area_distance_is_exact_near_the_road():
+    """The grid index gives the brute-force distance beyond the nearest lane rectangle.
+
+    Points from 0 to 2.5 m beyond lane edges (where departures are judged, 0.5 m), at
+    random along every lane of a town: the index once answered a point 0.3 m beyond an
+    edge, in the next grid cell, with the distance of another lane 17.5 m away.
+    """
+    from arcrl_sumo.sim.roadmap import DrivableArea, _beyond, _inside
+
+    net = sumolib.net.readNet(str(library_net("towns", "one_way_pairs")), withInternal=True)
+    area = DrivableArea(net)
+    lanes = [
+        lane for edge in net.getEdges(withInternal=True) for lane in edge.getLanes()
+        if lane.allows("passenger")
+    ]  # fmt: skip
+    segments = [
+        (x0, y0, x1, y1, 0.5 * lane.getWidth())
+        for lane in lanes
+        for (x0, y0, *_), (x1, y1, *_) in itertools.pairwise(lane.getShape())
+    ]
+    polygons = [[(p[0], p[1]) for p in n.getShape()] for n in net.getNodes()]
+    polygons = [p for p in polygons if len(p) >= 3]
+    rng = np.random.default_rng(7)
+    checked = 0
+    for lane in rng.choice(np.array(lanes, dtype=object), 150):
+        shape = np.array([p[:2] for p in lane.getShape()])
+        k = int(rng.integers(0, len(shape) - 1))
+        (x0, y0), (x1, y1) = shape[k], shape[k + 1]
+        length = math.hypot(x1 - x0, y1 - y0)
+        if length < 1e-6:
+            continue
+        t = rng.uniform(0.0, 1.0)
+        nx, ny = -(y1 - y0) / length, (x1 - x0) / length
+        offset = rng.choice([-1.0, 1.0]) * (0.5 * lane.getWidth() + rng.uniform(0.0, 2.5))
+        x, y = x0 + t * (x1 - x0) + offset * nx, y0 + t * (y1 - y0) + offset * ny
+        inside = any(_inside(p, x, y) for p in polygons)
+        expected = 0.0 if inside else max(min(_beyond(s, x, y) for s in segments), 0.0)
+        assert area.outside_m(x, y) == pytest.approx(expected, abs=1e-9), (lane.getID(), x, y)
+        checked += 1
+    assert checked > 100

@@ -38,8 +38,9 @@ class ShieldedController(Controller):
         self.shield = shield or Shield(self.params)
         self.friction = FrictionEstimator(self.params)
         self.report: ShieldReport | None = None
-        self.counts = dict.fromkeys(STATUSES, 0)
-        """Steps of the current episode by shield status (accepted, projected, replaced)."""
+        self.counts = dict.fromkeys((*STATUSES, "overrun"), 0)
+        """Steps of the current episode by shield status (accepted, projected, replaced),
+        and the cycles over the shield's wall-clock budget (``overrun``, recorded)."""
 
     def reset(self, episode) -> None:
         """Reset the inner controller, the shield and the friction bound."""
@@ -47,7 +48,7 @@ class ShieldedController(Controller):
         self.shield.reset()
         self.friction.reset(float(episode.setup.friction))
         self.report = None
-        self.counts = dict.fromkeys(STATUSES, 0)
+        self.counts = dict.fromkeys((*STATUSES, "overrun"), 0)
 
     def act(self, observation: np.ndarray, context: StepContext) -> np.ndarray:
         """The inner controller's proposal, filtered by the shield."""
@@ -56,6 +57,7 @@ class ShieldedController(Controller):
         inp = ShieldInput.from_context(context, friction, self.params)
         action, self.report = self.shield.filter(proposal, inp)
         self.counts[self.report.status] += 1
+        self.counts["overrun"] += int(self.report.overrun)
         return action
 
     def diagnostics(self) -> dict:

@@ -182,8 +182,9 @@ class DriveEnv(gym.Env):
     def step_log(self) -> dict[str, float | int | bool]:
         """This step's record for the per-step log (``arcrl simulate --step-log``).
 
-        One flat row: time, friction, shift flag, perception confidences and the mean SUMO
-        vehicle parameters (decel, tau, speed factor) of the traffic around the ego.
+        One flat row: time, friction, shift flag, speed and steering angle, perception
+        confidences and the mean SUMO vehicle parameters (decel, tau, speed factor) of the
+        traffic around the ego.
         """
         world, seen = self.world, self.filler.perception
         decel, tau, factor = traffic_parameter_means(self.sim.api, world.agents)
@@ -194,6 +195,7 @@ class DriveEnv(gym.Env):
             "friction": world.friction,
             "shifted": world.shifted,
             "speed_mps": world.ego.vx_mps,
+            "steer_rad": world.ego.steer_rad,
             "lane_confidence": seen.lane.confidence,
             "signal_confidence": seen.signal.confidence,
             "tracks": len(seen.tracks),

@@ -31,7 +31,8 @@ class EpisodeMetrics:
         ttc_exposure_s: Time spent with TTC below TTC_EXPOSURE_S [s].
         costs: Each cost channel summed over the episode (the constrained learner's
             undiscounted episode cost J_k; empty before the first step).
-        outcome: completed, collision, road_departure, red_light, time_limit, stuck or error.
+        outcome: completed, collision, road_departure, red_light, time_limit, stuck or error
+            (step_limit: ended by a caller's step cap, ``arcrl simulate --max-steps``).
         error: SUMO error message, if any.
         network: Network name.
         family: Scenario family.

@@ -132,7 +132,11 @@ def step(env, controller, observation: np.ndarray, info: dict) -> Step:
 
 
 def run_episode(
-    env, controller, index: int, on_step: Callable[[Step], None] | None = None
+    env,
+    controller,
+    index: int,
+    on_step: Callable[[Step], None] | None = None,
+    max_steps: int | None = None,
 ) -> EpisodeResult:
     """Run episode ``index`` of ``env`` under ``controller`` to its end.
 
@@ -141,6 +145,8 @@ def run_episode(
         controller: A controller (``reset``, ``act``, ``diagnostics``).
         index: The episode index (its seed within the environment's split).
         on_step: Called after every control cycle (step logs, diagnostics).
+        max_steps: End the episode after this many control cycles if it has not ended
+            (its metrics are finished there, with the outcome ``step_limit``).
 
     Returns:
         The episode's metrics and step count; an episode SUMO could not start gives its
@@ -158,4 +164,8 @@ def run_episode(
             on_step(record)
         if record.done:
             return EpisodeResult(record.info["metrics"], steps)
+        if max_steps is not None and steps >= max_steps:
+            env.recorder.finish(env.world, critical=False)
+            env.recorder.metrics.outcome = "step_limit"
+            return EpisodeResult(env.recorder.metrics, steps)
         observation, info = record.next_observation, record.info

@@ -82,12 +82,25 @@ def candidates_for(proposal: np.ndarray, full_brake: float) -> np.ndarray:
     )
 
 
-def violation_of(h_now: np.ndarray, h_after: np.ndarray, alpha_h: float) -> np.ndarray:
-    """(1 - alpha_h) h(s) - h(f(s, a)): > 0 where the barrier condition fails at a."""
-    return (1.0 - alpha_h) * h_now - h_after
+def violation_of(
+    h_now: np.ndarray, h_after: np.ndarray, alpha_h: float, cap: float = math.inf
+) -> np.ndarray:
+    """(1 - alpha_h) min(h(s), cap) - h(f(s, a)): > 0 where the condition fails at a.
+
+    The cap (``barrier_cap_m``) keeps the decay condition from binding far from danger: a
+    barrier of 8 m may fall to 0.8 cap in one cycle, not only to 6.4 m; below the cap it
+    is Eq. 13 unchanged, so h >= 0 stays forward invariant.
+    """
+    return (1.0 - alpha_h) * np.minimum(h_now, cap) - h_after
 
 
-def linearise(h: np.ndarray, proposal: np.ndarray, alpha_h: float, full_brake: float) -> Linearised:
+def linearise(
+    h: np.ndarray,
+    proposal: np.ndarray,
+    alpha_h: float,
+    full_brake: float,
+    cap: float = math.inf,
+) -> Linearised:
     """Rows of the barrier condition from barrier values on the batch.
 
     Where the proposal's footprint already overlaps a tube (h(f(s, a0)) < 0), the
@@ -100,8 +113,9 @@ def linearise(h: np.ndarray, proposal: np.ndarray, alpha_h: float, full_brake: f
         proposal: a0 [rad/s, m/s^2].
         alpha_h: Barrier rate [-].
         full_brake: The full-braking acceleration of the last batch row [m/s^2].
+        cap: Barrier cap of the decay condition (:func:`violation_of`) [m].
     """
-    return linearise_rows(h[0], h[1:], proposal, alpha_h, full_brake)
+    return linearise_rows(h[0], h[1:], proposal, alpha_h, full_brake, cap)
 
 
 def linearise_rows(
@@ -110,6 +124,7 @@ def linearise_rows(
     proposal: np.ndarray,
     alpha_h: float,
     full_brake: float,
+    cap: float = math.inf,
 ) -> Linearised:
     """:func:`linearise` with h(s) given apart.
 
@@ -119,6 +134,7 @@ def linearise_rows(
         proposal: a0 [rad/s, m/s^2].
         alpha_h: Barrier rate [-].
         full_brake: The full-braking acceleration of the last batch row [m/s^2].
+        cap: Barrier cap of the decay condition (:func:`violation_of`) [m].
     """
     h_prop = h_after[0]
     proposal = np.asarray(proposal, dtype=float)
@@ -130,7 +146,7 @@ def linearise_rows(
         secant = (h_after[3] - h_prop) / span
         slope_accel = np.where((h_prop < 0.0) & (secant < slope_accel), secant, slope_accel)
     gradient[:, 1] = slope_accel
-    violation = violation_of(h_now, h_prop, alpha_h)
+    violation = violation_of(h_now, h_prop, alpha_h, cap)
     rhs = violation + gradient @ proposal
     return Linearised(gradient, rhs, violation, h_now)
 
@@ -262,7 +278,7 @@ def collision_barriers(
     if len(tracks) == 0:
         return np.zeros((prediction.x.shape[0], 0))
     tubes = TubeSet(tracks, multiplier, params, config, agent_brake)
-    return tubes.separation(prediction) - config.collision_margin_m
+    return tubes.separation(prediction, config.delay_s) - config.collision_margin_m
 
 
 class LaneBarrier:

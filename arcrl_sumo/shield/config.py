@@ -19,6 +19,8 @@ class ShieldConfig:
     Attributes:
         alpha_h: Discrete-time barrier rate alpha_h in (0, 1]: each barrier may shrink by at
             most this fraction per cycle, h(f(s, a)) >= (1 - alpha_h) h(s) (Eq. 13) [-].
+        barrier_cap_m: The decay condition holds min(h(s), cap) rather than h(s): a barrier
+            far from danger may shrink faster than alpha_h, to 0.8 cap in one cycle [m].
         weight_steer_rate: W[0, 0], cost of a steering-rate correction [1/(rad/s)^2].
         weight_accel: W[1, 1], cost of an acceleration correction [1/(m/s^2)^2].
         slack_penalty: rho, L1 penalty on the barrier slacks xi [1/m].
@@ -28,12 +30,18 @@ class ShieldConfig:
             that triggers another SQP step [m].
         slack_threshold_m: A solution needing more slack than this on any barrier is
             infeasible: the emergency controller takes over [m].
+        handover_tolerance_m: A hard barrier (collision, lane) that a projected action
+            leaves below minus this, and below its value now, hands over to the emergency
+            command where that does better [m].
         budget_s: Time budget of one shield cycle (tubes, barriers, QP); a QP cycle
             slower than this is discarded for the emergency command [s].
-        budget_on_cpu_time: Check the budget on the thread's CPU time rather than wall
-            time: on a shared machine a preemption by another process (a 4 ms scheduler
-            slice) is not the shield being late; on a dedicated real-time core the two
-            coincide.
+        budget_mode: What an overrun of ``budget_s`` does. ``record`` (the default, for
+            simulation and evaluation): the cycle's wall and CPU times are measured and an
+            overrun is recorded (``ShieldReport.overrun``, counted per episode), never acted
+            on, so an episode is a function of its seed alone, whatever the machine's load.
+            ``cpu``: a QP cycle over the budget in the thread's CPU time is replaced (a
+            preemption by another process is not the shield being late). ``wall``: the same
+            on wall time (a dedicated real-time core, where the two coincide).
         delay_s: Actuation delay covered by the prediction: the candidate command acts from
             this time on, the previous one before it (transport delay plus brake and drive
             lags, over-approximated) [s].
@@ -42,6 +50,11 @@ class ShieldConfig:
         knots: Time knots on the look-ahead (the first at its start) [-].
         ego_backup_decel_fraction: The ego's braking in the barriers' backup manoeuvre is
             this fraction of the friction limit mu g [-].
+        backup_steer_rate_rps: In the backup manoeuvre the wheel turns towards the lane's
+            curvature-keeping angle atan(L kappa) at this rate (half the steering-rate
+            limit; the emergency and backup commands turn it that way): a wheel held at
+            0.02 rad over a 25 m braking distance would predict 2 m of drift on a
+            straight road [rad/s].
         agent_brake_fraction: Other vehicles may brake at up to this fraction of mu g [-].
         agent_max_accel_mps2: Other vehicles may accelerate at up to this [m/s^2].
         agent_heading_rate_rps: Other vehicles may turn at up to this heading rate [rad/s].
@@ -66,7 +79,9 @@ class ShieldConfig:
         emergency_decel_fraction: Emergency braking command as a fraction of mu g (ABS
             holds the wheels at the friction peak) [-].
         emergency_lateral_gain: Stanley gain of the emergency lane keeping [-].
-        emergency_steer_gain: Steering-rate gain towards the lane-keeping angle [1/s].
+        emergency_steer_gain: Steering-rate gain towards the lane-keeping angle [1/s]:
+            about 1 / ``delay_s``, so the rate, held for the delay as the barriers predict
+            every command, brings the wheel to the target rather than past it.
         friction_decel_fraction: Commands below -fraction * mu g are pointless (friction
             limit) and are clipped by the actuator box [-].
         correction_rate_steer: Most change of the steering-rate correction per cycle
@@ -87,18 +102,21 @@ class ShieldConfig:
     """
 
     alpha_h: float = 0.2
+    barrier_cap_m: float = 1.0
     weight_steer_rate: float = 25.0
     weight_accel: float = 1.0
     slack_penalty: float = 1000.0
     sqp_iterations: int = 2
     sqp_tolerance_m: float = 0.02
     slack_threshold_m: float = 0.3
+    handover_tolerance_m: float = 0.01
     budget_s: float = 0.004
-    budget_on_cpu_time: bool = True
+    budget_mode: str = "record"
     delay_s: float = 0.35
     horizon_s: float = 1.5
     knots: int = 5
     ego_backup_decel_fraction: float = 0.75
+    backup_steer_rate_rps: float = 0.3
     agent_brake_fraction: float = 0.9
     agent_max_accel_mps2: float = 2.0
     agent_heading_rate_rps: float = 0.25
@@ -115,7 +133,7 @@ class ShieldConfig:
     signal_probability: float = 0.5
     emergency_decel_fraction: float = 1.0
     emergency_lateral_gain: float = 1.5
-    emergency_steer_gain: float = 8.0
+    emergency_steer_gain: float = 3.0
     friction_decel_fraction: float = 1.0
     correction_rate_steer: float = 0.3
     correction_rate_accel: float = 4.0
@@ -128,6 +146,10 @@ class ShieldConfig:
     residual_spike_sigmas: float = 3.0
 
     def __post_init__(self) -> None:
+        if self.budget_mode not in ("record", "cpu", "wall"):
+            raise ValueError(
+                f"ShieldConfig: budget_mode must be record, cpu or wall, got {self.budget_mode!r}"
+            )
         if not 0.0 < self.alpha_h <= 1.0:
             raise ValueError(f"ShieldConfig: alpha_h must lie in (0, 1], got {self.alpha_h}")
         if self.knots < 2 or self.ego_circles < 1 or self.max_collision_rows < 1:

@@ -36,7 +36,10 @@ from numba import njit
 
 from arcrl_sumo.contract.packs import check_fields, pack
 
-EGO_FIELDS = ("wheelbase", "understeer", "max_steer", "lag_fast", "lag_drive", "horizon", "b")
+EGO_FIELDS = (
+    "wheelbase", "understeer", "max_steer", "lag_fast", "lag_drive", "horizon", "b",
+    "cg_to_rear", "keep_steer", "unwind_rate",
+)  # fmt: skip
 """Entries of the ego constants array, in order."""
 
 START_FIELDS = ("x", "y", "yaw", "speed", "accel", "steer")
@@ -83,7 +86,7 @@ MARGIN_STATE_FIELDS = ("x", "y", "vx", "vy", "sigma", "time", "multiplier", "cou
 
 SCALARS = (
     "candidate_start", "delay", "origin_x", "origin_y", "circle_radius", "shift", "stop",
-    "signal_margin", "signal_column", "full_brake", "alpha_h",
+    "signal_margin", "signal_column", "full_brake", "alpha_h", "barrier_cap",
 )  # fmt: skip
 """Entries of the per-cycle scalars of :func:`linearised_batch`, in order."""
 
@@ -96,6 +99,11 @@ for _fields in (
 BACKUP_COMMAND_MPS2 = -1.0
 """Any braking command: the brake lag at the start of the backup is that of a brake."""
 
+REST_SPEED_MPS = 0.3
+"""Below this speed the ego counts as standing for the tubes (:func:`separation`): a
+creeping start-off (0.1 m/s after the delay) must not make every tube grow for as long
+as the start-off lasts."""
+
 # Indices into the packs (compile-time constants of the kernels).
 _WHEELBASE = EGO_FIELDS.index("wheelbase")
 _UNDERSTEER = EGO_FIELDS.index("understeer")
@@ -104,6 +112,9 @@ _LAG_FAST = EGO_FIELDS.index("lag_fast")
 _LAG_DRIVE = EGO_FIELDS.index("lag_drive")
 _HORIZON = EGO_FIELDS.index("horizon")
 _BACKUP = EGO_FIELDS.index("b")
+_CG_TO_REAR = EGO_FIELDS.index("cg_to_rear")
+_KEEP_STEER = EGO_FIELDS.index("keep_steer")
+_UNWIND_RATE = EGO_FIELDS.index("unwind_rate")
 
 _START_X = START_FIELDS.index("x")
 _START_Y = START_FIELDS.index("y")
@@ -202,6 +213,7 @@ _SC_SIGNAL_MARGIN = SCALARS.index("signal_margin")
 _SC_SIGNAL_COLUMN = SCALARS.index("signal_column")
 _SC_FULL_BRAKE = SCALARS.index("full_brake")
 _SC_ALPHA_H = SCALARS.index("alpha_h")
+_SC_BARRIER_CAP = SCALARS.index("barrier_cap")
 
 
 # -- ego prediction -------------------------------------------------------------------------
@@ -240,6 +252,27 @@ def _sinc(x: float) -> float:
 
 
 @njit(cache=True)
+def advance(x, y, yaw, dist, theta, cg_to_rear):
+    """The centre of gravity after the rear axle drives an arc of ``dist`` turning ``theta``.
+
+    Kinematic single-track motion: the rear axle moves along its heading (no rear slip
+    angle), so the centre of gravity, ``cg_to_rear`` ahead of it, moves at the sideslip
+    angle atan(l_r tan(delta) / L) to the heading. (Moving the centre of gravity along
+    its heading instead under-predicts the turn by that angle: 0.34 rad at full lock, a
+    lateral error of 3.5 cm per cycle at 2 m/s.)
+    """
+    along = dist * _sinc(theta / math.pi)
+    across = dist * math.sin(0.5 * theta) * _sinc(theta / (2.0 * math.pi))
+    c, s = math.cos(yaw), math.sin(yaw)
+    rear_x = x - cg_to_rear * c + c * along - s * across
+    rear_y = y - cg_to_rear * s + s * along + c * across
+    return (
+        rear_x + cg_to_rear * math.cos(yaw + theta),
+        rear_y + cg_to_rear * math.sin(yaw + theta),
+    )
+
+
+@njit(cache=True)
 def segment(x, y, yaw, v, a, steer, rate, target, duration, ego):
     """Hold (steering rate, acceleration command ``target``) for ``duration`` from a pose.
 
@@ -273,55 +306,73 @@ def segment(x, y, yaw, v, a, steer, rate, target, duration, ego):
         ego[_WHEELBASE] + ego[_UNDERSTEER] * v_mid * v_mid
     )
     theta = kappa * dist
-    along = dist * _sinc(theta / math.pi)
-    across = dist * math.sin(0.5 * theta) * _sinc(theta / (2.0 * math.pi))
-    c, s = math.cos(yaw), math.sin(yaw)
-    return (
-        x + c * along - s * across,
-        y + s * along + c * across,
-        yaw + theta,
-        v_end,
-        a_end,
-        steer_end,
-        dist,
-    )
+    x_end, y_end = advance(x, y, yaw, dist, theta, ego[_CG_TO_REAR])
+    return x_end, y_end, yaw + theta, v_end, a_end, steer_end, dist
+
+
+@njit(cache=True)
+def backup_distance(v, a, dead, dead_travel, dead_speed, b, t) -> float:
+    """Distance of the backup after t: the delivered acceleration for ``dead``, then -b."""
+    if t > dead:
+        dist, _ = travel(dead_speed, -b, t - dead)
+        return dist + dead_travel
+    dist, _ = travel(v, a, t)
+    return dist
+
+
+@njit(cache=True)
+def backup_steer(steer, keep, rate, t) -> float:
+    """The backup's steering angle after t: from ``steer`` towards ``keep`` at ``rate``."""
+    gap = keep - steer
+    step = rate * t
+    if abs(gap) <= step:
+        return keep
+    return steer + step if gap > 0.0 else steer - step
 
 
 @njit(cache=True)
 def backup_row(x, y, yaw, v, a, steer, elapsed, travelled, ego, fractions, out) -> None:
-    """One prediction row into ``out``: the backup braking from a pose, the wheel held.
+    """One prediction row into ``out``: the backup braking from a pose.
 
+    The backup brakes at b after the brake's dead time and turns the wheel from its angle
+    towards the lane-keeping angle ``keep_steer`` at ``unwind_rate`` (0: the wheel held),
+    integrated as constant-curvature arcs between the knots (and the moment the wheel
+    reaches its target, where that falls between two), each at its mean steering angle.
     The knots span max(horizon, time to stop) from ``elapsed``; the row holds the speed,
     ``travelled``, the delivered acceleration, steering angle and dead time at the start,
     then (x, y, yaw, time) at each knot.
     """
     b = ego[_BACKUP]
     # The delivered acceleration is held for the dead time (the brake lag as an equivalent
-    # dead time), then the ego brakes at b with the steering angle held.
+    # dead time), then the ego brakes at b.
     dead = lag(ego[_LAG_FAST], ego[_LAG_DRIVE], BACKUP_COMMAND_MPS2, a)
     v_dead = max(v + a * dead, 0.0)
     span = max(ego[_HORIZON], dead + v_dead / b)
     dead_travel, dead_speed = travel(v, a, dead)
-    kappa = math.tan(steer) / (ego[_WHEELBASE] + ego[_UNDERSTEER] * v * v)
-    c, s = math.cos(yaw), math.sin(yaw)
+    keep, rate, lr = ego[_KEEP_STEER], ego[_UNWIND_RATE], ego[_CG_TO_REAR]
+    unwound = abs(keep - steer) / rate if rate > 0.0 else math.inf
+    scale = 1.0 / (ego[_WHEELBASE] + ego[_UNDERSTEER] * v * v)
     out[_ROW_SPEED], out[_ROW_TRAVEL], out[_ROW_ACCEL] = v, travelled, a
     out[_ROW_STEER], out[_ROW_DEAD] = steer, dead
     out[5], out[6], out[7], out[8] = x, y, yaw, elapsed  # the first knot: the start
+    t0, d0, s0 = 0.0, 0.0, steer
     for k in range(1, len(fractions)):
         t = span * fractions[k]
-        if t > dead:
-            dist, _ = travel(dead_speed, -b, t - dead)
-            dist += dead_travel
-        else:
-            dist, _ = travel(v, a, t)
-        theta = kappa * dist
-        along = dist * _sinc(theta / math.pi)
-        across = dist * math.sin(0.5 * theta) * _sinc(theta / (2.0 * math.pi))
+        if t0 < unwound < t:  # the wheel reaches its target within this arc: split it
+            d1 = backup_distance(v, a, dead, dead_travel, dead_speed, b, unwound)
+            s1 = backup_steer(steer, keep, rate, unwound)
+            theta = math.tan(0.5 * (s0 + s1)) * scale * (d1 - d0)
+            x, y = advance(x, y, yaw, d1 - d0, theta, lr)
+            yaw += theta
+            t0, d0, s0 = unwound, d1, s1
+        d1 = backup_distance(v, a, dead, dead_travel, dead_speed, b, t)
+        s1 = backup_steer(steer, keep, rate, t) if rate > 0.0 else steer
+        theta = math.tan(0.5 * (s0 + s1)) * scale * (d1 - d0)
+        x, y = advance(x, y, yaw, d1 - d0, theta, lr)
+        yaw += theta
+        t0, d0, s0 = t, d1, s1
         j = ROW_HEAD + 4 * k
-        out[j] = x + c * along - s * across
-        out[j + 1] = y + s * along + c * across
-        out[j + 2] = yaw + theta
-        out[j + 3] = elapsed + t
+        out[j], out[j + 1], out[j + 2], out[j + 3] = x, y, yaw, elapsed + t
 
 
 @njit(cache=True)
@@ -399,15 +450,18 @@ def track_columns(columns, covariance, still_speed, out) -> None:
         columns: (N, 9) (:data:`TRACK_INPUT_FIELDS`): x, y, vx, vy, yaw, length, width,
             existence, missed frames.
         covariance: (N, 4, 4) covariances of (x, y, vx, vy).
-        still_speed: Below this speed a track moves along its heading [m/s].
+        still_speed: Below this speed a track moves along its heading [m/s], at its
+            velocity's component along the heading (never backwards).
         out: (13, N) packed tracks (:data:`TRACK_FIELDS`).
     """
     for n in range(columns.shape[0]):
         x, y, vx, vy = columns[n, _IN_X], columns[n, _IN_Y], columns[n, _IN_VX], columns[n, _IN_VY]
         yaw = columns[n, _IN_YAW]
         speed = math.hypot(vx, vy)
-        if speed < still_speed:
+        if speed < still_speed:  # along the heading, forwards (the velocity is mostly noise)
             ux, uy = math.cos(yaw), math.sin(yaw)
+            speed = max(vx * ux + vy * uy, 0.0)
+            vx, vy = speed * ux, speed * uy
         else:
             ux, uy = vx / max(speed, 1e-9), vy / max(speed, 1e-9)
         cov = covariance[n]
@@ -573,9 +627,32 @@ def lane_window(lane_x, lane_y, x, y, reach):
 
 
 @njit(cache=True)
+def row_times(rows, delay, decel, lead, rest) -> None:
+    """When each row's tubes start growing and when its ego comes to rest [s].
+
+    ``lead``: the row's start minus the actuation delay, at least 0: 0 for the current
+    row, one cycle for a candidate's, whose tubes then grow from the next measurement (the
+    one that cycle will see), so that h(f(s, a)) predicts the next h(s) rather than a
+    value one cycle more uncertain. ``rest``: when the row's speed falls below
+    :data:`REST_SPEED_MPS` (the delivered acceleration for the dead time, then braking at
+    ``decel``); its start if it is slower already.
+    """
+    for b in range(rows.shape[0]):
+        start = rows[b, ROW_HEAD + 3]
+        lead[b] = max(start - delay, 0.0)
+        v, a, dead = rows[b, _ROW_SPEED], rows[b, _ROW_ACCEL], rows[b, _ROW_DEAD]
+        if v <= REST_SPEED_MPS:
+            rest[b] = start
+        elif v + a * dead <= REST_SPEED_MPS:  # only when a < 0
+            rest[b] = start + (v - REST_SPEED_MPS) / max(-a, 1e-9)
+        else:
+            rest[b] = start + dead + (v + a * dead - REST_SPEED_MPS) / decel
+
+
+@njit(cache=True)
 def separation(
-    x, y, cos_yaw, sin_yaw, t, origin_x, origin_y, tubes, offsets, circle_radius, consts,
-    shift, out, column,
+    x, y, cos_yaw, sin_yaw, t, lead, rest, origin_x, origin_y, tubes, offsets, circle_radius,
+    consts, shift, out, column,
 ) -> None:  # fmt: skip
     """Smallest signed distance between the ego circles and each tube over all knots.
 
@@ -583,7 +660,11 @@ def separation(
     centre P has the along-axis coordinate (P - c(t)) . u and the across-axis one
     (P - c(t)) x u, and its distance to the capsule's segment [-back, forward] on the axis
     combines the along coordinate's distance to that interval with the across one
-    (:class:`~.tubes.TubeSet`).
+    (:class:`~.tubes.TubeSet`). The extents grow with the time since the row's ``lead``;
+    from the row's ``rest`` on, the ego stands, and the tube is that at ``rest`` with its
+    forward reach extended by the track's own braking distance from the highest speed it
+    can have then (a vehicle that drives into a standing ego is responsible for it, as in
+    RSS; the shield cannot move a standing car out of the way).
 
     Args:
         x: Ego easting at each knot, (B, K) [m].
@@ -591,6 +672,8 @@ def separation(
         cos_yaw: cos(heading) at each knot, (B, K).
         sin_yaw: sin(heading) at each knot, (B, K).
         t: Time of each knot, (B, K) [s].
+        lead: Time from which each row's tubes grow, (B,) [s] (:func:`row_times`).
+        rest: Time from which each row's ego stands, (B,) [s] (inf: never).
         origin_x: Local origin of the tube positions, east [m].
         origin_y: Local origin of the tube positions, north [m].
         tubes: (M, 11) tube rows.
@@ -612,16 +695,23 @@ def separation(
         for b in range(rows):
             best = math.inf
             for k in range(knots):
-                tk = t[b, k]
+                tc = t[b, k]  # the nominal centre's time
+                ahead = 0.0  # the track's braking distance once the ego stands
+                if tc > rest[b]:
+                    tc = rest[b]
+                tk = max(tc - lead[b], 0.0)  # the extents' growth time
+                if t[b, k] > rest[b]:
+                    top = v + accel * tk + spread
+                    ahead = top * top / (2.0 * agent_brake)
                 if tk < stop:  # the segment's start while the track brakes, once stopped
                     rear = -0.5 * agent_brake * tk * tk - spread * tk - half_length
                 else:
                     rear = -(v + spread) * tk + v * v / (2.0 * agent_brake) - half_length
-                forward = 0.5 * accel * tk * tk + spread * tk + half_length
+                forward = 0.5 * accel * tk * tk + spread * tk + half_length + ahead
                 lateral = turn_half * accel * tk * tk * tk + turn_half * v * tk * tk + spread * tk
                 radius = radius_now + min(lateral, cap)
-                cx = x[b, k] - origin_x - (tx + vx * tk)
-                cy = y[b, k] - origin_y - (ty + vy * tk)
+                cx = x[b, k] - origin_x - (tx + vx * tc)
+                cy = y[b, k] - origin_y - (ty + vy * tc)
                 nearest = math.inf
                 for j in range(len(offsets)):
                     px = cx + cos_yaw[b, k] * offsets[j]
@@ -725,7 +815,8 @@ def barrier_batch(
 ) -> None:  # fmt: skip
     """One batch of a cycle in one call: the prediction rows and every barrier column.
 
-    :func:`predict` into ``table``, then :func:`separation` (columns 0..M - 1, M tubes),
+    :func:`predict` into ``table``, then :func:`separation` (columns 0..M - 1, M tubes,
+    with the rows' :func:`row_times`),
     :func:`lane_barriers` (the next two, when the lane has points) and
     :func:`signal_values` (column ``signal_column``, when >= 0) into ``h``.
     """
@@ -736,9 +827,11 @@ def barrier_batch(
     knot_arrays(table, x, y, cos_yaw, sin_yaw, t)
     m = tubes.shape[0]
     if m:
+        lead, rest = np.empty(rows), np.empty(rows)
+        row_times(table, delay, ego[_BACKUP], lead, rest)
         separation(
-            x, y, cos_yaw, sin_yaw, t, origin_x, origin_y, tubes, offsets, circle_radius,
-            tube_consts, shift, h, 0,
+            x, y, cos_yaw, sin_yaw, t, lead, rest, origin_x, origin_y, tubes, offsets,
+            circle_radius, tube_consts, shift, h, 0,
         )  # fmt: skip
     if len(lane_x) >= 2:
         lane_barriers(x, y, cos_yaw, sin_yaw, lane_x, lane_y, edge, along, across, h, m)
@@ -785,7 +878,11 @@ def linearised_batch(
     extra = also.shape[0]
     candidates = np.empty((extra + 4, 2))
     candidates[:extra] = also
-    full_brake, alpha_h = scalars[_SC_FULL_BRAKE], scalars[_SC_ALPHA_H]
+    full_brake, alpha_h, cap = (
+        scalars[_SC_FULL_BRAKE],
+        scalars[_SC_ALPHA_H],
+        scalars[_SC_BARRIER_CAP],
+    )
     candidates[extra, 0], candidates[extra, 1] = rate, accel
     candidates[extra + 1, 0], candidates[extra + 1, 1] = rate + steps[0], accel
     candidates[extra + 2, 0], candidates[extra + 2, 1] = rate, accel + steps[1]
@@ -798,13 +895,13 @@ def linearised_batch(
         scalars[_SC_SIGNAL_MARGIN], table, h,
     )  # fmt: skip
     if with_now:
-        linearise(h[0], h, extra + 1, rate, accel, steps, alpha_h, full_brake, rows)
+        linearise(h[0], h, extra + 1, rate, accel, steps, alpha_h, cap, full_brake, rows)
     else:
-        linearise(h_now, h, extra, rate, accel, steps, alpha_h, full_brake, rows)
+        linearise(h_now, h, extra, rate, accel, steps, alpha_h, cap, full_brake, rows)
 
 
 @njit(cache=True)
-def linearise(h_now, h_after, first, a0_rate, a0_accel, steps, alpha_h, full_brake, rows):
+def linearise(h_now, h_after, first, a0_rate, a0_accel, steps, alpha_h, cap, full_brake, rows):
     """Barrier rows from the batch of candidates_for (:func:`~.barriers.linearise_rows`).
 
     Args:
@@ -815,6 +912,7 @@ def linearise(h_now, h_after, first, a0_rate, a0_accel, steps, alpha_h, full_bra
         a0_accel: Acceleration of the linearisation point [m/s^2].
         steps: Finite-difference steps (steering rate, acceleration).
         alpha_h: Barrier rate.
+        cap: The decay condition asks h(f(s, a)) >= (1 - alpha_h) min(h(s), cap).
         full_brake: Full-braking acceleration of the last batch row.
         rows: Output (n, 4): gradient (2 columns), rhs, violation.
     """
@@ -827,7 +925,7 @@ def linearise(h_now, h_after, first, a0_rate, a0_accel, steps, alpha_h, full_bra
             secant = (h_after[first + 3, j] - h_prop) / span
             if h_prop < 0.0 and secant < g_accel:
                 g_accel = secant
-        violation = (1.0 - alpha_h) * h_now[j] - h_prop
+        violation = (1.0 - alpha_h) * min(h_now[j], cap) - h_prop
         rows[j, 0], rows[j, 1] = g_rate, g_accel
         rows[j, 2] = violation + (g_rate * a0_rate + g_accel * a0_accel)
         rows[j, 3] = violation
@@ -994,7 +1092,8 @@ def warm_up() -> None:
     ego = pack(
         EGO_FIELDS,
         {"wheelbase": 2.7, "understeer": 0.002, "max_steer": 0.6, "lag_fast": 0.15,
-         "lag_drive": 0.4, "horizon": 1.5, "b": 7.0},
+         "lag_drive": 0.4, "horizon": 1.5, "b": 7.0, "cg_to_rear": 1.6,
+         "keep_steer": 0.0, "unwind_rate": 0.3},
     )  # fmt: skip
     fractions = np.linspace(0.0, 1.0, 3)
     width = ROW_HEAD + 4 * len(fractions)
@@ -1025,13 +1124,15 @@ def warm_up() -> None:
     cycle_tracks(arrays, multiplier, setup, index, tubes)
     h = np.empty((5, 4))
     consts = np.ones(len(TUBE_CONST_FIELDS))
-    separation(x, y, c, s, t, 0.0, 0.0, tubes, np.zeros(2), 1.0, consts, 0.0, h, 0)
+    lead, rest = np.empty(5), np.empty(5)
+    row_times(table, 0.35, 7.0, lead, rest)
+    separation(x, y, c, s, t, lead, rest, 0.0, 0.0, tubes, np.zeros(2), 1.0, consts, 0.0, h, 0)
     lane = np.array([0.0, 1.0, 2.0])
     lane_window(lane, lane, 0.0, 0.0, 5.0)
     lane_barriers(x, y, c, s, lane, lane, np.ones(2), np.zeros(4), np.zeros(4), h, 1)
     signal_values(table, 50.0, 1.0, 7.0, h, 3)
     rows = np.empty((4, 4))
-    linearise(h[0], h, 1, 0.0, 0.0, np.array([0.05, 0.5]), 0.2, -9.0, rows)
+    linearise(h[0], h, 1, 0.0, 0.0, np.array([0.05, 0.5]), 0.2, 1.0, -9.0, rows)
     gradient, rhs = np.empty((6, 2)), np.empty(6)
     keys, slots = np.empty(6, dtype=np.int64), np.empty(6, dtype=np.int64)
     kept = qp_rows(rows[:, :2], rows[:, 2], rows[:, 3], 1, np.array([3, 4, 5]), 3, 1e3, gradient,

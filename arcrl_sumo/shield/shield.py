@@ -6,13 +6,17 @@ Each cycle :meth:`Shield.filter` takes the proposed action a_t and a :class:`Shi
 2. predicts the ego's backup footprint for a_t and two finite-difference neighbours, builds
    the tubes of the tracks that can interact, and evaluates the collision, lane and signal
    barriers (:mod:`~.barriers`);
-3. **accepted**: a_t within the actuator box satisfies every barrier condition and no
-   correction is being released: a_t is returned unchanged;
+3. **accepted**: a_t, clipped to the actuator box (the actuators' own limits: the plant
+   saturates there with or without a shield; the report then names the limit, cause
+   ``actuator``), satisfies every barrier condition and no correction is being released:
+   it is returned unchanged but for that clip;
 4. **projected**: otherwise the QP (:mod:`~.qp`) projects a_t onto the linearised barrier
    conditions within the actuator box and the rate limits;
 5. **replaced**: a non-finite proposal, a solver failure, a non-finite solution, a slack
-   above ``slack_threshold_m`` (infeasible) or a QP cycle over ``budget_s`` hands over to
-   the deterministic emergency controller: friction-limited braking with lane keeping.
+   above ``slack_threshold_m`` (infeasible), a projected action that leaves a hard
+   barrier negative and falling where the emergency command does better (not_recovering)
+   or a QP cycle over its budget hands over to the deterministic emergency controller:
+   friction-limited braking with lane keeping.
 
 Rate limits (projected actions only; accepted ones are returned as proposed):
 
@@ -136,7 +140,10 @@ class ShieldReport:
         solve_time_s: Wall time of the QP solve [s] (0 when no QP ran).
         total_time_s: Wall time of the whole cycle: tubes, barriers, QP [s].
         reason: Why the emergency controller took over ("" otherwise): non_finite_proposal,
-            solver_failure, non_finite_solution, infeasible or over_budget.
+            solver_failure, non_finite_solution, infeasible, not_recovering (a hard
+            barrier left negative and falling, replaced by the better fallback of
+            :meth:`Shield._fallback`) or
+            over_budget.
         rate_limited: A rate-limit box bound the projected action.
         tracks: Tracks given to the shield.
         tracks_constrained: Tracks left after the interaction prefilter.
@@ -144,6 +151,8 @@ class ShieldReport:
         min_lane_m: Smallest lane barrier h(s) [m] (inf if none).
         signal_m: Signal barrier h(s) [m] (inf if unconstrained).
         backend: ``fast`` (direct Clarabel) or ``cvxpy``.
+        overrun: The cycle took longer than ``budget_s`` of wall time (recorded whatever
+            the ``budget_mode``; acted on only in the ``cpu`` and ``wall`` modes).
     """
 
     status: str
@@ -163,6 +172,7 @@ class ShieldReport:
     min_lane_m: float = math.inf
     signal_m: float = math.inf
     backend: str = "fast"
+    overrun: bool = False
     extra: dict = field(default_factory=dict, compare=False, repr=False)
 
     def as_dict(self) -> dict[str, object]:
@@ -176,12 +186,17 @@ class ShieldReport:
             "shield_slack_sum_m": self.slack_sum_m,
             "shield_solve_ms": 1e3 * self.solve_time_s,
             "shield_total_ms": 1e3 * self.total_time_s,
+            "shield_overrun": float(self.overrun),
             "shield_rate_limited": float(self.rate_limited),
             "shield_tracks": float(self.tracks),
             "shield_tracks_constrained": float(self.tracks_constrained),
             "shield_min_collision_m": self.min_collision_m,
             "shield_min_lane_m": self.min_lane_m,
             "shield_signal_m": self.signal_m,
+            "shield_proposed_steer_rate": self.proposed[0],
+            "shield_proposed_accel": self.proposed[1],
+            "shield_action_steer_rate": self.action[0],
+            "shield_action_accel": self.action[1],
             "shield_steer_rate_correction": self.action[0] - self.proposed[0],
             "shield_accel_correction": self.action[1] - self.proposed[1],
         }
@@ -315,17 +330,32 @@ class Shield:
         violated = violation > VIOLATION_TOLERANCE_M
         any_violated = bool(violated.any())
         in_box = box.holds(a_t)
-        if not any_violated and in_box and not releasing:
-            return self._finish(ACCEPTED, a_t, a_t.copy(), (), start, summary=summary)
+        if not any_violated and not releasing:
+            # Accepted: the proposal, clipped to the actuators' own limits (the plant
+            # saturates there with or without a shield), meets every barrier condition.
+            clip = () if in_box else tuple(self._actuator_active(a_t, a0, box))
+            return self._finish(
+                ACCEPTED, a_t, a0 if clip else a_t.copy(), clip, start, summary=summary
+            )
 
         # Projection. Rate limits yield to safety: without them if they cost slack.
         result, qp, lower, upper = self._project(a_t, box, cycle, rows)
         reason = self._failure_reason(result, start, cpu_start)
         if reason:
             violated_names = self._named(np.flatnonzero(violated), cycle, violation)
-            return self._emergency(a_t, inp, start, reason, violated_names, result, summary)
+            fallback = self._fallback(cycle, None, inp, box)
+            return self._finish(
+                REPLACED, a_t, fallback, tuple(violated_names), start, result, summary, reason
+            )
 
         action = box.clip(result.action)
+        fallback = self._fallback(cycle, action, inp, box)
+        if fallback is not action:
+            violated_names = self._named(np.flatnonzero(violated), cycle, violation)
+            return self._finish(
+                REPLACED, a_t, fallback, tuple(violated_names), start, result, summary,
+                "not_recovering",
+            )  # fmt: skip
         active = self._active(a_t, action, box, cycle, qp, result, violated, violation)
         rate_limited = _rate_limited(action, lower, upper, box)
         if not any_violated and in_box and _unchanged(action, a_t):
@@ -347,7 +377,8 @@ class Shield:
             # linearise there, and check the proposal itself in the same batch.
             guess = box.clip(a_t + self._correction)
             rows, (h_proposal,) = cycle.linearise(guess, also=a0[None, :])
-            violation = violation_of(cycle.h_now, h_proposal, self.config.alpha_h)
+            cfg = self.config
+            violation = violation_of(cycle.h_now, h_proposal, cfg.alpha_h, cfg.barrier_cap_m)
         else:
             rows, _ = cycle.linearise(a0)
             violation = rows.violation
@@ -385,14 +416,47 @@ class Shield:
         result = QPResult(result.action, result.slack, result.ok, result.status, solve_time)
         return result, qp, lower, upper
 
+    def _fallback(
+        self, cycle: _Cycle, action: np.ndarray | None, inp: ShieldInput, box: _Box
+    ) -> np.ndarray:
+        """``action``, or the fallback command that replaces it (always one if None).
+
+        The QP's slack lets a barrier condition fail by up to ``slack_threshold_m``, and
+        its linearisation may miss the nonlinear barrier; on a hard barrier (collision,
+        lane) that is a violation that may persist or deepen. So the projected action is
+        checked on the nonlinear barriers, in one batch with the two fallbacks: the
+        emergency command and the backup itself (full braking, the wheel turning to the
+        lane-keeping angle, which the barriers assume from the next cycle on). Where some
+        hard barrier ends below ``-handover_tolerance_m`` and below its value now, the
+        fallback that leaves the least total deficit (the sum of the negative parts) on
+        the hard barriers takes over, if it leaves less than the projected action does.
+        When the QP itself failed (``action`` None) the fallback with the least deficit is
+        returned, the emergency command on ties and without hard barriers.
+        """
+        emergency = self.emergency_action(inp)
+        hard = len(cycle.track_ids) + (2 if cycle.has_lane else 0)
+        if hard == 0:
+            return emergency if action is None else action
+        backup = cycle.backup_command(box)
+        options = np.array([emergency if action is None else action, emergency, backup])
+        h = cycle._after(options)[:, :hard]
+        deficit = np.maximum(-h, 0.0).sum(axis=1)
+        best = 2 if deficit[2] < deficit[1] - 1e-3 else 1
+        if action is None:
+            return options[best]
+        falling = (h[0] < -self.config.handover_tolerance_m) & (h[0] < cycle.h_now[:hard] - 1e-4)
+        if bool(falling.any()) and deficit[best] < deficit[0] - 1e-3:
+            return options[best]
+        return action
+
     def _failure_reason(self, result: QPResult, start: float, cpu_start: float) -> str:
         """Why the solution must be replaced (the cycle's time is taken now), or ""."""
         cfg = self.config
-        elapsed = (
-            time.thread_time() - cpu_start
-            if cfg.budget_on_cpu_time
-            else time.perf_counter() - start
-        )
+        elapsed = math.inf
+        if cfg.budget_mode == "cpu":
+            elapsed = time.thread_time() - cpu_start
+        elif cfg.budget_mode == "wall":
+            elapsed = time.perf_counter() - start
         reason = ""
         if not result.ok:
             reason = "solver_failure"
@@ -400,7 +464,7 @@ class Shield:
             reason = "non_finite_solution"
         elif float(result.slack.max()) > cfg.slack_threshold_m:
             reason = "infeasible"
-        elif elapsed > cfg.budget_s:
+        elif elapsed != math.inf and elapsed > cfg.budget_s:
             reason = "over_budget"
         return reason
 
@@ -549,7 +613,10 @@ class Shield:
     ) -> tuple[np.ndarray, ShieldReport]:
         self._previous = action.copy()
         (a0, a1), (p0, p1) = action.tolist(), a_t.tolist()
-        if status != ACCEPTED and math.isfinite(p0) and math.isfinite(p1):
+        # After a replacement no correction is released (the command-rate box alone
+        # smooths the return): releasing the emergency's braking over the next cycles
+        # would brake on as "projected" for no barrier.
+        if status == PROJECTED and math.isfinite(p0) and math.isfinite(p1):
             c0, c1 = a0 - p0, a1 - p1
             # Solver round-off is no correction.
             correction = np.array(
@@ -559,6 +626,7 @@ class Shield:
             correction = np.zeros(2)
         self._correction = correction
         slack = result.slack if result is not None and result.ok else np.zeros(0)
+        elapsed = time.perf_counter() - start
         present = {c.cause for c in active}
         report = ShieldReport(
             status=status,
@@ -569,7 +637,8 @@ class Shield:
             slack_max_m=float(slack.max(initial=0.0)),
             slack_sum_m=float(slack.sum()),
             solve_time_s=result.solve_time_s if result is not None else 0.0,
-            total_time_s=time.perf_counter() - start,
+            total_time_s=elapsed,
+            overrun=elapsed > self.config.budget_s,
             reason=reason,
             rate_limited=rate_limited,
             backend=self.backend,
@@ -624,8 +693,15 @@ class _Cycle:
         rows, kept = self._keep_tracks(shield, arrays, multiplier, speed_bound, dt, origin)
         self._window_lane(shield, speed_bound, dt)
         self.n_tracks = len(arrays)
+        self.keep_steer = self._keep_steer()
         self.predictor = EgoPredictor(
-            ego, params, cfg, dt, self.backup, understeer=shield.understeer
+            ego,
+            params,
+            cfg,
+            dt,
+            self.backup,
+            understeer=shield.understeer,
+            keep_steer=self.keep_steer,
         )
         self.tubes = TubeSet.from_rows(
             rows[:kept], origin, shield.circles, tube_constants(cfg, self.agent_brake)
@@ -703,6 +779,30 @@ class _Cycle:
                 lane, lo, hi, shield.corners, cfg.lane_allowance_m
             )
 
+    def _keep_steer(self) -> float | None:
+        """The lane's curvature-keeping angle atan(L kappa) at the front bumper (None: no lane)."""
+        if self._lane_window is None:
+            return None
+        lo, hi = self._lane_window
+        lane, ego, p = self.inp.lane, self.inp.ego, self.params
+        reach = p.cg_to_front_bumper_m
+        fx = ego.x_m + reach * math.cos(ego.yaw_rad)
+        fy = ego.y_m + reach * math.sin(ego.yaw_rad)
+        x = np.asarray(lane.x[lo : hi + 1], dtype=float)
+        y = np.asarray(lane.y[lo : hi + 1], dtype=float)
+        _, _, curvature = polyline_frame(x, y, fx, fy, ego.yaw_rad)
+        return min(max(math.atan(p.wheelbase_m * curvature), -p.max_steer_rad), p.max_steer_rad)
+
+    def backup_command(self, box: _Box) -> np.ndarray:
+        """The backup as a command: full braking, the wheel turning as the backup turns it."""
+        rate = 0.0
+        if self.keep_steer is not None:
+            cfg = self.config
+            gap = self.keep_steer - self.inp.ego.steer_rad
+            limit = cfg.backup_steer_rate_rps
+            rate = min(max(gap / cfg.delay_s, -limit), limit)
+        return box.clip(np.array((rate, self.full_brake)))
+
     def _pack_scalars(self) -> np.ndarray:
         """The scalar pack of :func:`~.kernels.linearised_batch` for this cycle."""
         cfg = self.config
@@ -721,6 +821,7 @@ class _Cycle:
                 "signal_column": self.count - 1 if self.has_signal else -1,
                 "full_brake": self.full_brake,
                 "alpha_h": cfg.alpha_h,
+                "barrier_cap": cfg.barrier_cap_m,
             },
         )
 
@@ -940,8 +1041,15 @@ def lane_frame(lane: LaneGeometry, x: float, y: float, yaw: float) -> tuple[floa
         (lateral [m], heading error [rad], curvature [1/m]) from the nearest segment; the
         curvature is the heading change to the next segment over the mean segment length.
     """
-    x0, y0 = lane.x[:-1], lane.y[:-1]
-    dx, dy = lane.x[1:] - x0, lane.y[1:] - y0
+    return polyline_frame(np.asarray(lane.x), np.asarray(lane.y), x, y, yaw)
+
+
+def polyline_frame(
+    lane_x: np.ndarray, lane_y: np.ndarray, x: float, y: float, yaw: float
+) -> tuple[float, float, float]:
+    """:func:`lane_frame` of the polyline (``lane_x``, ``lane_y``)."""
+    x0, y0 = lane_x[:-1], lane_y[:-1]
+    dx, dy = lane_x[1:] - x0, lane_y[1:] - y0
     norm = np.maximum(dx * dx + dy * dy, 1e-12)
     u = np.clip(((x - x0) * dx + (y - y0) * dy) / norm, 0.0, 1.0)
     ex, ey = x0 + u * dx - x, y0 + u * dy - y

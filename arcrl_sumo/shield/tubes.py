@@ -56,8 +56,12 @@ from arcrl_sumo.shield import kernels
 from arcrl_sumo.shield.config import ShieldConfig
 from arcrl_sumo.vehicle import VehicleParams, VehicleState
 
-STILL_SPEED_MPS = 0.5
-"""A track slower than this moves along its heading rather than its (noisy) velocity."""
+STILL_SPEED_MPS = 2.0
+"""A track slower than this moves along its heading rather than its (noisy) velocity.
+
+Standing cars' estimated speeds are 0.4 m/s in the median and up to 1-3 m/s at the 90th
+percentile (the fused tracker, measured on the expert's stuck episodes); along such a
+velocity a queued car's capsule swung across the ego's lane."""
 
 BACKUP_COMMAND_MPS2 = kernels.BACKUP_COMMAND_MPS2
 """Any braking command: the brake lag at the start of the backup is that of a brake."""
@@ -104,6 +108,18 @@ class EgoPrediction:
         object.__setattr__(self, "cos_yaw", np.cos(self.yaw))
         object.__setattr__(self, "sin_yaw", np.sin(self.yaw))
 
+    def row_times(self, delay_s: float) -> tuple[np.ndarray, np.ndarray]:
+        """Each row's tube growth start and ego rest time (:func:`~.kernels.row_times`)."""
+        rows = len(self.speed)
+        table = np.zeros((rows, kernels.ROW_HEAD + 4))
+        table[:, kernels.ROW_HEAD_FIELDS.index("speed")] = self.speed
+        table[:, kernels.ROW_HEAD_FIELDS.index("accel")] = self.accel
+        table[:, kernels.ROW_HEAD_FIELDS.index("dead")] = self.dead_s
+        table[:, kernels.ROW_HEAD + 3] = self.time_s[:, 0]
+        lead, rest = np.empty(rows), np.empty(rows)
+        kernels.row_times(table, float(delay_s), float(self.backup_decel), lead, rest)
+        return lead, rest
+
     def stopping_distance(self, decel: float) -> np.ndarray:
         """Distance from the backup start to standstill braking at ``decel``, (B,) [m]."""
         out = []
@@ -130,13 +146,18 @@ def _knot_fractions(knots: int) -> np.ndarray:
 
 
 def ego_constants(
-    params: VehicleParams, config: ShieldConfig, backup_decel: float, understeer: float
+    params: VehicleParams,
+    config: ShieldConfig,
+    backup_decel: float,
+    understeer: float,
+    keep_steer: float | None = None,
 ) -> np.ndarray:
     """The ego constants of the prediction kernels (:data:`~.kernels.EGO_FIELDS`).
 
     The lags of the delivered acceleration (:func:`~.kernels.lag`): 1.5 brake lags when it
     picks up (the brake releases, the conservative side for every barrier), the drive lag
-    when the drive force decays.
+    when the drive force decays. ``keep_steer``: the lane-keeping angle the backup turns
+    the wheel to at ``backup_steer_rate_rps`` (None, without a lane: the wheel held).
     """
     return pack(
         kernels.EGO_FIELDS,
@@ -148,6 +169,9 @@ def ego_constants(
             "lag_drive": params.drive_time_constant_s,
             "horizon": config.horizon_s,
             "b": backup_decel,
+            "cg_to_rear": params.cg_to_rear_m,
+            "keep_steer": 0.0 if keep_steer is None else keep_steer,
+            "unwind_rate": 0.0 if keep_steer is None else config.backup_steer_rate_rps,
         },
     )
 
@@ -174,6 +198,7 @@ class EgoPredictor:
         dt: float,
         backup_decel: float,
         understeer: float | None = None,
+        keep_steer: float | None = None,
     ) -> None:
         """Precompute what every candidate shares.
 
@@ -184,10 +209,12 @@ class EgoPredictor:
             dt: Control cycle [s].
             backup_decel: Deceleration of the backup braking [m/s^2].
             understeer: ``params.understeer_gradient()``, if already known.
+            keep_steer: The backup's lane-keeping steering angle [rad] (None: the backup
+                holds the wheel).
         """
         self.backup_decel = backup_decel
         understeer = params.understeer_gradient() if understeer is None else understeer
-        self._ego = ego_constants(params, config, backup_decel, understeer)
+        self._ego = ego_constants(params, config, backup_decel, understeer, keep_steer)
         self._fractions = _knot_fractions(config.knots)
         self._knots = config.knots
         self._delay = tau = config.delay_s
@@ -292,6 +319,7 @@ def predict_ego(
     candidates: np.ndarray,
     dt: float,
     backup_decel: float,
+    keep_steer: float | None = None,
 ) -> EgoPrediction:
     """Backup footprint from the delayed state (row 0) and after each candidate (rows 1..).
 
@@ -304,8 +332,10 @@ def predict_ego(
         candidates: Candidate commands, shape (C, 2): steering rate [rad/s], accel [m/s^2].
         dt: Control cycle [s].
         backup_decel: Deceleration of the backup braking [m/s^2].
+        keep_steer: The backup's lane-keeping steering angle [rad] (None: the wheel held).
     """
-    return EgoPredictor(state, params, config, dt, backup_decel).predict(candidates)
+    predictor = EgoPredictor(state, params, config, dt, backup_decel, keep_steer=keep_steer)
+    return predictor.predict(candidates)
 
 
 def ego_circle_geometry(params: VehicleParams, config: ShieldConfig) -> tuple[np.ndarray, float]:
@@ -582,15 +612,18 @@ class TubeSet:
         out.tubes = self.tubes[index]
         return out
 
-    def separation(self, prediction: EgoPrediction) -> np.ndarray:
+    def separation(self, prediction: EgoPrediction, delay_s: float) -> np.ndarray:
         """Smallest signed distance between the ego circles and each tube over all knots.
 
         Args:
             prediction: Ego footprints (B rows, K knots).
+            delay_s: The predictor's actuation delay (the rows' growth start and rest
+                times, :func:`~.kernels.row_times`) [s].
 
         Returns:
             (B, N) separations [m] (negative: overlap).
         """
+        lead, rest = prediction.row_times(delay_s)
         out = np.empty((prediction.x.shape[0], len(self)))
         self.separation_into(
             prediction.x,
@@ -601,17 +634,28 @@ class TubeSet:
             0.0,
             out,
             0,
+            lead,
+            rest,
         )
         return out
 
-    def separation_into(self, x, y, cos_yaw, sin_yaw, t, shift, out, column) -> None:
-        """:meth:`separation` from knot arrays (B, K), plus ``shift``, into ``out`` columns."""
+    def separation_into(
+        self, x, y, cos_yaw, sin_yaw, t, shift, out, column, lead=None, rest=None
+    ) -> None:
+        """:meth:`separation` from knot arrays (B, K), plus ``shift``, into ``out`` columns.
+
+        ``lead`` and ``rest`` (B,) are the rows' :func:`~.kernels.row_times` (default: the
+        tubes grow from now and the ego never stands).
+        """
+        rows = len(x)
         kernels.separation(
             np.ascontiguousarray(x),
             np.ascontiguousarray(y),
             np.ascontiguousarray(cos_yaw),
             np.ascontiguousarray(sin_yaw),
             np.ascontiguousarray(t),
+            np.zeros(rows) if lead is None else np.ascontiguousarray(lead, dtype=float),
+            np.full(rows, math.inf) if rest is None else np.ascontiguousarray(rest, dtype=float),
             self.origin[0],
             self.origin[1],
             self.tubes,

@@ -24,6 +24,12 @@ from arcrl_sumo.sim.kernels import search, search_window
 CELL_M = 40.0
 """Grid cell size of the drivable-area index [m]."""
 
+EXACT_WITHIN_M = 3.0
+"""The drivable area's distance is exact up to this far beyond the road (each lane is
+indexed in every cell within this of its rectangle); farther out it is at least this.
+Indexing the rectangles alone gave a point 0.3 m beyond a lane's edge, in the next cell,
+the distance of whatever lane that cell held: 17.5 m, a false road departure."""
+
 HEADING_BLEND_M = 1.5
 """Distance on each side of a path vertex over which its turn is blended [m]."""
 
@@ -556,14 +562,15 @@ class DrivableArea:
                 if not lane.allows("passenger"):
                     continue
                 half = 0.5 * lane.getWidth()
+                reach = half + EXACT_WITHIN_M
                 shape = lane.getShape()
                 for (x0, y0, *_), (x1, y1, *_) in itertools.pairwise(shape):
                     segment = (x0, y0, x1, y1, half)
                     for cell in _cells_of_box(
-                        min(x0, x1) - half,
-                        min(y0, y1) - half,
-                        max(x0, x1) + half,
-                        max(y0, y1) + half,
+                        min(x0, x1) - reach,
+                        min(y0, y1) - reach,
+                        max(x0, x1) + reach,
+                        max(y0, y1) + reach,
                     ):
                         self._segments.setdefault(cell, []).append(segment)
         for node in net.getNodes():
@@ -575,7 +582,10 @@ class DrivableArea:
                 self._polygons.setdefault(cell, []).append(polygon)
 
     def outside_m(self, x: float, y: float) -> float:
-        """How far (x, y) lies beyond the drivable area [m]; 0 on the road."""
+        """How far (x, y) lies beyond the drivable area [m]; 0 on the road.
+
+        Exact up to :data:`EXACT_WITHIN_M` beyond the road; at least that farther out.
+        """
         # Successive queries (the corners of one box, the next step's box) mostly fall on
         # the lane rectangle that held the last point: test it first.
         last = self._last_hit

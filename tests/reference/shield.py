@@ -53,6 +53,15 @@ def lagged(v, a, target, lag, duration):
     return np.maximum(v_end, 0.0), np.where(stopped, 0.0, a_end), np.maximum(dist, 0.0)
 
 
+def advance(x, y, yaw, dist, theta, lr):
+    """kernels.advance: the rear axle on the arc, the centre of gravity lr ahead of it."""
+    along, across = arc(dist, theta)
+    c, s = np.cos(yaw), np.sin(yaw)
+    rear_x = x - lr * c + c * along - s * across
+    rear_y = y - lr * s + s * along + c * across
+    return rear_x + lr * np.cos(yaw + theta), rear_y + lr * np.sin(yaw + theta)
+
+
 def segment(x, y, yaw, v, a, steer, rate, target, duration, params, understeer):
     """kernels.segment: a command held for ``duration`` from a pose."""
     steer_end = np.clip(steer + rate * duration, -params.max_steer_rad, params.max_steer_rad)
@@ -60,20 +69,53 @@ def segment(x, y, yaw, v, a, steer, rate, target, duration, params, understeer):
     v_mid = 0.5 * (v + v_end)
     kappa = np.tan(0.5 * (steer + steer_end)) / (params.wheelbase_m + understeer * v_mid**2)
     theta = kappa * dist
-    along, across = arc(dist, theta)
-    c, s = np.cos(yaw), np.sin(yaw)
-    return (
-        x + c * along - s * across,
-        y + s * along + c * across,
-        yaw + theta,
-        v_end,
-        a_end,
-        (steer_end),
-        dist,
-    )
+    x_end, y_end = advance(x, y, yaw, dist, theta, params.cg_to_rear_m)
+    return x_end, y_end, yaw + theta, v_end, a_end, steer_end, dist
 
 
-def predict_ego(state, params, config, candidates, dt, b):
+def backup_knots(x, y, yaw, v, a, steer, dead, span, b, keep, rate, params, understeer, knots):
+    """kernels.backup_row's knots for one row, in plain Python: (x, y, yaw) at each knot.
+
+    The wheel turns from ``steer`` to ``keep`` at ``rate`` (0: held); between knots (and
+    at the moment the wheel reaches ``keep``) the motion is an arc at the mean angle.
+    """
+    (d_dead,), (v_dead,) = travel(np.array([v]), np.array([a]), np.array([dead]))
+
+    def distance(t):
+        if t > dead:
+            (d,), _ = travel(np.array([v_dead]), np.array([-b]), np.array([t - dead]))
+            return d + d_dead
+        (d,), _ = travel(np.array([v]), np.array([a]), np.array([t]))
+        return d
+
+    def angle(t):
+        if rate <= 0.0 or abs(keep - steer) <= rate * t:
+            return keep if rate > 0.0 else steer
+        return steer + math.copysign(rate * t, keep - steer)
+
+    unwound = abs(keep - steer) / rate if rate > 0.0 else math.inf
+    times = [span * f for f in np.linspace(0.0, 1.0, knots)]
+    out = [(x, y, yaw)]
+    t0 = 0.0
+    for t in times[1:]:
+        stops = [unwound, t] if t0 < unwound < t else [t]
+        for stop in stops:
+            d = distance(stop) - distance(t0)
+            theta = (
+                math.tan(0.5 * (angle(t0) + angle(stop)))
+                / (params.wheelbase_m + understeer * v * v)
+                * d
+            )
+            (x,), (y,) = advance(
+                np.array([x]), np.array([y]), np.array([yaw]), d, theta, params.cg_to_rear_m
+            )
+            yaw += theta
+            t0 = stop
+        out.append((x, y, yaw))
+    return np.array(out)
+
+
+def predict_ego(state, params, config, candidates, dt, b, keep_steer=None):
     """tubes.predict_ego (kernels.predict) as a dict of arrays.
 
     Rows: x, y, yaw, time (B, K) and speed, travel, accel, steer, dead (B,).
@@ -105,14 +147,18 @@ def predict_ego(state, params, config, candidates, dt, b):
     dt_k = span[:, None] * np.linspace(0.0, 1.0, config.knots)[None, :]
     d1, v1 = travel(v[:, None], a[:, None], np.minimum(dt_k, dead[:, None]))
     d2, _ = travel(v1, -b, np.maximum(dt_k - dead[:, None], 0.0))
-    sk = d1 + d2
-    theta = (np.tan(steer) / (params.wheelbase_m + understeer * v * v))[:, None] * sk
-    along, across = arc(sk, theta)
-    c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+    d1 + d2
+    keep = 0.0 if keep_steer is None else keep_steer
+    rate = 0.0 if keep_steer is None else config.backup_steer_rate_rps
+    poses = np.array([
+        backup_knots(x[r], y[r], yaw[r], v[r], a[r], steer[r], dead[r], span[r], b, keep, rate,
+                     params, understeer, config.knots)
+        for r in range(count)
+    ])  # fmt: skip
     return {
-        "x": x[:, None] + c * along - s * across,
-        "y": y[:, None] + s * along + c * across,
-        "yaw": yaw[:, None] + theta,
+        "x": poses[..., 0],
+        "y": poses[..., 1],
+        "yaw": poses[..., 2],
         "time_s": (first + second)[:, None] + dt_k,
         "speed": v,
         "travel_m": dist1 + dist2,
@@ -122,8 +168,27 @@ def predict_ego(state, params, config, candidates, dt, b):
     }
 
 
+REST_SPEED_MPS = 0.3  # kernels.REST_SPEED_MPS
+
+
+def row_times(prediction, delay):
+    """kernels.row_times: when each row's tubes start growing and its ego stands, (B,)."""
+    start = prediction.time_s[:, 0]
+    v, a, dead = prediction.speed, prediction.accel, prediction.dead_s
+    b = prediction.backup_decel
+    v_dead = v + a * dead
+    braking = start + (v - REST_SPEED_MPS) / np.maximum(-a, 1e-9)
+    later = start + dead + (v_dead - REST_SPEED_MPS) / b
+    rest = np.where(v <= REST_SPEED_MPS, start, np.where(v_dead <= REST_SPEED_MPS, braking, later))
+    return np.maximum(start - delay, 0.0), rest
+
+
 def collision_barriers(prediction, tracks, multiplier, params, config, agent_brake):
-    """Circles against capsules given by their end points, (B, N)."""
+    """Circles against capsules given by their end points, (B, N).
+
+    The extents grow from each row's lead; from its rest time on, the tube is that at the
+    rest time, reaching ahead by the track's braking distance from its top speed then.
+    """
     n = config.ego_circles
     length, width = params.length_m, params.width_m
     centre = params.cg_to_front_m + params.front_overhang_m - 0.5 * length
@@ -132,21 +197,27 @@ def collision_barriers(prediction, tracks, multiplier, params, config, agent_bra
     c, s = np.cos(prediction.yaw)[..., None], np.sin(prediction.yaw)[..., None]
     px = (prediction.x[..., None] + c * offsets)[:, :, None, :]  # (B, K, 1, C)
     py = (prediction.y[..., None] + s * offsets)[:, :, None, :]
-    t = prediction.time_s[..., None]
+    lead, rest = row_times(prediction, config.delay_s)
+    standing = (prediction.time_s > rest[:, None])[..., None]
+    centre_time = np.minimum(prediction.time_s, rest[:, None])[..., None]
+    t = np.maximum(centre_time - lead[:, None, None], 0.0)  # the growth time
     v = tracks.speed
     braking = np.where(
         t < v / agent_brake, v * t - 0.5 * agent_brake * t * t, v * v / (2.0 * agent_brake)
     )
-    spread = config.velocity_sigmas * np.minimum(tracks.sigma_vel, 0.5) * multiplier * t
+    rate = config.velocity_sigmas * np.minimum(tracks.sigma_vel, 0.5) * multiplier
+    spread = rate * t
+    top = v + config.agent_max_accel_mps2 * t + rate
+    ahead = np.where(standing, top * top / (2.0 * agent_brake), 0.0)
     back = v * t - braking + spread + tracks.half_length
-    forward = 0.5 * config.agent_max_accel_mps2 * t * t + spread + tracks.half_length
+    forward = 0.5 * config.agent_max_accel_mps2 * t * t + spread + tracks.half_length + ahead
     lateral = np.minimum(
         0.5 * (v + config.agent_max_accel_mps2 * t) * config.agent_heading_rate_rps * t * t
         + spread,
         config.agent_lateral_cap_m,
     )
     radius = tracks.half_width + config.position_sigmas * tracks.sigma_pos * multiplier + lateral
-    cx, cy = tracks.x + tracks.vx * t, tracks.y + tracks.vy * t
+    cx, cy = tracks.x + tracks.vx * centre_time, tracks.y + tracks.vy * centre_time
     ax, ay = (cx - back * tracks.ux)[..., None], (cy - back * tracks.uy)[..., None]
     dx = (cx + forward * tracks.ux)[..., None] - ax
     dy = (cy + forward * tracks.uy)[..., None] - ay
@@ -188,9 +259,11 @@ def track_arrays(tracks):
     cov = np.array([t.covariance for t in tracks], dtype=float)
     x, y, vx, vy, yaw, length, width = columns
     speed = np.hypot(vx, vy)
-    still = speed < 0.5
+    still = speed < 2.0  # tubes.STILL_SPEED_MPS: along the heading, forwards
     ux = np.where(still, np.cos(yaw), vx / np.maximum(speed, 1e-9))
     uy = np.where(still, np.sin(yaw), vy / np.maximum(speed, 1e-9))
+    speed = np.where(still, np.maximum(vx * ux + vy * uy, 0.0), speed)
+    vx, vy = np.where(still, speed * ux, vx), np.where(still, speed * uy, vy)
 
     def sigma(a, b, c):
         return np.sqrt(np.maximum(0.5 * (a + c) + np.sqrt(0.25 * (a - c) ** 2 + b * b), 0.0))
@@ -198,6 +271,8 @@ def track_arrays(tracks):
     return {
         "x": x,
         "y": y,
+        "vx": vx,
+        "vy": vy,
         "speed": speed,
         "ux": ux,
         "uy": uy,
