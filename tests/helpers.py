@@ -95,10 +95,10 @@ def with_field(data: dict, dotted: str, value) -> dict:
     return data
 
 
-def park_car(api, position_m: float, vehicle_id: str = "parked") -> None:
-    """A standing car on the ego's route, ``position_m`` along its first edge's lane 0."""
+def park_car(api, position_m: float, vehicle_id: str = "parked", lane: int = 0) -> None:
+    """A standing car on the ego's route, ``position_m`` along its first edge's ``lane``."""
     api.vehicle.add(
-        vehicle_id, "ego_route", typeID="car__nominal__0", depart="now", departLane="0",
+        vehicle_id, "ego_route", typeID="car__nominal__0", depart="now", departLane=str(lane),
         departPos=str(position_m), departSpeed="0",
     )  # fmt: skip
     api.vehicle.setSpeed(vehicle_id, 0.0)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import bisect
 import dataclasses
 import math
 
@@ -107,7 +108,8 @@ def _conditions_hold(proposal: np.ndarray, inp: ShieldInput) -> bool:
     if signal is not None:
         columns.append(signal[:, None])
     h = np.concatenate(columns, axis=1)
-    rows = linearise(h, proposal, CONFIG.alpha_h, brake, CONFIG.barrier_cap_m)
+    standing = inp.ego.vx_mps <= kernels.REST_SPEED_MPS
+    rows = linearise(h, proposal, CONFIG.alpha_h, brake, CONFIG.barrier_cap_m, standing)
     return bool(np.all(rows.violation <= 1e-9))
 
 
@@ -223,8 +225,10 @@ def test_cvxpy_and_the_fast_path_agree(count, seed, proposal):
     slow = CVXPY.solve(np.array(proposal), g, r, lower, upper)
     fast = DIRECT.solve(np.array(proposal), g, r, lower, upper)
     assert slow.ok and fast.ok
-    assert np.allclose(slow.action, fast.action, atol=1e-4), (slow, fast)
-    assert np.allclose(slow.slack, fast.slack, atol=1e-4)
+    # Interior-point solutions stop short of an active bound by up to ~2e-4 (seed 134: the
+    # proposal on the acceleration bound, 3.99993 against 3.99976).
+    assert np.allclose(slow.action, fast.action, atol=5e-4), (slow, fast)
+    assert np.allclose(slow.slack, fast.slack, atol=5e-4)
 
 
 # -- units --------------------------------------------------------------------------------
@@ -669,6 +673,7 @@ def test_the_compiled_linearisation_and_qp_rows_match_numpy(scenario, proposal, 
             CONFIG.alpha_h,
             cycle.full_brake,
             CONFIG.barrier_cap_m,
+            cycle.standing,
         )
         np.testing.assert_array_equal(cycle.h_now, reference.h_now)
         np.testing.assert_array_equal(h_also, h[: len(also)])
@@ -827,6 +832,7 @@ def _drive(env, controller, steps, before_step=None):
 
 
 def test_full_throttle_towards_a_stopped_car_is_braked_in_time():
+    """Both lanes of the road blocked (with one, the shield steers around the car)."""
     net, edges = STRAIGHT
     env = DriveEnv(
         episode_source=fixed_source(
@@ -838,6 +844,7 @@ def test_full_throttle_towards_a_stopped_car_is_braked_in_time():
         obs, info = env.reset(seed=0)
         api = env.sim.api
         park_car(api, 90.0)
+        park_car(api, 90.0, "parked_left", lane=1)
         controller.reset(info["episode"])
         top_speed = 0.0
         for _ in range(300):
@@ -889,10 +896,15 @@ def test_a_lane_departure_command_is_corrected():
     controller = ShieldedController(make("constant", steer_rate_rps=0.3))
     try:
         info, statuses = _drive(env, controller, 300)  # 15 s
+        path, front = env.sim.path, info["world"].front_s_m
+        k = bisect.bisect_right(path.s, front)
+        left = path.road_left[k]  # the road: its lane and the same-direction one beside it
     finally:
         env.close()
     assert len(statuses) == 300 and info["metrics"].road_departures == 0
-    assert abs(info["world"].projection.lateral_m) < 1.5  # still in its lane
+    assert left > 1.4 * path.width[k]  # half its lane and the lane beside it
+    lateral = info["world"].projection.lateral_m
+    assert lateral < left - 0.5 * PARAMS.width_m + CONFIG.lane_allowance_m  # on the road
     assert info["world"].ego.vx_mps > 5.0  # kept driving, steered back
     assert "lane_boundary" in controller.diagnostics()["shield_causes"]
 

@@ -103,6 +103,7 @@ def test_a_shielded_run_across_a_friction_shift_tightens_and_stops_short_of_a_pa
         obs, info = env.reset(seed=0)
         api = env.sim.api
         park_car(api, 170.0)
+        park_car(api, 170.0, "parked_left", lane=1)  # both lanes: no way round it
         controller.reset(info["episode"])
         for _ in range(500):
             obs, _, terminated, truncated, info = env.step(controller.act(obs, info["context"]))

@@ -1243,3 +1243,29 @@ def test_the_drivable_area_distance_is_exact_near_the_road():
         assert area.outside_m(x, y) == pytest.approx(expected, abs=1e-9), (lane.getID(), x, y)
         checked += 1
     assert checked > 100
+
+
+def test_the_path_knows_how_far_the_road_reaches_beside_its_lane():
+    """Left + right extent = the widths of the edge's passenger lanes; a junction: the lane."""
+    from arcrl_sumo.sim.roadmap import ReferencePath
+
+    net = sumolib.net.readNet(str(library_net("towns", "multilane_arterials")), withInternal=True)
+    edges = [e for e in net.getEdges() if e.getLaneNumber() >= 2 and e.getOutgoing()]
+    edge = edges[0]
+    follow = next(iter(edge.getOutgoing()))
+    path = ReferencePath(net, (edge.getID(), follow.getID()))
+    seen_wide = False
+    for lane_id, width, left, right in zip(
+        path.lane_ids, path.width, path.road_left, path.road_right, strict=True
+    ):
+        if lane_id.startswith(":"):
+            assert left == right == pytest.approx(0.5 * width)
+            continue
+        lane = net.getLane(lane_id)
+        total = sum(w.getWidth() for w in lane.getEdge().getLanes() if w.allows("passenger"))
+        assert left + right == pytest.approx(total)
+        assert right == pytest.approx(0.5 * width + sum(
+            w.getWidth() for w in lane.getEdge().getLanes() if w.getIndex() < lane.getIndex()
+        ))  # fmt: skip
+        seen_wide |= total > width + 1.0
+    assert seen_wide

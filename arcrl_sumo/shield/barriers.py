@@ -6,8 +6,9 @@ Each barrier is evaluated on the ego's backup footprint (:mod:`arcrl_sumo.shield
   track's reachable tube over the knots, minus ``collision_margin_m``. Tracks entirely
   behind the ego's rear and moving its way are left out (a follower's responsibility, as
   in RSS), as are tracks that cannot come near the ego on the horizon (prefilter).
-- **lane_left / lane_right**: how far each corner of the ego box stays inside the lane edge
-  plus ``lane_allowance_m``, from the local reference-path polyline (map geometry).
+- **lane_left / lane_right**: how far each corner of the ego box stays inside the road's
+  edge (the route's lane and the same-direction lanes beside it) plus ``lane_allowance_m``,
+  from the local reference-path polyline (map geometry).
 - **signal**: distance to the stop line minus the backup braking distance (v^2 / (2 b)
   after the brake lag) minus ``signal_margin_m``, when p_red + p_amber exceeds
   ``signal_probability``. If not even braking at the friction limit stops the ego before
@@ -19,7 +20,9 @@ one step of ``FD_STEP`` in each component, give h(f(s, a)) ~ h(f(s, a0)) + g (a 
 (with a secant to full braking where the proposal overlaps a tube, see :func:`linearise`);
 the shield re-linearises at the QP solution (SQP steps). The
 discrete-time barrier condition (Eq. 13) h(f(s, a)) + (alpha_h - 1) h(s) >= -xi becomes the
-QP row g a + xi >= r with r = (1 - alpha_h) h(s) - h(f(s, a0)) + g a0.
+QP row g a + xi >= r with r = (1 - alpha_h) h(s) - h(f(s, a0)) + g a0; h(s) is capped at
+``barrier_cap_m`` there, and the condition never asks more than full braking achieves
+(:func:`violation_of`).
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ from arcrl_sumo.shield import kernels
 from arcrl_sumo.shield.config import ShieldConfig
 from arcrl_sumo.shield.inputs import LaneGeometry
 from arcrl_sumo.shield.tubes import (
+    STILL_SPEED_MPS,
     EgoPrediction,
     TrackArrays,
     TubeSet,
@@ -83,15 +87,28 @@ def candidates_for(proposal: np.ndarray, full_brake: float) -> np.ndarray:
 
 
 def violation_of(
-    h_now: np.ndarray, h_after: np.ndarray, alpha_h: float, cap: float = math.inf
+    h_now: np.ndarray,
+    h_after: np.ndarray,
+    alpha_h: float,
+    cap: float = math.inf,
+    floor: np.ndarray | None = None,
 ) -> np.ndarray:
-    """(1 - alpha_h) min(h(s), cap) - h(f(s, a)): > 0 where the condition fails at a.
+    """The required barrier minus h(f(s, a)): > 0 where the barrier condition fails at a.
 
-    The cap (``barrier_cap_m``) keeps the decay condition from binding far from danger: a
-    barrier of 8 m may fall to 0.8 cap in one cycle, not only to 6.4 m; below the cap it
-    is Eq. 13 unchanged, so h >= 0 stays forward invariant.
+    Required: (1 - alpha_h) min(h(s), cap) (Eq. 13), or the ``floor`` where that is less
+    and not below h(f(s, a)). The cap (``barrier_cap_m``) keeps the decay condition from
+    binding far from danger: a barrier of 8 m may fall to 0.8 cap in one cycle, not only
+    to 6.4 m. The floor, given while the ego stands, is the barrier after full braking
+    (staying put): a standing ego that a tube reaches cannot recover the barrier, so the
+    condition asks only that it not move into it (waiting is not an intervention). Where
+    h(s) >= 0 and staying put keeps it so, the condition still keeps h >= 0: forward
+    invariance holds.
     """
-    return (1.0 - alpha_h) * np.minimum(h_now, cap) - h_after
+    required = (1.0 - alpha_h) * np.minimum(h_now, cap)
+    if floor is not None:
+        lower = (h_after <= floor) & (floor < required)
+        required = np.where(lower, floor, required)
+    return required - h_after
 
 
 def linearise(
@@ -100,6 +117,7 @@ def linearise(
     alpha_h: float,
     full_brake: float,
     cap: float = math.inf,
+    standing: bool = False,
 ) -> Linearised:
     """Rows of the barrier condition from barrier values on the batch.
 
@@ -114,8 +132,9 @@ def linearise(
         alpha_h: Barrier rate [-].
         full_brake: The full-braking acceleration of the last batch row [m/s^2].
         cap: Barrier cap of the decay condition (:func:`violation_of`) [m].
+        standing: The ego stands (:func:`linearise_rows`).
     """
-    return linearise_rows(h[0], h[1:], proposal, alpha_h, full_brake, cap)
+    return linearise_rows(h[0], h[1:], proposal, alpha_h, full_brake, cap, standing)
 
 
 def linearise_rows(
@@ -125,6 +144,7 @@ def linearise_rows(
     alpha_h: float,
     full_brake: float,
     cap: float = math.inf,
+    standing: bool = False,
 ) -> Linearised:
     """:func:`linearise` with h(s) given apart.
 
@@ -135,6 +155,8 @@ def linearise_rows(
         alpha_h: Barrier rate [-].
         full_brake: The full-braking acceleration of the last batch row [m/s^2].
         cap: Barrier cap of the decay condition (:func:`violation_of`) [m].
+        standing: The ego stands: full braking (the last batch row) is the floor of the
+            condition (:func:`violation_of`).
     """
     h_prop = h_after[0]
     proposal = np.asarray(proposal, dtype=float)
@@ -146,7 +168,7 @@ def linearise_rows(
         secant = (h_after[3] - h_prop) / span
         slope_accel = np.where((h_prop < 0.0) & (secant < slope_accel), secant, slope_accel)
     gradient[:, 1] = slope_accel
-    violation = violation_of(h_now, h_prop, alpha_h, cap)
+    violation = violation_of(h_now, h_prop, alpha_h, cap, h_after[3] if standing else None)
     rhs = violation + gradient @ proposal
     return Linearised(gradient, rhs, violation, h_now)
 
@@ -227,6 +249,7 @@ def interaction_setup(
             "origin_x": origin_x,
             "origin_y": origin_y,
             "agent_brake": agent_brake,
+            "still_speed": STILL_SPEED_MPS,
         },
     )
 
@@ -285,8 +308,9 @@ class LaneBarrier:
     """The lane-edge barriers of one lane window (:func:`~.kernels.lane_barriers`).
 
     Each corner of the ego box is assigned the polyline segment nearest to it; its signed
-    offset from that segment's line (positive left) is held against the segment's half
-    width plus ``lane_allowance_m``. A corner beyond a vertex is equally near to the
+    offset from that segment's line (positive left) is held against the road's extent on
+    that side (the lane and the same-direction lanes beside it, so lane changes stay
+    allowed) plus ``lane_allowance_m``. A corner beyond a vertex is equally near to the
     segments on both sides of it, so the arithmetic is kept exactly as written (the first
     of exactly tied segments wins).
     """
@@ -295,7 +319,8 @@ class LaneBarrier:
         """The lane polyline, the segments' edges and the ego's corners."""
         self.x = np.ascontiguousarray(lane.x, dtype=float)
         self.y = np.ascontiguousarray(lane.y, dtype=float)
-        self.edge = np.ascontiguousarray(lane.half_width_m + config.lane_allowance_m, dtype=float)
+        self.edge = np.ascontiguousarray(lane.left + config.lane_allowance_m, dtype=float)
+        self.edge_right = np.ascontiguousarray(lane.right + config.lane_allowance_m, dtype=float)
         self.corners = ego_corner_geometry(params, config)
 
     @classmethod
@@ -311,7 +336,8 @@ class LaneBarrier:
         out = object.__new__(cls)
         out.x = np.ascontiguousarray(lane.x[lo : hi + 1], dtype=float)
         out.y = np.ascontiguousarray(lane.y[lo : hi + 1], dtype=float)
-        out.edge = np.ascontiguousarray(lane.half_width_m[lo:hi] + allowance, dtype=float)
+        out.edge = np.ascontiguousarray(lane.left[lo:hi] + allowance, dtype=float)
+        out.edge_right = np.ascontiguousarray(lane.right[lo:hi] + allowance, dtype=float)
         out.corners = corners
         return out
 
@@ -333,6 +359,7 @@ class LaneBarrier:
             self.x,
             self.y,
             self.edge,
+            self.edge_right,
             *self.corners,
             out,
             column,

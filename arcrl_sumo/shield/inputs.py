@@ -41,17 +41,36 @@ class LaneGeometry:
         x: Polyline eastings [m], at least two points.
         y: Polyline northings [m].
         half_width_m: Half lane width of each segment (len(x) - 1 entries) [m].
+        left_m: How far the road reaches left of the centre on each segment (its lane and
+            the same-direction lanes beside it) [m]; None: the half width.
+        right_m: The same to the right [m]; None: the half width.
     """
 
     x: np.ndarray
     y: np.ndarray
     half_width_m: np.ndarray
+    left_m: np.ndarray | None = None
+    right_m: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         if len(self.x) < 2 or len(self.x) != len(self.y):
             raise ValueError("LaneGeometry: need at least two points with x and y each")
         if len(self.half_width_m) != len(self.x) - 1:
             raise ValueError("LaneGeometry: one half-width per segment")
+        for name in ("left_m", "right_m"):
+            value = getattr(self, name)
+            if value is not None and len(value) != len(self.x) - 1:
+                raise ValueError(f"LaneGeometry: one {name} per segment")
+
+    @property
+    def left(self) -> np.ndarray:
+        """The road's extent left of the centre per segment [m]."""
+        return self.half_width_m if self.left_m is None else self.left_m
+
+    @property
+    def right(self) -> np.ndarray:
+        """The road's extent right of the centre per segment [m]."""
+        return self.half_width_m if self.right_m is None else self.right_m
 
     @classmethod
     def from_frenet(
@@ -104,13 +123,13 @@ class LaneGeometry:
             ahead_m: Window length ahead of the bumper [m].
         """
         arrays = _path_arrays(path)
-        s, x, y, half = arrays
+        s, x, y, half, left, right = arrays
         lo = max(bisect.bisect_right(path.s, s_front_m - LANE_BEHIND_M) - 1, 0)
         hi = min(bisect.bisect_left(path.s, s_front_m + ahead_m) + 1, len(s) - 1)
         if hi <= lo:
             hi = min(lo + 1, len(s) - 1)
             lo = hi - 1
-        return cls(x[lo : hi + 1], y[lo : hi + 1], half[lo:hi])
+        return cls(x[lo : hi + 1], y[lo : hi + 1], half[lo:hi], left[lo:hi], right[lo:hi])
 
 
 def _arc(s: np.ndarray, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -123,17 +142,23 @@ def _arc(s: np.ndarray, theta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 _PATH_CACHE: dict[int, tuple[object, tuple[np.ndarray, ...]]] = {}
 
 
-def _path_arrays(path) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(s, x, y, segment half-width) of a path as numpy arrays, cached per path object."""
+def _path_arrays(path) -> tuple[np.ndarray, ...]:
+    """(s, x, y, segment half-width, road left, road right) of a path, cached per path."""
     cached = _PATH_CACHE.get(id(path))
     if cached is not None and cached[0] is path:
         return cached[1]  # type: ignore[return-value]
     width = np.asarray(path.width, dtype=float)
+    # Segment k belongs to the lane of point k + 1 (width_at).
+    half = 0.5 * width[1:]
+    left = getattr(path, "road_left", None)
+    right = getattr(path, "road_right", None)
     arrays = (
         np.asarray(path.s, dtype=float),
         np.asarray(path.x, dtype=float),
         np.asarray(path.y, dtype=float),
-        0.5 * width[1:],  # segment k belongs to the lane of point k + 1 (width_at)
+        half,
+        half if left is None else np.asarray(left, dtype=float)[1:],
+        half if right is None else np.asarray(right, dtype=float)[1:],
     )
     if len(_PATH_CACHE) >= 8:
         _PATH_CACHE.clear()

@@ -51,7 +51,10 @@ ROW_HEAD_FIELDS = ("speed", "travel", "accel", "steer", "dead")
 ROW_HEAD = len(ROW_HEAD_FIELDS)
 """Entries of a prediction row before the knots."""
 
-TUBE_FIELDS = ("x", "y", "vx", "vy", "ux", "uy", "v", "half_length", "spread", "radius", "stop")
+TUBE_FIELDS = (
+    "x", "y", "vx", "vy", "ux", "uy", "v", "half_length", "spread", "radius", "stop",
+    "side_spread",
+)  # fmt: skip
 """Columns of a tube row, in order."""
 
 TUBE_CONST_FIELDS = ("agent_brake", "agent_max_accel", "half_heading_rate", "lateral_cap")
@@ -72,7 +75,7 @@ TRACK_FIELDS = (
 SETUP_FIELDS = (
     "ego_x", "ego_y", "ego_yaw", "ego_reach", "t_max", "rear", "agent_max_accel",
     "position_sigmas", "velocity_sigmas", "velocity_sigma_cap", "lateral_cap",
-    "collision_margin", "min_existence", "origin_x", "origin_y", "agent_brake",
+    "collision_margin", "min_existence", "origin_x", "origin_y", "agent_brake", "still_speed",
 )  # fmt: skip
 """Entries of the setup scalars of :func:`prefilter` and :func:`tube_rows`, in order."""
 
@@ -86,7 +89,7 @@ MARGIN_STATE_FIELDS = ("x", "y", "vx", "vy", "sigma", "time", "multiplier", "cou
 
 SCALARS = (
     "candidate_start", "delay", "origin_x", "origin_y", "circle_radius", "shift", "stop",
-    "signal_margin", "signal_column", "full_brake", "alpha_h", "barrier_cap",
+    "signal_margin", "signal_column", "full_brake", "alpha_h", "barrier_cap", "standing",
 )  # fmt: skip
 """Entries of the per-cycle scalars of :func:`linearised_batch`, in order."""
 
@@ -140,6 +143,7 @@ _THL = TUBE_FIELDS.index("half_length")
 _TSPREAD = TUBE_FIELDS.index("spread")
 _TRADIUS = TUBE_FIELDS.index("radius")
 _TSTOP = TUBE_FIELDS.index("stop")
+_TSIDE = TUBE_FIELDS.index("side_spread")
 
 _C_AGENT_BRAKE = TUBE_CONST_FIELDS.index("agent_brake")
 _C_AGENT_ACCEL = TUBE_CONST_FIELDS.index("agent_max_accel")
@@ -186,6 +190,7 @@ _SET_MIN_EXISTENCE = SETUP_FIELDS.index("min_existence")
 _SET_ORIGIN_X = SETUP_FIELDS.index("origin_x")
 _SET_ORIGIN_Y = SETUP_FIELDS.index("origin_y")
 _SET_AGENT_BRAKE = SETUP_FIELDS.index("agent_brake")
+_SET_STILL_SPEED = SETUP_FIELDS.index("still_speed")
 
 _RULE_SPIKE = RULE_FIELDS.index("residual_spike_sigmas")
 _RULE_MAX = RULE_FIELDS.index("margin_max")
@@ -214,6 +219,7 @@ _SC_SIGNAL_COLUMN = SCALARS.index("signal_column")
 _SC_FULL_BRAKE = SCALARS.index("full_brake")
 _SC_ALPHA_H = SCALARS.index("alpha_h")
 _SC_BARRIER_CAP = SCALARS.index("barrier_cap")
+_SC_STANDING = SCALARS.index("standing")
 
 
 # -- ego prediction -------------------------------------------------------------------------
@@ -568,8 +574,8 @@ def tube_rows(tracks, multiplier, index, setup, out) -> None:
         multiplier: Uncertainty multiplier per track, (N,).
         index: The tracks to keep, (M,).
         setup: Setup scalars (:data:`SETUP_FIELDS`; the inflation constants, the local
-            origin and the agents' braking are used).
-        out: Output, (>= M, 11) tube rows (:data:`TUBE_FIELDS`).
+            origin, the agents' braking and the still speed are used).
+        out: Output, (>= M, 12) tube rows (:data:`TUBE_FIELDS`).
     """
     pos_sigmas, vel_sigmas, vel_cap = (
         setup[_SET_POS_SIGMAS], setup[_SET_VEL_SIGMAS], setup[_SET_VEL_CAP],
@@ -584,6 +590,9 @@ def tube_rows(tracks, multiplier, index, setup, out) -> None:
         out[m, _TUX], out[m, _TUY] = tracks[_UX, n], tracks[_UY, n]
         out[m, _TV], out[m, _THL] = speed, tracks[_HALF_LENGTH, n]
         out[m, _TSPREAD] = vel_sigmas * min(tracks[_SIGMA_VEL, n], vel_cap) * multiplier[n]
+        # A slow track moves along its heading: its velocity's noise does not move it
+        # sideways (a car does not slide; its heading rate still does).
+        out[m, _TSIDE] = 0.0 if speed < setup[_SET_STILL_SPEED] else out[m, _TSPREAD]
         out[m, _TRADIUS] = (
             tracks[_HALF_WIDTH, n] + pos_sigmas * tracks[_SIGMA_POS, n] * (multiplier[n])
         )
@@ -676,7 +685,7 @@ def separation(
         rest: Time from which each row's ego stands, (B,) [s] (inf: never).
         origin_x: Local origin of the tube positions, east [m].
         origin_y: Local origin of the tube positions, north [m].
-        tubes: (M, 11) tube rows.
+        tubes: (M, 12) tube rows.
         offsets: Circle centres ahead of the centre of gravity, (C,) [m].
         circle_radius: Circle radius [m].
         consts: Tube constants (:data:`TUBE_CONST_FIELDS`): agent_brake, agent_max_accel,
@@ -692,6 +701,7 @@ def separation(
         tx, ty, vx, vy = tubes[m, _TX], tubes[m, _TY], tubes[m, _TVX], tubes[m, _TVY]
         ux, uy, v, half_length = tubes[m, _TUX], tubes[m, _TUY], tubes[m, _TV], tubes[m, _THL]
         spread, radius_now, stop = tubes[m, _TSPREAD], tubes[m, _TRADIUS], tubes[m, _TSTOP]
+        side = tubes[m, _TSIDE]
         for b in range(rows):
             best = math.inf
             for k in range(knots):
@@ -708,7 +718,7 @@ def separation(
                 else:
                     rear = -(v + spread) * tk + v * v / (2.0 * agent_brake) - half_length
                 forward = 0.5 * accel * tk * tk + spread * tk + half_length + ahead
-                lateral = turn_half * accel * tk * tk * tk + turn_half * v * tk * tk + spread * tk
+                lateral = turn_half * accel * tk * tk * tk + turn_half * v * tk * tk + side * tk
                 radius = radius_now + min(lateral, cap)
                 cx = x[b, k] - origin_x - (tx + vx * tc)
                 cy = y[b, k] - origin_y - (ty + vy * tc)
@@ -725,7 +735,9 @@ def separation(
 
 
 @njit(cache=True)
-def lane_barriers(x, y, cos_yaw, sin_yaw, lane_x, lane_y, edge, along, across, out, column) -> None:
+def lane_barriers(
+    x, y, cos_yaw, sin_yaw, lane_x, lane_y, edge, edge_right, along, across, out, column
+) -> None:  # fmt: skip
     """Left and right lane-edge barriers on each row (:class:`~.barriers.LaneBarrier`).
 
     Each corner is assigned the polyline segment nearest to it (the first of exactly tied
@@ -741,7 +753,8 @@ def lane_barriers(x, y, cos_yaw, sin_yaw, lane_x, lane_y, edge, along, across, o
         sin_yaw: sin(heading) at each knot, (B, K).
         lane_x: Polyline eastings, (S + 1,) [m].
         lane_y: Polyline northings, (S + 1,) [m].
-        edge: Half width plus the allowance of each segment, (S,) [m].
+        edge: The road's extent left of the centre plus the allowance, per segment (S,) [m].
+        edge_right: The same to the right, (S,) [m].
         along: Corner offsets ahead of the centre of gravity, (P,) [m].
         across: Corner offsets to the left, (P,) [m].
         out: Output (B, >= column + 2): left and right in columns column, column + 1.
@@ -782,7 +795,7 @@ def lane_barriers(x, y, cos_yaw, sin_yaw, lane_x, lane_y, edge, along, across, o
                 length = math.sqrt(max(dx * dx + dy * dy, 1e-12))
                 lateral = (dx * (py - lane_y[i]) - dy * (px - lane_x[i])) / length
                 left = min(left, edge[i] - lateral)
-                right = min(right, edge[i] + lateral)
+                right = min(right, edge_right[i] + lateral)
         out[b, column] = left
         out[b, column + 1] = right
 
@@ -811,7 +824,8 @@ def signal_values(rows, stop_distance, margin, decel, out, column) -> None:
 def barrier_batch(
     now_row, pipe, candidate_start, delay, candidates, with_now, ego, fractions,
     origin_x, origin_y, tubes, offsets, circle_radius, tube_consts, shift,
-    lane_x, lane_y, edge, along, across, signal_column, stop, signal_margin, table, h,
+    lane_x, lane_y, edge, edge_right, along, across, signal_column, stop, signal_margin, table,
+    h,
 ) -> None:  # fmt: skip
     """One batch of a cycle in one call: the prediction rows and every barrier column.
 
@@ -834,7 +848,9 @@ def barrier_batch(
             circle_radius, tube_consts, shift, h, 0,
         )  # fmt: skip
     if len(lane_x) >= 2:
-        lane_barriers(x, y, cos_yaw, sin_yaw, lane_x, lane_y, edge, along, across, h, m)
+        lane_barriers(
+            x, y, cos_yaw, sin_yaw, lane_x, lane_y, edge, edge_right, along, across, h, m
+        )  # fmt: skip
     if signal_column >= 0:
         signal_values(table, stop, signal_margin, ego[_BACKUP], h, signal_column)
 
@@ -842,7 +858,7 @@ def barrier_batch(
 @njit(cache=True)
 def linearised_batch(
     rate, accel, also, with_now, scalars, now_row, pipe, ego, fractions, tubes, offsets,
-    tube_consts, lane_x, lane_y, edge, along, across, steps, h_now, table, h, rows,
+    tube_consts, lane_x, lane_y, edge, edge_right, along, across, steps, h_now, table, h, rows,
 ) -> None:  # fmt: skip
     """A linearisation in one call: the batch at (rate, accel), its barriers and rows.
 
@@ -866,7 +882,8 @@ def linearised_batch(
         tube_consts: Tube constants (:func:`separation`).
         lane_x: Lane polyline eastings (:func:`lane_barriers`), empty without a lane.
         lane_y: Lane polyline northings, empty without a lane.
-        edge: Lane segment edges, empty without a lane.
+        edge: Lane segment edges to the left, empty without a lane.
+        edge_right: Lane segment edges to the right, empty without a lane.
         along: Corner offsets ahead of the centre of gravity.
         across: Corner offsets to the left.
         steps: Finite-difference steps.
@@ -891,17 +908,20 @@ def linearised_batch(
         now_row, pipe, scalars[_SC_CANDIDATE_START], scalars[_SC_DELAY], candidates, with_now,
         ego, fractions, scalars[_SC_ORIGIN_X], scalars[_SC_ORIGIN_Y], tubes, offsets,
         scalars[_SC_CIRCLE_RADIUS], tube_consts, scalars[_SC_SHIFT], lane_x, lane_y, edge,
-        along, across, int(scalars[_SC_SIGNAL_COLUMN]), scalars[_SC_STOP],
+        edge_right, along, across, int(scalars[_SC_SIGNAL_COLUMN]), scalars[_SC_STOP],
         scalars[_SC_SIGNAL_MARGIN], table, h,
     )  # fmt: skip
+    standing = scalars[_SC_STANDING] > 0.0
     if with_now:
-        linearise(h[0], h, extra + 1, rate, accel, steps, alpha_h, cap, full_brake, rows)
+        linearise(h[0], h, extra + 1, rate, accel, steps, alpha_h, cap, standing, full_brake, rows)
     else:
-        linearise(h_now, h, extra, rate, accel, steps, alpha_h, cap, full_brake, rows)
+        linearise(h_now, h, extra, rate, accel, steps, alpha_h, cap, standing, full_brake, rows)
 
 
 @njit(cache=True)
-def linearise(h_now, h_after, first, a0_rate, a0_accel, steps, alpha_h, cap, full_brake, rows):
+def linearise(
+    h_now, h_after, first, a0_rate, a0_accel, steps, alpha_h, cap, standing, full_brake, rows
+):  # fmt: skip
     """Barrier rows from the batch of candidates_for (:func:`~.barriers.linearise_rows`).
 
     Args:
@@ -913,6 +933,9 @@ def linearise(h_now, h_after, first, a0_rate, a0_accel, steps, alpha_h, cap, ful
         steps: Finite-difference steps (steering rate, acceleration).
         alpha_h: Barrier rate.
         cap: The decay condition asks h(f(s, a)) >= (1 - alpha_h) min(h(s), cap).
+        standing: The ego stands: the condition asks no more than a0 at full braking
+            achieves where that is less and not below h(f(s, a0))
+            (:func:`~.barriers.violation_of`).
         full_brake: Full-braking acceleration of the last batch row.
         rows: Output (n, 4): gradient (2 columns), rhs, violation.
     """
@@ -925,7 +948,12 @@ def linearise(h_now, h_after, first, a0_rate, a0_accel, steps, alpha_h, cap, ful
             secant = (h_after[first + 3, j] - h_prop) / span
             if h_prop < 0.0 and secant < g_accel:
                 g_accel = secant
-        violation = (1.0 - alpha_h) * min(h_now[j], cap) - h_prop
+        # Eq. 13, capped; standing, never asking more than staying put achieves.
+        required = (1.0 - alpha_h) * min(h_now[j], cap)
+        h_brake = h_after[first + 3, j]
+        if standing and h_prop <= h_brake < required:
+            required = h_brake
+        violation = required - h_prop
         rows[j, 0], rows[j, 1] = g_rate, g_accel
         rows[j, 2] = violation + (g_rate * a0_rate + g_accel * a0_accel)
         rows[j, 3] = violation
@@ -1129,10 +1157,10 @@ def warm_up() -> None:
     separation(x, y, c, s, t, lead, rest, 0.0, 0.0, tubes, np.zeros(2), 1.0, consts, 0.0, h, 0)
     lane = np.array([0.0, 1.0, 2.0])
     lane_window(lane, lane, 0.0, 0.0, 5.0)
-    lane_barriers(x, y, c, s, lane, lane, np.ones(2), np.zeros(4), np.zeros(4), h, 1)
+    lane_barriers(x, y, c, s, lane, lane, np.ones(2), np.ones(2), np.zeros(4), np.zeros(4), h, 1)
     signal_values(table, 50.0, 1.0, 7.0, h, 3)
     rows = np.empty((4, 4))
-    linearise(h[0], h, 1, 0.0, 0.0, np.array([0.05, 0.5]), 0.2, 1.0, -9.0, rows)
+    linearise(h[0], h, 1, 0.0, 0.0, np.array([0.05, 0.5]), 0.2, 1.0, False, -9.0, rows)
     gradient, rhs = np.empty((6, 2)), np.empty(6)
     keys, slots = np.empty(6, dtype=np.int64), np.empty(6, dtype=np.int64)
     kept = qp_rows(rows[:, :2], rows[:, 2], rows[:, 3], 1, np.array([3, 4, 5]), 3, 1e3, gradient,

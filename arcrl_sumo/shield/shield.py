@@ -358,8 +358,10 @@ class Shield:
             )  # fmt: skip
         active = self._active(a_t, action, box, cycle, qp, result, violated, violation)
         rate_limited = _rate_limited(action, lower, upper, box)
-        if not any_violated and in_box and _unchanged(action, a_t):
-            return self._finish(ACCEPTED, a_t, a_t.copy(), (), start, result, summary)
+        if not any_violated and _unchanged(action, a0):  # a released correction is gone
+            clip = () if in_box else tuple(self._actuator_active(a_t, a0, box))
+            final = a_t.copy() if in_box else a0
+            return self._finish(ACCEPTED, a_t, final, clip, start, result, summary)
         return self._finish(
             PROJECTED, a_t, action, tuple(active), start, result, summary, "", rate_limited
         )
@@ -376,9 +378,11 @@ class Shield:
             # While releasing, last cycle's correction is the better guess of the solution:
             # linearise there, and check the proposal itself in the same batch.
             guess = box.clip(a_t + self._correction)
-            rows, (h_proposal,) = cycle.linearise(guess, also=a0[None, :])
+            also = np.array([a0, (a0[0], cycle.full_brake)])
+            rows, (h_proposal, h_brake) = cycle.linearise(guess, also=also)
             cfg = self.config
-            violation = violation_of(cycle.h_now, h_proposal, cfg.alpha_h, cfg.barrier_cap_m)
+            floor = h_brake if cycle.standing else None
+            violation = violation_of(cycle.h_now, h_proposal, cfg.alpha_h, cfg.barrier_cap_m, floor)
         else:
             rows, _ = cycle.linearise(a0)
             violation = rows.violation
@@ -693,6 +697,7 @@ class _Cycle:
         rows, kept = self._keep_tracks(shield, arrays, multiplier, speed_bound, dt, origin)
         self._window_lane(shield, speed_bound, dt)
         self.n_tracks = len(arrays)
+        self.standing = max(ego.vx_mps, 0.0) <= kernels.REST_SPEED_MPS
         self.keep_steer = self._keep_steer()
         self.predictor = EgoPredictor(
             ego,
@@ -723,7 +728,9 @@ class _Cycle:
         self.count = n + (2 if self.has_lane else 0) + int(self.has_signal)
         self.h_now: np.ndarray | None = None
         lane = self.lane_barrier
-        self._lane_arrays = (lane.x, lane.y, lane.edge) if lane is not None else _NO_LANE
+        self._lane_arrays = (
+            (lane.x, lane.y, lane.edge, lane.edge_right) if lane is not None else _NO_LANE
+        )
         self._scalars = self._pack_scalars()
         self._names: list[str] | None = None
         self._causes: list[str] | None = None
@@ -822,6 +829,7 @@ class _Cycle:
                 "full_brake": self.full_brake,
                 "alpha_h": cfg.alpha_h,
                 "barrier_cap": cfg.barrier_cap_m,
+                "standing": float(self.standing),
             },
         )
 
@@ -832,7 +840,13 @@ class _Cycle:
             return None
         lo, hi = self._lane_window
         lane = self.inp.lane
-        return LaneGeometry(lane.x[lo : hi + 1], lane.y[lo : hi + 1], lane.half_width_m[lo:hi])
+        return LaneGeometry(
+            lane.x[lo : hi + 1],
+            lane.y[lo : hi + 1],
+            lane.half_width_m[lo:hi],
+            lane.left[lo:hi],
+            lane.right[lo:hi],
+        )
 
     # Plain properties over attributes set once (functools.cached_property takes a lock on
     # every access in Python < 3.12, a few microseconds each).
@@ -872,7 +886,7 @@ class _Cycle:
         h = np.empty((len(table), self.count))
         rows = np.empty((self.count, 4))
         tubes = self.tubes
-        lane_x, lane_y, edge = self._lane_arrays
+        lane_x, lane_y, edge, edge_right = self._lane_arrays
         kernels.linearised_batch(
             rate,
             accel,
@@ -889,6 +903,7 @@ class _Cycle:
             lane_x,
             lane_y,
             edge,
+            edge_right,
             *self.corners,
             FD_STEP,
             _NO_ROW if first else self.h_now,
@@ -909,7 +924,7 @@ class _Cycle:
         table = np.empty((len(candidates) + int(first), len(now)))
         h = np.empty((len(table), self.count))
         tubes = self.tubes
-        lane_x, lane_y, edge = self._lane_arrays
+        lane_x, lane_y, edge, edge_right = self._lane_arrays
         along, across = self.corners
         kernels.barrier_batch(
             now,
@@ -930,6 +945,7 @@ class _Cycle:
             lane_x,
             lane_y,
             edge,
+            edge_right,
             along,
             across,
             self.count - 1 if self.has_signal else -1,
@@ -986,7 +1002,7 @@ class _Cycle:
         }
 
 
-_NO_LANE = (np.zeros(0), np.zeros(0), np.zeros(0))
+_NO_LANE = (np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0))
 """Lane arrays of a cycle without a lane (no lane columns)."""
 
 _NO_CANDIDATES = np.zeros((0, 2))

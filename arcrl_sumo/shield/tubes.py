@@ -29,7 +29,8 @@ velocity direction:
 - longitudinal reach: braking at up to ``agent_brake_fraction`` mu g (never backwards),
   accelerating at up to ``agent_max_accel_mps2``, plus the velocity uncertainty times t;
 - lateral reach: the heading-rate bound ``agent_heading_rate_rps`` (v omega t^2 / 2) plus
-  the velocity uncertainty times t, capped at ``agent_lateral_cap_m``;
+  the velocity uncertainty times t (not for a slow track, which moves along its heading),
+  capped at ``agent_lateral_cap_m``;
 - its footprint: the segment spans the vehicle's length, the disc its half-width (which
   covers the rectangle);
 - velocity uncertainty: ``velocity_sigmas`` standard deviations of the largest velocity
@@ -505,6 +506,7 @@ def tube_setup(config: ShieldConfig, origin: tuple[float, float], agent_brake: f
         origin_x=origin[0],
         origin_y=origin[1],
         agent_brake=agent_brake,
+        still_speed=STILL_SPEED_MPS,
     )
     return pack(kernels.SETUP_FIELDS, values)
 
@@ -590,7 +592,7 @@ class TubeSet:
         """Tubes whose rows (:func:`~.kernels.tube_rows`) are already computed.
 
         Args:
-            tubes: Tube rows, (N, 11).
+            tubes: Tube rows, (N, 12).
             origin: Their local origin [m].
             geometry: :func:`ego_circle_geometry`.
             consts: :func:`tube_constants`.

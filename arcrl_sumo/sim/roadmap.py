@@ -167,13 +167,20 @@ class ReferencePath:
         """Build the path of ``edges`` (consecutive edges must be connected)."""
         self.edges = tuple(edges)
         lanes = _choose_lanes(net, self.edges)
-        xs, ys, zs, lane_ids, speed, widths, stops, changes = _trace_route(net, self.edges, lanes)
+        xs, ys, zs, lane_ids, speed, widths, stops, changes, road = _trace_route(
+            net, self.edges, lanes
+        )
         self.x = xs
         self.y = ys
         self.z = zs
         self.lane_ids = lane_ids
         self.speed_limit = speed
         self.width = widths
+        # The road's extent to the left and right of each point's lane centre: the lane
+        # and the contiguous same-direction lanes beside it that passenger cars may use
+        # (the lane itself inside junctions) [m].
+        self.road_left = [left for left, _ in road]
+        self.road_right = [right for _, right in road]
         self.s = _arc_lengths(list(zip(xs, ys, strict=True)))
         self.length_m = self.s[-1]
         # Array copies for vectorised lookups (the preview in the observation).
@@ -344,8 +351,9 @@ def _trace_route(net, edges: tuple[str, ...], lanes):
     """The path's points of ``edges`` on the chosen ``lanes``, its stops and lane changes.
 
     Returns the point lists (x, y, z, lane id, speed limit, width), the stops (index of the
-    last point before the junction, junction, signal, link, must yield, stop sign) and the
-    lane changes (index of the edge's first point, blend window, entry and target lane).
+    last point before the junction, junction, signal, link, must yield, stop sign), the
+    lane changes (index of the edge's first point, blend window, entry and target lane)
+    and each point's road extent (left, right of the lane centre, :func:`_road_extent`).
     """
     xs: list[float] = []
     ys: list[float] = []
@@ -355,14 +363,19 @@ def _trace_route(net, edges: tuple[str, ...], lanes):
     widths: list[float] = []
     stops: list[tuple[int, str, str, int, bool, bool]] = []
     changes: list[tuple[int, float, float, float, object, object]] = []
+    road: list[tuple[float, float]] = []
 
-    def add(shape, lane_id: str, lane) -> int:
+    def add(shape, lane_id: str, lane, entry_lane=None) -> int:
         # Points closer than 5 cm to the last one (a lane's start is the previous
         # lane's end) are skipped; each point is labelled by the lane that added it.
         # Returns the index of the shape's first point.
         first = len(xs)
         if xs and math.hypot(shape[0][0] - xs[-1], shape[0][1] - ys[-1]) < 0.05:
             first -= 1
+        extent = _road_extent(lane)
+        if entry_lane is not None:  # a blended change: the tighter side of either lane
+            left, right = _road_extent(entry_lane)
+            extent = (min(extent[0], left), min(extent[1], right))
         for x, y, z in shape:
             if xs and math.hypot(x - xs[-1], y - ys[-1]) < 0.05:
                 continue
@@ -372,13 +385,14 @@ def _trace_route(net, edges: tuple[str, ...], lanes):
             lane_ids.append(lane_id)
             speed.append(lane.getSpeed())
             widths.append(lane.getWidth())
+            road.append(extent)
         return first
 
     for k, edge_id in enumerate(edges):
         lane, entry_lane = lanes[k]
         edge = net.getEdge(edge_id)
         shape, window = _edge_lane_shape(entry_lane, lane)
-        first = add(shape, lane.getID(), lane)
+        first = add(shape, lane.getID(), lane, entry_lane if window is not None else None)
         if window is not None:
             changes.append((first, *window, entry_lane, lane))
         if k + 1 == len(edges):
@@ -401,7 +415,32 @@ def _trace_route(net, edges: tuple[str, ...], lanes):
             add(_shape3(internal), via, internal)
             outgoing = internal.getOutgoing()
             via = outgoing[0].getViaLaneID() if outgoing else ""
-    return xs, ys, zs, lane_ids, speed, widths, stops, changes
+    return xs, ys, zs, lane_ids, speed, widths, stops, changes, road
+
+
+def _road_extent(lane) -> tuple[float, float]:
+    """How far the road reaches left and right of ``lane``'s centre [m].
+
+    The lane's half width plus the widths of the contiguous lanes of its edge beside it
+    that passenger cars may use (SUMO numbers lanes from the right); inside a junction the
+    lane alone.
+    """
+    half = 0.5 * lane.getWidth()
+    edge = lane.getEdge()
+    if edge.getID().startswith(":"):
+        return half, half
+    lanes = sorted(edge.getLanes(), key=lambda item: item.getIndex())
+    index = lane.getIndex()
+    left = right = half
+    for other in lanes[index + 1 :]:
+        if not other.allows("passenger"):
+            break
+        left += other.getWidth()
+    for other in reversed(lanes[:index]):
+        if not other.allows("passenger"):
+            break
+        right += other.getWidth()
+    return left, right
 
 
 def _shape3(lane) -> list[tuple[float, float, float]]:

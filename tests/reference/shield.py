@@ -211,9 +211,9 @@ def collision_barriers(prediction, tracks, multiplier, params, config, agent_bra
     ahead = np.where(standing, top * top / (2.0 * agent_brake), 0.0)
     back = v * t - braking + spread + tracks.half_length
     forward = 0.5 * config.agent_max_accel_mps2 * t * t + spread + tracks.half_length + ahead
+    side = np.where(tracks.speed < 2.0, 0.0, spread)  # a slow track does not slide
     lateral = np.minimum(
-        0.5 * (v + config.agent_max_accel_mps2 * t) * config.agent_heading_rate_rps * t * t
-        + spread,
+        0.5 * (v + config.agent_max_accel_mps2 * t) * config.agent_heading_rate_rps * t * t + side,
         config.agent_lateral_cap_m,
     )
     radius = tracks.half_width + config.position_sigmas * tracks.sigma_pos * multiplier + lateral
@@ -244,10 +244,11 @@ def lane_barriers(prediction, lane, params, config):
     k = np.argmin(ex * ex + ey * ey, axis=1)
     rows = np.arange(len(px))
     lateral = (dx[k] * ry[rows, k] - dy[k] * rx[rows, k]) / np.sqrt(norm[k])
-    edge = lane.half_width_m[k] + config.lane_allowance_m
+    edge_left = lane.left[k] + config.lane_allowance_m
+    edge_right = lane.right[k] + config.lane_allowance_m
     batch = prediction.x.shape[0]
-    left = (edge - lateral).reshape(batch, -1).min(axis=1)
-    right = (edge + lateral).reshape(batch, -1).min(axis=1)
+    left = (edge_left - lateral).reshape(batch, -1).min(axis=1)
+    right = (edge_right + lateral).reshape(batch, -1).min(axis=1)
     return np.stack([left, right], axis=1)
 
 
