@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import bisect
 import dataclasses
 import math
 
@@ -832,7 +831,7 @@ def _drive(env, controller, steps, before_step=None):
 
 
 def test_full_throttle_towards_a_stopped_car_is_braked_in_time():
-    """Both lanes of the road blocked (with one, the shield steers around the car)."""
+    """Both lanes of the road blocked: no way round the car."""
     net, edges = STRAIGHT
     env = DriveEnv(
         episode_source=fixed_source(
@@ -896,15 +895,10 @@ def test_a_lane_departure_command_is_corrected():
     controller = ShieldedController(make("constant", steer_rate_rps=0.3))
     try:
         info, statuses = _drive(env, controller, 300)  # 15 s
-        path, front = env.sim.path, info["world"].front_s_m
-        k = bisect.bisect_right(path.s, front)
-        left = path.road_left[k]  # the road: its lane and the same-direction one beside it
     finally:
         env.close()
     assert len(statuses) == 300 and info["metrics"].road_departures == 0
-    assert left > 1.4 * path.width[k]  # half its lane and the lane beside it
-    lateral = info["world"].projection.lateral_m
-    assert lateral < left - 0.5 * PARAMS.width_m + CONFIG.lane_allowance_m  # on the road
+    assert abs(info["world"].projection.lateral_m) < 1.5  # still in its lane
     assert info["world"].ego.vx_mps > 5.0  # kept driving, steered back
     assert "lane_boundary" in controller.diagnostics()["shield_causes"]
 

@@ -1246,26 +1246,48 @@ def test_the_drivable_area_distance_is_exact_near_the_road():
 
 
 def test_the_path_knows_how_far_the_road_reaches_beside_its_lane():
-    """Left + right extent = the widths of the edge's passenger lanes; a junction: the lane."""
+    """On an edge where the route changes lanes: every lane from the entry to the driven one.
+
+    There left + right = those lanes' widths, measured from the point (the entry lane's
+    centre before the blend, the driven lane's after it); elsewhere the lane alone.
+    """
     from arcrl_sumo.sim.roadmap import ReferencePath
 
     net = sumolib.net.readNet(str(library_net("towns", "multilane_arterials")), withInternal=True)
-    edges = [e for e in net.getEdges() if e.getLaneNumber() >= 2 and e.getOutgoing()]
-    edge = edges[0]
-    follow = next(iter(edge.getOutgoing()))
-    path = ReferencePath(net, (edge.getID(), follow.getID()))
-    seen_wide = False
-    for lane_id, width, left, right in zip(
-        path.lane_ids, path.width, path.road_left, path.road_right, strict=True
-    ):
-        if lane_id.startswith(":"):
-            assert left == right == pytest.approx(0.5 * width)
-            continue
-        lane = net.getLane(lane_id)
-        total = sum(w.getWidth() for w in lane.getEdge().getLanes() if w.allows("passenger"))
-        assert left + right == pytest.approx(total)
-        assert right == pytest.approx(0.5 * width + sum(
-            w.getWidth() for w in lane.getEdge().getLanes() if w.getIndex() < lane.getIndex()
-        ))  # fmt: skip
-        seen_wide |= total > width + 1.0
-    assert seen_wide
+    checked = 0
+    routes = (
+        (first.getID(), second.getID(), third.getID())
+        for first in net.getEdges()
+        for second in first.getOutgoing()
+        for third in second.getOutgoing()
+    )
+    for route in routes:
+        path = ReferencePath(net, route)
+        if len(path.lane_changes) == 1:
+            change = path.lane_changes[0]
+            entry, driven = net.getLane(change.from_lane), net.getLane(change.to_lane)
+            edge = entry.getEdge()
+            lo, hi = sorted((entry.getIndex(), driven.getIndex()))
+            union = [w for w in edge.getLanes() if lo <= w.getIndex() <= hi]
+            total = sum(w.getWidth() for w in union)
+
+            def centre(lane, union=union):
+                below = sum(w.getWidth() for w in union if w.getIndex() < lane.getIndex())
+                return below + 0.5 * lane.getWidth()
+
+            for s_m, lane_id, width, left, right in zip(
+                path.s, path.lane_ids, path.width, path.road_left, path.road_right, strict=True
+            ):
+                if lane_id != change.to_lane:  # the next edge and the junction: the lane
+                    assert left == pytest.approx(0.5 * width)
+                    assert right == pytest.approx(0.5 * width)
+                    continue
+                assert left + right == pytest.approx(total)
+                if s_m <= change.s_start_m - 1e-6:
+                    assert right == pytest.approx(centre(entry))
+                elif s_m >= change.s_end_m + 1e-6:
+                    assert right == pytest.approx(centre(driven))
+                checked += 1
+            if checked > 20:
+                return
+    raise AssertionError(f"too few lane-change points on multilane_arterials: {checked}")

@@ -4,11 +4,13 @@ Each barrier is evaluated on the ego's backup footprint (:mod:`arcrl_sumo.shield
 
 - **collision** (one per track): smallest signed distance between the ego circles and the
   track's reachable tube over the knots, minus ``collision_margin_m``. Tracks entirely
-  behind the ego's rear and moving its way are left out (a follower's responsibility, as
-  in RSS), as are tracks that cannot come near the ego on the horizon (prefilter).
-- **lane_left / lane_right**: how far each corner of the ego box stays inside the road's
-  edge (the route's lane and the same-direction lanes beside it) plus ``lane_allowance_m``,
-  from the local reference-path polyline (map geometry).
+  behind the ego's rear, in its corridor and moving its way are left out (a follower's
+  responsibility, as in RSS; one in the lane beside it stays, a lane change must leave it
+  room), as are tracks that cannot come near the ego on the horizon (prefilter).
+- **lane_left / lane_right**: how far each corner of the ego box stays inside the edge of
+  the road the route may use (its lane; on an edge where the route changes lanes, every
+  lane from the entry to the driven one, wherever in traffic the change is made) plus
+  ``lane_allowance_m``, from the local reference-path polyline (map geometry).
 - **signal**: distance to the stop line minus the backup braking distance (v^2 / (2 b)
   after the brake lag) minus ``signal_margin_m``, when p_red + p_amber exceeds
   ``signal_probability``. If not even braking at the friction limit stops the ego before
@@ -250,8 +252,19 @@ def interaction_setup(
             "origin_y": origin_y,
             "agent_brake": agent_brake,
             "still_speed": STILL_SPEED_MPS,
+            "corridor": follower_corridor(params),
         },
     )
+
+
+def follower_corridor(params: VehicleParams) -> float:
+    """Half width of the ego's corridor behind it, less the follower's half width [m].
+
+    A track behind the ego moving its way is a follower (its responsibility, RSS) only
+    within this of the ego's centre line; one in the lane beside it is constrained, so
+    that the ego does not change lanes in front of it. The ego's half width plus 0.5 m.
+    """
+    return 0.5 * params.width_m + 0.5
 
 
 def interaction_reach(
@@ -308,9 +321,9 @@ class LaneBarrier:
     """The lane-edge barriers of one lane window (:func:`~.kernels.lane_barriers`).
 
     Each corner of the ego box is assigned the polyline segment nearest to it; its signed
-    offset from that segment's line (positive left) is held against the road's extent on
-    that side (the lane and the same-direction lanes beside it, so lane changes stay
-    allowed) plus ``lane_allowance_m``. A corner beyond a vertex is equally near to the
+    offset from that segment's line (positive left) is held against the extent on that
+    side of the road the route may use (its lane, or the lanes of the route's lane change)
+    plus ``lane_allowance_m``. A corner beyond a vertex is equally near to the
     segments on both sides of it, so the arithmetic is kept exactly as written (the first
     of exactly tied segments wins).
     """

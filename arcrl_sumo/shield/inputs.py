@@ -41,8 +41,9 @@ class LaneGeometry:
         x: Polyline eastings [m], at least two points.
         y: Polyline northings [m].
         half_width_m: Half lane width of each segment (len(x) - 1 entries) [m].
-        left_m: How far the road reaches left of the centre on each segment (its lane and
-            the same-direction lanes beside it) [m]; None: the half width.
+        left_m: How far the road the route may use reaches left of the centre on each
+            segment (on an edge where the route changes lanes, every lane from the entry to
+            the driven one; ``ReferencePath.road_left``) [m]; None: the half width.
         right_m: The same to the right [m]; None: the half width.
     """
 

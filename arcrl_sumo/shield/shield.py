@@ -437,10 +437,19 @@ class Shield:
         When the QP itself failed (``action`` None) the fallback with the least deficit is
         returned, the emergency command on ties and without hard barriers.
         """
-        emergency = self.emergency_action(inp)
         hard = len(cycle.track_ids) + (2 if cycle.has_lane else 0)
+        tolerance = self.config.handover_tolerance_m
+        if action is not None and (
+            hard == 0
+            or (
+                cycle.last_point == (float(action[0]), float(action[1]))
+                and float(cycle.last_h[:hard].min()) >= -tolerance
+            )
+        ):
+            return action  # the SQP check already evaluated the action: nothing falls
+        emergency = self.emergency_action(inp)
         if hard == 0:
-            return emergency if action is None else action
+            return emergency
         backup = cycle.backup_command(box)
         options = np.array([emergency if action is None else action, emergency, backup])
         h = cycle._after(options)[:, :hard]
@@ -448,7 +457,7 @@ class Shield:
         best = 2 if deficit[2] < deficit[1] - 1e-3 else 1
         if action is None:
             return options[best]
-        falling = (h[0] < -self.config.handover_tolerance_m) & (h[0] < cycle.h_now[:hard] - 1e-4)
+        falling = (h[0] < -tolerance) & (h[0] < cycle.h_now[:hard] - 1e-4)
         if bool(falling.any()) and deficit[best] < deficit[0] - 1e-3:
             return options[best]
         return action
@@ -734,6 +743,8 @@ class _Cycle:
         self._scalars = self._pack_scalars()
         self._names: list[str] | None = None
         self._causes: list[str] | None = None
+        self.last_point: tuple[float, float] | None = None
+        self.last_h: np.ndarray | None = None
         self._slots_after: np.ndarray | None = None
 
     def _keep_tracks(
@@ -913,6 +924,8 @@ class _Cycle:
         )
         if first:
             self.h_now, h = h[0], h[1:]
+        # h(f(s, point)): the last linearisation point's barriers (the fallback check).
+        self.last_point, self.last_h = (rate, accel), h[extra]
         return Linearised(rows[:, :2], rows[:, 2], rows[:, 3], self.h_now), h[:extra]
 
     def _after(self, candidates: np.ndarray) -> np.ndarray:

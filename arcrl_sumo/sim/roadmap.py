@@ -176,9 +176,9 @@ class ReferencePath:
         self.lane_ids = lane_ids
         self.speed_limit = speed
         self.width = widths
-        # The road's extent to the left and right of each point's lane centre: the lane
-        # and the contiguous same-direction lanes beside it that passenger cars may use
-        # (the lane itself inside junctions) [m].
+        # How far the road the path may use reaches left and right of each point: the
+        # lanes between the entry and the driven lane on an edge with a lane change, the
+        # lane itself elsewhere (:func:`_road_extent`) [m].
         self.road_left = [left for left, _ in road]
         self.road_right = [right for _, right in road]
         self.s = _arc_lengths(list(zip(xs, ys, strict=True)))
@@ -353,7 +353,7 @@ def _trace_route(net, edges: tuple[str, ...], lanes):
     Returns the point lists (x, y, z, lane id, speed limit, width), the stops (index of the
     last point before the junction, junction, signal, link, must yield, stop sign), the
     lane changes (index of the edge's first point, blend window, entry and target lane)
-    and each point's road extent (left, right of the lane centre, :func:`_road_extent`).
+    and each point's road extent (left, right of the point, :func:`_road_extent`).
     """
     xs: list[float] = []
     ys: list[float] = []
@@ -365,18 +365,14 @@ def _trace_route(net, edges: tuple[str, ...], lanes):
     changes: list[tuple[int, float, float, float, object, object]] = []
     road: list[tuple[float, float]] = []
 
-    def add(shape, lane_id: str, lane, entry_lane=None) -> int:
+    def add(shape, lane_id: str, lane, entry_lane=None, weights=None) -> int:
         # Points closer than 5 cm to the last one (a lane's start is the previous
         # lane's end) are skipped; each point is labelled by the lane that added it.
         # Returns the index of the shape's first point.
         first = len(xs)
         if xs and math.hypot(shape[0][0] - xs[-1], shape[0][1] - ys[-1]) < 0.05:
             first -= 1
-        extent = _road_extent(lane)
-        if entry_lane is not None:  # a blended change: the tighter side of either lane
-            left, right = _road_extent(entry_lane)
-            extent = (min(extent[0], left), min(extent[1], right))
-        for x, y, z in shape:
+        for k, (x, y, z) in enumerate(shape):
             if xs and math.hypot(x - xs[-1], y - ys[-1]) < 0.05:
                 continue
             xs.append(x)
@@ -385,14 +381,14 @@ def _trace_route(net, edges: tuple[str, ...], lanes):
             lane_ids.append(lane_id)
             speed.append(lane.getSpeed())
             widths.append(lane.getWidth())
-            road.append(extent)
+            road.append(_road_extent(lane, entry_lane, 1.0 if weights is None else weights[k]))
         return first
 
     for k, edge_id in enumerate(edges):
         lane, entry_lane = lanes[k]
         edge = net.getEdge(edge_id)
-        shape, window = _edge_lane_shape(entry_lane, lane)
-        first = add(shape, lane.getID(), lane, entry_lane if window is not None else None)
+        shape, window, weights = _edge_lane_shape(entry_lane, lane)
+        first = add(shape, lane.getID(), lane, entry_lane, weights)
         if window is not None:
             changes.append((first, *window, entry_lane, lane))
         if k + 1 == len(edges):
@@ -418,29 +414,28 @@ def _trace_route(net, edges: tuple[str, ...], lanes):
     return xs, ys, zs, lane_ids, speed, widths, stops, changes, road
 
 
-def _road_extent(lane) -> tuple[float, float]:
-    """How far the road reaches left and right of ``lane``'s centre [m].
+def _road_extent(lane, entry_lane=None, weight: float = 1.0) -> tuple[float, float]:
+    """How far the road the path may use reaches left and right of a point [m].
 
-    The lane's half width plus the widths of the contiguous lanes of its edge beside it
-    that passenger cars may use (SUMO numbers lanes from the right); inside a junction the
-    lane alone.
+    The point lies between the centres of ``entry_lane`` and ``lane`` at the blend
+    ``weight`` (1: on ``lane``'s centre). On an edge where the route changes lanes the road
+    is every lane from the entry lane to the driven one (the expert times its change by
+    the gaps in traffic, not where the path blends it); elsewhere, and inside junctions,
+    the lane itself (SUMO's traffic reacts to the ego on its route's lane).
     """
     half = 0.5 * lane.getWidth()
-    edge = lane.getEdge()
-    if edge.getID().startswith(":"):
+    if entry_lane is None or entry_lane.getIndex() == lane.getIndex():
         return half, half
-    lanes = sorted(edge.getLanes(), key=lambda item: item.getIndex())
-    index = lane.getIndex()
-    left = right = half
-    for other in lanes[index + 1 :]:
-        if not other.allows("passenger"):
-            break
-        left += other.getWidth()
-    for other in reversed(lanes[:index]):
-        if not other.allows("passenger"):
-            break
-        right += other.getWidth()
-    return left, right
+    lanes = sorted(lane.getEdge().getLanes(), key=lambda item: item.getIndex())
+    lo = min(lane.getIndex(), entry_lane.getIndex())
+    hi = max(lane.getIndex(), entry_lane.getIndex())
+    centres, edge = {}, 0.0  # from the right edge of lane lo (SUMO numbers from the right)
+    for other in lanes[lo : hi + 1]:
+        centres[other.getIndex()] = edge + 0.5 * other.getWidth()
+        edge += other.getWidth()
+    start, end = centres[entry_lane.getIndex()], centres[lane.getIndex()]
+    position = start + weight * (end - start)
+    return edge - position, position
 
 
 def _shape3(lane) -> list[tuple[float, float, float]]:
@@ -531,15 +526,16 @@ def _choose_lanes(net, edges: Sequence[str]):
 def _edge_lane_shape(entry_lane, lane):
     """Shape along an edge, changing from the entry lane to the driven lane if they differ.
 
-    Returns the points and, for a change, its (start, end) arc lengths along the shape and
-    the distance between the two lane centres. The change is a smoothstep blend over
+    Returns the points, for a change its (start, end) arc lengths along the shape and the
+    distance between the two lane centres (else None), and each point's blend weight (0 on
+    the entry lane's centre, 1 on the driven lane's). The change is a smoothstep blend over
     :data:`LANE_CHANGE_M` per lane crossed, starting :data:`LANE_CHANGE_START_M` into the
     edge (both shortened on a short edge); before it the points are the entry lane's, after
     it the driven lane's.
     """
     target = _shape3(lane)
     if entry_lane.getIndex() == lane.getIndex():
-        return target, None
+        return target, None, [1.0] * len(target)
     source = _shape3(entry_lane)
     a_lengths, b_lengths = _arc_lengths(source), _arc_lengths(target)
     total = b_lengths[-1]
@@ -555,17 +551,19 @@ def _edge_lane_shape(entry_lane, lane):
         + blend
         + [f / total for f in b_lengths if f / total > f1]
     )
-    out = []
+    out, weights = [], []
     for f in fractions:
         a, b = _at_fraction(source, a_lengths, f), _at_fraction(target, b_lengths, f)
         w = min(max((f - f0) / (f1 - f0), 0.0), 1.0)
         w = w * w * (3.0 - 2.0 * w)  # smoothstep: no lateral jump in heading or position
         out.append(tuple(a[i] + w * (b[i] - a[i]) for i in range(3)))
+        weights.append(w)
     lengths = _arc_lengths(out)
     k0 = fractions.index(f0)
     middle = 0.5 * (f0 + f1)
     a, b = _at_fraction(source, a_lengths, middle), _at_fraction(target, b_lengths, middle)
-    return out, (lengths[k0], lengths[k0 + steps], math.hypot(b[0] - a[0], b[1] - a[1]))
+    window = (lengths[k0], lengths[k0 + steps], math.hypot(b[0] - a[0], b[1] - a[1]))
+    return out, window, weights
 
 
 def _arc_lengths(points) -> list[float]:
