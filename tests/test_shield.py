@@ -19,6 +19,7 @@ from arcrl_sumo.env import DriveEnv
 from arcrl_sumo.perception.types import Track
 from arcrl_sumo.shield import (
     ACCEPTED,
+    CAUSES,
     NOMINAL_COVARIANCE,
     PROJECTED,
     REPLACED,
@@ -923,7 +924,13 @@ def _count_incidents(controller: Controller, seeds, steps: int = 600) -> int:
 def test_random_driving_with_the_shield_has_fewer_collisions_and_departures():
     seeds = range(3)
     without = _count_incidents(make("random", seed=0), seeds)
-    with_shield = _count_incidents(ShieldedController(make("random", seed=0)), seeds)
+    shielded = ShieldedController(make("random", seed=0))
+    with_shield = _count_incidents(shielded, seeds)
+    counts = shielded.counts  # the last episode's: every intervention names its causes
+    named = sum(n for key, n in counts.items() if key.startswith("projected:"))
+    assert counts["projected"] <= named <= len(CAUSES) * counts["projected"], counts
+    reasons = sum(n for key, n in counts.items() if key.startswith("reason:"))
+    assert reasons == counts["replaced"] and counts["projected"] > 0, counts
     print(f"random controller, collisions + departures over {len(seeds)} episodes: "
           f"{without} without the shield, {with_shield} with it")  # fmt: skip
     assert with_shield < without

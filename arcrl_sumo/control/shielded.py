@@ -7,7 +7,7 @@ import numpy as np
 from arcrl_sumo.contract import StepContext
 from arcrl_sumo.control.base import Controller, make, register
 from arcrl_sumo.shield import FrictionEstimator, Shield, ShieldInput, ShieldReport
-from arcrl_sumo.shield.shield import STATUSES
+from arcrl_sumo.shield.shield import ACCEPTED, STATUSES
 from arcrl_sumo.vehicle import VehicleParams
 
 
@@ -40,7 +40,9 @@ class ShieldedController(Controller):
         self.report: ShieldReport | None = None
         self.counts = dict.fromkeys((*STATUSES, "overrun"), 0)
         """Steps of the current episode by shield status (accepted, projected, replaced),
-        and the cycles over the shield's wall-clock budget (``overrun``, recorded)."""
+        the cycles over the shield's wall-clock budget (``overrun``, recorded), and per
+        intervention its causes (``projected:collision``, ``replaced:lane_boundary``, ...)
+        and replacement reasons (``reason:infeasible``, ...)."""
 
     def reset(self, episode) -> None:
         """Reset the inner controller, the shield and the friction bound."""
@@ -56,8 +58,16 @@ class ShieldedController(Controller):
         friction = self.friction.update(context.world.ego, context.world.grade_rad)
         inp = ShieldInput.from_context(context, friction, self.params)
         action, self.report = self.shield.filter(proposal, inp)
-        self.counts[self.report.status] += 1
-        self.counts["overrun"] += int(self.report.overrun)
+        report, counts = self.report, self.counts
+        counts[report.status] += 1
+        counts["overrun"] += int(report.overrun)
+        if report.status != ACCEPTED:  # the causes of each intervention, and the reasons
+            for cause in report.causes:
+                key = f"{report.status}:{cause}"
+                counts[key] = counts.get(key, 0) + 1
+            if report.reason:
+                key = f"reason:{report.reason}"
+                counts[key] = counts.get(key, 0) + 1
         return action
 
     def diagnostics(self) -> dict:

@@ -4,9 +4,8 @@ Each barrier is evaluated on the ego's backup footprint (:mod:`arcrl_sumo.shield
 
 - **collision** (one per track): smallest signed distance between the ego circles and the
   track's reachable tube over the knots, minus ``collision_margin_m``. Tracks entirely
-  behind the ego's rear, in its corridor and moving its way are left out (a follower's
-  responsibility, as in RSS; one in the lane beside it stays, a lane change must leave it
-  room), as are tracks that cannot come near the ego on the horizon (prefilter).
+  behind the ego's rear and moving its way are left out (a follower's responsibility, as
+  in RSS), as are tracks that cannot come near the ego on the horizon (prefilter).
 - **lane_left / lane_right**: how far each corner of the ego box stays inside the edge of
   the road the route may use (its lane; on an edge where the route changes lanes, every
   lane from the entry to the driven one, wherever in traffic the change is made) plus
@@ -252,19 +251,8 @@ def interaction_setup(
             "origin_y": origin_y,
             "agent_brake": agent_brake,
             "still_speed": STILL_SPEED_MPS,
-            "corridor": follower_corridor(params),
         },
     )
-
-
-def follower_corridor(params: VehicleParams) -> float:
-    """Half width of the ego's corridor behind it, less the follower's half width [m].
-
-    A track behind the ego moving its way is a follower (its responsibility, RSS) only
-    within this of the ego's centre line; one in the lane beside it is constrained, so
-    that the ego does not change lanes in front of it. The ego's half width plus 0.5 m.
-    """
-    return 0.5 * params.width_m + 0.5
 
 
 def interaction_reach(

@@ -76,7 +76,6 @@ SETUP_FIELDS = (
     "ego_x", "ego_y", "ego_yaw", "ego_reach", "t_max", "rear", "agent_max_accel",
     "position_sigmas", "velocity_sigmas", "velocity_sigma_cap", "lateral_cap",
     "collision_margin", "min_existence", "origin_x", "origin_y", "agent_brake", "still_speed",
-    "corridor",
 )  # fmt: skip
 """Entries of the setup scalars of :func:`prefilter` and :func:`tube_rows`, in order."""
 
@@ -192,7 +191,6 @@ _SET_ORIGIN_X = SETUP_FIELDS.index("origin_x")
 _SET_ORIGIN_Y = SETUP_FIELDS.index("origin_y")
 _SET_AGENT_BRAKE = SETUP_FIELDS.index("agent_brake")
 _SET_STILL_SPEED = SETUP_FIELDS.index("still_speed")
-_SET_CORRIDOR = SETUP_FIELDS.index("corridor")
 
 _RULE_SPIKE = RULE_FIELDS.index("residual_spike_sigmas")
 _RULE_MAX = RULE_FIELDS.index("margin_max")
@@ -530,7 +528,7 @@ def prefilter(tracks, multiplier, setup, out) -> int:
         tracks: Packed tracks, (13, N) (:data:`TRACK_FIELDS`).
         multiplier: Uncertainty multiplier per track, (N,).
         setup: Setup scalars (:data:`SETUP_FIELDS`; the ego pose and reach, the horizon,
-            the ego's rear and corridor and the inflation constants are used).
+            the ego's rear and the inflation constants are used).
         out: Output, (N,) integers; the first (returned count) entries are the indices.
     """
     ego_x, ego_y, ego_yaw = setup[_SET_EGO_X], setup[_SET_EGO_Y], setup[_SET_EGO_YAW]
@@ -559,12 +557,8 @@ def prefilter(tracks, multiplier, setup, out) -> int:
         dx, dy = tracks[_X, n] - ego_x, tracks[_Y, n] - ego_y
         near = dx * dx + dy * dy <= (ego_reach + agent_reach) ** 2
         along = dx * c + dy * s
-        across = dy * c - dx * s
         same_way = tracks[_UX, n] * c + tracks[_UY, n] * s > 0.5
-        # A follower in the ego's own corridor (not one in the lane beside it, which a lane
-        # change must leave room for).
-        in_line = abs(across) <= setup[_SET_CORRIDOR] + tracks[_HALF_WIDTH, n]
-        behind = same_way and in_line and along + half_length < rear
+        behind = same_way and along + half_length < rear
         if near and not behind and tracks[_EXISTENCE, n] >= min_existence:
             out[count] = n
             count += 1

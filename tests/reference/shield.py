@@ -334,6 +334,5 @@ def interacting(tracks, ego, speed_bound, backup, multiplier, params, config, dt
     c, s = math.cos(ego.yaw_rad), math.sin(ego.yaw_rad)
     rear = params.cg_to_front_m + params.front_overhang_m - params.length_m
     same_way = tracks.ux * c + tracks.uy * s > 0.5
-    in_line = np.abs(dy * c - dx * s) <= 0.5 * params.width_m + 0.5 + tracks.half_width
-    behind = same_way & in_line & (dx * c + dy * s + tracks.half_length < rear)
+    behind = same_way & (dx * c + dy * s + tracks.half_length < rear)
     return np.flatnonzero(near & ~behind & (tracks.existence >= config.min_existence))
