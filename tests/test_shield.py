@@ -589,6 +589,22 @@ def test_the_final_action_keeps_nonnegative_hard_barriers_nonnegative(scenario, 
 # (numpy steps inline below).
 
 
+@settings(max_examples=80, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_the_lane_frame_kernel_matches_numpy(seed):
+    """Lateral offset, heading error and curvature at random points near random lanes."""
+    rng = np.random.default_rng(seed)
+    state = _random_state(rng)
+    lane = LaneGeometry.from_frenet(
+        state, PARAMS, rng.uniform(-2.0, 2.0), rng.uniform(-0.5, 0.5), 1.6,
+        curvature_1pm=rng.uniform(-0.1, 0.1),
+    )  # fmt: skip
+    x, y = state.x_m + rng.normal(scale=5.0), state.y_m + rng.normal(scale=5.0)
+    yaw = rng.uniform(-4.0, 4.0)
+    fast = kernels.lane_frame(lane.x, lane.y, x, y, yaw)
+    np.testing.assert_allclose(fast, ref.lane_frame(lane.x, lane.y, x, y, yaw), atol=1e-9)
+
+
 @settings(max_examples=60, deadline=None)
 @given(st.integers(0, 2**32 - 1))
 def test_track_margin_and_prefilter_kernels_match_numpy(seed):

@@ -11,16 +11,17 @@ pin the kernels to plain numpy references (``tests/reference/shield.py``).
 Layouts shared by the kernels:
 
 - ego constants ``ego`` (see :data:`EGO_FIELDS`): wheelbase, understeer gradient, steering
-  limit, the two lags of the delivered acceleration, the barrier horizon and the backup
-  braking;
+  limit, the two lags of the delivered acceleration, the barrier horizon, the backup
+  braking, the centre of gravity's distance to the rear axle and the backup's steering
+  (its lane-keeping angle and rate);
 - a prediction row (:data:`ROW_HEAD` entries, then four per knot): speed, travel,
   delivered acceleration, steering angle and brake dead time at the start of the backup,
   then (x, y, yaw, time) at each knot;
 - a packed track matrix (:data:`TRACK_FIELDS`, one row per field, one column per track)
   and the setup scalars of the prefilter and the tubes (:data:`SETUP_FIELDS`);
 - a tube row (:data:`TUBE_FIELDS`): the track's position relative to the local origin,
-  velocity, unit axis, speed, half length, velocity-uncertainty growth, radius now and
-  stop time.
+  velocity, unit axis, speed, half length, velocity-uncertainty growth, radius now, stop
+  time and sideways velocity-uncertainty growth.
 
 Every kernel is compiled with ``cache=True`` (numba's on-disk cache, next to this file);
 :func:`warm_up` runs each once on tiny inputs and ``Shield.__init__`` then runs a
@@ -801,6 +802,41 @@ def lane_barriers(
 
 
 @njit(cache=True)
+def lane_frame(lane_x, lane_y, x, y, yaw):
+    """Lateral offset (left positive), heading error and curvature of a polyline at (x, y).
+
+    From the nearest segment (the first of ties); the curvature is the heading change to
+    the next segment over the mean of the two lengths (at least 0.5 m), 0 on the last.
+    """
+    best, k = math.inf, 0
+    for i in range(len(lane_x) - 1):
+        dx, dy = lane_x[i + 1] - lane_x[i], lane_y[i + 1] - lane_y[i]
+        norm = max(dx * dx + dy * dy, 1e-12)
+        u = min(max(((x - lane_x[i]) * dx + (y - lane_y[i]) * dy) / norm, 0.0), 1.0)
+        ex, ey = lane_x[i] + u * dx - x, lane_y[i] + u * dy - y
+        d = ex * ex + ey * ey
+        if d < best:
+            best, k = d, i
+    dx, dy = lane_x[k + 1] - lane_x[k], lane_y[k + 1] - lane_y[k]
+    length = math.sqrt(max(dx * dx + dy * dy, 1e-12))
+    lateral = (dx * (y - lane_y[k]) - dy * (x - lane_x[k])) / length
+    heading = math.atan2(dy, dx)
+    curvature = 0.0
+    if k + 2 < len(lane_x):
+        nx, ny = lane_x[k + 2] - lane_x[k + 1], lane_y[k + 2] - lane_y[k + 1]
+        turn = _remainder(math.atan2(ny, nx) - heading)
+        following = math.sqrt(max(nx * nx + ny * ny, 1e-12))
+        curvature = turn / max(0.5 * (length + following), 0.5)
+    return lateral, _remainder(yaw - heading), curvature
+
+
+@njit(cache=True)
+def _remainder(angle: float) -> float:
+    """The angle wrapped to [-pi, pi] (as math.remainder(angle, 2 pi))."""
+    return angle - 2.0 * math.pi * round(angle / (2.0 * math.pi))
+
+
+@njit(cache=True)
 def _segment_distance(px, py, lane_x, lane_y, i) -> float:
     """Squared distance of (px, py) to polyline segment i (its clipped projection)."""
     dx, dy = lane_x[i + 1] - lane_x[i], lane_y[i + 1] - lane_y[i]
@@ -1157,6 +1193,7 @@ def warm_up() -> None:
     separation(x, y, c, s, t, lead, rest, 0.0, 0.0, tubes, np.zeros(2), 1.0, consts, 0.0, h, 0)
     lane = np.array([0.0, 1.0, 2.0])
     lane_window(lane, lane, 0.0, 0.0, 5.0)
+    lane_frame(lane, lane, 0.5, 0.0, 0.0)
     lane_barriers(x, y, c, s, lane, lane, np.ones(2), np.ones(2), np.zeros(4), np.zeros(4), h, 1)
     signal_values(table, 50.0, 1.0, 7.0, h, 3)
     rows = np.empty((4, 4))

@@ -439,26 +439,26 @@ class Shield:
         """
         hard = len(cycle.track_ids) + (2 if cycle.has_lane else 0)
         tolerance = self.config.handover_tolerance_m
-        if action is not None and (
-            hard == 0
-            or (
-                cycle.last_point == (float(action[0]), float(action[1]))
-                and float(cycle.last_h[:hard].min()) >= -tolerance
-            )
-        ):
-            return action  # the SQP check already evaluated the action: nothing falls
-        emergency = self.emergency_action(inp)
+        h_action = None
+        if action is not None:
+            if hard == 0:
+                return action
+            if cycle.last_point == (float(action[0]), float(action[1])):
+                h_action = cycle.last_h[:hard]  # the SQP check evaluated the action
+            else:
+                (h_action,) = cycle._after(action[None, :])[:, :hard]
+            falling = (h_action < -tolerance) & (h_action < cycle.h_now[:hard] - 1e-4)
+            if not bool(falling.any()):
+                return action
+        emergency = self.emergency_action(inp, box)
         if hard == 0:
             return emergency
-        backup = cycle.backup_command(box)
-        options = np.array([emergency if action is None else action, emergency, backup])
-        h = cycle._after(options)[:, :hard]
-        deficit = np.maximum(-h, 0.0).sum(axis=1)
-        best = 2 if deficit[2] < deficit[1] - 1e-3 else 1
-        if action is None:
+        options = np.array([emergency, cycle.backup_command(box)])
+        deficit = np.maximum(-cycle._after(options)[:, :hard], 0.0).sum(axis=1)
+        best = 1 if deficit[1] < deficit[0] - 1e-3 else 0
+        if h_action is None:
             return options[best]
-        falling = (h[0] < -tolerance) & (h[0] < cycle.h_now[:hard] - 1e-4)
-        if bool(falling.any()) and deficit[best] < deficit[0] - 1e-3:
+        if deficit[best] < float(np.maximum(-h_action, 0.0).sum()) - 1e-3:
             return options[best]
         return action
 
@@ -572,7 +572,7 @@ class Shield:
         h_now, violation = cycle.h_now.tolist(), violation.tolist()
         return [_constraint(names[k], causes[k], h_now[k], violation[k]) for k in indices.tolist()]
 
-    def emergency_action(self, inp: ShieldInput) -> np.ndarray:
+    def emergency_action(self, inp: ShieldInput, box: _Box | None = None) -> np.ndarray:
         """Deterministic maximum safe braking with lane keeping (within the actuator box).
 
         Acceleration: ``emergency_decel_fraction`` of the friction limit mu g (ABS holds
@@ -581,7 +581,7 @@ class Shield:
         approached at ``emergency_steer_gain``; without a lane the wheel is held.
         """
         p, cfg = self.params, self.config
-        box = self._actuator_box(inp)
+        box = self._actuator_box(inp) if box is None else box
         accel = -friction_decel(cfg.emergency_decel_fraction, inp.friction, inp.grade_rad)
         rate = 0.0
         if inp.lane is not None:
@@ -597,7 +597,7 @@ class Shield:
             )
             target = min(max(target, -p.max_steer_rad), p.max_steer_rad)
             rate = cfg.emergency_steer_gain * (target - ego.steer_rad)
-        return np.clip(np.array([rate, accel]), box.lower, box.upper)
+        return box.clip(np.array([rate, accel]))
 
     def _emergency(
         self,
@@ -1076,18 +1076,11 @@ def lane_frame(lane: LaneGeometry, x: float, y: float, yaw: float) -> tuple[floa
 def polyline_frame(
     lane_x: np.ndarray, lane_y: np.ndarray, x: float, y: float, yaw: float
 ) -> tuple[float, float, float]:
-    """:func:`lane_frame` of the polyline (``lane_x``, ``lane_y``)."""
-    x0, y0 = lane_x[:-1], lane_y[:-1]
-    dx, dy = lane_x[1:] - x0, lane_y[1:] - y0
-    norm = np.maximum(dx * dx + dy * dy, 1e-12)
-    u = np.clip(((x - x0) * dx + (y - y0) * dy) / norm, 0.0, 1.0)
-    ex, ey = x0 + u * dx - x, y0 + u * dy - y
-    k = int(np.argmin(ex * ex + ey * ey))
-    length = math.sqrt(norm[k])
-    lateral = (dx[k] * (y - y0[k]) - dy[k] * (x - x0[k])) / length
-    heading = math.atan2(dy[k], dx[k])
-    curvature = 0.0
-    if k + 1 < len(dx):
-        turn = math.remainder(math.atan2(dy[k + 1], dx[k + 1]) - heading, 2.0 * math.pi)
-        curvature = turn / max(0.5 * (length + math.sqrt(norm[k + 1])), 0.5)
-    return lateral, math.remainder(yaw - heading, 2.0 * math.pi), curvature
+    """:func:`lane_frame` of the polyline (``lane_x``, ``lane_y``) (compiled)."""
+    return kernels.lane_frame(
+        np.ascontiguousarray(lane_x, dtype=float),
+        np.ascontiguousarray(lane_y, dtype=float),
+        float(x),
+        float(y),
+        float(yaw),
+    )

@@ -6,7 +6,8 @@ drive lags, over-approximated). The barrier now, h(s), holds the command in the 
 that delay; the barrier after a candidate, h(f(s, a)), holds the pipe command for one
 cycle (the transport delay) and then the candidate for the delay. From
 then on the ego follows the **backup manoeuvre** of the barriers, friction-limited braking
-with the steering angle held. The barriers are evaluated on that manoeuvre's footprint at
+with the wheel turning to the lane's curvature-keeping angle at ``backup_steer_rate_rps``
+(held without a lane). The barriers are evaluated on that manoeuvre's footprint at
 ``knots`` time knots spanning max(``horizon_s``, time to stop), so h(s) >= 0 means the ego
 can still brake to a stop without touching any tube or leaving its lane (a backup-set
 barrier; Gurriet et al., 2020). Delaying the state to the end of the actuation delay is the
@@ -14,16 +15,20 @@ predictor approach to barriers under input delay (Molnar et al., IEEE TCST, 2022
 
 Ego motion is a kinematic single-track model with the vehicle's linear understeer gradient
 (curvature tan(delta) / (L + K v^2)), integrated in closed form along constant-curvature
-arcs. The barriers are linearised by finite differences over a small batch of candidate
-commands (the proposal, one step in each action component and full braking), so the
-prediction is evaluated per candidate in compiled scalar arithmetic (:class:`EgoPredictor`
+arcs of the rear axle, the centre of gravity l_r ahead of it (so it moves at the sideslip
+angle atan(l_r tan(delta) / L) to the heading, as the vehicle model does at low speed).
+The barriers are linearised by finite differences over a small batch of candidate commands
+(the proposal, one step in each action component and full braking), so the prediction is
+evaluated per candidate in compiled scalar arithmetic (:class:`EgoPredictor`
 over :mod:`~.kernels`): with a handful of rows and knots, numpy's per-call overhead (about
 a microsecond per operation) would cost more than the arithmetic itself. The part shared
 by every candidate of a cycle (the pipe command's first cycle, and the current state's
 row) is computed once per cycle.
 
 A tracked vehicle's tube at time t is a capsule (a segment swept by a disc) along its
-velocity direction:
+velocity direction (along its heading below :data:`STILL_SPEED_MPS`), grown from the next
+measurement for a candidate's row (so that h(f(s, a)) predicts the next h(s)), and frozen
+once the row's ego stands (:func:`~.kernels.separation`):
 
 - nominal position: constant velocity from the estimate;
 - longitudinal reach: braking at up to ``agent_brake_fraction`` mu g (never backwards),

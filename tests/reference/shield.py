@@ -336,3 +336,21 @@ def interacting(tracks, ego, speed_bound, backup, multiplier, params, config, dt
     same_way = tracks.ux * c + tracks.uy * s > 0.5
     behind = same_way & (dx * c + dy * s + tracks.half_length < rear)
     return np.flatnonzero(near & ~behind & (tracks.existence >= config.min_existence))
+
+
+def lane_frame(lane_x, lane_y, x, y, yaw):
+    """kernels.lane_frame: (lateral, heading error, curvature) of a polyline at (x, y)."""
+    x0, y0 = lane_x[:-1], lane_y[:-1]
+    dx, dy = lane_x[1:] - x0, lane_y[1:] - y0
+    norm = np.maximum(dx * dx + dy * dy, 1e-12)
+    u = np.clip(((x - x0) * dx + (y - y0) * dy) / norm, 0.0, 1.0)
+    ex, ey = x0 + u * dx - x, y0 + u * dy - y
+    k = int(np.argmin(ex * ex + ey * ey))
+    length = math.sqrt(norm[k])
+    lateral = (dx[k] * (y - y0[k]) - dy[k] * (x - x0[k])) / length
+    heading = math.atan2(dy[k], dx[k])
+    curvature = 0.0
+    if k + 1 < len(dx):
+        turn = math.remainder(math.atan2(dy[k + 1], dx[k + 1]) - heading, 2.0 * math.pi)
+        curvature = turn / max(0.5 * (length + math.sqrt(norm[k + 1])), 0.5)
+    return lateral, math.remainder(yaw - heading, 2.0 * math.pi), curvature
