@@ -288,6 +288,22 @@ def test_rate_limiting_bounds_successive_corrections():
     assert np.allclose(corrections[-1], 0.0)
 
 
+@pytest.mark.parametrize("mode", ["record", "cpu", "wall"])
+def test_an_overrun_is_recorded_and_acted_on_only_outside_record_mode(mode):
+    """A budget no cycle can meet: recorded in every mode, replaced only in cpu and wall."""
+    shield = Shield(PARAMS, ShieldConfig(budget_s=1e-9, budget_mode=mode))
+    inp = _input(speed=12.0, tracks=(_track("stopped", 30.0, 0.0),))
+    action, report = shield.filter((0.0, 4.0), inp)  # strong throttle: a QP cycle
+    assert report.overrun
+    if mode == "record":
+        assert report.status == PROJECTED and report.reason == ""
+        assert action[1] < 4.0
+    else:
+        assert report.status == REPLACED and report.reason == "over_budget"
+    with pytest.raises(ValueError, match="budget_mode"):
+        ShieldConfig(budget_mode="sometimes")
+
+
 def test_a_leader_appearing_one_metre_ahead_triggers_emergency_braking():
     FAST.reset()
     inp = _input(speed=15.0, tracks=(_track("cut_in", 4.65, 0.0, 2.0),), friction=0.8)
