@@ -137,8 +137,15 @@ def _simulate_parser(top, dirs: argparse.ArgumentParser) -> None:
 
 def _train_parser(top) -> None:
     """``arcrl train``."""
-    train = top.add_parser("train", help="train a method (sac, csac, drsac, bc)")
-    train.add_argument("--method", default="csac", choices=("sac", "csac", "drsac", "bc"))
+    train = top.add_parser(
+        "train", help="train a method (sac, csac, drsac, bc, ppo, arcrl, latent)"
+    )
+    train.add_argument(
+        "--method",
+        default="csac",
+        choices=("sac", "csac", "drsac", "bc", "ppo", "arcrl", "latent"),
+        help="the learning method",
+    )
     train.add_argument("--town", default="all", help="all, or one network name")
     train.add_argument("--profile", default="small", help="smoke, small, paper or a YAML path")
     train.add_argument("--seed", type=int, default=0, help="training seed")
@@ -403,6 +410,8 @@ def _simulate(args: argparse.Namespace) -> int:
             }
             if args.shield == "on" and result.started:
                 row["shield"] = dict(controller.counts)
+            if result.started and controller.summary():
+                row["policy"] = controller.summary()
             _print_episode(row, args.json)
     finally:
         env.close()
@@ -422,14 +431,20 @@ def _category_source(family: str, category: str, split: str):
     return mixed_source(EnvSpec(families={family: 1.0}, networks=networks, split=split))
 
 
+LOGGED = ("shield", "context_", "gate_", "detector_")
+"""Controller diagnostics the step log keeps: the shield's, ARCRL's context and gates (the
+step's costs by channel, ``cost_<name>``, come with every row)."""
+
+
 def _step_logger(log, env, controller, index: int, shielded: bool):
     """The per-step log writer of ``arcrl simulate --step-log``: one JSON row a cycle."""
 
-    def write(_step) -> None:
+    def write(step) -> None:
         record = {"episode": index, **env.step_log()}
-        if shielded:
-            diagnostics = controller.diagnostics()
-            record.update({k: v for k, v in diagnostics.items() if k.startswith("shield")})
+        record.update({f"cost_{k}": v for k, v in (step.info.get("costs") or {}).items()})
+        diagnostics = controller.diagnostics()
+        logged = LOGGED if shielded else LOGGED[1:]
+        record.update({k: v for k, v in diagnostics.items() if k.startswith(logged)})
         log.write(json.dumps(record, default=str) + "\n")
 
     return write

@@ -1,14 +1,18 @@
-"""Gradient updates per second of SAC, constrained SAC and BC at the driving observation size.
+"""Gradient updates per second of SAC, constrained SAC, ARCRL and BC (driving sizes).
 
 Batch 256, hidden sizes (256, 256), the environment's observation (OBSERVATION_SIZE floats)
 and 2-D action; constrained SAC with the four cost channels and 3 cost critics each. One
 update is the full ``update(batch)`` call (all critics, actor, temperature, targets), on a
-batch already sampled; replay sampling is timed as its own row. Baseline in the same run:
-one forward + backward pass of a plain MLP of the critic's size (obs + action -> 256 -> 256
--> 1) on the same batch, so ``over_mlp_fwd_bwd`` compares across machines. ``per_s`` is
-1 / median (robust to other load on shared machines); ``mean_ms`` shows that load. One
-torch thread, so that the numbers do not depend on how many cores are free, except the
-last row: the `small` profile's learner with 2 threads.
+batch already sampled; replay sampling is timed as its own row. ARCRL's update includes its
+context estimator (a step of Eq. 4 every ``context_every`` updates, the context of every
+row otherwise: windows of 25 + 2 transitions from an episode replay) and its row reports
+``over_csac_heads``, its cost against the constrained SAC it extends, in the same run.
+Baseline in the same run: one forward + backward pass of a plain MLP of the critic's size
+(obs + action -> 256 -> 256 -> 1) on the same batch, so ``over_mlp_fwd_bwd`` compares
+across machines. ``per_s`` is 1 / median (robust to other load on shared machines);
+``mean_ms`` shows that load. One torch thread, so that the numbers do not depend on how
+many cores are free, except the last two rows: the `small` profile's learner with 2
+threads.
 """
 
 from __future__ import annotations
@@ -21,11 +25,14 @@ import numpy as np
 import torch
 
 from arcrl_sumo.agents import (
+    ARCRL,
     CSAC,
     SAC,
+    ARCRLConfig,
     BCConfig,
     BehaviourCloning,
     CSACConfig,
+    EpisodeReplay,
     ReplayBuffer,
     SACConfig,
     mlp,
@@ -95,6 +102,17 @@ def _cases(low: list[float], high: list[float], buffer: ReplayBuffer) -> list[tu
     )
     bc = BehaviourCloning(OBSERVATION_SIZE, low, high, BCConfig(hidden_sizes=HIDDEN))
     batches = itertools.cycle([buffer.sample(BATCH) for _ in range(8)])
+    arcrl = ARCRL(
+        OBSERVATION_SIZE, low, high, ARCRLConfig(hidden_sizes=HIDDEN, cost_critic="heads")
+    )
+    episodes = _episode_replay(buffer)
+    windowed = itertools.cycle(
+        [episodes.sample_windows(BATCH, arcrl.chain_length) for _ in range(8)]
+    )
+
+    def arcrl_update() -> None:
+        batch, windows, flags = next(windowed)
+        arcrl.update(batch, windows=windows, informative=flags)
 
     def bc_update() -> None:
         batch = next(batches)
@@ -109,9 +127,26 @@ def _cases(low: list[float], high: list[float], buffer: ReplayBuffer) -> list[tu
             "constrained SAC update (3 critics x 4 heads, cost hidden 128)",
             lambda: heads_128.update(next(batches)),
         ),
+        ("ARCRL update (context + 4 experts, 3 critics x 4 heads)", arcrl_update),
         ("BC update (nll)", bc_update),
         ("replay sample", lambda: buffer.sample(BATCH)),
+        (
+            "episode replay sample with windows (25 + 2)",
+            lambda: episodes.sample_windows(BATCH, arcrl.chain_length),
+        ),
     ]
+
+
+def _episode_replay(buffer: ReplayBuffer) -> EpisodeReplay:
+    """The buffer's transitions as 200-step episodes of one stream."""
+    n = TRANSITIONS
+    episodes = EpisodeReplay(n, OBSERVATION_SIZE, 2, cost_names=COST_CHANNELS)
+    batch = buffer.batch_at(np.arange(n))
+    episodes.add_batch(
+        batch.obs.numpy(), batch.action.numpy(), batch.reward.numpy(), batch.next_obs.numpy(),
+        batch.done.numpy() > 0, batch.costs.numpy(), starts=np.arange(n) % 200 == 0,
+    )  # fmt: skip
+    return episodes
 
 
 def run() -> dict:
@@ -129,10 +164,18 @@ def run() -> dict:
         timings[f"constrained SAC update (3 critics x 4 heads), {LEARNER_THREADS} threads"] = _time(
             heads, UPDATES
         )
+        arcrl = dict(cases)["ARCRL update (context + 4 experts, 3 critics x 4 heads)"]
+        timings[f"ARCRL update, {LEARNER_THREADS} threads"] = _time(arcrl, UPDATES)
     finally:
         torch.set_num_threads(threads)
     reference = statistics.median(next(iter(timings.values())))
     shipped = statistics.median(timings["constrained SAC update (4 channels x 3)"])
+    heads_median = {
+        1: statistics.median(timings["constrained SAC update (3 critics x 4 heads)"]),
+        LEARNER_THREADS: statistics.median(
+            timings[f"constrained SAC update (3 critics x 4 heads), {LEARNER_THREADS} threads"]
+        ),
+    }
     rows = []
     for name, samples in timings.items():
         median = statistics.median(samples)
@@ -145,6 +188,11 @@ def run() -> dict:
                 "over_mlp_fwd_bwd": round(median / reference, 2),
                 "speed_over_csac_ensemble": round(shipped / median, 2)
                 if name.startswith("constrained")
+                else None,
+                "over_csac_heads": round(
+                    median / heads_median[LEARNER_THREADS if "threads" in name else 1], 2
+                )
+                if name.startswith("ARCRL")
                 else None,
             }
         )

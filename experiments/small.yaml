@@ -52,5 +52,29 @@ agent:
     bc_weight: 0.4
     bc_decay_updates: 0
     n_step: 5
+  # ARCRL and the latent-context baseline: CSAC's settings above (the same budgets, BC warm
+  # start, BC term and returns), plus the context (and ARCRL's experts and uncertainty
+  # scaling) at their defaults (arcrl_sumo/agents/common.py).
+  arcrl: &context
+    gamma: 0.995
+    initial_alpha: 0.01
+    cost_critic: heads
+    lambda_update: normalised
+    lambda_lr: 0.05
+    lambda_max: 10.0
+    cost_budgets: {collision: 6.0, road_departure: 0.5, red_light: 0.5, jerk: 900.0}
+    init: bc
+    bc_weight: 0.4
+    bc_decay_updates: 0
+    n_step: 5
+  latent: *context
+  # PPO-Lagrangian with the same budgets and warm start (its BC term is on the unit action
+  # scale: PPO's loss has no critic scale to multiply by).
+  ppo:
+    gamma: 0.995
+    lagrangian: true
+    cost_budgets: {collision: 6.0, road_departure: 0.5, red_light: 0.5, jerk: 900.0}
+    init: bc
+    bc_weight: 0.4
   sac: {gamma: 0.995, initial_alpha: 0.01}
   drsac: {gamma: 0.995, initial_alpha: 0.01}

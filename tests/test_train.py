@@ -42,7 +42,7 @@ def _train(*args: str) -> dict:
     return json.loads(result.stdout.strip().splitlines()[-1])
 
 
-@pytest.mark.parametrize("method", ["sac", "csac", "drsac", "bc"])
+@pytest.mark.parametrize("method", ["sac", "csac", "drsac", "bc", "ppo", "arcrl", "latent"])
 def test_smoke_profile_trains_every_method(tmp_path, method):
     out = _train("--method", method, "--profile", "smoke", "--runs-dir", str(tmp_path))
     run_dir = Path(out["run_dir"])
@@ -53,8 +53,12 @@ def test_smoke_profile_trains_every_method(tmp_path, method):
     assert rows
     losses = [float(v) for row in rows for k, v in row.items() if "loss" in k and v not in ("",)]
     assert losses and all(math.isfinite(v) for v in losses)
-    if method == "csac":
+    if method in ("csac", "arcrl", "latent"):
         assert any(k.startswith("lambda_") for k in rows[-1])
+    if method == "arcrl":  # the context learns and the gates are logged
+        learnt = [r for r in rows if r.get("context_loss") not in (None, "")]
+        assert learnt and all(float(r["uncertainty"]) > 0 for r in learnt)
+        assert all(f"usage/{k}" in rows[-1] for k in range(4))
     if method != "bc":  # where each round's time went, and how busy the cores were
         previous = 0
         for row in rows:
@@ -81,6 +85,10 @@ def _tensors(state, prefix=""):
 
 
 WARM_START = "agent: {csac: {init: bc, bc_weight: 0.4, bc_decay_updates: 500, n_step: 3}}\n"
+ARCRL_START = (
+    "agent: {arcrl: {init: bc, bc_weight: 0.4, bc_decay_updates: 500, n_step: 3,\n"
+    "                context_window: 6, context_hidden: 16}}\n"
+)
 
 CURRICULUM = """\
 curriculum:
@@ -93,22 +101,25 @@ curriculum:
 """
 
 
-def test_resume_after_kill_matches_an_uninterrupted_run(tmp_path):
+@pytest.mark.parametrize("method", ["csac", "arcrl"])
+def test_resume_after_kill_matches_an_uninterrupted_run(tmp_path, method):
     # A warm-started run with n-step returns and a curriculum: the demonstrations' sampler,
-    # the cloned start, the n-step replay and the curriculum's stage must all resume exactly.
+    # the cloned start, the n-step replay and the curriculum's stage must all resume exactly
+    # (for ARCRL also the episode links of its replay, its context estimator and gates).
     profile = tmp_path / "resume.yaml"
-    text = TINY.format(name="resume", steps=900) + WARM_START + CURRICULUM
+    start = WARM_START if method == "csac" else ARCRL_START
+    text = TINY.format(name="resume", steps=900) + start + CURRICULUM
     profile.write_text(text, encoding="utf-8")
-    common = ("--method", "csac", "--profile", str(profile))
+    common = ("--method", method, "--profile", str(profile))
     _train(*common, "--runs-dir", str(tmp_path / "a"))
-    run_a = tmp_path / "a" / "csac" / "all" / "seed0"
+    run_a = tmp_path / "a" / method / "all" / "seed0"
     first = read_metrics(run_a)[0]
     # No random warm-up: the cloned policy acts and learns from the first round on.
     assert int(first["env_steps"]) == 100 and int(first["updates"]) == 25
     assert float(first["bc_weight"]) > 0 and (run_a / "demonstrations.npz").exists()
     # The same run, killed with SIGKILL after its first checkpoint, then resumed.
     runs_b = tmp_path / "b"
-    checkpoint = runs_b / "csac" / "all" / "seed0" / "checkpoint.pt"
+    checkpoint = runs_b / method / "all" / "seed0" / "checkpoint.pt"
     child = subprocess.Popen(
         [sys.executable, "-m", "arcrl_sumo.cli", "train", "--no-progress", *common,
          "--runs-dir", str(runs_b)],
@@ -137,8 +148,8 @@ def test_resume_after_kill_matches_an_uninterrupted_run(tmp_path):
     assert pairs
     for (name, x), (_, y) in pairs:
         assert torch.equal(x, y), name
-    rows_a = read_metrics(tmp_path / "a" / "csac" / "all" / "seed0")
-    rows_b = read_metrics(runs_b / "csac" / "all" / "seed0")
+    rows_a = read_metrics(tmp_path / "a" / method / "all" / "seed0")
+    rows_b = read_metrics(runs_b / method / "all" / "seed0")
     steps = [int(r["env_steps"]) for r in rows_b]
     assert steps == sorted(set(steps)) == [int(r["env_steps"]) for r in rows_a]
     timings = {"steps_per_s", "collect_s", "update_s", "cpu_utilisation"}  # wall-clock
@@ -285,6 +296,29 @@ def test_a_trained_checkpoint_drives_in_simulate_with_and_without_the_shield(tmp
         env.close()
     assert result.steps == rows["off"]["steps"]
     assert result.metrics.as_dict()["distance_km"] == rows["off"]["distance_km"]
+
+
+def test_an_arcrl_checkpoint_drives_and_logs_its_context_and_gates(tmp_path):
+    out = _train("--method", "arcrl", "--profile", "smoke", "--runs-dir", str(tmp_path))
+    log = tmp_path / "steps.jsonl"
+    args = (
+        "simulate", "--controller", "policy", "--checkpoint", out["checkpoint"],
+        "--network", "x4_signal_fixed_1x1", "--episodes", "1", "--seed", "4", "--json",
+        "--max-steps", "200",
+    )  # fmt: skip
+    first = run_cli(*args, "--step-log", str(log))
+    assert first.returncode == 0, first.stderr[-2000:]
+    row = json.loads(first.stdout.strip().splitlines()[-1])
+    summary = row["policy"]
+    assert sum(summary[f"gate_{k}_mean"] for k in range(4)) == pytest.approx(1.0, abs=1e-5)
+    assert summary["context_u_mean"] > 0 and summary["detector_firings"] >= 0
+    steps = [json.loads(line) for line in log.read_text(encoding="utf-8").splitlines()]
+    assert len(steps) == row["steps"]
+    keys = {"context_u", "context_var_0", "gate_0", "gate_3", "detector_divergence", "cost_jerk"}
+    assert all(keys <= set(s) for s in steps)
+    # deterministic by seed: the same episode, the same numbers
+    again = run_cli(*args)
+    assert json.loads(again.stdout.strip().splitlines()[-1]) == row
 
 
 def test_the_policy_controller_refuses_a_missing_or_foreign_checkpoint(tmp_path):

@@ -266,6 +266,139 @@ class CSACConfig(SACConfig):
 
 
 @dataclass(frozen=True)
+class ARCRLConfig(CSACConfig):
+    """ARCRL: constrained SAC with a context estimator, gated experts and uncertainty scaling.
+
+    CSAC's fields configure the critics, budgets and multipliers; these configure the parts
+    of :mod:`arcrl_sumo.agents.context` and :mod:`arcrl_sumo.agents.experts`.
+
+    Attributes:
+        context_dim: Size of the context c.
+        context_hidden: Width of the context encoder (GRU state, embeddings).
+        context_window: Decisions in a context window (25 at a 10 Hz policy rate: 2.5 s;
+            50 at 20 Hz).
+        context_shift: Decisions between the two windows of a temporal / InfoNCE pair (the
+            context is re-estimated every 5 control cycles: 2 or 3 decisions at 10 Hz).
+        context_update_every: Decisions between re-estimates of the context when acting.
+        context_lr: Adam learning rate of the context estimator.
+        context_every: The estimator takes a step of Eq. 4 every this many updates (the
+            others only read the context of their minibatch, without gradients: the
+            paper's alternation of critic, context and actor updates).
+        lambda_pred: Weight of the dynamics-prediction term of Eq. 4.
+        lambda_temp: Weight of the temporal-consistency term.
+        lambda_nce: Weight of the InfoNCE term.
+        lambda_kl: Weight of the KL to N(0, I).
+        radius_m: Agents within this distance enter the context's attention [m].
+        wheelbase_m: Wheelbase of the single-track model behind the step features' model
+            errors (the ego's; see :func:`~arcrl_sumo.agents.context.step_features`).
+        num_experts: Experts M (4: free flow, dense interaction, low friction, degraded
+            perception).
+        adapter_rank: Rank of every expert adapter.
+        adapter_alpha: Adapter scale numerator (alpha / r).
+        adapted_layers: Backbone hidden layers (the last ones) carrying adapters; the heads
+            always carry them.
+        gate_temperature: tau_g of Eq. 5.
+        gate_spread: kappa_g: the gates' temperature is tau_g (1 + kappa_g u).
+        gate_entropy: Weight of the gate-entropy bonus until every expert is used.
+        gate_entropy_final: The weight it decays to once they are.
+        gate_entropy_decay_updates: Updates over which it decays.
+        gate_min_usage: Running mean gate every expert must reach first.
+        alpha_spread: The entropy coefficient alpha(c) = alpha (1 + alpha_spread u): a
+            wider action distribution where the context is uncertain.
+        beta_u: Uncertainty scale of the learning rate (Eq. 7), the trust region (Eq. 11)
+            and the adapters' gradient bound.
+        beta_d: Shift scale of the learning rate (Eq. 7); D_t is the minibatch's share of
+            informative transitions (detector firings, shift steps).
+        trust_region: delta_0 of Eq. 11: the largest mean KL (pre-tanh, fused policy) one
+            actor update may move; a larger step is halved until it fits.
+        adapter_grad_bound: The adapters' gradient norm is clipped to this times
+            exp(-beta_u u).
+        detector_threshold: Divergence of the latest posterior from the reference that
+            counts as an exceedance [nats].
+        detector_consecutive: Exceedances in a row that fire the detector.
+        detector_rate: Rate of the detector's exponential reference posterior.
+        boost_updates: Context updates of raised exploration after a firing.
+        exploration_boost: Added to the fused log-std while exploration is raised.
+        informative_share: Minibatch share drawn from informative transitions.
+        balanced_sampling: Minibatches balanced over the context categories (nominal,
+            weather, behaviour, sensor) instead of uniform over the replay.
+    """
+
+    context_dim: int = field(default=8, metadata=_range(1, 1024))
+    context_hidden: int = field(default=32, metadata=_range(1, 1 << 14))
+    context_window: int = field(default=25, metadata=_range(1, 10_000))
+    context_shift: int = field(default=2, metadata=_range(1, 10_000))
+    context_update_every: int = field(default=2, metadata=_range(1, 10_000))
+    context_lr: float = field(default=3e-4, metadata=_range(0.0, 1.0))
+    context_every: int = field(default=2, metadata=_range(1, 1 << 20))
+    lambda_pred: float = field(default=1.0, metadata=_range(0.0, 1e6))
+    lambda_temp: float = field(default=0.1, metadata=_range(0.0, 1e6))
+    lambda_nce: float = field(default=0.1, metadata=_range(0.0, 1e6))
+    lambda_kl: float = field(default=1e-3, metadata=_range(0.0, 1e6))
+    radius_m: float = field(default=70.0, metadata=_range(0.0, 1e4))
+    wheelbase_m: float = field(default=2.8, metadata=_range(0.1, 100.0))
+    num_experts: int = field(default=4, metadata=_range(1, 64))
+    adapter_rank: int = field(default=1, metadata=_range(1, 1024))
+    adapter_alpha: float = field(default=1.0, metadata=_range(0.0, 1e4))
+    adapted_layers: int = field(default=0, metadata=_range(0, 64))
+    gate_temperature: float = field(default=1.0, metadata=_range(1e-4, 1e4))
+    gate_spread: float = field(default=4.0, metadata=_range(0.0, 1e4))
+    gate_entropy: float = field(default=0.01, metadata=_range(0.0, 1e4))
+    gate_entropy_final: float = field(default=0.001, metadata=_range(0.0, 1e4))
+    gate_entropy_decay_updates: int = field(default=10_000, metadata=_range(0, 1 << 34))
+    gate_min_usage: float = field(default=0.05, metadata=_range(0.0, 1.0))
+    alpha_spread: float = field(default=1.0, metadata=_range(0.0, 1e4))
+    beta_u: float = field(default=1.0, metadata=_range(0.0, 1e4))
+    beta_d: float = field(default=1.0, metadata=_range(0.0, 1e4))
+    trust_region: float = field(default=0.05, metadata=_range(0.0, 1e4))
+    adapter_grad_bound: float = field(default=1.0, metadata=_range(0.0, 1e6))
+    detector_threshold: float = field(default=2.0, metadata=_range(0.0, 1e9))
+    detector_consecutive: int = field(default=3, metadata=_range(1, 1000))
+    detector_rate: float = field(default=0.05, metadata=_range(0.0, 1.0))
+    boost_updates: int = field(default=10, metadata=_range(0, 1 << 20))
+    exploration_boost: float = field(default=0.5, metadata=_range(0.0, 10.0))
+    informative_share: float = field(default=0.25, metadata=_range(0.0, 1.0))
+    balanced_sampling: bool = True
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        name = type(self).__name__
+        if self.adapted_layers > len(self.hidden_sizes):
+            raise ValueError(
+                f"{name}.adapted_layers: {self.adapted_layers} is more than the "
+                f"{len(self.hidden_sizes)} hidden layers"
+            )
+        if self.gate_min_usage > 1.0 / self.num_experts:
+            raise ValueError(f"{name}.gate_min_usage: {self.gate_min_usage} is above 1/num_experts")
+
+
+@dataclass(frozen=True)
+class LatentConfig(ARCRLConfig):
+    """The latent-context baseline: ARCRL's context estimator feeding one SAC actor.
+
+    The same estimator, loss, critics and budgets as ARCRL (so that the comparison isolates
+    what the experts and the uncertainty scaling add), with one expert (no gates), no
+    uncertainty scaling of the learning rate, the entropy or the gradients, no trust
+    region, no change-detector exploration and uniform replay sampling. Every field can
+    still be set; these are only its defaults.
+    """
+
+    num_experts: int = field(default=1, metadata=_range(1, 64))
+    gate_spread: float = field(default=0.0, metadata=_range(0.0, 1e4))
+    gate_entropy: float = field(default=0.0, metadata=_range(0.0, 1e4))
+    gate_entropy_final: float = field(default=0.0, metadata=_range(0.0, 1e4))
+    gate_min_usage: float = field(default=0.0, metadata=_range(0.0, 1.0))
+    alpha_spread: float = field(default=0.0, metadata=_range(0.0, 1e4))
+    beta_u: float = field(default=0.0, metadata=_range(0.0, 1e4))
+    beta_d: float = field(default=0.0, metadata=_range(0.0, 1e4))
+    trust_region: float = field(default=1e4, metadata=_range(0.0, 1e4))
+    adapter_grad_bound: float = field(default=1e6, metadata=_range(0.0, 1e6))
+    exploration_boost: float = field(default=0.0, metadata=_range(0.0, 10.0))
+    informative_share: float = field(default=0.0, metadata=_range(0.0, 1.0))
+    balanced_sampling: bool = False
+
+
+@dataclass(frozen=True)
 class BCConfig:
     """Behavioural cloning of the SAC actor network from demonstrations.
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import torch
@@ -352,3 +352,259 @@ class DemonstrationSampler:
                 f"this sampler has {len(self)}"
             )
         self._rng.bit_generator.state = state["rng"]
+
+
+CONTEXT_CATEGORIES = ("nominal", "weather", "behaviour", "sensor")
+"""The episode categories the context learner balances its minibatches over."""
+
+
+class Windows(NamedTuple):
+    """Chains of consecutive transitions of one episode, ending at sampled transitions.
+
+    Position ``L - 1`` of every chain is the sampled transition itself (the :class:`Batch`
+    beside it); earlier positions are its predecessors in its episode, and positions before
+    the episode's first stored transition are padding (``valid`` false, zeros).
+
+    Attributes:
+        obs: Observations (B, L, O).
+        action: The action taken at each observation (B, L, A).
+        prev_action: The action that led to each observation (B, L, A); zeros at an
+            episode's first transition.
+        valid: Which positions hold a transition (B, L).
+    """
+
+    obs: torch.Tensor
+    action: torch.Tensor
+    prev_action: torch.Tensor
+    valid: torch.Tensor
+
+
+class EpisodeReplay(ReplayBuffer):
+    """A replay buffer that links each transition to its predecessor in its episode.
+
+    The context estimator needs the history before a transition, not just the transition:
+    :meth:`sample_windows` follows the links back ``length`` transitions (no copy of the
+    history is stored; the observations are the buffer's own). Transitions come in per
+    rollout worker (``stream``) in order: within one :meth:`add_batch`, ``starts`` marks the
+    transitions that begin an episode; the first transition of a call continues the
+    stream's last one unless that call ended its episode (``closed``) or ``starts`` says
+    otherwise. A link to a transition the ring has overwritten reads as padding.
+
+    Demonstrations (a BC warm start's) are stored the same way, marked, so that a BC term
+    can draw them with their history. Every transition also carries a context category (an
+    index into
+    :data:`CONTEXT_CATEGORIES`) and an ``informative`` flag (a change-detector firing, a
+    shift step, a shield intervention). Minibatches put ``informative_share`` of their rows
+    on flagged transitions (while there are any) and balance the rest over the categories
+    present (``balanced``), so rare conditions are still shown.
+    """
+
+    def __init__(
+        self,
+        capacity: int,
+        obs_dim: int,
+        action_dim: int,
+        cost_names: Sequence[str] = (),
+        seed: int = 0,
+        informative_share: float = 0.25,
+        balanced: bool = True,
+    ) -> None:
+        """Create an empty buffer (see :class:`ReplayBuffer`; the sampling settings above).
+
+        Raises:
+            ValueError: for an informative share outside [0, 1].
+        """
+        super().__init__(capacity, obs_dim, action_dim, cost_names, seed)
+        if not 0.0 <= informative_share <= 1.0:
+            raise ValueError(f"EpisodeReplay.informative_share: in [0, 1], not {informative_share}")
+        self.informative_share, self.balanced = float(informative_share), bool(balanced)
+        self._serial = np.full(self.capacity, -1, dtype=np.int64)
+        self._prev = np.full(self.capacity, -1, dtype=np.int64)
+        self._category = np.zeros(self.capacity, dtype=np.int8)
+        self._informative = np.zeros(self.capacity, dtype=bool)
+        self._demonstration = np.zeros(self.capacity, dtype=bool)
+        self._added = 0
+        self._open: dict[int, int] = {}
+
+    def add(self, *args, **kwargs) -> None:
+        """Not offered: transitions come with their episode links (:meth:`add_batch`)."""
+        raise TypeError("EpisodeReplay.add: use add_batch (stream, starts) to keep the links")
+
+    def add_batch(
+        self,
+        obs: np.ndarray,
+        action: np.ndarray,
+        reward: np.ndarray,
+        next_obs: np.ndarray,
+        terminated: np.ndarray,
+        costs: np.ndarray | None = None,
+        horizon: np.ndarray | None = None,
+        stream: int = 0,
+        starts: np.ndarray | None = None,
+        closed: bool = True,
+        category: np.ndarray | None = None,
+        informative: np.ndarray | None = None,
+        demonstration: bool = False,
+    ) -> None:
+        """Store N consecutive transitions of one stream (see the class for the links).
+
+        Args:
+            obs: Observations (N, O), as :meth:`ReplayBuffer.add_batch`.
+            action: Actions (N, A).
+            reward: Rewards (N,).
+            next_obs: Next observations (N, O).
+            terminated: Terminal flags (N,).
+            costs: Costs (N, K) by column (None: zeros).
+            horizon: Steps spanned (N,) (None: one each).
+            stream: The rollout worker the transitions come from.
+            starts: (N,) bool, true where a transition begins an episode (None: the first
+                continues the stream, the rest continue each other).
+            closed: The last transition's episode ended (the stream's next transition
+                starts a new one).
+            category: (N,) context category indices (None: nominal).
+            informative: (N,) flags (None: none).
+            demonstration: The transitions are demonstrations, their actions the labels
+                (drawn by ``sample_index(..., demonstrations=True)``).
+        """
+        n = len(obs)
+        if n == 0:
+            return
+        starts = np.zeros(n, dtype=bool) if starts is None else np.asarray(starts, dtype=bool)
+        category = np.zeros(n, np.int8) if category is None else np.asarray(category, np.int8)
+        informative = (
+            np.zeros(n, bool) if informative is None else np.asarray(informative, dtype=bool)
+        )
+        if not len(starts) == len(category) == len(informative) == n:
+            raise ValueError("EpisodeReplay.add_batch: arrays of different lengths")
+        if category.min() < 0 or category.max() >= len(CONTEXT_CATEGORIES):
+            raise ValueError(
+                f"EpisodeReplay.add_batch: category indices must be in 0..."
+                f"{len(CONTEXT_CATEGORIES) - 1} ({', '.join(CONTEXT_CATEGORIES)})"
+            )
+        serial = self._added + np.arange(n, dtype=np.int64)
+        prev = serial - 1
+        prev[0] = self._open.get(stream, -1)
+        prev[starts] = -1
+        index = (self._position + np.arange(n)) % self.capacity
+        keep = slice(max(0, n - self.capacity), n)
+        index = index[keep]
+        super().add_batch(obs, action, reward, next_obs, terminated, costs, horizon)
+        self._serial[index] = serial[keep]
+        self._prev[index] = prev[keep]
+        self._category[index] = category[keep]
+        self._informative[index] = informative[keep]
+        self._demonstration[index] = bool(demonstration)
+        self._added += n
+        if closed:
+            self._open.pop(stream, None)
+        else:
+            self._open[stream] = int(serial[-1])
+
+    def sample_index(self, batch_size: int, demonstrations: bool = False) -> np.ndarray:
+        """Storage indices of a minibatch: the informative share, then balanced categories.
+
+        With ``demonstrations``, uniformly among the stored demonstrations instead.
+
+        Raises:
+            ValueError: when the buffer is empty (or holds no demonstrations).
+        """
+        if self._size == 0:
+            raise ValueError("EpisodeReplay.sample: the buffer is empty")
+        stored = np.arange(self._size)
+        if demonstrations:
+            shown = stored[self._demonstration[: self._size]]
+            if len(shown) == 0:
+                raise ValueError("EpisodeReplay.sample: the buffer holds no demonstrations")
+            return shown[self._rng.integers(0, len(shown), size=batch_size)]
+        flagged = stored[self._informative[: self._size]]
+        n_flagged = round(self.informative_share * batch_size) if len(flagged) else 0
+        parts = [flagged[self._rng.integers(0, len(flagged), size=n_flagged)]] if n_flagged else []
+        rest = batch_size - n_flagged
+        if not self.balanced:
+            parts.append(self._rng.integers(0, self._size, size=rest))
+        else:
+            categories = self._category[: self._size]
+            present = np.unique(categories)
+            counts = np.full(len(present), rest // len(present))
+            counts[: rest % len(present)] += 1
+            for value, count in zip(present, self._rng.permutation(counts), strict=True):
+                members = stored[categories == value]
+                parts.append(members[self._rng.integers(0, len(members), size=count)])
+        return np.concatenate(parts).astype(np.int64)
+
+    def sample(self, batch_size: int, device: torch.device | str = "cpu") -> Batch:
+        """A minibatch by :meth:`sample_index`."""
+        return self.batch_at(self.sample_index(batch_size), device)
+
+    def chain(self, index: np.ndarray, length: int) -> tuple[np.ndarray, np.ndarray]:
+        """Storage indices (B, length) of each transition's chain, and which are valid."""
+        slots = np.zeros((len(index), length), dtype=np.int64)
+        valid = np.zeros((len(index), length), dtype=bool)
+        slots[:, -1], valid[:, -1] = index, True
+        oldest = self._added - self._size
+        current = self._prev[index]
+        for position in range(length - 2, -1, -1):
+            alive = current >= oldest
+            slot = np.where(alive, current % self.capacity, 0)
+            slots[:, position], valid[:, position] = slot, alive
+            current = np.where(alive, self._prev[slot], -1)
+        return slots, valid
+
+    def sample_windows(
+        self,
+        batch_size: int,
+        length: int,
+        device: torch.device | str = "cpu",
+        demonstrations: bool = False,
+    ) -> tuple[Batch, Windows, torch.Tensor]:
+        """A minibatch, the chains of ``length`` transitions ending at its rows, their flags.
+
+        Returns:
+            The :class:`Batch`, the :class:`Windows` and the rows' informative flags (B,).
+        """
+        index = self.sample_index(batch_size, demonstrations)
+        flags = torch.from_numpy(self._informative[index].copy()).to(device)
+        return self.batch_at(index, device), self.windows_at(index, length, device), flags
+
+    def windows_at(
+        self, index: np.ndarray, length: int, device: torch.device | str = "cpu"
+    ) -> Windows:
+        """The chains ending at the given storage indices (see :class:`Windows`)."""
+        slots, valid = self.chain(index, length)
+        keep = valid[..., None]
+        obs = np.where(keep, self._obs[slots], 0.0)
+        action = np.where(keep, self._action[slots], 0.0)
+        first_prev = self._prev[slots[:, 0]]
+        has_first = valid[:, 0] & (first_prev >= self._added - self._size)
+        prev_action = np.concatenate([np.zeros_like(action[:, :1]), action[:, :-1]], axis=1)
+        prev_action[:, 0] = np.where(
+            has_first[:, None], self._action[np.where(has_first, first_prev % self.capacity, 0)],
+            0.0,
+        )  # fmt: skip
+
+        def tensor(array: np.ndarray, dtype=torch.float32) -> torch.Tensor:
+            return torch.from_numpy(np.ascontiguousarray(array)).to(device=device, dtype=dtype)
+
+        return Windows(tensor(obs), tensor(action), tensor(prev_action), tensor(valid, torch.bool))
+
+    def state_dict(self) -> dict[str, Any]:
+        """:meth:`ReplayBuffer.state_dict` plus the links, categories and flags."""
+        filled = slice(0, self._size)
+        return super().state_dict() | {
+            "serial": torch.from_numpy(self._serial[filled].copy()),
+            "prev": torch.from_numpy(self._prev[filled].copy()),
+            "category": torch.from_numpy(self._category[filled].copy()),
+            "informative": torch.from_numpy(self._informative[filled].copy()),
+            "demonstration": torch.from_numpy(self._demonstration[filled].copy()),
+            "added": self._added,
+            "open": {str(k): v for k, v in self._open.items()},
+        }
+
+    def load_state_dict(self, state: Mapping[str, Any]) -> None:
+        """Restore a :meth:`state_dict` of an episode replay of the same layout."""
+        super().load_state_dict(state)
+        size = self._size
+        for name in ("serial", "prev", "category", "informative", "demonstration"):
+            getattr(self, f"_{name}")[:size] = state[name].numpy()
+        self._added = int(state["added"])
+        self._open = {int(k): int(v) for k, v in state["open"].items()}

@@ -53,6 +53,10 @@ class Controller(ABC):
         """Per-step quantities worth logging (empty by default)."""
         return {}
 
+    def summary(self) -> dict[str, float]:
+        """The episode so far in a few numbers, for its results row (empty by default)."""
+        return {}
+
 
 def register(name: str) -> Callable[[type[Controller]], type[Controller]]:
     """Class decorator: make a controller available by ``name``."""

@@ -209,6 +209,10 @@ class ComposedController(Controller):
         executed = np.clip(self.base_action + correction, self._low, self._high)
         return executed.astype(np.float32)
 
+    def summary(self) -> dict[str, float]:
+        """The policy's episode summary."""
+        return self.policy.summary() if self.policy is not None else {}
+
     def diagnostics(self) -> dict[str, float]:
         """The policy's and the base's share of the action (residual), and the policy's."""
         out = dict(self.policy.diagnostics())

@@ -15,15 +15,20 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from arcrl_sumo.agents.arcrl import ARCRL, ContextTracker, LatentContextSAC
 from arcrl_sumo.agents.bc import BehaviourCloning
 from arcrl_sumo.agents.common import policy_action
 from arcrl_sumo.agents.csac import CSAC
+from arcrl_sumo.agents.ppo import PPO
 from arcrl_sumo.agents.sac import SAC
 from arcrl_sumo.contract import StepContext
 from arcrl_sumo.control.base import Controller, register
 from arcrl_sumo.control.interface import ActionInterface, ComposedController
 
-AGENTS = {"sac": SAC, "drsac": SAC, "csac": CSAC, "bc": BehaviourCloning}
+AGENTS = {
+    "sac": SAC, "drsac": SAC, "csac": CSAC, "bc": BehaviourCloning, "ppo": PPO,
+    "arcrl": ARCRL, "latent": LatentContextSAC,
+}  # fmt: skip
 """Training method -> the agent class of its checkpoints."""
 
 
@@ -58,6 +63,84 @@ class ActorPolicy(Controller):
             self.bind(0)
         generator = None if self.deterministic else self._generator
         return policy_action(self.actor, self.normalizer, self.scaler, observation, generator)
+
+
+class ContextActorPolicy(ActorPolicy):
+    """ARCRL's gated experts acting on the context of the episode so far.
+
+    Per decision: the observation goes to a :class:`~arcrl_sumo.agents.arcrl.ContextTracker`
+    (the window, the context estimate every ``context_update_every`` decisions, the change
+    detector), the experts act on (observation, mu, u), and the action is recorded as the
+    next step's previous action. Stochastic actions add the detector's exploration boost.
+    :meth:`diagnostics` reports the last context, uncertainty, gates and detector state.
+    """
+
+    def __init__(self, agent: ARCRL, deterministic: bool = False, seed: int = 0) -> None:
+        """Snapshot ``agent``'s actor, normaliser and context estimator."""
+        super().__init__(agent, deterministic, seed)
+        self.config = agent.config
+        self.estimator = copy.deepcopy(agent.context).cpu().eval()
+        self.tracker = ContextTracker(self.estimator, agent.config, agent.action_dim)
+        self._diagnostics: dict[str, float] = {}
+
+    def reset(self, episode) -> None:
+        """A new episode: no history, an empty summary."""
+        self.tracker.reset()
+        self._decisions, self._u, self._firings = 0, 0.0, 0
+        self._gates = np.zeros(self.config.num_experts)
+
+    def act(self, observation: np.ndarray, context: StepContext | None = None) -> np.ndarray:
+        """The fused action for this decision (the step context is not used)."""
+        if not self.deterministic and self._generator is None:
+            self.bind(0)
+        posterior, state = self.tracker.observe(observation)
+        u = posterior.var.mean(dim=-1)
+        with torch.no_grad():
+            obs = self.normalizer(torch.as_tensor(observation, dtype=torch.float32)[None])
+            if self.deterministic:
+                out = self.actor(obs, posterior.mean, u)
+                unit = torch.tanh(out.mean)
+            else:
+                unit, _, out = self.actor.sample(
+                    obs, posterior.mean, u, self.tracker.exploration, self._generator
+                )
+        action = self.scaler.from_unit(unit).numpy().astype(np.float32)[0]
+        self.tracker.record(action)
+        if not hasattr(self, "_gates"):  # acting before any reset
+            self.reset(None)
+        self._decisions += 1
+        self._u += float(u[0])
+        self._firings += int(state.fired)
+        self._gates += out.gates[0].numpy()
+        self._diagnostics = {
+            "context_u": float(u[0]),
+            "detector_divergence": state.divergence,
+            "detector_fired": float(state.fired),
+            "detector_boosting": float(state.boosting),
+            **{f"gate_{k}": float(g) for k, g in enumerate(out.gates[0].tolist())},
+            **{f"context_{k}": float(c) for k, c in enumerate(posterior.mean[0].tolist())},
+            **{f"context_var_{k}": float(v) for k, v in enumerate(posterior.var[0].tolist())},
+        }
+        return action
+
+    def diagnostics(self) -> dict[str, float]:
+        """The last decision's uncertainty, detector state, gates, context mean and variance."""
+        return dict(self._diagnostics)
+
+    def summary(self) -> dict[str, float]:
+        """The episode's mean uncertainty and gates, and the change detector's firings."""
+        if not getattr(self, "_decisions", 0):
+            return {}
+        n = self._decisions
+        gates = {f"gate_{k}_mean": float(g / n) for k, g in enumerate(self._gates)}
+        return {"context_u_mean": self._u / n, "detector_firings": self._firings, **gates}
+
+
+def rollout_policy(agent, deterministic: bool = False, seed: int = 0) -> ActorPolicy:
+    """The acting part of ``agent``: :class:`ContextActorPolicy` for ARCRL, else an actor."""
+    if isinstance(agent, ARCRL):
+        return ContextActorPolicy(agent, deterministic, seed)
+    return ActorPolicy(agent, deterministic, seed)
 
 
 def load_agent(checkpoint: str | Path):
@@ -117,7 +200,7 @@ class PolicyController(Controller):
         agent, self.interface = load_policy(checkpoint)
         self.demonstrations = agent.kind == "bc" or getattr(agent.config, "init", "") == "bc"
         """Whether the policy learnt from expert demonstrations (BC, or a BC warm start)."""
-        self.policy = ActorPolicy(agent, deterministic=True)
+        self.policy = rollout_policy(agent, deterministic=True)
         self._composed = ComposedController(self.policy, self.interface)
         self.checkpoint = str(checkpoint)
 
@@ -132,3 +215,7 @@ class PolicyController(Controller):
     def diagnostics(self) -> dict[str, float]:
         """The base's and the residual's shares under ``residual`` (else empty)."""
         return self._composed.diagnostics()
+
+    def summary(self) -> dict[str, float]:
+        """The policy's episode summary (ARCRL: mean uncertainty, gates, detector firings)."""
+        return self._composed.summary()

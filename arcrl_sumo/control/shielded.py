@@ -70,6 +70,10 @@ class ShieldedController(Controller):
                 counts[key] = counts.get(key, 0) + 1
         return action
 
+    def summary(self) -> dict[str, float]:
+        """The inner controller's episode summary."""
+        return self.inner.summary()
+
     def diagnostics(self) -> dict:
         """The inner controller's diagnostics plus the shield's (``shield_*`` keys).
 

@@ -197,6 +197,8 @@ class EvalWorker:
         controller = self._controller(task)
         result = run_episode(self.env, controller, task.index)
         extra = {"shield": dict(controller.counts)} if task.shield and result.started else {}
+        if result.started and controller.summary():
+            extra["policy"] = controller.summary()
         policy = getattr(controller, "inner", controller)
         interface = getattr(policy, "interface", None)
         if interface is not None:  # a checkpoint: its action interface, its teacher

@@ -13,7 +13,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from arcrl_sumo.agents.common import BCConfig, CSACConfig, SACConfig
+from arcrl_sumo.agents.common import ARCRLConfig, BCConfig, CSACConfig, LatentConfig, SACConfig
+from arcrl_sumo.agents.ppo import PPOConfig
 from arcrl_sumo.control.interface import ActionInterface
 from arcrl_sumo.experiment.curriculum import Curriculum
 from arcrl_sumo.scenarios.config import (
@@ -31,7 +32,10 @@ EXPERIMENTS_DIR = Path(__file__).resolve().parents[2] / "experiments"
 
 PROFILES = ("smoke", "small", "paper")
 
-AGENT_CONFIGS = {"sac": SACConfig, "drsac": SACConfig, "csac": CSACConfig, "bc": BCConfig}
+AGENT_CONFIGS = {
+    "sac": SACConfig, "drsac": SACConfig, "csac": CSACConfig, "bc": BCConfig,
+    "ppo": PPOConfig, "arcrl": ARCRLConfig, "latent": LatentConfig,
+}  # fmt: skip
 """Training method -> the config class its ``agent:`` section of a profile sets."""
 
 SIZED_BY_PROFILE = {
@@ -201,7 +205,7 @@ def agent_config(profile: Profile, method: str, source: str = "<profile>"):
     except ValueError as error:  # the config's own cross-field checks
         raise ScenarioConfigError(source, f"agent.{method}", str(error)) from None
     sized = {"hidden_sizes": tuple(profile.hidden), "batch_size": profile.batch_size}
-    if cls is not BCConfig:
+    if cls not in (BCConfig, PPOConfig):  # the off-policy learners' replay and warm-up
         sized |= {
             "buffer_capacity": profile.replay_capacity,
             "learning_starts": profile.random_steps,

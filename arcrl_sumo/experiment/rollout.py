@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from arcrl_sumo.agents.replay import CONTEXT_CATEGORIES
 from arcrl_sumo.control.base import Controller
 from arcrl_sumo.control.interface import ActionInterface, ComposedController
 
@@ -72,7 +73,11 @@ class Transition:
     ``action`` is the policy's own action: under the ``residual`` interface the correction,
     not the executed command; for a demonstrator, its label (``policy_action``).
     ``decision``: the policy chose ``action`` at this step (False while it holds an
-    earlier one, a policy rate below 20 Hz).
+    earlier one, a policy rate below 20 Hz). ``category``: the context the step was driven
+    in, an index into :data:`~arcrl_sumo.agents.replay.CONTEXT_CATEGORIES`
+    (:func:`context_category`); ``informative``: the step lies within
+    :data:`SHIFT_WINDOW_STEPS` after an unannounced shift, or the policy's change detector
+    fired on it.
     """
 
     obs: np.ndarray
@@ -83,6 +88,27 @@ class Transition:
     truncated: bool
     costs: dict[str, float]
     decision: bool = True
+    category: int = 0
+    informative: bool = False
+
+
+SHIFT_WINDOW_STEPS = 40
+"""Steps (2 s) after an unannounced shift that count as informative transitions."""
+
+
+def context_category(shift, step: int) -> int:
+    """The context category of control step ``step`` of an episode under ``shift``.
+
+    The shift's name (weather, behaviour, sensor) once it holds (from the start, or from
+    its ``at_step``); nominal before, and for the nominal shift. The combined shift counts
+    as weather, the condition its episodes share with the adverse-weather family.
+    """
+    if shift is None or shift.name == "nominal":
+        return 0
+    if shift.at_step is not None and step < shift.at_step:
+        return 0
+    name = "weather" if shift.name == "combined" else shift.name
+    return CONTEXT_CATEGORIES.index(name)
 
 
 @dataclass
@@ -251,6 +277,7 @@ class _Runner:
             raise WorkerError(f"{MAX_SKIPPED_RESETS} episodes in a row failed to start")
         self._return = 0.0
         self._costs = dict.fromkeys(self.info.get("costs") or (), 0.0)
+        self._step = 0
 
     def collect(
         self, policy: Controller, steps: int, restart: bool = False, stage=None
@@ -277,6 +304,12 @@ class _Runner:
             action = getattr(policy, "policy_action", None)
             action = record.action if action is None else action.copy()
             decision = bool(getattr(policy, "decision", True))
+            shift = getattr(info.get("episode"), "shift", None)
+            at = getattr(shift, "at_step", None)
+            informative = at is not None and 0 <= self._step - at < SHIFT_WINDOW_STEPS
+            if decision and not informative:
+                fired = getattr(policy, "diagnostics", dict)().get("detector_fired", 0.0)
+                informative = fired > 0.0
             transitions.append(
                 Transition(
                     record.observation,
@@ -287,8 +320,11 @@ class _Runner:
                     record.truncated,
                     dict(info["costs"]),
                     decision,
+                    context_category(shift, self._step),
+                    informative,
                 )
             )
+            self._step += 1
             self.obs, self.info = record.next_observation, info
             self._return += record.reward
             for name, value in info["costs"].items():

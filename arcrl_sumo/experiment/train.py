@@ -31,13 +31,15 @@ import numpy as np
 import torch
 
 from arcrl_sumo import contract
+from arcrl_sumo.agents.arcrl import ARCRL, LatentContextSAC
 from arcrl_sumo.agents.bc import BehaviourCloning, Dataset
 from arcrl_sumo.agents.common import config_to_dict, seed_everything
 from arcrl_sumo.agents.csac import CSAC
-from arcrl_sumo.agents.replay import DemonstrationSampler, ReplayBuffer
+from arcrl_sumo.agents.ppo import PPO, Rollout
+from arcrl_sumo.agents.replay import DemonstrationSampler, EpisodeReplay, ReplayBuffer
 from arcrl_sumo.agents.sac import SAC
 from arcrl_sumo.control.interface import ActionInterface
-from arcrl_sumo.control.policy import ActorPolicy
+from arcrl_sumo.control.policy import ActorPolicy, rollout_policy
 from arcrl_sumo.experiment import curriculum as staging
 from arcrl_sumo.experiment.metrics_log import MetricsLog
 from arcrl_sumo.experiment.policies import Demonstrator, RandomPolicy
@@ -51,7 +53,7 @@ from arcrl_sumo.experiment.rollout import (
     make_pool,
 )
 
-METHODS = ("sac", "csac", "drsac", "bc")
+METHODS = ("sac", "csac", "drsac", "bc", "ppo", "arcrl", "latent")
 CHECKPOINT = "checkpoint.pt"
 RUNS_DIR = Path("runs")
 
@@ -143,7 +145,10 @@ def make_agent(method: str, profile: Profile, seed: int, obs_dim: int, device: s
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     low, high = action_bounds(profile)
     config = dataclasses.replace(agent_config(profile, method), seed=seed)
-    cls = {"sac": SAC, "drsac": SAC, "csac": CSAC, "bc": BehaviourCloning}[method]
+    cls = {
+        "sac": SAC, "drsac": SAC, "csac": CSAC, "bc": BehaviourCloning, "ppo": PPO,
+        "arcrl": ARCRL, "latent": LatentContextSAC,
+    }[method]  # fmt: skip
     return cls(obs_dim, low, high, config, check_device(device))
 
 
@@ -213,13 +218,26 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
         request.method, profile, request.seed, contract.OBSERVATION_SIZE, request.device
     )
     low, high = action_bounds(profile)
-    replay = ReplayBuffer(
-        profile.replay_capacity,
-        contract.OBSERVATION_SIZE,
-        len(low),
-        contract.COST_CHANNELS,
-        seed=request.seed,
-    )
+    if isinstance(agent, ARCRL):  # the context needs each transition's history
+        replay = EpisodeReplay(
+            profile.replay_capacity,
+            contract.OBSERVATION_SIZE,
+            len(low),
+            contract.COST_CHANNELS,
+            seed=request.seed,
+            informative_share=agent.config.informative_share,
+            balanced=agent.config.balanced_sampling,
+        )
+    elif isinstance(agent, PPO):  # on-policy: each round is learnt from and dropped
+        replay = None
+    else:
+        replay = ReplayBuffer(
+            profile.replay_capacity,
+            contract.OBSERVATION_SIZE,
+            len(low),
+            contract.COST_CHANNELS,
+            seed=request.seed,
+        )
     state = {
         "env_steps": 0, "updates": 0, "episodes": 0, "rounds": 0, "skipped": 0,
         "next_indices": None,
@@ -230,14 +248,16 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
         saved = torch.load(checkpoint_path, weights_only=True)
         _check_checkpoint(saved, request, workers, checkpoint_path, profile)
         agent.load_state_dict(saved["agent"])
-        replay.load_state_dict(saved["replay"])
+        if replay is not None:
+            replay.load_state_dict(saved["replay"])
         state = dict(saved["counters"])
         if agent.config.init == "bc":
             demonstrations = _saved_demonstrations(run_dir, saved, request.seed)
     elif agent.config.init == "bc":
         demonstrations = _warm_start(agent, replay, request, profile, workers, run_dir, state)
     # A warm-started agent acts with its cloned policy from the first step.
-    warm_up = 0 if agent.config.init == "bc" else profile.random_steps
+    # PPO explores with its own policy from the first step.
+    warm_up = 0 if agent.config.init == "bc" or isinstance(agent, PPO) else profile.random_steps
     spec = env_spec(request, profile)
     curriculum, progress = profile.curriculum, None
     if curriculum is not None:
@@ -262,20 +282,32 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
             if state["env_steps"] < warm_up:
                 policy = RandomPolicy(low, high, seed=request.seed * 1000 + state["rounds"])
             else:
-                policy = ActorPolicy(agent, seed=request.seed * 1000 + state["rounds"])
+                policy = rollout_policy(agent, seed=request.seed * 1000 + state["rounds"])
             stage = None if progress is None else curriculum.stages[progress.stage]
             results = pool.collect(policy, profile.steps_per_collect, restart, stage)
             restart = False
             collected = time.perf_counter()
             transitions, episodes = flatten(results)
-            _store(agent, replay, results, hold=profile.action.hold_steps)
+            if replay is not None:
+                _store(agent, replay, results, hold=profile.action.hold_steps)
             state["env_steps"] += len(transitions)
             state["episodes"] += len(episodes)
             state["rounds"] += 1
             state["next_indices"] = [r.next_index for r in results]
-            losses = _updates(agent, replay, profile, state, warm_up, demonstrations)
+            if isinstance(agent, PPO):
+                agent.observe(np.stack([t.obs for t in transitions]))
+                losses = agent.learn(
+                    rollouts(agent, results, profile.action.hold_steps), demonstrations
+                )
+                state["updates"] = agent.updates
+            else:
+                losses = _updates(agent, replay, profile, state, warm_up, demonstrations)
             row = _round_metrics(transitions, episodes, losses, agent, started)
             row.update(_utilisation(results, started, collected, cpu_started))
+            if isinstance(agent, PPO) and agent.cost_names:
+                measured = {n: row[f"cost_{n}_per_step"] for n in contract.COST_CHANNELS}
+                lambdas = agent.update_lagrange(measured)
+                row.update({f"lambda_{k}": v for k, v in lambdas.items()})
             if isinstance(agent, CSAC):
                 # The multipliers answer the learnt policy's costs, never the warm-up's
                 # uniform random actions (they held no policy to constrain).
@@ -402,8 +434,34 @@ def n_step_returns(
     return total.astype(np.float32), cost_total.astype(np.float32), last, horizon
 
 
+def _returns(transitions: list[Transition], penalty: float, channels, n: int, gamma: float):
+    """One worker's steps as arrays and their n-step sums (:func:`n_step_returns`).
+
+    Returns ``terminated`` and ``ends`` (T,), then n_step_returns' reward (with the terminal
+    penalty on critical ends), costs of ``channels`` (T, K), ``last`` and ``horizon``.
+    """
+    terminated = np.array([t.terminated for t in transitions])
+    ends = np.array([t.terminated or t.truncated for t in transitions])
+    costs = np.array([[t.costs[c] for c in channels] for t in transitions], np.float32)
+    returns = n_step_returns(
+        np.array([t.reward for t in transitions], dtype=np.float32)
+        - penalty * critical_ends(transitions),
+        costs.reshape(len(transitions), len(channels)),
+        terminated,
+        ends,
+        n,
+        gamma,
+    )
+    return (terminated, ends, *returns)
+
+
 def _store(
-    agent, replay: ReplayBuffer, results: list[Collected], observe: bool = True, hold: int = 1
+    agent,
+    replay: ReplayBuffer,
+    results: list[Collected],
+    observe: bool = True,
+    hold: int = 1,
+    demonstration: bool = False,
 ) -> None:
     """Each worker's steps into the replay, as n-step transitions (``config.n_step``).
 
@@ -423,32 +481,68 @@ def _store(
         obs = np.stack([t.obs for t in transitions])
         if observe:
             agent.observe(obs)
-        terminated = np.array([t.terminated for t in transitions])
-        ends = np.array([t.terminated or t.truncated for t in transitions])
-        reward, costs, last, horizon = n_step_returns(
-            np.array([t.reward for t in transitions], dtype=np.float32)
-            - penalty * critical_ends(transitions),
-            np.array(
-                [[t.costs[n] for n in contract.COST_CHANNELS] for t in transitions], np.float32
-            ),
-            terminated,
-            ends,
-            n_step,
-            agent.config.gamma,
+        terminated, ends, reward, costs, last, horizon = _returns(
+            transitions, penalty, contract.COST_CHANNELS, n_step, agent.config.gamma
         )
         keep = np.ones(len(transitions), dtype=bool)
         if hold > 1:
             decided = np.array([t.decision for t in transitions])
             keep = decided & ((horizon.astype(np.int64) % hold == 0) | ends[last])
-        replay.add_batch(
-            obs=obs[keep],
-            action=np.stack([t.action for t in transitions])[keep],
-            reward=reward[keep],
-            next_obs=np.stack([t.next_obs for t in transitions])[last][keep],
-            terminated=terminated[last][keep],
-            costs=costs[keep],
-            horizon=horizon[keep],
+        arrays = {
+            "obs": obs[keep],
+            "action": np.stack([t.action for t in transitions])[keep],
+            "reward": reward[keep],
+            "next_obs": np.stack([t.next_obs for t in transitions])[last][keep],
+            "terminated": terminated[last][keep],
+            "costs": costs[keep],
+            "horizon": horizon[keep],
+        }
+        if isinstance(replay, EpisodeReplay):
+            # Episode links: a kept step starts an episode when an earlier step of this
+            # call ended the episode before it (the stream's last call may have, too).
+            episode = np.concatenate([[0], np.cumsum(ends)[:-1]])[keep]
+            starts = np.concatenate([[episode[0] > 0], episode[1:] != episode[:-1]])
+            arrays |= {
+                "stream": result.worker, "starts": starts, "closed": bool(ends[-1]),
+                "demonstration": demonstration,
+                "category": np.array([t.category for t in transitions], np.int8)[keep],
+                "informative": np.array([t.informative for t in transitions])[keep],
+            }  # fmt: skip
+        replay.add_batch(**arrays)
+
+
+def rollouts(agent: PPO, results: list[Collected], hold: int = 1) -> list[Rollout]:
+    """Each worker's round as a PPO :class:`Rollout` of the policy's decisions.
+
+    With a held action (``hold`` plant steps a decision) a decision's reward and costs are
+    the discounted sums over its hold, its next observation the next decision's, its
+    discount gamma^k; the round's last decision ends the rollout (GAE bootstraps there).
+    """
+    penalty = float(agent.config.terminal_penalty)
+    out = []
+    for result in results:
+        transitions = result.transitions
+        if not transitions:
+            continue
+        terminated, ends, reward, costs, last, horizon = _returns(
+            transitions, penalty, agent.cost_names, hold, agent.config.gamma
         )
+        keep = np.array([t.decision for t in transitions])
+        end = ends[last].astype(np.float32)
+        end[np.flatnonzero(keep)[-1]] = 1.0  # the round's last decision
+        out.append(
+            Rollout(
+                obs=np.stack([t.obs for t in transitions])[keep],
+                action=np.stack([t.action for t in transitions])[keep],
+                reward=reward[keep],
+                next_obs=np.stack([t.next_obs for t in transitions])[last][keep],
+                terminated=terminated[last][keep].astype(np.float32),
+                ends=end[keep],
+                discount=(agent.config.gamma ** horizon[keep]).astype(np.float32),
+                costs=costs[keep],
+            )
+        )
+    return out
 
 
 def _updates(
@@ -470,7 +564,17 @@ def _updates(
         demo = None
         if demonstrations is not None and agent.config.bc_weight_at(agent.updates) > 0:
             demo = demonstrations.sample(profile.batch_size)
-        stats = agent.update(replay.sample(profile.batch_size), demo)
+        if isinstance(agent, ARCRL):  # demonstrations with their history, from the replay
+            batch, windows, informative = replay.sample_windows(
+                profile.batch_size, agent.chain_length
+            )
+            if demo is not None:
+                demo = replay.sample_windows(
+                    profile.batch_size, agent.config.context_window, demonstrations=True
+                )[:2]
+            stats = agent.update(batch, demo, windows, informative)
+        else:
+            stats = agent.update(replay.sample(profile.batch_size), demo)
         for key, value in stats.items():
             sums[key] = sums.get(key, 0.0) + float(value)
         count += 1
@@ -508,7 +612,8 @@ def _round_metrics(transitions, episodes, losses, agent, started: float) -> dict
         row["collisions_per_episode"] = float(np.mean([e["collisions"] for e in episodes]))
         for name in contract.COST_CHANNELS:
             row[f"cost_{name}_per_episode"] = float(np.mean([e[f"cost_{name}"] for e in episodes]))
-    row["alpha"] = float(agent.alpha)
+    if hasattr(agent, "alpha"):  # the SAC family's temperature
+        row["alpha"] = float(agent.alpha)
     row.update(losses)
     return row
 
@@ -627,10 +732,15 @@ def _warm_start(
     dataset, results = _record_demonstrations(request, profile, workers)
     dataset.save(run_dir / DEMONSTRATIONS)
     cloned, stats = _clone(dataset, request, profile)
-    agent.actor.load_state_dict(cloned.actor.state_dict())
-    agent.obs_normalizer.load_state_dict(cloned.obs_normalizer.state_dict())
-    # The normaliser has seen them.
-    _store(agent, replay, results, observe=False, hold=profile.action.hold_steps)
+    if isinstance(agent, ARCRL):
+        agent.load_cloned(cloned.actor, cloned.obs_normalizer)
+    else:
+        agent.actor.load_state_dict(cloned.actor.state_dict())
+        agent.obs_normalizer.load_state_dict(cloned.obs_normalizer.state_dict())
+    # The normaliser has seen them; an on-policy learner keeps no replay to seed.
+    if replay is not None:
+        hold = profile.action.hold_steps
+        _store(agent, replay, results, observe=False, hold=hold, demonstration=True)
     state["demo_steps"] = dataset.steps
     state["bc_action_error"] = stats["action_error"]
     return DemonstrationSampler(dataset.obs, dataset.action, seed=request.seed)
