@@ -42,7 +42,11 @@ def _train(*args: str) -> dict:
     return json.loads(result.stdout.strip().splitlines()[-1])
 
 
-@pytest.mark.parametrize("method", ["sac", "csac", "drsac", "bc", "ppo", "arcrl", "latent"])
+@pytest.mark.parametrize(
+    "method",
+    # the latent baseline runs ARCRL's code path with other defaults: make test-slow
+    ["sac", "csac", "drsac", "bc", "ppo", "arcrl", pytest.param("latent", marks=pytest.mark.slow)],
+)
 def test_smoke_profile_trains_every_method(tmp_path, method):
     out = _train("--method", method, "--profile", "smoke", "--runs-dir", str(tmp_path))
     run_dir = Path(out["run_dir"])
@@ -101,7 +105,7 @@ curriculum:
 """
 
 
-@pytest.mark.parametrize("method", ["csac", "arcrl"])
+@pytest.mark.parametrize("method", ["csac", pytest.param("arcrl", marks=pytest.mark.slow)])
 def test_resume_after_kill_matches_an_uninterrupted_run(tmp_path, method):
     # A warm-started run with n-step returns and a curriculum: the demonstrations' sampler,
     # the cloned start, the n-step replay and the curriculum's stage must all resume exactly
@@ -237,7 +241,7 @@ def test_the_profile_sets_agent_hyperparameters_checked_by_name_and_recorded(tmp
         ("agent: {csac: {gamma: 1.5}}", "agent.csac.gamma"),  # out of range
         ("agent: {csac: {cost_critic: shared}}", "agent.csac.cost_critic"),
         ("agent: {csac: {hidden_sizes: [8]}}", "agent.csac.hidden_sizes"),  # the profile's
-        ("agent: {ppo: {gamma: 0.9}}", "agent.ppo"),
+        ("agent: {dqn: {gamma: 0.9}}", "agent.dqn"),
     ):
         bad = tmp_path / "broken.yaml"
         bad.write_text(TINY.format(name="broken", steps=300) + section + "\n", encoding="utf-8")

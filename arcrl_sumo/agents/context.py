@@ -317,9 +317,8 @@ class ContextEstimator(nn.Module):
         """The dynamics head: the next step's state (B, target_dim) from c, now and a.
 
         ``features`` is the present step's embedding (no history) and ``action`` the action
-        taken there. The history reaches the head only through the context sample: a head
-        that saw the encoder's state would need no context, and the posterior would
-        collapse to the prior (measured: u rose to 0.93 over a `small` run built that way).
+        taken there. The history reaches the head only through the context sample (a head
+        that saw the encoder's state would need no context at all).
         """
         return self.predictor(torch.cat([context, features, action], dim=-1))
 
@@ -378,23 +377,27 @@ def context_loss(
 ) -> tuple[torch.Tensor, dict[str, float], ContextEstimate]:
     """Eq. (4): the weighted sum of the four terms, each term's value, the second estimate.
 
-    The prediction uses a reparameterised sample of the first window's posterior (noise
-    from ``generator``), so the variance is trained by how much context the prediction
-    needs, and the KL keeps it from collapsing. The second window's estimate (the later
-    one: the context of the transition a minibatch row stands for) is returned for reuse.
+    The prediction and the InfoNCE use reparameterised samples of the posteriors (noise
+    from ``generator``), the temporal term their means. The samples are what trains the
+    variance: it must be small where the context matters to the prediction or tells the
+    window's episode from the others, and the KL pulls it towards 1 elsewhere, so the
+    uncertainty u says how well the window pins its context down. (With the means in the
+    InfoNCE nothing but the prediction needed a small variance, and the next step is
+    predicted from the present step almost as well without a context: measured over a
+    `small` run, u rose from 0.43 to 0.96.) The second window's estimate (the later one:
+    the context of the transition a minibatch row stands for) is returned for reuse.
     """
     config = estimator.config
     embedded = estimator.embed(*batch.chain)
     shift = embedded.shape[1] - batch.window
     first = estimator.encode(embedded[:, : batch.window])
     second = estimator.encode(embedded[:, shift:])
-    mean, var = first.posterior
-    noise = torch.randn(mean.shape, generator=generator, dtype=mean.dtype, device=mean.device)
-    predicted = estimator.predict(mean + var.sqrt() * noise, first.features, batch.action)
+    sample, other = (_sample(e.posterior, generator) for e in (first, second))
+    predicted = estimator.predict(sample, first.features, batch.action)
     weight = batch.target_mask.to(predicted.dtype)
     pred = ((predicted - batch.target).square() * weight).sum() / weight.sum().clamp(min=1.0)
     temp = (first.posterior.mean - second.posterior.mean).square().sum(dim=-1).mean()
-    nce = info_nce(first.posterior.mean, second.posterior.mean, config.nce_temperature)
+    nce = info_nce(sample, other, config.nce_temperature)
     kl = kl_to_standard_normal(first.posterior).mean()
     total = (
         config.lambda_pred * pred
@@ -404,6 +407,12 @@ def context_loss(
     )
     terms = {"pred": pred.item(), "temp": temp.item(), "nce": nce.item(), "kl": kl.item()}
     return total, terms, second
+
+
+def _sample(posterior: Posterior, generator: torch.Generator | None) -> torch.Tensor:
+    mean, var = posterior
+    noise = torch.randn(mean.shape, generator=generator, dtype=mean.dtype, device=mean.device)
+    return mean + var.sqrt() * noise
 
 
 def adaptation_rate(eta0: float, beta_u: float, beta_d: float, u: float, shift: float) -> float:
