@@ -59,10 +59,11 @@ def test_smoke_profile_trains_every_method(tmp_path, method):
     assert losses and all(math.isfinite(v) for v in losses)
     if method in ("csac", "arcrl", "latent"):
         assert any(k.startswith("lambda_") for k in rows[-1])
-    if method == "arcrl":  # the context learns and the gates are logged
+    if method == "arcrl":  # the context learns and the gates are logged, then it drives
         learnt = [r for r in rows if r.get("context_loss") not in (None, "")]
         assert learnt and all(float(r["uncertainty"]) > 0 for r in learnt)
         assert all(f"usage/{k}" in rows[-1] for k in range(4))
+        _arcrl_checkpoint_drives_and_logs_its_context_and_gates(out["checkpoint"], tmp_path)
     if method != "bc":  # where each round's time went, and how busy the cores were
         previous = 0
         for row in rows:
@@ -302,11 +303,12 @@ def test_a_trained_checkpoint_drives_in_simulate_with_and_without_the_shield(tmp
     assert result.metrics.as_dict()["distance_km"] == rows["off"]["distance_km"]
 
 
-def test_an_arcrl_checkpoint_drives_and_logs_its_context_and_gates(tmp_path):
-    out = _train("--method", "arcrl", "--profile", "smoke", "--runs-dir", str(tmp_path))
+def _arcrl_checkpoint_drives_and_logs_its_context_and_gates(checkpoint: str, tmp_path) -> None:
+    """An ARCRL checkpoint in simulate: its row's policy summary, the step log's context
+    and gates, and the same numbers for the same seed (called by the smoke test)."""
     log = tmp_path / "steps.jsonl"
     args = (
-        "simulate", "--controller", "policy", "--checkpoint", out["checkpoint"],
+        "simulate", "--controller", "policy", "--checkpoint", checkpoint,
         "--network", "x4_signal_fixed_1x1", "--episodes", "1", "--seed", "4", "--json",
         "--max-steps", "200",
     )  # fmt: skip

@@ -82,10 +82,14 @@ class ContextActorPolicy(ActorPolicy):
         self.estimator = copy.deepcopy(agent.context).cpu().eval()
         self.tracker = ContextTracker(self.estimator, agent.config, agent.action_dim)
         self._diagnostics: dict[str, float] = {}
+        self._clear_summary()
 
     def reset(self, episode) -> None:
         """A new episode: no history, an empty summary."""
         self.tracker.reset()
+        self._clear_summary()
+
+    def _clear_summary(self) -> None:
         self._decisions, self._u, self._firings = 0, 0.0, 0
         self._gates = np.zeros(self.config.num_experts)
 
@@ -106,8 +110,6 @@ class ContextActorPolicy(ActorPolicy):
                 )
         action = self.scaler.from_unit(unit).numpy().astype(np.float32)[0]
         self.tracker.record(action)
-        if not hasattr(self, "_gates"):  # acting before any reset
-            self.reset(None)
         self._decisions += 1
         self._u += float(u[0])
         self._firings += int(state.fired)
@@ -129,7 +131,7 @@ class ContextActorPolicy(ActorPolicy):
 
     def summary(self) -> dict[str, float]:
         """The episode's mean uncertainty and gates, and the change detector's firings."""
-        if not getattr(self, "_decisions", 0):
+        if not self._decisions:
             return {}
         n = self._decisions
         gates = {f"gate_{k}_mean": float(g / n) for k, g in enumerate(self._gates)}
