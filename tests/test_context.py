@@ -102,7 +102,7 @@ def test_agent_attention_is_permutation_invariant_and_ignores_padding():
 def test_the_estimator_is_invariant_to_the_agent_slot_order_over_a_window():
     torch.manual_seed(0)
     gen = torch.Generator().manual_seed(2)
-    estimator = ContextEstimator(6, F, 2, 6, ContextConfig(window_steps=10, hidden_size=32))
+    estimator = ContextEstimator(6, F, 2, 6, ContextConfig(hidden_size=32))
     steps = torch.randn(3, 10, 6, generator=gen)
     agents = _agents(gen, 3, 10, present=5)
     order = torch.randperm(MAX_AGENTS, generator=gen)
@@ -325,8 +325,7 @@ def test_the_context_learnt_from_episodes_identifies_their_hidden_gain():
     """Prediction + temporal + InfoNCE + KL training: a linear probe on the posterior mean
     tells the two plants apart on held-out windows; untrained, it cannot."""
     torch.manual_seed(0)
-    config = ContextConfig(context_dim=4, hidden_size=32, attention_dim=8, window_steps=12,
-                           update_every=3, lambda_kl=1e-3)  # fmt: skip
+    config = ContextConfig(context_dim=4, hidden_size=32, attention_dim=8, lambda_kl=1e-3)
     estimator = ContextEstimator(3, F, 1, 1, config)
     gen = torch.Generator().manual_seed(6)
     held_out, gains = _windows(gen, 200, 12, 3)

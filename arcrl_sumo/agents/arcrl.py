@@ -85,9 +85,7 @@ def context_config(config: ARCRLConfig) -> ContextConfig:
     return ContextConfig(
         context_dim=config.context_dim,
         hidden_size=config.context_hidden,
-        window_steps=config.context_window,
         radius_m=config.radius_m,
-        update_every=config.context_update_every,
         lambda_pred=config.lambda_pred,
         lambda_temp=config.lambda_temp,
         lambda_nce=config.lambda_nce,

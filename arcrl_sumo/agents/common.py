@@ -180,9 +180,14 @@ class SACConfig:
 
     def bc_weight_at(self, updates: int) -> float:
         """The BC term's weight after ``updates`` updates (linear decay to 0)."""
-        if self.bc_decay_updates == 0:
-            return self.bc_weight
-        return self.bc_weight * max(0.0, 1.0 - updates / self.bc_decay_updates)
+        return linear_decay(self.bc_weight, self.bc_decay_updates, updates)
+
+
+def linear_decay(weight: float, decay_updates: int, updates: int) -> float:
+    """``weight`` falling linearly to 0 over ``decay_updates`` updates (0: constant)."""
+    if decay_updates == 0:
+        return weight
+    return weight * max(0.0, 1.0 - updates / decay_updates)
 
 
 def _default_budgets() -> dict[str, float]:

@@ -122,9 +122,7 @@ class ContextConfig:
         hidden_size: GRU state and embedding width.
         attention_dim: Width of the attention's queries, keys and values.
         attention_heads: Heads of the agent attention (divides ``attention_dim``).
-        window_steps: Control steps in a window (50: 2.5 s at 20 Hz).
         radius_m: Agents farther than this from the ego are masked out [m].
-        update_every: The context is re-estimated every this many control cycles.
         lambda_pred: Weight of the dynamics-prediction loss.
         lambda_temp: Weight of the temporal-consistency loss.
         lambda_nce: Weight of the InfoNCE loss.
@@ -138,9 +136,7 @@ class ContextConfig:
     hidden_size: int = field(default=32, metadata=_range(1, 1 << 14))
     attention_dim: int = field(default=16, metadata=_range(1, 1 << 14))
     attention_heads: int = field(default=2, metadata=_range(1, 64))
-    window_steps: int = field(default=50, metadata=_range(1, 10_000))
     radius_m: float = field(default=70.0, metadata=_range(0.0, 1e4))
-    update_every: int = field(default=5, metadata=_range(1, 10_000))
     lambda_pred: float = field(default=1.0, metadata=_range(0.0, 1e6))
     lambda_temp: float = field(default=0.1, metadata=_range(0.0, 1e6))
     lambda_nce: float = field(default=0.1, metadata=_range(0.0, 1e6))

@@ -42,6 +42,7 @@ from arcrl_sumo.agents.common import (
     config_from_dict,
     config_to_dict,
     derive_seeds,
+    linear_decay,
     load_optimizer_state,
     make_generator,
     policy_action,
@@ -141,9 +142,7 @@ class PPOConfig:
 
     def bc_weight_at(self, updates: int) -> float:
         """The BC term's weight after ``updates`` minibatch steps (linear decay to 0)."""
-        if self.bc_decay_updates == 0:
-            return self.bc_weight
-        return self.bc_weight * max(0.0, 1.0 - updates / self.bc_decay_updates)
+        return linear_decay(self.bc_weight, self.bc_decay_updates, updates)
 
 
 class Rollout(NamedTuple):
@@ -218,6 +217,7 @@ class PPO:
                 obs_dim, self.action_dim, config.hidden_sizes, config.log_std_min,
                 config.log_std_max,
             )  # fmt: skip
+            # the reward value and one value per constrained cost channel: (B, 1 + K)
             self.value = mlp(obs_dim, config.hidden_sizes, 1 + len(self.cost_names), nn.Tanh)
         self.obs_normalizer = RunningNormalizer(
             obs_dim, clip=config.observation_clip, enabled=config.normalize_observations
@@ -254,10 +254,6 @@ class PPO:
     # Learning
     # -----------------------------------------------------------------------------------
 
-    def _values(self, obs: torch.Tensor) -> torch.Tensor:
-        """Reward value and cost values, (B, 1 + K)."""
-        return self.value(obs)
-
     def learn(
         self,
         rollouts: Sequence[Rollout],
@@ -285,8 +281,8 @@ class PPO:
         )
         with torch.no_grad():
             x, next_x = self.obs_normalizer(obs), self.obs_normalizer(next_obs)
-            values = self._values(x).cpu().numpy().astype(np.float64)
-            next_values = self._values(next_x).cpu().numpy().astype(np.float64)
+            values = self.value(x).cpu().numpy().astype(np.float64)
+            next_values = self.value(next_x).cpu().numpy().astype(np.float64)
         channels = 1 + len(self.cost_names)
         advantages = np.zeros((len(obs), channels))
         start = 0
@@ -333,7 +329,7 @@ class PPO:
                     worse = torch.max(ratio * cost_adv, ratio.clamp(low, high) * cost_adv)
                     policy_loss = policy_loss + self.lambdas[k] * worse.mean()
                 policy_loss = policy_loss / (1.0 + self.lambdas.sum())
-                value_loss = (self._values(x[rows]) - returns[rows]).square().mean()
+                value_loss = (self.value(x[rows]) - returns[rows]).square().mean()
                 entropy = -log_prob.mean()
                 loss = policy_loss + config.value_coef * value_loss - config.entropy_coef * entropy
                 bc = self._bc_term(demonstrations)
