@@ -190,6 +190,26 @@ def test_ray_workers_collect_the_same_steps_as_the_local_pool():
         assert (a.reward, a.costs, a.terminated) == (b.reward, b.costs, b.terminated)
 
 
+def test_collected_transitions_carry_the_context_their_episode_runs_in():
+    # The replay balances its minibatches over these labels: they must come from the
+    # episode actually drawn (the adverse-weather family is a weather context from the
+    # start), not default to nominal.
+    from arcrl_sumo.agents.replay import CONTEXT_CATEGORIES
+    from arcrl_sumo.experiment.policies import RandomPolicy
+    from arcrl_sumo.experiment.rollout import EnvSpec, flatten, make_pool
+    from arcrl_sumo.experiment.train import action_bounds
+
+    low, high = action_bounds()
+    for family, expected in (("adverse-weather", "weather"), ("nominal-urban", "nominal")):
+        network = "curved_varying_radius" if family == "adverse-weather" else "x4_signal_fixed_1x1"
+        pool = make_pool(EnvSpec(families={family: 1.0}, networks=(network,)), 1, seed=3)
+        try:
+            transitions, _ = flatten(pool.collect(RandomPolicy(low, high, seed=5), 30))
+        finally:
+            pool.close()
+        assert {CONTEXT_CATEGORIES[t.category] for t in transitions} == {expected}
+
+
 @pytest.mark.slow
 def test_ray_backend_trains_like_the_local_pool(tmp_path):
     pytest.importorskip("ray")

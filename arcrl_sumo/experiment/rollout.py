@@ -96,6 +96,15 @@ SHIFT_WINDOW_STEPS = 40
 """Steps (2 s) after an unannounced shift that count as informative transitions."""
 
 
+def episode_shift(episode):
+    """The :class:`~arcrl_sumo.scenarios.config.ShiftConfig` an episode runs under.
+
+    ``episode`` is the environment's :class:`~arcrl_sumo.env.episode.EpisodeInfo` (the
+    ``info["episode"]``); None for a hand-made setup without a sampled spec.
+    """
+    return getattr(getattr(episode, "spec", None), "shift", None)
+
+
 def context_category(shift, step: int) -> int:
     """The context category of control step ``step`` of an episode under ``shift``.
 
@@ -304,7 +313,7 @@ class _Runner:
             action = getattr(policy, "policy_action", None)
             action = record.action if action is None else action.copy()
             decision = bool(getattr(policy, "decision", True))
-            shift = getattr(info.get("episode"), "shift", None)
+            shift = episode_shift(info.get("episode"))
             at = getattr(shift, "at_step", None)
             informative = at is not None and 0 <= self._step - at < SHIFT_WINDOW_STEPS
             if decision and not informative:
