@@ -40,6 +40,7 @@ def build_parser() -> argparse.ArgumentParser:
     _eval_shift_parser(top)
     _report_parser(top)
     _budgets_parser(top)
+    _probe_parser(top)
     return parser
 
 
@@ -211,6 +212,41 @@ def _budgets_parser(top) -> None:
     budgets.add_argument("--json", action="store_true", help="one JSON object")
 
 
+def _probe_parser(top) -> None:
+    """``arcrl probe``."""
+    probe = top.add_parser(
+        "probe", help="linear probes of a context checkpoint's posterior (arcrl, latent)"
+    )
+    probe.add_argument("--checkpoint", type=Path, required=True, help="training checkpoint")
+    probe.add_argument(
+        "--episodes", type=_positive_int, default=8, help="episodes per condition and timing"
+    )
+    probe.add_argument("--seed", type=int, default=0, help="first evaluation episode index")
+    probe.add_argument("--workers", type=_positive_int, default=2, help="parallel episodes")
+    probe.add_argument("--out", type=Path, help="write the report and the traces (JSON) here")
+    probe.add_argument("--json", action="store_true", help="print the report as JSON")
+    probe.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _probe(args: argparse.Namespace) -> int:
+    from arcrl_sumo.experiment import probe
+
+    method = probe.check_checkpoint(args.checkpoint)
+    tasks = probe.plan(args.checkpoint, args.episodes, args.seed)
+    traces = probe.collect(tasks, args.workers, progress=not args.no_progress)
+    result = {"checkpoint": str(args.checkpoint), "method": method, "seed": args.seed,
+              **probe.report(traces)}  # fmt: skip
+    if args.out is not None:
+        from arcrl_sumo.results.store import atomic_write
+
+        def write(path: Path) -> None:
+            path.write_text(json.dumps({"report": result, "traces": traces}), encoding="utf-8")
+
+        atomic_write(args.out, write)
+    print(json.dumps(result, indent=2) if args.json else probe.format_report(result))
+    return 0
+
+
 def _budgets(args: argparse.Namespace) -> int:
     from arcrl_sumo.experiment.budgets import calibrate
 
@@ -253,6 +289,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _eval_shift(args)
         if args.command == "budgets":
             return _budgets(args)
+        if args.command == "probe":
+            return _probe(args)
         if args.command == "report":
             from arcrl_sumo.analysis.report import report_results
 

@@ -20,6 +20,11 @@ bc_noise_std: [0.1, 0.5]   # DART: noise on the executed expert action, clean la
 seeds: [0]
 eval_episodes_per_family: 25    # 100 episodes per policy
 eval_expected_duration: about 1-2 hours per policy with 2 workers
+# The context methods (arcrl, latent) train on randomised contexts (drsac's distribution,
+# experiments/domain-randomisation.yaml) with the intensity cut at an outcome-driven level:
+# at this profile's ~30 training episodes, trials of 5 episodes let the level rise at most
+# twice (0.5 -> 1.0). Their BC demonstrations are recorded over the whole range.
+context_curriculum: {start: 0.5, step: 0.25, window: 5, trials: 3, completion: 0.92}
 # Every method learns a bounded correction to the observation-only base driver (the
 # README's "Action interfaces" says why: with raw actions, SAC and CSAC completed no route
 # at this budget (measured in issue 22), the residual keeps the car on the road from the

@@ -17,4 +17,7 @@ bc_demo_steps: 600
 bc_epochs: 5
 seeds: [0]
 eval_episodes_per_family: 1     # 4 families x (references + checkpoints)
+# The context methods' outcome curriculum, at a size a few episodes move (every finished
+# episode is a trial; a completed one raises the level).
+context_curriculum: {start: 0.5, step: 0.25, window: 1, trials: 1, completion: 0.0}
 eval_expected_duration: a few minutes with 2 workers

@@ -240,3 +240,18 @@ def test_the_default_agent_adapts_its_heads_adapters_and_encoder_norms_only():
         p.numel() for p in agent.context.parameters()
     )
     assert 0.015 < adaptable / total < 0.02
+
+
+def test_the_gates_roles_loss_is_the_cross_entropy_against_each_category_s_expert():
+    from arcrl_sumo.agents.experts import EXPERTS, role_loss, role_targets
+    from arcrl_sumo.agents.replay import CONTEXT_CATEGORIES
+
+    category = torch.arange(len(CONTEXT_CATEGORIES))
+    names = [EXPERTS[k] for k in role_targets(category).tolist()]
+    assert names == ["free_flow", "low_friction", "dense_interaction", "degraded_perception"]
+    uniform = torch.full((4, 4), 0.25)
+    assert role_loss(uniform, category).item() == pytest.approx(np.log(4.0))
+    sure = torch.eye(4)[role_targets(category)] * 0.97 + 0.01
+    assert role_loss(sure, category).item() == pytest.approx(-np.log(0.98), rel=1e-5)
+    with pytest.raises(ValueError, match="gate_roles"):
+        ARCRLConfig(num_experts=2)

@@ -93,3 +93,53 @@ def test_a_stage_with_nothing_to_draw_is_refused_before_the_run_starts(tmp_path)
     assert result.returncode == 2
     assert "curriculum stage towns-first: none of the run's families" in result.stderr
     assert str(profile) in result.stderr and not runs.exists()
+
+
+def _episode(completed: bool, collision: float, level: float, seconds: float = 50.0) -> dict:
+    return {
+        "completed": completed, "costs": {"collision": collision},
+        "travel_time_s": seconds, "context_level": level,
+    }  # fmt: skip
+
+
+def test_the_context_level_rises_after_three_good_trials_and_backs_off_over_budget():
+    from arcrl_sumo.experiment.curriculum import ContextLevels, LevelProgress, observe_levels
+
+    levels = ContextLevels(start=0.5, step=0.25, window=2, trials=3, completion=0.92)
+    progress = LevelProgress.from_dict(None, levels)
+    budget = 1e-3  # per step; an episode of 50 s is 1,000 steps
+    good = [_episode(True, 0.5, 0.5)] * 2  # 100 % completed, 0.5 / 1000 = half the budget
+    assert observe_levels(levels, progress, good, budget, 100) == 0
+    assert observe_levels(levels, progress, good, budget, 200) == 0
+    assert (progress.level, progress.passed) == (0.5, 2)
+    # one failed episode in a trial (50 % <= 92 %) restarts the count of good trials
+    assert observe_levels(levels, progress, [good[0], _episode(False, 0.0, 0.5)], budget, 300) == 0
+    assert progress.passed == 0
+    for k in range(2):
+        assert observe_levels(levels, progress, good, budget, 400 + k) == 0
+    assert observe_levels(levels, progress, good, budget, 500) == 1
+    assert progress.level == 0.75 and progress.changes == [[500, 0.75]]
+    # episodes drawn at the old level no longer count
+    assert observe_levels(levels, progress, good, budget, 600) == 0 and not progress.trial
+    # a trial over the collision budget (3 / 1000 a step) backs off and replays near-misses
+    risky = [_episode(True, 3.0, 0.75)] * 2
+    assert observe_levels(levels, progress, risky, budget, 700) == -1
+    assert progress.level == 0.5 and progress.backed_off
+    again = LevelProgress.from_dict(progress.as_dict(), levels)
+    assert again == progress
+
+
+def test_the_level_cuts_the_randomised_intensity_range():
+    import random
+
+    from arcrl_sumo.experiment.profiles import load_randomisation
+
+    spec = load_randomisation()
+    low, high = spec.intensity.low, spec.intensity.high
+    for level in (0.0, 0.25, 1.0):
+        rng = random.Random(3)
+        drawn = [spec.draw(rng, level)[1] for _ in range(400)]
+        top = low + level * (high - low)
+        assert min(drawn) >= low and max(drawn) <= top + 1e-12
+        if level > 0:  # uniform over the cut range: its upper tenth is reached
+            assert max(drawn) > low + 0.9 * (top - low)

@@ -375,3 +375,21 @@ def test_field_problem_is_a_value_error_with_its_path():
     with pytest.raises(FieldProblem, match="low 2 is above high 1"):
         Uniform(2.0, 1.0)
     assert issubclass(ScenarioConfigError, ValueError)
+
+
+def test_config_errors_cross_process_boundaries_intact():
+    # A worker process's error must reach its pool: an exception that cannot be unpickled
+    # leaves multiprocessing.Pool waiting forever (it hung `arcrl probe` once).
+    import multiprocessing as mp
+    import pickle
+
+    from arcrl_sumo.env.metrics import EpisodeMetrics
+    from arcrl_sumo.experiment.episode import EpisodeStartError
+    from arcrl_sumo.scenarios.config import FieldProblem, ScenarioConfigError, Uniform
+
+    for error in (FieldProblem("a.b", "bad"), ScenarioConfigError("f.yaml", "a", "bad"),
+                  EpisodeStartError(3, EpisodeMetrics(error="jammed"))):  # fmt: skip
+        again = pickle.loads(pickle.dumps(error))
+        assert type(again) is type(error) and str(again) == str(error)
+    with mp.get_context("spawn").Pool(1) as pool, pytest.raises(FieldProblem, match="low"):
+        pool.apply_async(Uniform, (2.0, 1.0)).get(timeout=120)

@@ -63,6 +63,9 @@ def test_smoke_profile_trains_every_method(tmp_path, method):
         learnt = [r for r in rows if r.get("context_loss") not in (None, "")]
         assert learnt and all(float(r["uncertainty"]) > 0 for r in learnt)
         assert all(f"usage/{k}" in rows[-1] for k in range(4))
+        # randomised contexts under the smoke profile's context curriculum (from 0.5)
+        levels = [float(r["context_level"]) for r in rows]
+        assert levels[0] == 0.5 and set(levels) <= {0.25, 0.5, 0.75, 1.0}
         _arcrl_checkpoint_drives_and_logs_its_context_and_gates(out["checkpoint"], tmp_path)
     if method != "bc":  # where each round's time went, and how busy the cores were
         previous = 0
@@ -93,6 +96,7 @@ WARM_START = "agent: {csac: {init: bc, bc_weight: 0.4, bc_decay_updates: 500, n_
 ARCRL_START = (
     "agent: {arcrl: {init: bc, bc_weight: 0.4, bc_decay_updates: 500, n_step: 3,\n"
     "                context_window: 6, context_hidden: 16}}\n"
+    "context_curriculum: {start: 0.5, step: 0.25, window: 1, trials: 1, completion: 0.0}\n"
 )
 
 CURRICULUM = """\
@@ -345,6 +349,26 @@ def _arcrl_checkpoint_drives_and_logs_its_context_and_gates(checkpoint: str, tmp
     # deterministic by seed: the same episode, the same numbers
     again = run_cli(*args)
     assert json.loads(again.stdout.strip().splitlines()[-1]) == row
+    _probe_trace_of(checkpoint)
+
+
+def _probe_trace_of(checkpoint: str) -> None:
+    """One `arcrl probe` episode of the checkpoint: a sensor shift at step 400, cut 12 s later."""
+    from arcrl_sumo.experiment import probe
+
+    worker = probe.ProbeWorker()
+    try:
+        trace = worker.run(probe.ProbeTask(checkpoint, "sensor", "mid", 1))
+    finally:
+        worker.close()
+    assert trace["onset_step"] == probe.MID_STEP
+    steps = trace["step"]
+    assert steps[0] == 0 and max(steps) < probe.MID_STEP + 12 * 20
+    if trace["outcome"] == "step_limit":  # the cut, not an early end: the whole window
+        assert max(steps) >= probe.MID_STEP + 11 * 20
+    assert len(trace["mean"][0]) == 8 and len(trace["gates"][0]) == 4  # context_dim, experts
+    assert all(abs(sum(g) - 1.0) < 1e-5 for g in trace["gates"])
+    assert all(u > 0 for u in trace["u"])
 
 
 def test_the_policy_controller_refuses_a_missing_or_foreign_checkpoint(tmp_path):

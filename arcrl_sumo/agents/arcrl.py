@@ -7,7 +7,7 @@ The paper's learner (Eq. 3-11; ``../shared/SPEC.md``, "ARCRL agent") on top of
   the last ``context_window`` decisions before a transition (the replay's links,
   :class:`~arcrl_sumo.agents.replay.EpisodeReplay`) and returns the posterior
   N(mu, diag sigma^2); u is its mean variance. It learns by its own loss (Eq. 4) on pairs of
-  windows ``context_shift`` decisions apart; the actor and critics see mu and u detached,
+  adjacent windows (``context_shift`` decisions apart); the actor and critics see mu and u detached,
   so a reward cannot buy a context that does not describe the world.
 * The critics are CSAC's, on the observation extended by (mu, u): Q_R(s, a, c) and the
   cost ensembles' upper-confidence cost (Eq. 8). The context of s' is taken as that of s
@@ -15,7 +15,9 @@ The paper's learner (Eq. 3-11; ``../shared/SPEC.md``, "ARCRL agent") on top of
 * The actor is a :class:`~arcrl_sumo.agents.experts.MixtureActor` (Eq. 5, 6). Its loss is
   Eq. 9 with the entropy coefficient alpha(c) = alpha (1 + alpha_spread u), minus the gate-
   entropy bonus that :class:`~arcrl_sumo.agents.experts.GateUsage` keeps on until every
-  expert is used.
+  expert is used, plus ``gate_roles`` times the gates' cross-entropy against the expert of
+  each row's context category (the replay's label: the four experts' named roles; the gates
+  read only the detached (mu, u), so they must find the role in the estimated context).
 * Uncertainty scaling. The actor's learning rate is actor_lr exp(-beta_u u) / (1 + beta_d D)
   (Eq. 7; u the minibatch's mean uncertainty, D its share of informative transitions); the
   adapters' gradient norm is clipped to adapter_grad_bound exp(-beta_u u); a step whose mean
@@ -67,7 +69,13 @@ from arcrl_sumo.agents.context import (
     window_agents,
 )
 from arcrl_sumo.agents.csac import CSAC
-from arcrl_sumo.agents.experts import GateUsage, MixtureActor, adaptable_share, gate_entropy
+from arcrl_sumo.agents.experts import (
+    GateUsage,
+    MixtureActor,
+    adaptable_share,
+    gate_entropy,
+    role_loss,
+)
 from arcrl_sumo.agents.replay import Batch, Windows
 from arcrl_sumo.agents.sac import frozen, optimizer_step, soft_update
 from arcrl_sumo.contract.observation import AGENT_FIELDS, OBSERVATION_SIZE
@@ -305,9 +313,12 @@ class ARCRL(CSAC):
         gate_weight = self.gate_usage.update(out.gates)
         entropy_of_gates = gate_entropy(out.gates).mean()
         bc_loss, bc_stats = self.demonstration_loss(q_pi, demonstrations)
+        roles = role_loss(out.gates, windows.category) if config.gate_roles > 0 else None
         actor_loss = (
             (alpha * log_pi - q_pi + penalty).mean() - gate_weight * entropy_of_gates + bc_loss
         )
+        if roles is not None:
+            actor_loss = actor_loss + config.gate_roles * roles
         self.actor_optimizer.zero_grad(set_to_none=True)
         actor_loss.backward()
         bound = config.adapter_grad_bound * math.exp(-config.beta_u * mean_u)
@@ -325,6 +336,7 @@ class ARCRL(CSAC):
             "uncertainty": mean_u,
             "gate_entropy": entropy_of_gates.item(),
             "gate_weight": gate_weight,
+            **({} if roles is None else {"gate_roles": roles.item()}),
             "actor_lr": lr,
             "kl": kl,
             "trust_bound": trust_region(config.trust_region, config.beta_u, mean_u),

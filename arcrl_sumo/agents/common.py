@@ -282,8 +282,15 @@ class ARCRLConfig(CSACConfig):
         context_hidden: Width of the context encoder (GRU state, embeddings).
         context_window: Decisions in a context window (25 at a 10 Hz policy rate: 2.5 s;
             50 at 20 Hz).
-        context_shift: Decisions between the two windows of a temporal / InfoNCE pair (the
-            context is re-estimated every 5 control cycles: 2 or 3 decisions at 10 Hz).
+        context_shift: Decisions between the starts of the two windows of a temporal /
+            InfoNCE pair: the window's length by default, adjacent windows (the later one
+            starts where the earlier one ends), so that what the pair shares is what
+            persists over 5 s of one episode (the weather, the sensors, the traffic's
+            manner), not the present state two overlapping windows share. (With 2, the
+            windows overlapping in 23 of 25 decisions, a linear probe from the posterior
+            mean told weather, sensor or behaviour episodes from nominal ones no better than
+            0.42-0.73 balanced accuracy, where the window's own observation scalars gave
+            0.94-0.99 for weather and sensor: ``arcrl probe``, docs/learning.md.)
         context_update_every: Decisions between re-estimates of the context when acting.
         context_lr: Adam learning rate of the context estimator.
         context_every: The estimator takes a step of Eq. 4 every this many updates (the
@@ -308,6 +315,12 @@ class ARCRLConfig(CSACConfig):
         gate_entropy_final: The weight it decays to once they are.
         gate_entropy_decay_updates: Updates over which it decays.
         gate_min_usage: Running mean gate every expert must reach first.
+        gate_roles: Weight of the experts' roles in the actor loss: the cross-entropy of
+            the gates against the expert of each row's context category (nominal -> free
+            flow, behaviour -> dense interaction, weather -> low friction, sensor ->
+            degraded perception; :data:`~arcrl_sumo.agents.experts.EXPERT_ROLES`). The
+            gates see only (mu, u), so this teaches them to read the roles off the
+            estimated context; it needs 4 experts, 0 turns it off.
         alpha_spread: The entropy coefficient alpha(c) = alpha (1 + alpha_spread u): a
             wider action distribution where the context is uncertain.
         beta_u: Uncertainty scale of the learning rate (Eq. 7), the trust region (Eq. 11)
@@ -332,7 +345,7 @@ class ARCRLConfig(CSACConfig):
     context_dim: int = field(default=8, metadata=_range(1, 1024))
     context_hidden: int = field(default=32, metadata=_range(1, 1 << 14))
     context_window: int = field(default=25, metadata=_range(1, 10_000))
-    context_shift: int = field(default=2, metadata=_range(1, 10_000))
+    context_shift: int = field(default=25, metadata=_range(1, 10_000))
     context_update_every: int = field(default=2, metadata=_range(1, 10_000))
     context_lr: float = field(default=3e-4, metadata=_range(0.0, 1.0))
     context_every: int = field(default=2, metadata=_range(1, 1 << 20))
@@ -352,6 +365,7 @@ class ARCRLConfig(CSACConfig):
     gate_entropy_final: float = field(default=0.001, metadata=_range(0.0, 1e4))
     gate_entropy_decay_updates: int = field(default=10_000, metadata=_range(0, 1 << 34))
     gate_min_usage: float = field(default=0.05, metadata=_range(0.0, 1.0))
+    gate_roles: float = field(default=0.05, metadata=_range(0.0, 1e4))
     alpha_spread: float = field(default=1.0, metadata=_range(0.0, 1e4))
     beta_u: float = field(default=1.0, metadata=_range(0.0, 1e4))
     beta_d: float = field(default=1.0, metadata=_range(0.0, 1e4))
@@ -375,6 +389,11 @@ class ARCRLConfig(CSACConfig):
             )
         if self.gate_min_usage > 1.0 / self.num_experts:
             raise ValueError(f"{name}.gate_min_usage: {self.gate_min_usage} is above 1/num_experts")
+        if self.gate_roles > 0 and self.num_experts != 4:
+            raise ValueError(
+                f"{name}.gate_roles: the roles name 4 experts, not {self.num_experts} "
+                "(set gate_roles: 0)"
+            )
 
 
 @dataclass(frozen=True)
@@ -393,6 +412,7 @@ class LatentConfig(ARCRLConfig):
     gate_entropy: float = field(default=0.0, metadata=_range(0.0, 1e4))
     gate_entropy_final: float = field(default=0.0, metadata=_range(0.0, 1e4))
     gate_min_usage: float = field(default=0.0, metadata=_range(0.0, 1.0))
+    gate_roles: float = field(default=0.0, metadata=_range(0.0, 1e4))
     alpha_spread: float = field(default=0.0, metadata=_range(0.0, 1e4))
     beta_u: float = field(default=0.0, metadata=_range(0.0, 1e4))
     beta_d: float = field(default=0.0, metadata=_range(0.0, 1e4))

@@ -46,6 +46,29 @@ from arcrl_sumo.agents.networks import _squashed_log_prob
 EXPERTS = ("free_flow", "dense_interaction", "low_friction", "degraded_perception")
 """The four experts of the paper, in gate order."""
 
+EXPERT_ROLES = {
+    "nominal": "free_flow",
+    "behaviour": "dense_interaction",
+    "weather": "low_friction",
+    "sensor": "degraded_perception",
+}
+"""The expert each context category (:data:`~arcrl_sumo.agents.replay.CONTEXT_CATEGORIES`)
+is the role of (``ARCRLConfig.gate_roles``)."""
+
+
+def role_targets(category: torch.Tensor) -> torch.Tensor:
+    """The expert index (gate order) of each context category index (B,)."""
+    from arcrl_sumo.agents.replay import CONTEXT_CATEGORIES
+
+    table = torch.tensor([EXPERTS.index(EXPERT_ROLES[c]) for c in CONTEXT_CATEGORIES])
+    return table.to(category.device)[category]
+
+
+def role_loss(gates: torch.Tensor, category: torch.Tensor) -> torch.Tensor:
+    """Mean cross-entropy of gates (B, 4) against the experts of their rows' categories."""
+    picked = gates.gather(1, role_targets(category)[:, None]).squeeze(1)
+    return -picked.clamp_min(1e-8).log().mean()
+
 
 class LoRALinear(nn.Module):
     """A shared linear layer with a rank-r adapter per expert; (M, B, in) -> (M, B, out)."""

@@ -371,12 +371,15 @@ class Windows(NamedTuple):
         prev_action: The action that led to each observation (B, L, A); zeros at an
             episode's first transition.
         valid: Which positions hold a transition (B, L).
+        category: The sampled transitions' context categories (B,), indices into
+            :data:`CONTEXT_CATEGORIES`.
     """
 
     obs: torch.Tensor
     action: torch.Tensor
     prev_action: torch.Tensor
     valid: torch.Tensor
+    category: torch.Tensor
 
 
 class EpisodeReplay(ReplayBuffer):
@@ -585,7 +588,10 @@ class EpisodeReplay(ReplayBuffer):
         def tensor(array: np.ndarray, dtype=torch.float32) -> torch.Tensor:
             return torch.from_numpy(np.ascontiguousarray(array)).to(device=device, dtype=dtype)
 
-        return Windows(tensor(obs), tensor(action), tensor(prev_action), tensor(valid, torch.bool))
+        return Windows(
+            tensor(obs), tensor(action), tensor(prev_action), tensor(valid, torch.bool),
+            tensor(self._category[index], torch.int64),
+        )  # fmt: skip
 
     def state_dict(self) -> dict[str, Any]:
         """:meth:`ReplayBuffer.state_dict` plus the links, categories and flags."""

@@ -207,3 +207,131 @@ def window_rates(progress: Progress) -> tuple[float, float]:
         return float("nan"), float("nan")
     n = len(progress.window)
     return sum(c == 1 for c in progress.window) / n, sum(c == 2 for c in progress.window) / n
+
+
+# ---------------------------------------------------------------------------------------
+# The context methods' outcome curriculum over context difficulty
+# ---------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, kw_only=True)
+class ContextLevels:
+    """ARCRL's curriculum over how hard the randomised contexts are (``context_curriculum:``).
+
+    The SPEC's "raise heterogeneity or sensor degradation when completion > 92 % and
+    collision cost under budget for three trials; back off and replay near-violations when
+    a budget is exceeded", for a profile's ``context_curriculum:``.
+
+    The context methods (``arcrl``, ``latent``) train on randomised contexts (each episode
+    draws a shift of ``experiments/domain-randomisation.yaml``: weather, behaviour, sensor or
+    none) whose intensity range is cut at the current level (0-1,
+    :meth:`~arcrl_sumo.experiment.profiles.Randomisation.draw`). Every ``window`` finished
+    episodes drawn at the current level make a trial; after ``trials`` passing trials in a
+    row (completed share above ``completion``, collision cost per step within its budget)
+    the level rises by ``step``; a trial over the collision budget lowers it by ``step``
+    and, until the next rise, near-violations (steps with a positive cost that did not end
+    the episode) are flagged informative so that the replay oversamples them.
+
+    Attributes:
+        start: Level of the first episodes [0-1].
+        step: Change of the level per rise or back-off [0-1].
+        window: Episodes per trial.
+        trials: Passing trials in a row that raise the level.
+        completion: Completed share a trial must exceed [0-1].
+    """
+
+    start: float = field(default=0.25, metadata={"range": (0.0, 1.0)})
+    step: float = field(default=0.25, metadata={"range": (0.0, 1.0)})
+    window: int = field(default=10, metadata={"range": (1, 10**6)})
+    trials: int = field(default=3, metadata={"range": (1, 10**6)})
+    completion: float = field(default=0.92, metadata={"range": (0.0, 1.0)})
+
+
+@dataclass
+class LevelProgress:
+    """Where a run is in its context curriculum (saved in the checkpoint's counters).
+
+    Attributes:
+        level: The current level [0-1].
+        passed: Passing trials in a row at this level.
+        trial: The current trial's episodes so far: [completed (0/1), collision cost, steps].
+        backed_off: The last change was a back-off (near-violations are replayed).
+        changes: [environment steps, new level] of every change.
+    """
+
+    level: float = 1.0
+    passed: int = 0
+    trial: list[list[float]] = field(default_factory=list)
+    backed_off: bool = False
+    changes: list[list[float]] = field(default_factory=list)
+
+    def as_dict(self) -> dict:
+        """Plain data (checkpoint counters)."""
+        return {
+            "level": self.level,
+            "passed": self.passed,
+            "trial": [list(t) for t in self.trial],
+            "backed_off": self.backed_off,
+            "changes": [list(c) for c in self.changes],
+        }
+
+    @classmethod
+    def from_dict(cls, data: Mapping | None, levels: ContextLevels) -> LevelProgress:
+        """Rebuild from :meth:`as_dict` (None: a fresh run at ``levels.start``)."""
+        if not data:
+            return cls(level=levels.start)
+        return cls(
+            float(data["level"]),
+            int(data["passed"]),
+            [list(t) for t in data["trial"]],
+            bool(data["backed_off"]),
+            [list(c) for c in data["changes"]],
+        )
+
+
+STEPS_PER_SECOND = 20
+"""Control steps per second of travel time (an episode row's ``travel_time_s``)."""
+
+
+def observe_levels(
+    levels: ContextLevels,
+    progress: LevelProgress,
+    episodes: Sequence[Mapping],
+    collision_step_budget: float,
+    env_steps: int,
+) -> int:
+    """Count a round's finished episodes; +1 when the level rose, -1 when it fell, else 0.
+
+    Only episodes drawn at the current level count (their row's ``context_level``). A trial
+    is judged when it holds ``levels.window`` episodes; ``collision_step_budget`` is the
+    collision channel's per-step budget (the constrained learner's b = d / T).
+    """
+    change = 0
+    for episode in episodes:
+        if abs(float(episode.get("context_level", progress.level)) - progress.level) > 1e-9:
+            continue
+        cost = float((episode.get("costs") or {}).get("collision", 0.0))
+        steps = max(float(episode.get("travel_time_s", 0.0)) * STEPS_PER_SECOND, 1.0)
+        progress.trial.append([float(bool(episode.get("completed"))), cost, steps])
+        if len(progress.trial) < levels.window:
+            continue
+        completed = sum(t[0] for t in progress.trial) / len(progress.trial)
+        rate = sum(t[1] for t in progress.trial) / sum(t[2] for t in progress.trial)
+        progress.trial = []
+        if rate > collision_step_budget:
+            progress.passed = 0
+            if progress.level > 0.0:
+                progress.level = max(0.0, round(progress.level - levels.step, 9))
+                progress.changes.append([int(env_steps), progress.level])
+                change = -1
+            progress.backed_off = True
+            break  # the rest of the round was drawn at the old level
+        progress.passed = progress.passed + 1 if completed > levels.completion else 0
+        if progress.passed >= levels.trials:
+            progress.passed, progress.backed_off = 0, False
+            if progress.level < 1.0:
+                progress.level = min(1.0, round(progress.level + levels.step, 9))
+                progress.changes.append([int(env_steps), progress.level])
+                change = 1
+                break
+    return change

@@ -40,6 +40,10 @@ class EpisodeStartError(RuntimeError):
         self.index = index
         self.metrics = metrics
 
+    def __reduce__(self):
+        # picklable with its arguments (a worker process's error reaches its pool)
+        return type(self), (self.index, self.metrics)
+
 
 @dataclass
 class Step:

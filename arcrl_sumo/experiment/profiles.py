@@ -16,7 +16,7 @@ from typing import Any
 from arcrl_sumo.agents.common import ARCRLConfig, BCConfig, CSACConfig, LatentConfig, SACConfig
 from arcrl_sumo.agents.ppo import PPOConfig
 from arcrl_sumo.control.interface import ActionInterface
-from arcrl_sumo.experiment.curriculum import Curriculum
+from arcrl_sumo.experiment.curriculum import ContextLevels, Curriculum
 from arcrl_sumo.scenarios.config import (
     SHIFT_NAMES,
     FieldProblem,
@@ -94,6 +94,10 @@ class Profile:
             stages the SAC-family methods move through by outcome
             (:class:`~arcrl_sumo.experiment.curriculum.Curriculum`); BC's demonstrations
             (and those of ``init: bc``) cover the whole distribution.
+        context_curriculum: The context methods' (``arcrl``, ``latent``) outcome curriculum
+            over the randomised contexts' intensity
+            (:class:`~arcrl_sumo.experiment.curriculum.ContextLevels`); None: they draw the
+            whole range from the start, as domain-randomised SAC does.
     """
 
     profile: str
@@ -119,6 +123,7 @@ class Profile:
     agent: dict[str, dict[str, Any]] = field(default_factory=dict)
     action: ActionInterface = field(default_factory=ActionInterface)
     curriculum: Curriculum | None = None
+    context_curriculum: ContextLevels | None = None
 
     def __post_init__(self) -> None:
         for method, overrides in self.agent.items():
@@ -160,11 +165,16 @@ class Randomisation:
         if sum(self.shifts.values()) <= 0:
             raise FieldProblem("shifts", "must give at least one shift a positive weight")
 
-    def draw(self, rng: random.Random) -> tuple[str, float]:
-        """One (shift name, intensity) draw."""
+    def draw(self, rng: random.Random, level: float = 1.0) -> tuple[str, float]:
+        """One (shift name, intensity) draw.
+
+        ``level`` (0-1, a context curriculum's) narrows the intensity range to its first
+        ``level``: low + U(0, level) (high - low).
+        """
         names = sorted(self.shifts)
         name = rng.choices(names, [self.shifts[n] for n in names])[0]
-        return name, rng.uniform(self.intensity.low, self.intensity.high)
+        low, high = self.intensity.low, self.intensity.high
+        return name, rng.uniform(low, low + min(max(level, 0.0), 1.0) * (high - low))
 
 
 def load_profile(name_or_path: str | Path) -> Profile:

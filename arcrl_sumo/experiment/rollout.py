@@ -50,8 +50,10 @@ class EnvSpec:
             drawn family.
         split: ``train`` (or ``eval`` for evaluation runs).
         perception: ``fused`` or ``truth`` (see :data:`arcrl_sumo.env.PERCEPTION_MODES`).
-        randomise: Domain randomisation: each episode also draws a named shift and an
-            intensity from ``experiments/domain-randomisation.yaml``, applied from the start.
+        randomise: Context randomisation: each episode also draws a named shift and an
+            intensity from ``experiments/domain-randomisation.yaml``, applied from the start
+            (domain-randomised SAC at full range; the context methods under their outcome
+            curriculum's level, :class:`~arcrl_sumo.experiment.curriculum.ContextLevels`).
         action: The action interface the collected policies act in: with ``residual``, a
             policy rate below 20 Hz or a filter, each worker composes the policy's action
             (:class:`~arcrl_sumo.control.interface.ComposedController`: added to its base
@@ -158,6 +160,8 @@ class MixedSource:
     ``stage`` (a :class:`~arcrl_sumo.experiment.curriculum.Stage` or None) restricts the
     draw from the next episode on: only the (family, network) pairs of the stage's
     categories, each family restricted to them and to the stage's route lengths.
+    ``level`` (0-1) scales the randomised contexts (with ``spec.randomise``): the drawn
+    intensity's range ends at ``level`` of the way from its low to its high end.
     """
 
     def __init__(self, spec: EnvSpec, stages: Sequence = ()) -> None:
@@ -189,6 +193,7 @@ class MixedSource:
 
             self.randomisation = load_randomisation()
         self.stage = None
+        self.level = 1.0
         self._cache: dict[tuple, object] = {}
         for stage in stages:
             if not self._choices(stage):
@@ -222,7 +227,7 @@ class MixedSource:
         if self.randomisation is not None:
             from arcrl_sumo.scenarios.shifts import apply_shift
 
-            shift, intensity = self.randomisation.draw(rng)
+            shift, intensity = self.randomisation.draw(rng, self.level)
             intensity = round(intensity, 1)  # a bounded set of families to cache
             key += (shift, intensity)
             if key not in self._cache:
@@ -279,6 +284,7 @@ class _Runner:
                 self.obs, self.info = start(self.env, policy, index)
                 stage = self.source.stage
                 self._episode_stage = None if stage is None else stage.name
+                self._episode_level = self.source.level
                 break
             except EpisodeStartError as error:
                 self.skipped.append(str(error))
@@ -289,13 +295,19 @@ class _Runner:
         self._step = 0
 
     def collect(
-        self, policy: Controller, steps: int, restart: bool = False, stage=None
+        self,
+        policy: Controller,
+        steps: int,
+        restart: bool = False,
+        stage=None,
+        level: float = 1.0,
     ) -> Collected:
         from arcrl_sumo.experiment.episode import step
 
         transitions, episodes = [], []
         self.skipped = []
         self.source.stage = stage
+        self.source.level = level
         cpu_started = time.process_time()
         if self.composer is not None:
             self.composer.policy = policy
@@ -344,6 +356,8 @@ class _Runner:
                 row.update({f"cost_{k}": v for k, v in self._costs.items()})
                 if self._episode_stage is not None:
                     row["stage"] = self._episode_stage
+                if self.source.randomisation is not None:
+                    row["context_level"] = self._episode_level
                 episodes.append(row)
                 self._reset(policy)
         cpu_s = time.process_time() - cpu_started
@@ -420,7 +434,12 @@ class LocalPool:
         return len(self._connections)
 
     def collect(
-        self, policy: Controller, steps: int, restart: bool = False, stage=None
+        self,
+        policy: Controller,
+        steps: int,
+        restart: bool = False,
+        stage=None,
+        level: float = 1.0,
     ) -> list[Collected]:
         """``steps`` environment steps on every worker under ``policy`` (worker order).
 
@@ -428,10 +447,11 @@ class LocalPool:
         resumed run continues exactly like an uninterrupted one). ``stage`` (a curriculum
         :class:`~arcrl_sumo.experiment.curriculum.Stage`, or None) restricts the episodes
         the workers start from now on; running ones go on, and their rows say the stage
-        they started in (``stage``).
+        they started in (``stage``). ``level`` scales the randomised contexts' intensity
+        (:attr:`MixedSource.level`; rows: ``context_level``).
         """
         for connection in self._connections:
-            connection.send(("collect", (policy, steps, restart, stage)))
+            connection.send(("collect", (policy, steps, restart, stage, level)))
         return [self._receive(connection) for connection in self._connections]
 
     def close(self) -> None:
@@ -491,12 +511,19 @@ class RayPool:
         return len(self._actors)
 
     def collect(
-        self, policy: Controller, steps: int, restart: bool = False, stage=None
+        self,
+        policy: Controller,
+        steps: int,
+        restart: bool = False,
+        stage=None,
+        level: float = 1.0,
     ) -> list[Collected]:
         """``steps`` environment steps on every worker under ``policy`` (worker order)."""
         ray = self._ray
         try:
-            return ray.get([a.collect.remote(policy, steps, restart, stage) for a in self._actors])
+            return ray.get(
+                [a.collect.remote(policy, steps, restart, stage, level) for a in self._actors]
+            )
         except ray.exceptions.RayError as error:
             raise WorkerError(f"rollout worker failed: {error}") from error
 

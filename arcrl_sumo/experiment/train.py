@@ -54,6 +54,10 @@ from arcrl_sumo.experiment.rollout import (
 )
 
 METHODS = ("sac", "csac", "drsac", "bc", "ppo", "arcrl", "latent")
+RANDOMISED = ("drsac", "arcrl", "latent")
+"""Methods that train on randomised contexts (``experiments/domain-randomisation.yaml``):
+domain-randomised SAC over the whole range, the context methods under the profile's
+``context_curriculum`` (:class:`~arcrl_sumo.experiment.curriculum.ContextLevels`)."""
 CHECKPOINT = "checkpoint.pt"
 RUNS_DIR = Path("runs")
 
@@ -134,7 +138,7 @@ def env_spec(request: TrainRequest, profile: Profile) -> EnvSpec:
         families=dict(profile.families),
         networks=networks,
         split="train",
-        randomise=request.method == "drsac",
+        randomise=request.method in RANDOMISED,
         action=profile.action,
     )
 
@@ -262,6 +266,9 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
     curriculum, progress = profile.curriculum, None
     if curriculum is not None:
         progress = staging.Progress.from_dict(state.get("curriculum"))
+    levels, level_progress = profile.context_curriculum, None
+    if levels is not None and isinstance(agent, ARCRL):
+        level_progress = staging.LevelProgress.from_dict(state.get("context_levels"), levels)
     log = MetricsLog(run_dir, resume_step=state["env_steps"] if resume else None)
     pool = make_pool(
         spec,
@@ -284,12 +291,15 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
             else:
                 policy = rollout_policy(agent, seed=request.seed * 1000 + state["rounds"])
             stage = None if progress is None else curriculum.stages[progress.stage]
-            results = pool.collect(policy, profile.steps_per_collect, restart, stage)
+            level = 1.0 if level_progress is None else level_progress.level
+            results = pool.collect(policy, profile.steps_per_collect, restart, stage, level)
             restart = False
             collected = time.perf_counter()
             transitions, episodes = flatten(results)
             if replay is not None:
-                _store(agent, replay, results, hold=profile.action.hold_steps)
+                near = level_progress is not None and level_progress.backed_off
+                _store(agent, replay, results, hold=profile.action.hold_steps,
+                       near_violations=near)  # fmt: skip
             state["env_steps"] += len(transitions)
             state["episodes"] += len(episodes)
             state["rounds"] += 1
@@ -317,6 +327,19 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
                     lambdas = agent.update_lagrange(measured)
                 row.update({f"lambda_{k}": v for k, v in lambdas.items()})
                 row.update({f"budget_{k}": v for k, v in agent.config.cost_budgets.items()})
+            if level_progress is not None:
+                row["context_level"] = level  # the level this round drew from
+                if isinstance(policy, ActorPolicy):
+                    budget = agent.step_budgets[agent.cost_names.index("collision")]
+                    moved = staging.observe_levels(
+                        levels, level_progress, episodes, budget, state["env_steps"]
+                    )
+                    if moved:
+                        bar.write(
+                            f"context curriculum: level {level:.2f} -> "
+                            f"{level_progress.level:.2f} at {state['env_steps']:,} steps"
+                        )
+                state["context_levels"] = level_progress.as_dict()
             if progress is not None:
                 row["curriculum_stage"] = progress.stage  # the stage this round drew from
                 # The stage answers the learnt policy's outcomes, as the multipliers do.
@@ -462,8 +485,13 @@ def _store(
     observe: bool = True,
     hold: int = 1,
     demonstration: bool = False,
+    near_violations: bool = False,
 ) -> None:
     """Each worker's steps into the replay, as n-step transitions (``config.n_step``).
+
+    With ``near_violations`` (a context curriculum that backed off) the steps with a
+    positive cost that did not end their episode are flagged informative, so an episode
+    replay oversamples them.
 
     With a policy that holds each action for ``hold`` plant steps (``policy_hz`` below 20),
     a transition starts at a step where the policy chose (``Transition.decision``) and
@@ -506,9 +534,19 @@ def _store(
                 "stream": result.worker, "starts": starts, "closed": bool(ends[-1]),
                 "demonstration": demonstration,
                 "category": np.array([t.category for t in transitions], np.int8)[keep],
-                "informative": np.array([t.informative for t in transitions])[keep],
+                "informative": _informative(transitions, near_violations)[keep],
             }  # fmt: skip
         replay.add_batch(**arrays)
+
+
+def _informative(transitions: list, near_violations: bool) -> np.ndarray:
+    """The steps' informative flags, plus their near-violations when asked (see _store)."""
+    flags = np.array([t.informative for t in transitions])
+    if near_violations:
+        costly = np.array([any(v > 0.0 for v in t.costs.values()) for t in transitions])
+        ended = np.array([t.terminated or t.truncated for t in transitions])
+        flags |= costly & ~ended
+    return flags
 
 
 def rollouts(agent: PPO, results: list[Collected], hold: int = 1) -> list[Rollout]:

@@ -59,6 +59,10 @@ class ScenarioConfigError(ValueError):
         self.source, self.field, self.problem = source, field, problem
         super().__init__(f"{source}: {field}: {problem}" if field else f"{source}: {problem}")
 
+    def __reduce__(self):
+        # picklable with its three arguments (a worker process's error reaches its pool)
+        return type(self), (self.source, self.field, self.problem)
+
 
 class FieldProblem(ValueError):
     """An invalid value, with a field path relative to the object that found it.
@@ -74,6 +78,9 @@ class FieldProblem(ValueError):
     def __init__(self, field: str, problem: str) -> None:
         self.field, self.problem = field, problem
         super().__init__(f"{field}: {problem}" if field else problem)
+
+    def __reduce__(self):
+        return type(self), (self.field, self.problem)
 
 
 def join_path(path: str, key: str) -> str:
