@@ -229,21 +229,17 @@ def _probe_parser(top) -> None:
 
 
 def _probe(args: argparse.Namespace) -> int:
+    from arcrl_sumo.analysis import probes
     from arcrl_sumo.experiment import probe
 
     method = probe.check_checkpoint(args.checkpoint)
     tasks = probe.plan(args.checkpoint, args.episodes, args.seed)
     traces = probe.collect(tasks, args.workers, progress=not args.no_progress)
     result = {"checkpoint": str(args.checkpoint), "method": method, "seed": args.seed,
-              **probe.report(traces)}  # fmt: skip
+              **probes.report(traces)}  # fmt: skip
     if args.out is not None:
-        from arcrl_sumo.results.store import atomic_write
-
-        def write(path: Path) -> None:
-            path.write_text(json.dumps({"report": result, "traces": traces}), encoding="utf-8")
-
-        atomic_write(args.out, write)
-    print(json.dumps(result, indent=2) if args.json else probe.format_report(result))
+        probe.save(args.out, result, traces)
+    print(json.dumps(result, indent=2) if args.json else probes.format_report(result))
     return 0
 
 

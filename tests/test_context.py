@@ -422,3 +422,30 @@ def test_episode_replay_oversamples_informative_rows_and_balances_categories():
     assert replay._category[index].mean() == pytest.approx(0.05, abs=0.01)
     with pytest.raises(ValueError, match="category"):
         _stream(replay, 0, 0, 2, category=np.array([0, 7]))
+
+
+def test_the_category_term_teaches_a_linear_head_to_name_the_window_s_context():
+    """Only the category term (the others weighted 0): the head on the posterior sample
+    learns the plant's category from its windows; without labels there is no such term."""
+    torch.manual_seed(0)
+    config = ContextConfig(context_dim=4, hidden_size=32, attention_dim=8, lambda_pred=0.0,
+                           lambda_temp=0.0, lambda_nce=0.0, lambda_kl=0.0)  # fmt: skip
+    estimator = ContextEstimator(3, F, 1, 1, config)
+    gen = torch.Generator().manual_seed(6)
+    held_out, gains = _windows(gen, 200, 12, 3)
+    estimator.update_statistics(held_out.chain[0])
+    assert "category" not in context_loss(estimator, held_out)[1]
+    optimiser = torch.optim.Adam(estimator.parameters(), lr=3e-3)
+    for _ in range(120):
+        batch, batch_gains = _windows(gen, 32, 12, 3)
+        batch = batch._replace(category=(batch_gains > 1.0).long() * 2)  # nominal / behaviour
+        loss, terms, _ = context_loss(estimator, batch)
+        optimiser.zero_grad()
+        loss.backward()
+        optimiser.step()
+    assert terms["category"] < 0.3
+    with torch.no_grad():
+        steps, agents = held_out.chain
+        mean = estimator(steps[:, 3:], agents[:, 3:]).posterior.mean
+        named = estimator.category_head(mean).argmax(dim=-1)
+    assert (named == (gains > 1.0).long() * 2).float().mean() > 0.95

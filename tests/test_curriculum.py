@@ -143,3 +143,23 @@ def test_the_level_cuts_the_randomised_intensity_range():
         assert min(drawn) >= low and max(drawn) <= top + 1e-12
         if level > 0:  # uniform over the cut range: its upper tenth is reached
             assert max(drawn) > low + 0.9 * (top - low)
+
+
+def test_a_backed_off_curriculum_replays_near_violations_but_not_jerk():
+    import numpy as np
+
+    from arcrl_sumo.experiment.rollout import Transition
+    from arcrl_sumo.experiment.train import _informative
+
+    def step(costs, terminated=False, informative=False):
+        zero = np.zeros(2, np.float32)
+        return Transition(zero, zero, 0.0, zero, terminated, False, costs, True, 0, informative)
+
+    steps = [
+        step({"collision": 0.0, "jerk": 3.0}),  # jerk alone: not a near-violation
+        step({"collision": 0.2, "jerk": 0.0}),  # TTC risk on a step that goes on
+        step({"road_departure": 1.0}, terminated=True),  # the violation itself ends it
+        step({"collision": 0.0}, informative=True),  # a shift step stays flagged
+    ]
+    assert _informative(steps, False).tolist() == [False, False, False, True]
+    assert _informative(steps, True).tolist() == [False, True, False, True]

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 
+from arcrl_sumo.analysis import probes
 from arcrl_sumo.analysis.probes import balanced_accuracy, fit_probe
 from arcrl_sumo.experiment import probe
 
@@ -54,6 +55,8 @@ def _trace(condition, timing, index, level, u0=0.02, friction=0.9, seed=0):
     return {
         "condition": condition, "timing": timing, "index": index, "network": "n",
         "outcome": "step_limit", "onset_step": onset, "friction": friction, "step": steps,
+        "t_s": t.tolist(), "experts": ["free_flow", "dense_interaction", "low_friction",
+                                       "degraded_perception"],
         "mean": mean.tolist(), "u": u.tolist(), "gates": gates.tolist(), "fired": fired.tolist(),
         "observed": np.column_stack([np.where(t >= 0, level, 0.0), rng.normal(0, 1, len(t))]
                                     ).tolist(),
@@ -62,7 +65,7 @@ def _trace(condition, timing, index, level, u0=0.02, friction=0.9, seed=0):
 
 def test_the_report_separates_a_visible_context_and_not_an_invisible_one():
     traces, seed = [], 0
-    for timing in probe.TIMINGS:
+    for timing in probes.TIMINGS:
         for index in range(6):
             for condition, level in (("nominal", 0), ("weather", 2.0), ("behaviour", 0),
                                      ("sensor", 2.0)):  # fmt: skip
@@ -71,7 +74,7 @@ def test_the_report_separates_a_visible_context_and_not_an_invisible_one():
     for index in range(6):  # friction: invisible (the same posterior for low and high)
         seed += 1
         traces.append(_trace("friction", "start", index, 0, friction=0.4 + 0.1 * index, seed=seed))
-    result = probe.report(traces)
+    result = probes.report(traces)
     weather = result["probes"]["weather/start"]
     assert weather["meets_target"] and weather["target_accuracy"] > 0.95
     assert result["probes"]["sensor/mid"]["bins"]["5-10s"]["balanced_accuracy"] > 0.95
@@ -94,7 +97,7 @@ def test_the_report_separates_a_visible_context_and_not_an_invisible_one():
     # the first column, from the onset on
     assert result["probes"]["sensor/start"]["observation_baseline"]["target_accuracy"] > 0.95
     assert result["detector"]["weather"] == {"episodes": 6, "before_10s": 0, "after_10s": 6}
-    text = probe.format_report(result)
+    text = probes.format_report(result)
     assert "weather/start" in text and "low_friction" in text
 
 

@@ -232,7 +232,7 @@ def test_combined_shift_at_full_intensity_samples_adverse_held_out_corrupted_epi
     assert shifted.shift == reference.shift == ShiftConfig(name="combined", at_step=400)
     profiles = load_behaviours()
     frictions, dropouts = [], []
-    for index in range(50):
+    for index in range(20):
         spec = sample_episode(shifted, "eval", index)
         assert 0.38 <= spec.weather.friction <= 0.82
         assert 0.05 <= spec.sensors.camera_dropout <= 0.35

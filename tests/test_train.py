@@ -168,6 +168,7 @@ def test_resume_after_kill_matches_an_uninterrupted_run(tmp_path, method):
         }
 
 
+@pytest.mark.slow  # Ray's start-up is most of its minute; Ray is an optional extra
 def test_ray_workers_collect_the_same_steps_as_the_local_pool():
     # The fast case of the Ray backend (the whole training run on Ray is the slow test
     # below): same spec, seed and worker count, the same transitions bit for bit.
@@ -316,7 +317,10 @@ def test_a_trained_checkpoint_drives_in_simulate_with_and_without_the_shield(tmp
         (line,) = result.stdout.splitlines()
         rows[shield] = json.loads(line)
         assert rows[shield]["controller"] == "policy" and rows[shield]["steps"] > 0
-    assert sum(rows["on"]["shield"].values()) == rows["on"]["steps"]
+    # every cycle is accepted, projected or replaced; overruns of the time budget (a loaded
+    # machine) are counted beside them
+    outcomes = {k: v for k, v in rows["on"]["shield"].items() if k != "overrun"}
+    assert sum(outcomes.values()) == rows["on"]["steps"]
     # The CLI's episode is the one the loop gives in-process with the same controller.
     env = DriveEnv(family="nominal-urban", network="x4_signal_fixed_1x1", split="eval")
     try:

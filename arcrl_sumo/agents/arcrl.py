@@ -98,6 +98,7 @@ def context_config(config: ARCRLConfig) -> ContextConfig:
         lambda_temp=config.lambda_temp,
         lambda_nce=config.lambda_nce,
         lambda_kl=config.lambda_kl,
+        lambda_category=config.lambda_category,
     )
 
 
@@ -262,7 +263,10 @@ class ARCRL(CSAC):
             self.context.update_statistics(chain.steps[:, -1][windows.valid[:, -1]])
             target, target_mask = prediction_target(windows.obs[:, length])
             target_mask &= (windows.valid[:, length - 1] & windows.valid[:, length])[:, None]
-            pair = ContextBatch(chain, length, windows.action[:, length - 1], target, target_mask)
+            pair = ContextBatch(
+                chain, length, windows.action[:, length - 1], target, target_mask,
+                windows.category,
+            )  # fmt: skip
             loss, terms, current = context_loss(self.context, pair, self.context_generator)
             optimizer_step(self.context_optimizer, loss)
             posterior = Posterior(current.posterior.mean.detach(), current.posterior.var.detach())

@@ -300,6 +300,8 @@ class ARCRLConfig(CSACConfig):
         lambda_temp: Weight of the temporal-consistency term.
         lambda_nce: Weight of the InfoNCE term.
         lambda_kl: Weight of the KL to N(0, I).
+        lambda_category: Weight of the category term added to Eq. 4 (see
+            :class:`~arcrl_sumo.agents.context.ContextConfig`).
         radius_m: Agents within this distance enter the context's attention [m].
         wheelbase_m: Wheelbase of the single-track model behind the step features' model
             errors (the ego's; see :func:`~arcrl_sumo.agents.context.step_features`).
@@ -353,6 +355,7 @@ class ARCRLConfig(CSACConfig):
     lambda_temp: float = field(default=0.1, metadata=_range(0.0, 1e6))
     lambda_nce: float = field(default=0.1, metadata=_range(0.0, 1e6))
     lambda_kl: float = field(default=1e-3, metadata=_range(0.0, 1e6))
+    lambda_category: float = field(default=1.0, metadata=_range(0.0, 1e6))
     radius_m: float = field(default=70.0, metadata=_range(0.0, 1e4))
     wheelbase_m: float = field(default=2.8, metadata=_range(0.1, 100.0))
     num_experts: int = field(default=4, metadata=_range(1, 64))

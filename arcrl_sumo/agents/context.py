@@ -59,6 +59,8 @@ AGENTS = OBSERVATION_LAYOUT["agents"]
 SCALAR_SIZE = (SCALAR_HEAD.stop - SCALAR_HEAD.start) + (SCALAR_TAIL.stop - SCALAR_TAIL.start)
 RESIDUALS = ("yaw_rate_residual", "lateral_residual")
 """The one-step model errors among the step features (see :func:`step_features`)."""
+CATEGORIES = 4
+"""Context categories the category head names (``agents.replay.CONTEXT_CATEGORIES``)."""
 PREDICTED_AGENTS = 4
 """Nearest agent slots whose next (s, d) the dynamics head predicts."""
 TARGET_SIZE = 5 + 2 * PREDICTED_AGENTS
@@ -127,6 +129,13 @@ class ContextConfig:
         lambda_temp: Weight of the temporal-consistency loss.
         lambda_nce: Weight of the InfoNCE loss.
         lambda_kl: Weight of the KL to N(0, I).
+        lambda_category: Weight of the category term, an addition to Eq. 4: a linear head
+            on the posterior sample must name the window's context category (nominal,
+            weather, behaviour, sensor: the simulator's label of the transition). Without
+            it (0) the self-supervised terms alone left the conditions unreadable from
+            the posterior mean (``arcrl probe`` balanced accuracy 0.42-0.73 where the
+            window's own observation scalars gave 0.83-1.0 for weather and sensor;
+            docs/learning.md).
         nce_temperature: Temperature of the InfoNCE logits (cosine similarities / it).
         log_var_min: Lower bound of the posterior log-variance.
         log_var_max: Upper bound of the posterior log-variance.
@@ -141,6 +150,7 @@ class ContextConfig:
     lambda_temp: float = field(default=0.1, metadata=_range(0.0, 1e6))
     lambda_nce: float = field(default=0.1, metadata=_range(0.0, 1e6))
     lambda_kl: float = field(default=1e-3, metadata=_range(0.0, 1e6))
+    lambda_category: float = field(default=1.0, metadata=_range(0.0, 1e6))
     nce_temperature: float = field(default=0.1, metadata=_range(1e-6, 1e6))
     log_var_min: float = -8.0
     log_var_max: float = 2.0
@@ -252,6 +262,7 @@ class ContextEstimator(nn.Module):
         self.state_norm = nn.LayerNorm(hidden)
         self.mean_head = nn.Linear(hidden, config.context_dim)
         self.log_var_head = nn.Linear(hidden, config.context_dim)
+        self.category_head = nn.Linear(config.context_dim, CATEGORIES)
         self.predictor = nn.Sequential(
             nn.Linear(config.context_dim + hidden + config.attention_dim + action_dim, hidden),
             nn.ReLU(),
@@ -356,7 +367,8 @@ class ContextBatch(NamedTuple):
     its first ``window`` steps, the second (the later one) its last ``window``. ``action``
     (B, A) is the action at the first window's last step and ``target`` (B, D) the state it
     led to (the prediction head's target), ``target_mask`` (B, D) which of its entries
-    exist (absent agents do not).
+    exist (absent agents do not). ``category`` (B,): the context category of the second
+    window's last step (None: no category term).
     """
 
     chain: tuple[torch.Tensor, torch.Tensor]
@@ -364,6 +376,7 @@ class ContextBatch(NamedTuple):
     action: torch.Tensor
     target: torch.Tensor
     target_mask: torch.Tensor
+    category: torch.Tensor | None = None
 
 
 def context_loss(
@@ -402,6 +415,10 @@ def context_loss(
         + config.lambda_kl * kl
     )
     terms = {"pred": pred.item(), "temp": temp.item(), "nce": nce.item(), "kl": kl.item()}
+    if batch.category is not None and config.lambda_category > 0:
+        category = F.cross_entropy(estimator.category_head(other), batch.category)
+        total = total + config.lambda_category * category
+        terms["category"] = category.item()
     return total, terms, second
 
 

@@ -490,8 +490,8 @@ def _store(
     """Each worker's steps into the replay, as n-step transitions (``config.n_step``).
 
     With ``near_violations`` (a context curriculum that backed off) the steps with a
-    positive cost that did not end their episode are flagged informative, so an episode
-    replay oversamples them.
+    positive safety cost (:data:`NEAR_VIOLATION_CHANNELS`) that did not end their episode
+    are flagged informative, so an episode replay oversamples them.
 
     With a policy that holds each action for ``hold`` plant steps (``policy_hz`` below 20),
     a transition starts at a step where the policy chose (``Transition.decision``) and
@@ -539,11 +539,19 @@ def _store(
         replay.add_batch(**arrays)
 
 
+NEAR_VIOLATION_CHANNELS = ("collision", "road_departure", "red_light")
+"""Cost channels whose positive cost on a step that goes on marks a near-violation (the
+collision channel's TTC risk, a margin to the road edge or a red light; not jerk)."""
+
+
 def _informative(transitions: list, near_violations: bool) -> np.ndarray:
     """The steps' informative flags, plus their near-violations when asked (see _store)."""
     flags = np.array([t.informative for t in transitions])
     if near_violations:
-        costly = np.array([any(v > 0.0 for v in t.costs.values()) for t in transitions])
+        costly = np.array([
+            any(t.costs.get(name, 0.0) > 0.0 for name in NEAR_VIOLATION_CHANNELS)
+            for t in transitions
+        ])  # fmt: skip
         ended = np.array([t.terminated or t.truncated for t in transitions])
         flags |= costly & ~ended
     return flags
