@@ -111,8 +111,8 @@ def test_the_probe_families_realise_each_condition_from_its_onset():
     assert (dry.weather.friction.low, dry.weather.friction.high) == (0.38, 1.0)
     assert dry.weather.rain_intensity.high == 0.0
     tasks = probe.plan("ck.pt", episodes=3, seed=10)
-    assert len(tasks) == 3 * (len(probe.CONDITIONS) * 2 + 1)
-    assert sorted({t.index for t in tasks}) == [10, 11, 12]
+    assert len(tasks) == 3 * (len(probe.CONDITIONS) * 2 + 2)
+    assert sorted({t.index for t in tasks if t.condition != "friction"}) == [10, 11, 12]
     with pytest.raises(ValueError, match="condition"):
         probe.probe_family("fog", "start")
 

@@ -7,8 +7,8 @@ held-out (``eval``) town episodes of ``nominal-urban``:
   driving, each either from the start of the drive (``start``) or switched on unannounced
   at control step 400 (``mid``; the nominal "onset" is the same step). Every probe episode
   is cut 12 s after its onset.
-* **Probes.** Per condition and timing, a class-balanced linear probe
-  (:mod:`arcrl_sumo.analysis.probes`) from the posterior mean to "this condition vs
+* **Probes** (the report: :mod:`arcrl_sumo.analysis.probes`). Per condition and timing, a
+  class-balanced linear probe from the posterior mean to "this condition vs
   nominal", fitted on the decisions of the even-numbered episodes between 0 and 10 s
   after the onset and scored on the odd-numbered (held-out) ones, per time bin after the
   onset. The issue's bar: balanced accuracy >= 0.8 by 5 s after the start (the 2.5-5 s
@@ -74,14 +74,13 @@ def probe_family(condition: str, timing: str):
     Raises:
         ValueError: for an unknown condition or timing.
     """
+    from arcrl_sumo.experiment.curriculum import Stage
     from arcrl_sumo.scenarios.config import Uniform
     from arcrl_sumo.scenarios.sampler import load_family
     from arcrl_sumo.scenarios.shifts import apply_shift
 
     if timing not in TIMINGS:
         raise ValueError(f"probe timing must be one of {TIMINGS}, got {timing!r}")
-    from arcrl_sumo.experiment.curriculum import Stage
-
     family = Stage(name="towns", categories=("towns",)).family(load_family(FAMILY))
     if condition == "friction":
         weather = dataclasses.replace(
@@ -117,14 +116,20 @@ def check_checkpoint(checkpoint: str | Path) -> str:
 
 
 def plan(checkpoint: str | Path, episodes: int, seed: int = 0) -> list[ProbeTask]:
-    """Every probe episode: ``episodes`` per (condition, timing), plus friction episodes."""
+    """Every probe episode: ``episodes`` per (condition, timing), and friction episodes.
+
+    Twice as many friction episodes: their probe keeps only the ones below 0.6 and from 0.8
+    up (about two thirds).
+    """
     tasks = [
         ProbeTask(str(checkpoint), condition, timing, seed + k)
         for timing in TIMINGS
         for condition in CONDITIONS
         for k in range(episodes)
     ]
-    tasks += [ProbeTask(str(checkpoint), "friction", "start", seed + k) for k in range(episodes)]
+    tasks += [
+        ProbeTask(str(checkpoint), "friction", "start", seed + k) for k in range(2 * episodes)
+    ]
     return tasks
 
 
