@@ -7,7 +7,7 @@ STAMP := $(VENV)/.installed
 # Passed through to the CLI by `make train` / `make eval-shift`.
 TOWN ?= all
 SHIFT ?= combined
-METHOD ?= csac
+METHOD ?= arcrl
 PROFILE ?= small
 SEED ?= 0
 WORKERS ?=
