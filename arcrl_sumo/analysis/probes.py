@@ -230,10 +230,9 @@ def _friction(traces: Sequence[Mapping]) -> dict:
 
 
 def _window_mean(trace: Mapping, key: str, window) -> np.ndarray | None:
-    t = np.asarray(trace["t_s"], dtype=np.float64)
-    values = np.asarray(trace[key], dtype=np.float64).reshape(len(t), -1)
-    keep = (t >= window[0]) & (t < window[1])
-    return values[keep].mean(axis=0) if keep.any() else None
+    """The mean of a trace's ``key`` over its decisions inside ``window`` (None: none)."""
+    t, values = _samples(trace, window, key)
+    return values.mean(axis=0) if len(t) else None
 
 
 def _uncertainty(by) -> dict:
@@ -307,10 +306,8 @@ def _detector(by) -> dict:
         before = after = 0
         traces = by.get((condition, "mid"), [])
         for trace in traces:
-            t = np.asarray(trace["t_s"], dtype=np.float64)
-            fired = np.asarray(trace["fired"]) > 0
-            before += int((fired & (t >= -10.0) & (t < 0.0)).sum())
-            after += int((fired & (t >= 0.0) & (t < 10.0)).sum())
+            before += int((_samples(trace, (-10.0, 0.0), "fired")[1] > 0).sum())
+            after += int((_samples(trace, (0.0, 10.0), "fired")[1] > 0).sum())
         out[condition] = {"episodes": len(traces), "before_10s": before, "after_10s": after}
     return out
 
