@@ -5,8 +5,9 @@ and 2-D action; constrained SAC with the four cost channels and 3 cost critics e
 update is the full ``update(batch)`` call (all critics, actor, temperature, targets), on a
 batch already sampled; replay sampling is timed as its own row. ARCRL's update includes its
 context estimator (a step of Eq. 4 every ``context_every`` updates, the context of every
-row otherwise: windows of 25 + 2 transitions from an episode replay) and its row reports
-``over_csac_heads``, its cost against the constrained SAC it extends, in the same run.
+row otherwise: chains of the window plus the pair shift, 25 + 25 transitions by default,
+from an episode replay) and its row reports ``over_csac_heads``, its cost against the
+constrained SAC it extends, in the same run.
 Baseline in the same run: one forward + backward pass of a plain MLP of the critic's size
 (obs + action -> 256 -> 256 -> 1) on the same batch, so ``over_mlp_fwd_bwd`` compares
 across machines. ``per_s`` is 1 / median (robust to other load on shared machines);
@@ -131,7 +132,8 @@ def _cases(low: list[float], high: list[float], buffer: ReplayBuffer) -> list[tu
         ("BC update (nll)", bc_update),
         ("replay sample", lambda: buffer.sample(BATCH)),
         (
-            "episode replay sample with windows (25 + 2)",
+            f"episode replay sample with windows ({arcrl.config.context_window} + "
+            f"{arcrl.config.context_shift})",
             lambda: episodes.sample_windows(BATCH, arcrl.chain_length),
         ),
     ]
