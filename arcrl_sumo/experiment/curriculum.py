@@ -31,6 +31,7 @@ import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
+from arcrl_sumo.contract.control import CONTROL_PERIOD_S
 from arcrl_sumo.scenarios.config import (
     Category,
     FamilyConfig,
@@ -289,10 +290,6 @@ class LevelProgress:
         )
 
 
-STEPS_PER_SECOND = 20
-"""Control steps per second of travel time (an episode row's ``travel_time_s``)."""
-
-
 def observe_levels(
     levels: ContextLevels,
     progress: LevelProgress,
@@ -311,7 +308,7 @@ def observe_levels(
         if abs(float(episode.get("context_level", progress.level)) - progress.level) > 1e-9:
             continue
         cost = float((episode.get("costs") or {}).get("collision", 0.0))
-        steps = max(float(episode.get("travel_time_s", 0.0)) * STEPS_PER_SECOND, 1.0)
+        steps = max(float(episode.get("travel_time_s", 0.0)) * round(1.0 / CONTROL_PERIOD_S), 1.0)
         progress.trial.append([float(bool(episode.get("completed"))), cost, steps])
         if len(progress.trial) < levels.window:
             continue

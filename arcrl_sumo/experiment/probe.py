@@ -38,6 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from arcrl_sumo.agents.experts import EXPERTS
+from arcrl_sumo.contract.control import CONTROL_PERIOD_S
 from arcrl_sumo.contract.observation import SCALAR_HEAD, SCALAR_TAIL
 
 FAMILY = "nominal-urban"
@@ -48,9 +49,10 @@ MID_STEP = 400
 """Control step of the mid-episode onset (the shifts' own ``at_step``, 20 s at 20 Hz)."""
 HORIZON_S = 12.0
 """Seconds each probe episode runs after its onset."""
+STEPS_PER_S = round(1.0 / CONTROL_PERIOD_S)
+"""Control steps per second (20)."""
 RAW_WINDOW = 25
 """Decisions the observation baseline averages (the estimator's 2.5 s window at 10 Hz)."""
-STEPS_PER_S = 20
 
 
 @dataclass(frozen=True)
@@ -176,7 +178,7 @@ class ProbeWorker:
             rows.append((step, mean, d.get("context_u", float("nan")), gates,
                          d.get("detector_fired", 0.0), scalars))  # fmt: skip
 
-        limit = task.onset_step + int(HORIZON_S * STEPS_PER_S)
+        limit = task.onset_step + round(HORIZON_S * STEPS_PER_S)
         result = run_episode(self.env, controller, task.index, on_step, limit)
         spec = getattr(self.env.episode, "spec", None)
         scalars = np.asarray([r[5] for r in rows], dtype=np.float64).reshape(len(rows), -1)
