@@ -93,13 +93,15 @@ def _simulate_parser(top, dirs: argparse.ArgumentParser) -> None:
     simulate.add_argument(
         "--controller",
         default="expert",
-        help="constant, random, expert, base, policy (with --checkpoint) or a plugin's name",
+        help="constant, random, expert, base, policy or arcrl (with --checkpoint) or a "
+        "plugin's name",
     )
     simulate.add_argument(
         "--checkpoint",
         type=Path,
         metavar="PATH",
-        help="training checkpoint to drive with (--controller policy)",
+        help="training checkpoint to drive with (--controller policy: any method's; "
+        "--controller arcrl: an arcrl run's, through the runtime controller)",
     )
     simulate.add_argument("--family", default="nominal-urban", help="scenario family")
     simulate.add_argument("--network", help="network name (default: sampled from the family)")
@@ -133,6 +135,13 @@ def _simulate_parser(top, dirs: argparse.ArgumentParser) -> None:
         choices=("on", "off"),
         default="off",
         help="pass every action through the safety shield (status counts in the rows)",
+    )
+    simulate.add_argument(
+        "--adapt",
+        choices=("on", "off"),
+        default="on",
+        help="--controller arcrl: online adaptation of the experts' adapters (decisions in "
+        "the rows' 'adaptation')",
     )
 
 
@@ -185,6 +194,12 @@ def _eval_shift_parser(top) -> None:
     evaluate.add_argument("--backend", choices=("local", "ray"), default="local")
     evaluate.add_argument("--address", help="Ray cluster address (ray backend)")
     evaluate.add_argument("--shield", choices=("on", "off"), default="off")
+    evaluate.add_argument(
+        "--adapt",
+        choices=("on", "off"),
+        default="on",
+        help="arcrl checkpoints: online adaptation (off: labelled arcrl-frozen)",
+    )
     evaluate.add_argument("--out", type=Path, help="results directory (results/eval-SHIFT)")
     evaluate.add_argument("--no-progress", action="store_true", help="no progress bar")
 
@@ -414,11 +429,14 @@ def _simulate(args: argparse.Namespace) -> int:
 
     if args.networks_dir:
         os.environ["ARCRL_NETWORKS_DIR"] = os.pathsep.join(map(str, args.networks_dir))
-    if (args.controller == "policy") != (args.checkpoint is not None):
-        raise ValueError("--controller policy and --checkpoint PATH go together")
+    if (args.controller in CHECKPOINT_CONTROLLERS) != (args.checkpoint is not None):
+        raise ValueError("--controller policy or arcrl and --checkpoint PATH go together")
     kwargs = {"checkpoint": args.checkpoint} if args.checkpoint is not None else {}
+    runtime = args.controller == "arcrl"
+    if runtime:  # the runtime controller runs the shield itself
+        kwargs |= {"shield": args.shield, "adapt": args.adapt}
     controller = make(args.controller, **kwargs)
-    if args.shield == "on":
+    if args.shield == "on" and not runtime:
         from arcrl_sumo.control.shielded import ShieldedController
 
         controller = ShieldedController(controller)
@@ -446,9 +464,14 @@ def _simulate(args: argparse.Namespace) -> int:
                 row["shield"] = dict(controller.counts)
             if result.started and controller.summary():
                 row["policy"] = controller.summary()
+            if result.started and getattr(controller, "decisions", None):
+                row["adaptation"] = [d.as_dict() for d in controller.decisions]
             _print_episode(row, args.json)
     finally:
         env.close()
+        close = getattr(controller, "close", None)
+        if close is not None:
+            close()
         if log is not None:
             log.close()
     return 0
@@ -465,9 +488,13 @@ def _category_source(family: str, category: str, split: str):
     return mixed_source(EnvSpec(families={family: 1.0}, networks=networks, split=split))
 
 
-LOGGED = ("shield", "context_", "gate_", "detector_")
-"""Controller diagnostics the step log keeps: the shield's, ARCRL's context and gates (the
-step's costs by channel, ``cost_<name>``, come with every row)."""
+LOGGED = ("shield", "context_", "gate_", "detector_", "adapt_")
+"""Controller diagnostics the step log keeps: the shield's, ARCRL's context and gates, the
+runtime controller's adaptation state (the step's costs by channel, ``cost_<name>``, come
+with every row)."""
+
+CHECKPOINT_CONTROLLERS = ("policy", "arcrl")
+"""Controllers that drive a training checkpoint (``--checkpoint``)."""
 
 
 def _step_logger(log, env, controller, index: int, shielded: bool):
@@ -559,6 +586,7 @@ def _eval_shift(args: argparse.Namespace) -> int:
         backend=args.backend,
         address=args.address,
         shield=args.shield == "on",
+        adapt=args.adapt == "on",
         out_dir=args.out,
         progress=not args.no_progress,
     )

@@ -382,19 +382,7 @@ class ARCRL(CSAC):
     def _trust_region(self, obs, posterior, u, old, before, mean_u) -> tuple[float, float]:
         """Halve the actor's step until its mean KL fits Eq. 11's bound; (KL, step scale)."""
         bound = trust_region(self.config.trust_region, self.config.beta_u, mean_u)
-        after = [p.detach().clone() for p in self.actor.parameters()]
-        scale = 1.0
-        for _ in range(8):
-            with torch.no_grad():
-                new = self.actor(obs, posterior.mean, u)
-                kl = float(policy_kl(new, old).mean())
-            if kl <= bound:
-                break
-            scale *= 0.5
-            with torch.no_grad():
-                for p, b, a in zip(self.actor.parameters(), before, after, strict=True):
-                    p.copy_(b + scale * (a - b))
-        return kl, scale
+        return fit_trust_region(self.actor, (obs, posterior.mean, u), old, before, bound)
 
     # -----------------------------------------------------------------------------------
     # Checkpoints
@@ -445,6 +433,34 @@ def policy_kl(new, old) -> torch.Tensor:
         Posterior(new.mean, (2.0 * new.log_std).exp()),
         Posterior(old.mean, (2.0 * old.log_std).exp()),
     )
+
+
+def fit_trust_region(
+    actor: nn.Module,
+    inputs: tuple[torch.Tensor, torch.Tensor, torch.Tensor],
+    old,
+    before: Sequence[torch.Tensor],
+    bound: float,
+    halvings: int = 8,
+) -> tuple[float, float]:
+    """Halve an actor's last step until its mean KL to ``old`` fits ``bound`` (Eq. 11).
+
+    ``inputs`` is the actor's (observation, context mean, u), ``old`` its pass before the
+    step and ``before`` its parameters then (in ``actor.parameters()`` order). The step is
+    halved at most ``halvings`` times. Returns (the KL after, the step's scale).
+    """
+    after = [p.detach().clone() for p in actor.parameters()]
+    scale = 1.0
+    for _ in range(halvings):
+        with torch.no_grad():
+            kl = float(policy_kl(actor(*inputs), old).mean())
+        if kl <= bound:
+            break
+        scale *= 0.5
+        with torch.no_grad():
+            for p, b, a in zip(actor.parameters(), before, after, strict=True):
+                p.copy_(b + scale * (a - b))
+    return kl, scale
 
 
 class ContextTracker:

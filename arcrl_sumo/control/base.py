@@ -78,6 +78,7 @@ _LAZY = {
     "expert": "arcrl_sumo.control.expert",
     "policy": "arcrl_sumo.control.policy",
     "shielded": "arcrl_sumo.control.shielded",
+    "arcrl": "arcrl_sumo.control.runtime",
 }
 """Built-in controllers by the module that registers them, imported on first use (the
 registry imports none of them: no import circle, and the shield's cvxpy loads only when

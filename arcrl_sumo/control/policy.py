@@ -82,11 +82,15 @@ class ContextActorPolicy(ActorPolicy):
         self.estimator = copy.deepcopy(agent.context).cpu().eval()
         self.tracker = ContextTracker(self.estimator, agent.config, agent.action_dim)
         self._diagnostics: dict[str, float] = {}
+        self.last_input: tuple[torch.Tensor, torch.Tensor, torch.Tensor] | None = None
+        """The last decision's normalised observation (O,), context mean (C,) and u (),
+        what the actor acted on (the runtime controller stores them for adaptation)."""
         self._clear_summary()
 
     def reset(self, episode) -> None:
         """A new episode: no history, an empty summary."""
         self.tracker.reset()
+        self.last_input = None
         self._clear_summary()
 
     def _clear_summary(self) -> None:
@@ -109,6 +113,7 @@ class ContextActorPolicy(ActorPolicy):
                     obs, posterior.mean, u, self.tracker.exploration, self._generator
                 )
         action = self.scaler.from_unit(unit).numpy().astype(np.float32)[0]
+        self.last_input = (obs[0], posterior.mean[0], u[0])
         self.tracker.record(action)
         self._decisions += 1
         self._u += float(u[0])

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from arcrl_sumo.contract import StepContext
@@ -54,11 +56,26 @@ class ShieldedController(Controller):
 
     def act(self, observation: np.ndarray, context: StepContext) -> np.ndarray:
         """The inner controller's proposal, filtered by the shield."""
-        proposal = self.inner.act(observation, context)
+        return self.filter(self.inner.act(observation, context), context)
+
+    def filter(self, proposal: np.ndarray, context: StepContext) -> np.ndarray:
+        """The shield's final action for ``proposal`` this cycle (counted, reported)."""
+        action, self.report = self.shield.filter(proposal, self._input(context))
+        self._count(self.report)
+        return action
+
+    def replace(self, context: StepContext, reason: str, proposal=(math.nan, math.nan)):
+        """The shield's emergency action instead of any proposal, for ``reason``."""
+        action, self.report = self.shield.replace(proposal, self._input(context), reason)
+        self._count(self.report)
+        return action
+
+    def _input(self, context: StepContext) -> ShieldInput:
         friction = self.friction.update(context.world.ego, context.world.grade_rad)
-        inp = ShieldInput.from_context(context, friction, self.params)
-        action, self.report = self.shield.filter(proposal, inp)
-        report, counts = self.report, self.counts
+        return ShieldInput.from_context(context, friction, self.params)
+
+    def _count(self, report: ShieldReport) -> None:
+        counts = self.counts
         counts[report.status] += 1
         counts["overrun"] += int(report.overrun)
         if report.status != ACCEPTED:  # the causes of each intervention, and the reasons
@@ -68,7 +85,6 @@ class ShieldedController(Controller):
             if report.reason:
                 key = f"reason:{report.reason}"
                 counts[key] = counts.get(key, 0) + 1
-        return action
 
     def summary(self) -> dict[str, float]:
         """The inner controller's episode summary."""

@@ -28,6 +28,9 @@ from arcrl_sumo.results.store import ResultsStore, episode_key, evaluation_row
 FAMILIES = ("nominal-urban", "dense-highway", "adverse-weather", "combined-shift")
 REFERENCES = ("expert", "base")
 CHECKPOINT = "checkpoint.pt"
+RUNTIME_METHOD = "arcrl"
+"""The method whose checkpoints run the runtime controller (``--controller arcrl``); every
+other method's run the checkpoint's deterministic policy (``--controller policy``)."""
 
 
 @dataclass(frozen=True)
@@ -43,6 +46,7 @@ class Task:
         intensity: Shift intensity.
         index: Evaluation episode index.
         shield: Wrap the policy in the safety shield.
+        adapt: An arcrl checkpoint adapts online (the runtime controller's adaptation).
     """
 
     method: str
@@ -53,6 +57,7 @@ class Task:
     intensity: float
     index: int
     shield: bool = False
+    adapt: bool = True
 
 
 @dataclass(frozen=True)
@@ -72,6 +77,9 @@ class EvalRequest:
         backend: ``local`` or ``ray``.
         address: Ray cluster address.
         shield: Wrap every policy in the shield.
+        adapt: arcrl checkpoints run the runtime controller with online adaptation on
+            (off: the same controller, the checkpoint's adapters throughout; the method is
+            then labelled ``arcrl-frozen``).
         out_dir: Results directory (None: ``results/eval-<shift>``).
         progress: Show a progress bar.
     """
@@ -88,6 +96,7 @@ class EvalRequest:
     backend: str = "local"
     address: str | None = None
     shield: bool = False
+    adapt: bool = True
     out_dir: Path | None = None
     progress: bool = True
 
@@ -117,10 +126,22 @@ def plan(request: EvalRequest, episodes: int) -> list[Task]:
         (name, None, None) for name in request.references
     ]
     for method, town, seed, path in find_checkpoints(request.runs_dir, request.methods):
+        if method == RUNTIME_METHOD and not request.adapt:
+            method = f"{RUNTIME_METHOD}-frozen"
         label = method if town == "all" else f"{method}@{town}"
         policies.append((label, seed, str(path)))
     return [
-        Task(method, seed, path, family, request.shift, intensity, index, request.shield)
+        Task(
+            method,
+            seed,
+            path,
+            family,
+            request.shift,
+            intensity,
+            index,
+            shield=request.shield,
+            adapt=request.adapt,
+        )
         for method, seed, path in policies
         for family in request.families
         for index in range(episodes)
@@ -178,11 +199,15 @@ class EvalWorker:
 
         key = (task.method, task.checkpoint, task.shield)
         if key not in self._policies:
+            runtime = task.method.split("@")[0] in (RUNTIME_METHOD, f"{RUNTIME_METHOD}-frozen")
             if task.checkpoint is None:
                 controller = make(task.method)
+            elif runtime:  # the runtime controller runs the shield itself
+                controller = make(RUNTIME_METHOD, checkpoint=task.checkpoint,
+                                  shield=task.shield, adapt=task.adapt)  # fmt: skip
             else:
                 controller = make("policy", checkpoint=task.checkpoint)
-            if task.shield:
+            if task.shield and not (task.checkpoint is not None and runtime):
                 from arcrl_sumo.control.shielded import ShieldedController
 
                 controller = ShieldedController(controller)
@@ -204,20 +229,27 @@ class EvalWorker:
         if interface is not None:  # a checkpoint: its action interface, its teacher
             extra["action"] = interface.kind
             extra["demonstrations"] = bool(policy.demonstrations)
+        controller_name = task.method if task.checkpoint is None else "policy"
+        if getattr(controller, "decisions", None) is not None:
+            controller_name = RUNTIME_METHOD
         return evaluation_row(
             result.metrics,
             method=task.method,
             train_seed=task.train_seed,
             shift=task.shift,
             intensity=task.intensity,
-            controller=task.method if task.checkpoint is None else "policy",
+            controller=controller_name,
             steps=result.steps,
             **extra,
         )
 
     def close(self) -> None:
-        """Stop SUMO."""
+        """Stop SUMO and the controllers' threads."""
         self.env.close()
+        for controller in self._policies.values():
+            close = getattr(controller, "close", None)
+            if close is not None:
+                close()
 
 
 _WORKER: EvalWorker | None = None

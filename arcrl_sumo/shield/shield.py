@@ -142,8 +142,9 @@ class ShieldReport:
         reason: Why the emergency controller took over ("" otherwise): non_finite_proposal,
             solver_failure, non_finite_solution, infeasible, not_recovering (a hard
             barrier left negative and falling, replaced by the better fallback of
-            :meth:`Shield._fallback`) or
-            over_budget.
+            :meth:`Shield._fallback`), over_budget, or a caller's reason given to
+            :meth:`Shield.replace` (late_policy: the runtime controller's policy output
+            came after its budget).
         rate_limited: A rate-limit box bound the projected action.
         tracks: Tracks given to the shield.
         tracks_constrained: Tracks left after the interaction prefilter.
@@ -365,6 +366,19 @@ class Shield:
         return self._finish(
             PROJECTED, a_t, action, tuple(active), start, result, summary, "", rate_limited
         )
+
+    def replace(
+        self, proposal, shield_input: ShieldInput, reason: str
+    ) -> tuple[np.ndarray, ShieldReport]:
+        """The emergency action in place of ``proposal`` without a QP, for ``reason``.
+
+        For a caller that cannot use the proposal at all (the runtime controller's late
+        policy output): the cycle is reported ``replaced`` with that reason.
+        """
+        start = time.perf_counter()
+        a_t = np.asarray(proposal, dtype=float).reshape(-1)
+        action = self.emergency_action(shield_input)
+        return self._finish(REPLACED, a_t, action, (), start, reason=reason)
 
     # -- steps of the cycle ------------------------------------------------------------
 
