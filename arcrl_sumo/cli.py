@@ -41,6 +41,7 @@ def build_parser() -> argparse.ArgumentParser:
     _report_parser(top)
     _budgets_parser(top)
     _probe_parser(top)
+    _recovery_parser(top)
     return parser
 
 
@@ -258,6 +259,38 @@ def _probe(args: argparse.Namespace) -> int:
     return 0
 
 
+def _recovery_parser(top) -> None:
+    """``arcrl recovery``."""
+    recovery = top.add_parser(
+        "recovery", help="an arcrl checkpoint after an unannounced shift, adaptation on vs off"
+    )
+    recovery.add_argument("--checkpoint", type=Path, required=True, help="arcrl checkpoint")
+    recovery.add_argument(
+        "--episodes", type=_positive_int, default=40, help="paired episodes (each on and off)"
+    )
+    recovery.add_argument("--seed", type=int, default=0, help="first evaluation episode index")
+    recovery.add_argument("--workers", type=_positive_int, default=2, help="parallel episodes")
+    recovery.add_argument("--out", type=Path, help="write the report and the traces (JSON) here")
+    recovery.add_argument("--json", action="store_true", help="print the report as JSON")
+    recovery.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _recovery(args: argparse.Namespace) -> int:
+    from arcrl_sumo.analysis import recovery as analysis
+    from arcrl_sumo.control.runtime import ARCRLController
+    from arcrl_sumo.experiment import probe, recovery
+
+    ARCRLController(args.checkpoint, adapt=False).close()  # a clear error before any episode
+    tasks = recovery.plan(args.checkpoint, args.episodes, args.seed)
+    traces = recovery.collect(tasks, args.workers, progress=not args.no_progress)
+    result = {"checkpoint": str(args.checkpoint), "seed": args.seed,
+              **analysis.report(traces, recovery.HORIZON_S)}  # fmt: skip
+    if args.out is not None:
+        probe.save(args.out, result, traces)
+    print(json.dumps(result, indent=2) if args.json else analysis.format_report(result))
+    return 0
+
+
 def _budgets(args: argparse.Namespace) -> int:
     from arcrl_sumo.experiment.budgets import calibrate
 
@@ -302,6 +335,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _budgets(args)
         if args.command == "probe":
             return _probe(args)
+        if args.command == "recovery":
+            return _recovery(args)
         if args.command == "report":
             from arcrl_sumo.analysis.report import report_results
 

@@ -5,10 +5,11 @@
 driver, the shield) at 8, 20 and 40 tracked agents, median and p99 of wall time on one
 torch thread. The observation holds min(agents, 12) agent slots (more do not reach the
 policy); the shield sees every agent, in the scenes of ``benchmarks/shield.py`` (the
-typical case: moving traffic, gentle proposals). Baselines in the same run: the shield alone
-and the policy alone on the same inputs. Networks at the `small` profile's size (256 x 256,
-the multi-head cost critic), untrained (the cost does not depend on the weights). Goal:
-p99 <= 3 ms at 40 agents.
+typical case: moving traffic; the proposals are the untrained policy's on random
+observations, so the shield projects often). The policy's and the shield's parts of the
+same cycles are reported beside them (each part's own median and p99). Networks at the
+`small` profile's size (256 x 256, the multi-head cost critic), untrained (the cost does not
+depend on the weights). Goal: p99 <= 3 ms at 40 agents.
 
 **Adaptation** rows: a trip replayed in real time (one cycle every 50 ms) with adaptation
 open throughout, in the ``cpu`` budget mode (a candidate over its 120 ms of thread CPU
@@ -39,7 +40,7 @@ from benchmarks.shield import EGO_SPEED_MPS, _scene
 HIDDEN = (256, 256)
 AGENTS = (8, 20, 40)
 CYCLES = 1000
-WARMUP = 50
+WARMUP = 200
 TRIP_CYCLES = 600
 INTERFACE = ActionInterface(kind="residual", time_constant_s=0.5, policy_hz=20)
 TARGET_P99_MS = 3.0
@@ -95,43 +96,31 @@ def _controller(agent: ARCRL, shield: bool, config: RuntimeConfig) -> ARCRLContr
 
 def _cycles(count: int, agent: ARCRL) -> list[dict]:
     observations = _observations(min(count, 12), CYCLES + WARMUP)
-    inputs = _inputs(count, CYCLES + WARMUP)
-    feed = iter(())
-
-    def fed_input(context):  # the scene's shield input in place of a SUMO step context
-        return next(feed)
-
-    rows = []
-    samples = {}
-    for case, shield in (("policy alone", False), ("cycle: context + experts + shield", True)):
-        ctrl = _controller(agent, shield, RuntimeConfig(adapt=False))
-        ctrl.shielded._input = fed_input
-        ctrl.reset(_Episode())
-        feed = iter(inputs)
-        took = []
-        for k in range(CYCLES + WARMUP):
-            start = time.perf_counter()
-            ctrl.act(observations[k], object())
-            if k >= WARMUP:
-                took.append(time.perf_counter() - start)
-        samples[case] = took
-        ctrl.close()
-    shield_ctrl = _controller(agent, True, RuntimeConfig(adapt=False))
-    shield_ctrl.reset(_Episode())
-    took = []
-    for k, inp in enumerate(inputs):
-        proposal = np.array([0.0, 0.3 * np.sin(0.05 * k)])
+    feed = iter(_inputs(count, CYCLES + WARMUP))
+    ctrl = _controller(agent, True, RuntimeConfig(adapt=False))
+    ctrl.shielded._input = lambda context: next(feed)  # the scene's input, not a SUMO step's
+    ctrl.reset(_Episode())
+    parts = {"cycle": [], "policy": [], "shield": []}
+    for k in range(CYCLES + WARMUP):
         start = time.perf_counter()
-        shield_ctrl.shielded.shield.filter(proposal, inp)
+        ctrl.act(observations[k], object())
+        took = time.perf_counter() - start
         if k >= WARMUP:
-            took.append(time.perf_counter() - start)
-    samples["shield alone"] = took
-    for case in ("cycle: context + experts + shield", "policy alone", "shield alone"):
-        median, p99 = _percentiles(samples[case])
+            parts["cycle"].append(took)
+            parts["policy"].append(ctrl.last_inference_s)
+            parts["shield"].append(ctrl.shielded.report.total_time_s)
+    ctrl.close()
+    statuses = "/".join(str(ctrl.counts[k]) for k in ("accepted", "projected", "replaced"))
+    rows = []
+    for case, name in (("cycle: context + experts + shield", "cycle"),
+                       ("  of it the policy (context, experts, base driver)", "policy"),
+                       ("  of it the shield", "shield")):  # fmt: skip
+        median, p99 = _percentiles(parts[name])
         rows.append({
             "case": case, "agents": count, "median_ms": round(1e3 * median, 3),
             "p99_ms": round(1e3 * p99, 3),
-            "target_p99_ms": TARGET_P99_MS if case.startswith("cycle") and count == 40 else "",
+            "target_p99_ms": TARGET_P99_MS if name == "cycle" and count == 40 else "",
+            "accepted/projected/replaced": statuses if name == "shield" else "",
         })  # fmt: skip
     return rows
 
@@ -176,12 +165,14 @@ def run() -> dict:
         for case, median, p99 in (("trip, adaptation off", off_median, off_p99),
                                   ("trip, adaptation on", on_median, on_p99)):  # fmt: skip
             rows.append({"case": case, "agents": 8, "median_ms": round(1e3 * median, 3),
-                         "p99_ms": round(1e3 * p99, 3), "target_p99_ms": ""})  # fmt: skip
+                         "p99_ms": round(1e3 * p99, 3), "target_p99_ms": "",
+                         "accepted/projected/replaced": ""})  # fmt: skip
         rows.append({
             "case": f"candidates ({len(decisions)}; {discarded} discarded, "
                     f"{discarded / max(1, len(decisions)):.0%}; CPU ms)",
             "agents": 8, "median_ms": round(cand_median, 3), "p99_ms": round(cand_p99, 3),
             "target_p99_ms": round(ctrl.config.candidate_budget_s * 1e3, 1),
+            "accepted/projected/replaced": "",
         })  # fmt: skip
         ratio = on_p99 / off_p99
     finally:

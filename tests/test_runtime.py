@@ -468,3 +468,31 @@ def test_eval_shift_runs_arcrl_checkpoints_through_the_runtime_controller(checkp
         ctrl = worker._controller(tasks[0])
         assert isinstance(ctrl, ARCRLController) and ctrl.config.adapt is adapt
         assert (ctrl.adapter is not None) is adapt
+
+
+def test_recovery_time_counts_from_the_trough_to_95_percent_of_the_asymptote():
+    from arcrl_sumo.analysis.recovery import bins, recovery_time
+
+    # per second: 1.0 carried in, a dip to 0.2 at 3 s, back to 1.0 from 8 s (0.96 at 7 s)
+    per_second = [1.0, 0.8, 0.5, 0.2, 0.4, 0.6, 0.9, 0.96, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    rewards = [v / 20.0 for v in per_second for _ in range(20)]
+    np.testing.assert_allclose(bins(rewards), per_second)
+    assert recovery_time(rewards, horizon_s=15, tail_s=5) == 7.0  # 0.96 >= 0.95 * 1.0
+    assert recovery_time(rewards, horizon_s=15, tail_s=5, share=0.99) == 8.0
+    assert math.isnan(recovery_time(rewards[:-25], horizon_s=15))  # cut short
+    assert math.isnan(recovery_time([0.0] * 300, horizon_s=15))  # no positive asymptote
+
+
+@pytest.mark.slow
+def test_recovery_runs_paired_episodes_with_adaptation_on_and_off(checkpoint, tmp_path):
+    out = tmp_path / "recovery.json"
+    done = run_cli("recovery", "--checkpoint", str(checkpoint), "--episodes", "1",
+                   "--workers", "1", "--json", "--no-progress", "--out", str(out))  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    result = json.loads(done.stdout)
+    assert result["settings"]["on"]["episodes"] == 1 and result["settings"]["off"]["episodes"] == 1
+    assert result["paired"]["pairs"] == 1
+    traces = json.loads(out.read_text())["traces"]
+    assert [t["adapt"] for t in traces] == [True, False]
+    assert all(len(t["rewards"]) == 400 or t["outcome"] != "step_limit" for t in traces)
+    assert traces[1]["decisions"] == []  # off: no candidate

@@ -26,9 +26,10 @@ no SUMO); :mod:`arcrl_sumo.control.runtime` schedules them beside the control lo
   prior. The adverse ones (weather, behaviour, sensor) are the "nearest adverse contexts".
 
 The encoder's normalisation statistics are marked adaptable (:func:`~arcrl_sumo.agents.
-experts.adaptable_parameters`) but this adapter leaves them as trained: changing them changes
-every stored context, and the shadow test would have to re-encode the held-out windows
-(measured in docs/learning.md's runtime section) within the candidate's budget.
+experts.adaptable_parameters`), but this adapter leaves them as trained (not built yet):
+changing them changes every stored context, so the shadow test would have to re-encode its
+held-out windows (50 windows of 25 decisions: 5.3 ms of CPU time, measured on a loaded
+2-core machine, inside a candidate's 120 ms).
 """
 
 from __future__ import annotations

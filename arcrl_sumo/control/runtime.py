@@ -303,6 +303,8 @@ class ARCRLController(Controller):
 
     Attributes:
         interface: The checkpoint's action interface.
+        last_inference_s: Wall time of the last cycle's policy (context, experts, the
+            interface's base driver) [s].
         decisions: The episode's adaptation decisions (:class:`Decision`), in order.
     """
 
@@ -364,6 +366,7 @@ class ARCRLController(Controller):
         self._executor: ThreadPoolExecutor | None = None
         self._clock = time.thread_time if config.budget_mode == "cpu" else time.perf_counter
         self._episode_seed = 0
+        self.last_inference_s = 0.0
         self._reset_trip()
 
     @property
@@ -445,6 +448,7 @@ class ARCRLController(Controller):
         inference_start = time.perf_counter()
         proposal = self._composed.act(observation, context)
         inference_s = time.perf_counter() - inference_start
+        self.last_inference_s = inference_s
         late = self._composed.decision and inference_s * 1e3 > self.config.inference_ms
         shielded = self.shielded
         if late:
