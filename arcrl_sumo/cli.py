@@ -42,6 +42,7 @@ def build_parser() -> argparse.ArgumentParser:
     _budgets_parser(top)
     _probe_parser(top)
     _recovery_parser(top)
+    _deploy_parser(top)
     return parser
 
 
@@ -291,6 +292,38 @@ def _recovery(args: argparse.Namespace) -> int:
     return 0
 
 
+def _deploy_parser(top) -> None:
+    """``arcrl deploy-study``."""
+    deploy = top.add_parser(
+        "deploy-study", help="an arcrl checkpoint quantised and under compute stress"
+    )
+    deploy.add_argument("--checkpoint", type=Path, required=True, help="arcrl checkpoint")
+    deploy.add_argument("--episodes", type=_positive_int, default=20, help="episodes per variant")
+    deploy.add_argument("--seed", type=int, default=0, help="first evaluation episode index")
+    deploy.add_argument("--workers", type=_positive_int, default=2, help="parallel episodes")
+    deploy.add_argument("--out", type=Path, help="write the report and the rows (JSON) here")
+    deploy.add_argument("--json", action="store_true", help="print the report as JSON")
+    deploy.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _deploy(args: argparse.Namespace) -> int:
+    from arcrl_sumo.analysis import deployment as analysis
+    from arcrl_sumo.control.runtime import ARCRLController
+    from arcrl_sumo.experiment import deployment, probe
+
+    ARCRLController(args.checkpoint, adapt=False).close()  # a clear error before any episode
+    tasks = deployment.plan(args.checkpoint, args.episodes, args.seed)
+    rows = deployment.collect(tasks, args.workers, progress=not args.no_progress)
+    result = {"checkpoint": str(args.checkpoint), "seed": args.seed,
+              "episodes_from": f"{deployment.FAMILY} {deployment.CATEGORY}, "
+                               f"{deployment.SHIFT} shift",
+              "variants": analysis.report(rows)}  # fmt: skip
+    if args.out is not None:
+        probe.save(args.out, result, rows)
+    print(json.dumps(result, indent=2) if args.json else analysis.format_report(result))
+    return 0
+
+
 def _budgets(args: argparse.Namespace) -> int:
     from arcrl_sumo.experiment.budgets import calibrate
 
@@ -337,6 +370,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _probe(args)
         if args.command == "recovery":
             return _recovery(args)
+        if args.command == "deploy-study":
+            return _deploy(args)
         if args.command == "report":
             from arcrl_sumo.analysis.report import report_results
 

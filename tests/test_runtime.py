@@ -496,3 +496,56 @@ def test_recovery_runs_paired_episodes_with_adaptation_on_and_off(checkpoint, tm
     assert [t["adapt"] for t in traces] == [True, False]
     assert all(len(t["rewards"]) == 400 or t["outcome"] != "step_limit" for t in traces)
     assert traces[1]["decisions"] == []  # off: no candidate
+
+
+# -- deployment ------------------------------------------------------------------------------
+
+
+def test_quantisation_rounds_onto_each_grid_and_counts_the_bytes():
+    from arcrl_sumo.agents.quantise import quantise_
+
+    torch.manual_seed(0)
+    layer = torch.nn.Linear(4, 3)
+    original = {k: v.clone() for k, v in layer.state_dict().items()}
+    assert quantise_(layer, "fp32") == (60, 60)
+    assert quantise_(layer, "fp16") == (60, 30)
+    assert torch.equal(layer.weight, original["weight"].half().float())
+    layer.load_state_dict(original)
+    # int8: 12 one-byte codes + 3 row scales + 3 float32 biases
+    assert quantise_(layer, "int8") == (60, 12 + 12 + 12)
+    scale = original["weight"].abs().amax(dim=1, keepdim=True) / 127.0
+    codes = layer.weight.detach() / scale
+    torch.testing.assert_close(codes, codes.round(), atol=1e-4, rtol=0)  # on the grid
+    error = (layer.weight.detach() - original["weight"]).abs().max()
+    assert float(error) <= float(scale.max()) / 2 + 1e-7
+    assert torch.equal(layer.bias, original["bias"])  # vectors stay float32
+    with pytest.raises(ValueError, match="precision"):
+        quantise_(layer, "int4")
+
+
+def test_a_quantised_controller_leaves_the_agent_it_was_given_untouched():
+    agent = make_agent()
+    before = {k: v.clone() for k, v in agent.actor.state_dict().items()}
+    ctrl = ARCRLController(agent=agent, interface=INTERFACE,
+                           config=RuntimeConfig(adapt=False, precision="int8"))  # fmt: skip
+    full, quantised = ctrl.memory_bytes
+    assert 0.25 * full < quantised < 0.5 * full
+    assert all(torch.equal(v, agent.actor.state_dict()[k]) for k, v in before.items())
+    weight = ctrl.policy.actor.mean_head.base.weight
+    assert not torch.equal(weight, agent.actor.mean_head.base.weight)
+    assert ARCRLController(agent=agent, interface=INTERFACE).memory_bytes == (full, full)
+
+
+def test_a_study_worker_that_could_not_start_fails_its_first_task_with_the_reason():
+    from arcrl_sumo.experiment import pool
+
+    def no_sumo():
+        raise OSError("no SUMO")
+
+    threads = torch.get_num_threads()
+    try:
+        pool._init_worker(no_sumo)  # as a spawned worker would run it
+    finally:
+        torch.set_num_threads(threads)
+    with pytest.raises(RuntimeError, match=r"could not start \(OSError: no SUMO\)"):
+        pool._run(object())

@@ -96,6 +96,7 @@ class ContextActorPolicy(ActorPolicy):
     def _clear_summary(self) -> None:
         self._decisions, self._u, self._firings = 0, 0.0, 0
         self._gates = np.zeros(self.config.num_experts)
+        self._gate_max, self._gate_entropy = 0.0, 0.0
 
     def act(self, observation: np.ndarray, context: StepContext | None = None) -> np.ndarray:
         """The fused action for this decision (the step context is not used)."""
@@ -118,7 +119,10 @@ class ContextActorPolicy(ActorPolicy):
         self._decisions += 1
         self._u += float(u[0])
         self._firings += int(state.fired)
-        self._gates += out.gates[0].numpy()
+        gates = out.gates[0].numpy()
+        self._gates += gates
+        self._gate_max += float(gates.max())
+        self._gate_entropy += float(-(gates * np.log(np.clip(gates, 1e-12, None))).sum())
         self._diagnostics = {
             "context_u": float(u[0]),
             "detector_divergence": state.divergence,
@@ -135,12 +139,17 @@ class ContextActorPolicy(ActorPolicy):
         return dict(self._diagnostics)
 
     def summary(self) -> dict[str, float]:
-        """The episode's mean uncertainty and gates, and the change detector's firings."""
+        """The episode's mean uncertainty and gates, and the change detector's firings.
+
+        ``gate_max_mean`` and ``gate_entropy_mean`` (nats) say how confident the gates were.
+        """
         if not self._decisions:
             return {}
         n = self._decisions
         gates = {f"gate_{k}_mean": float(g / n) for k, g in enumerate(self._gates)}
-        return {"context_u_mean": self._u / n, "detector_firings": self._firings, **gates}
+        return {"context_u_mean": self._u / n, "detector_firings": self._firings, **gates,
+                "gate_max_mean": self._gate_max / n,
+                "gate_entropy_mean": self._gate_entropy / n}  # fmt: skip
 
 
 def rollout_policy(agent, deterministic: bool = False, seed: int = 0) -> ActorPolicy:

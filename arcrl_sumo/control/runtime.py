@@ -43,8 +43,8 @@ diagnostics`). Beside it online adaptation runs on its own thread (``../shared/S
   deployment): a candidate whose own time (the adaptation thread's CPU time, or wall time)
   passes its budget is discarded, one not finished one adaptation period of wall time after
   it started is discarded as late (the deadline is never extended), and a decision whose
-  inference took longer than its budget is replaced by the shield's emergency action
-  (counted as ``late_policy``).
+  inference took longer than its budget (on the same clock: the control thread's CPU time,
+  or wall time) is replaced by the shield's emergency action (counted as ``late_policy``).
 
 Each episode (a trip) starts from the checkpoint's own adapters.
 """
@@ -52,6 +52,7 @@ Each episode (a trip) starts from the checkpoint's own adapters.
 from __future__ import annotations
 
 import contextlib
+import copy
 import math
 import sys
 import threading
@@ -76,6 +77,7 @@ from arcrl_sumo.agents.adaptation import (
 )
 from arcrl_sumo.agents.arcrl import ARCRL
 from arcrl_sumo.agents.common import _range, check_config
+from arcrl_sumo.agents.quantise import PRECISIONS, quantise_
 from arcrl_sumo.contract import CONTROL_PERIOD_S, OBSERVATION_LAYOUT, StepContext
 from arcrl_sumo.control.base import Controller, register
 from arcrl_sumo.control.interface import ComposedController
@@ -110,6 +112,13 @@ class RuntimeConfig:
         rollback_window_s: Two exceedances within this roll back [s].
         max_rollbacks: Rollbacks in a trip that disable online updates.
         detector_threshold: None: the checkpoint's; else the change detector's threshold.
+        precision: Weights of the experts and the context estimator: ``fp32``, or rounded
+            post-training to ``fp16`` or ``int8`` (:mod:`arcrl_sumo.agents.quantise`).
+        compute_scale: The share of the compute this controller had when its budgets were
+            set (the compute-stress study: 0.65, 35% less): measured times are divided by it
+            before they are compared with the budgets.
+        jitter_ms: Scheduling jitter: each cycle starts after a seeded uniform delay of up
+            to this, which counts against the cycle's inference budget [ms].
         adaptation: The candidates' settings.
     """
 
@@ -131,6 +140,9 @@ class RuntimeConfig:
     rollback_window_s: float = field(default=30.0, metadata=_range(0.0, 1e6))
     max_rollbacks: int = field(default=3, metadata=_range(1, 1000))
     detector_threshold: float | None = field(default=None, metadata=_range(0.0, 1e9))
+    precision: str = "fp32"
+    compute_scale: float = field(default=1.0, metadata=_range(0.01, 1.0))
+    jitter_ms: float = field(default=0.0, metadata=_range(0.0, 50.0))
     adaptation: AdaptationConfig = field(default_factory=AdaptationConfig)
 
     def __post_init__(self) -> None:
@@ -138,6 +150,10 @@ class RuntimeConfig:
         if self.budget_mode not in BUDGET_MODES:
             raise ValueError(
                 f"RuntimeConfig.budget_mode: one of {BUDGET_MODES}, not {self.budget_mode!r}"
+            )
+        if self.precision not in PRECISIONS:
+            raise ValueError(
+                f"RuntimeConfig.precision: one of {PRECISIONS}, not {self.precision!r}"
             )
         if len(self.stability_weights) != 3:
             raise ValueError("RuntimeConfig.stability_weights: three weights (w1, w2, w3)")
@@ -151,6 +167,10 @@ class RuntimeConfig:
     def candidate_budget_s(self) -> float:
         """A candidate's budget: ``adaptation_ms`` times the cycles of one period [s]."""
         return self.adaptation_ms * 1e-3 * self.period_cycles
+
+    def over(self, measured_s: float, budget_s: float, delay_s: float = 0.0) -> bool:
+        """Whether ``measured_s`` of compute (plus ``delay_s`` of waiting) passes a budget."""
+        return delay_s + measured_s / self.compute_scale > budget_s
 
 
 class SnapshotStore:
@@ -345,6 +365,10 @@ class ARCRLController(Controller):
                 )
         elif interface is None:
             raise ValueError("ARCRLController: an agent needs its action interface")
+        elif config.precision != "fp32":
+            agent = copy.deepcopy(agent)  # the caller's agent keeps its weights
+        self.memory_bytes = _quantise(agent, config.precision)
+        """(bytes of the experts' and estimator's weights in float32, in ``precision``)."""
         self.checkpoint = None if checkpoint is None else str(checkpoint)
         self.interface = interface
         self.demonstrations = getattr(agent.config, "init", "") == "bc"
@@ -400,6 +424,7 @@ class ARCRLController(Controller):
         )
         self._late = {"inference_overruns": 0, "late_policy": 0}
         self._wait_s = 0.0
+        self._jitter = np.random.default_rng(self._episode_seed)
 
     def reset(self, episode) -> None:
         """A new trip: the checkpoint's adapters, no history, the shield reset."""
@@ -438,6 +463,10 @@ class ARCRLController(Controller):
     def act(self, observation: np.ndarray, context: StepContext | None) -> np.ndarray:
         """This cycle's action: the experts' (through the interface), then the shield."""
         start = time.perf_counter()
+        delay = 0.0
+        if self.config.jitter_ms > 0:  # the scheduler starts this cycle late
+            delay = float(self._jitter.uniform(0.0, self.config.jitter_ms * 1e-3))
+            time.sleep(delay)
         self._event = ""
         if self._job is not None and self._cycle >= self._job.due_cycle:
             self._pick_up()
@@ -445,11 +474,13 @@ class ARCRLController(Controller):
         if active.version != self._loaded:
             load_snapshot(self.policy.actor, active)
             self._loaded = active.version
-        inference_start = time.perf_counter()
+        inference_start, clock_start = time.perf_counter(), self._clock()
         proposal = self._composed.act(observation, context)
-        inference_s = time.perf_counter() - inference_start
-        self.last_inference_s = inference_s
-        late = self._composed.decision and inference_s * 1e3 > self.config.inference_ms
+        self.last_inference_s = time.perf_counter() - inference_start
+        inference_s = self._clock() - clock_start  # the budget mode's clock
+        late = self._composed.decision and self.config.over(
+            inference_s, self.config.inference_ms * 1e-3, delay
+        )
         shielded = self.shielded
         if late:
             self._late["inference_overruns"] += 1
@@ -612,9 +643,10 @@ class ARCRLController(Controller):
         return candidate, shadow, divergence, elapsed
 
     def _budget_s(self) -> float:
+        """The candidate's budget in measured time (its compute scaled by compute_scale)."""
         if self.config.budget_mode == "record":
             return math.inf
-        return self.config.candidate_budget_s
+        return self.config.candidate_budget_s * self.config.compute_scale
 
     def _pick_up(self) -> None:
         """The candidate's period is over: adopt, reject or discard it."""
@@ -635,11 +667,12 @@ class ARCRLController(Controller):
         self._job = None
         candidate, shadow, divergence, elapsed = job.future.result()
         budget = cfg.candidate_budget_s
-        if candidate.snapshot is None or (cfg.budget_mode != "record" and elapsed > budget):
+        over = cfg.over(elapsed, budget)
+        if candidate.snapshot is None or (cfg.budget_mode != "record" and over):
             reason = f"over its {budget * 1e3:.0f} ms budget ({elapsed * 1e3:.1f} ms)"
             self._record(job, "overrun", reason, None, candidate, elapsed)
             return
-        if elapsed > budget:
+        if over:
             self._stats["overruns_recorded"] += 1
         if shadow.committed:
             self.store.commit(candidate.snapshot)
@@ -699,6 +732,12 @@ class ARCRLController(Controller):
     def latencies_ms(self) -> np.ndarray:
         """Every cycle's measured time this trip, without waits for a candidate [ms]."""
         return np.asarray(self._latencies) * 1e3
+
+
+def _quantise(agent: ARCRL, precision: str) -> tuple[int, int]:
+    before, after = quantise_(agent.actor, precision)
+    context_before, context_after = quantise_(agent.context, precision)
+    return before + context_before, after + context_after
 
 
 def _adaptation_thread() -> None:

@@ -29,8 +29,6 @@ checkpoint, ``--episodes`` and ``--seed`` give the same report.
 from __future__ import annotations
 
 import dataclasses
-import multiprocessing as mp
-import sys
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,6 +38,7 @@ import numpy as np
 from arcrl_sumo.agents.experts import EXPERTS
 from arcrl_sumo.contract.control import CONTROL_PERIOD_S
 from arcrl_sumo.contract.observation import SCALAR_HEAD, SCALAR_TAIL
+from arcrl_sumo.experiment.pool import run_tasks
 
 FAMILY = "nominal-urban"
 SHIFTS = ("weather", "behaviour", "sensor")
@@ -223,35 +222,9 @@ def _numbered(diagnostics: Mapping[str, float], prefix: str) -> Iterator[tuple[i
             yield int(tail), float(value)
 
 
-_WORKER: ProbeWorker | None = None
-
-
-def _init_worker() -> None:
-    global _WORKER
-    import torch
-
-    torch.set_num_threads(1)
-    _WORKER = ProbeWorker()
-
-
-def _run(task: ProbeTask) -> dict:
-    return _WORKER.run(task)
-
-
 def collect(tasks: Sequence[ProbeTask], workers: int = 2, progress: bool = True) -> list[dict]:
     """The traces of ``tasks``, in task order, from ``workers`` processes."""
-    from tqdm import tqdm
-
-    context = mp.get_context("spawn")
-    traces: list[dict] = []
-    with context.Pool(max(1, workers), initializer=_init_worker) as pool:
-        bar = tqdm(total=len(tasks), desc="probe episodes", unit="ep", file=sys.stderr,
-                   disable=not progress)  # fmt: skip
-        for trace in pool.imap(_run, tasks):
-            traces.append(trace)
-            bar.update(1)
-        bar.close()
-    return traces
+    return run_tasks(ProbeWorker, tasks, workers, "probe episodes", progress)
 
 
 def save(path: str | Path, result: Mapping, traces: Sequence[Mapping]) -> Path:

@@ -17,13 +17,12 @@ recovery is counted in seconds of the trip, not in episodes.)
 
 from __future__ import annotations
 
-import multiprocessing as mp
-import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from arcrl_sumo.contract.control import CONTROL_PERIOD_S
+from arcrl_sumo.experiment.pool import run_tasks
 from arcrl_sumo.experiment.probe import MID_STEP
 
 HORIZON_S = 20.0
@@ -104,32 +103,6 @@ class RecoveryWorker:
             controller.close()
 
 
-_WORKER: RecoveryWorker | None = None
-
-
-def _init_worker() -> None:
-    global _WORKER
-    import torch
-
-    torch.set_num_threads(1)
-    _WORKER = RecoveryWorker()
-
-
-def _run(task: RecoveryTask) -> dict:
-    return _WORKER.run(task)
-
-
 def collect(tasks: Sequence[RecoveryTask], workers: int = 2, progress: bool = True) -> list[dict]:
     """The traces of ``tasks``, in task order, from ``workers`` processes."""
-    from tqdm import tqdm
-
-    context = mp.get_context("spawn")
-    traces: list[dict] = []
-    with context.Pool(max(1, workers), initializer=_init_worker) as pool:
-        bar = tqdm(total=len(tasks), desc="recovery episodes", unit="ep", file=sys.stderr,
-                   disable=not progress)  # fmt: skip
-        for trace in pool.imap(_run, tasks):
-            traces.append(trace)
-            bar.update(1)
-        bar.close()
-    return traces
+    return run_tasks(RecoveryWorker, tasks, workers, "recovery episodes", progress)
