@@ -475,7 +475,8 @@ class ARCRLController(Controller):
             load_snapshot(self.policy.actor, active)
             self._loaded = active.version
         inference_start, clock_start = time.perf_counter(), self._clock()
-        proposal = self._composed.act(observation, context)
+        with torch.inference_mode():  # no autograd bookkeeping on the control path
+            proposal = self._composed.act(observation, context)
         self.last_inference_s = time.perf_counter() - inference_start
         inference_s = self._clock() - clock_start  # the budget mode's clock
         late = self._composed.decision and self.config.over(
