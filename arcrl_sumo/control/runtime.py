@@ -581,26 +581,18 @@ class ARCRLController(Controller):
                               trip.u[rows].clone())  # fmt: skip
 
     def _start_job(self) -> None:
+        """Post a candidate on the adaptation thread; the control thread copies nothing.
+
+        The thread reads the trip's rows of the window and of the matched replay in place:
+        the control thread writes only rows after them until the buffer wraps, which is at
+        least 4 periods away from the oldest row read.
+        """
         start, stop = self._window()
-        counts = torch.arange(start, stop)
-        held = counts[counts % self.config.holdout_every == 0]
-        train = counts[counts % self.config.holdout_every != 0]
-        if len(held) == 0 or len(train) == 0:
+        if stop - start < self.config.holdout_every + 1:
             return
-        cfg = self.config.adaptation
-        # the matched replay: decisions before the window, nearest the current context
         oldest = max(0, stop - self._trip.capacity + 4 * self.config.period_cycles)
-        earlier = torch.arange(oldest, start)
         current = self.policy.last_input[1].clone()
         u_now = float(self.policy.last_input[2])
-        matched = None
-        if len(earlier) and cfg.matched:
-            distance = (self._trip.context[earlier % self._trip.capacity] - current).square()
-            nearest = torch.argsort(distance.sum(dim=-1))[: cfg.matched]
-            matched = self._data(earlier[nearest])
-        recent = self._data(train)
-        held_out = self._data(held)
-        shift = float(self._trip.after_fire[train % self._trip.capacity].float().mean())
         seed = (self._episode_seed * 1_000_003 + self._jobs_started) % (2**63 - 1)
         self._jobs_started += 1
         if self._executor is None:
@@ -612,15 +604,31 @@ class ARCRLController(Controller):
                 1, thread_name_prefix="arcrl-adapt", initializer=_adaptation_thread
             )
         future = self._executor.submit(
-            self._candidate, self.store.active, recent, matched, held_out, current, u_now,
-            shift, seed,
-        )  # fmt: skip
+            self._candidate, self.store.active, (oldest, start, stop), current, u_now, seed
+        )
         self._job = _Job(future, self.time_s, self._cycle + self.config.period_cycles,
                          time.perf_counter())  # fmt: skip
 
-    def _candidate(self, accepted, recent, matched, held_out, current, u_now, shift, seed) -> tuple:
+    def _batch(self, rows: tuple[int, int, int], current: torch.Tensor):
+        """The adaptation thread's data: training, matched and held-out decisions, D_t."""
+        oldest, start, stop = rows
+        counts = torch.arange(start, stop)
+        held = counts[counts % self.config.holdout_every == 0]
+        train = counts[counts % self.config.holdout_every != 0]
+        matched = None
+        earlier = torch.arange(oldest, start)
+        if len(earlier) and self.config.adaptation.matched:
+            contexts = self._trip.context[earlier % self._trip.capacity]
+            nearest = torch.argsort((contexts - current).square().sum(dim=-1))
+            matched = self._data(earlier[nearest[: self.config.adaptation.matched]])
+        shift = float(self._trip.after_fire[train % self._trip.capacity].float().mean())
+        return self._data(train), matched, self._data(held), shift
+
+    def _candidate(self, accepted, rows, current, u_now, seed) -> tuple:
         """The adaptation thread's work: a candidate, its shadow test, the divergences."""
         adapter, cfg = self.adapter, self.config
+        started = self._clock()  # the candidate's budget covers assembling its batch
+        recent, matched, held_out, shift = self._batch(rows, current)
         generator = torch.Generator().manual_seed(seed)
         adapter.generator.manual_seed(seed + 1)
         batches = []
@@ -629,10 +637,8 @@ class ARCRLController(Controller):
                                  generator=generator)  # fmt: skip
             batch = recent.take(pick)
             batches.append(batch if matched is None else AdaptationData.cat(batch, matched))
-        started = self._clock()
-        candidate = adapter.candidate(
-            accepted, batches, u_now, shift, self._budget_s(), clock=self._clock
-        )
+        budget = self._budget_s() - (self._clock() - started)
+        candidate = adapter.candidate(accepted, batches, u_now, shift, budget, clock=self._clock)
         if candidate.snapshot is None:
             return candidate, None, math.nan, self._clock() - started
         shadow = adapter.shadow(accepted, candidate.snapshot, held_out, current)
