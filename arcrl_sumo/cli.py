@@ -229,20 +229,26 @@ def _budgets_parser(top) -> None:
     budgets.add_argument("--json", action="store_true", help="one JSON object")
 
 
+def _study_parser(top, name: str, help_text: str, checkpoint: str, episodes: tuple) -> None:
+    """A study over a checkpoint's episodes (``probe``, ``recovery``, ``deploy-study``).
+
+    ``episodes`` is (default, help) of ``--episodes``.
+    """
+    study = top.add_parser(name, help=help_text)
+    study.add_argument("--checkpoint", type=Path, required=True, help=checkpoint)
+    study.add_argument("--episodes", type=_positive_int, default=episodes[0], help=episodes[1])
+    study.add_argument("--seed", type=int, default=0, help="first evaluation episode index")
+    study.add_argument("--workers", type=_positive_int, default=2, help="parallel episodes")
+    study.add_argument("--out", type=Path, help="write the report and its data (JSON) here")
+    study.add_argument("--json", action="store_true", help="print the report as JSON")
+    study.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
 def _probe_parser(top) -> None:
     """``arcrl probe``."""
-    probe = top.add_parser(
-        "probe", help="linear probes of a context checkpoint's posterior (arcrl, latent)"
-    )
-    probe.add_argument("--checkpoint", type=Path, required=True, help="training checkpoint")
-    probe.add_argument(
-        "--episodes", type=_positive_int, default=8, help="episodes per condition and timing"
-    )
-    probe.add_argument("--seed", type=int, default=0, help="first evaluation episode index")
-    probe.add_argument("--workers", type=_positive_int, default=2, help="parallel episodes")
-    probe.add_argument("--out", type=Path, help="write the report and the traces (JSON) here")
-    probe.add_argument("--json", action="store_true", help="print the report as JSON")
-    probe.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _study_parser(top, "probe", "linear probes of a context checkpoint's posterior (arcrl, "
+                  "latent)", "training checkpoint",
+                  (8, "episodes per condition and timing"))  # fmt: skip
 
 
 def _probe(args: argparse.Namespace) -> int:
@@ -262,18 +268,9 @@ def _probe(args: argparse.Namespace) -> int:
 
 def _recovery_parser(top) -> None:
     """``arcrl recovery``."""
-    recovery = top.add_parser(
-        "recovery", help="an arcrl checkpoint after an unannounced shift, adaptation on vs off"
-    )
-    recovery.add_argument("--checkpoint", type=Path, required=True, help="arcrl checkpoint")
-    recovery.add_argument(
-        "--episodes", type=_positive_int, default=40, help="paired episodes (each on and off)"
-    )
-    recovery.add_argument("--seed", type=int, default=0, help="first evaluation episode index")
-    recovery.add_argument("--workers", type=_positive_int, default=2, help="parallel episodes")
-    recovery.add_argument("--out", type=Path, help="write the report and the traces (JSON) here")
-    recovery.add_argument("--json", action="store_true", help="print the report as JSON")
-    recovery.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _study_parser(top, "recovery", "an arcrl checkpoint after an unannounced shift, "
+                  "adaptation on vs off", "arcrl checkpoint",
+                  (40, "paired episodes (each on and off)"))  # fmt: skip
 
 
 def _recovery(args: argparse.Namespace) -> int:
@@ -294,16 +291,8 @@ def _recovery(args: argparse.Namespace) -> int:
 
 def _deploy_parser(top) -> None:
     """``arcrl deploy-study``."""
-    deploy = top.add_parser(
-        "deploy-study", help="an arcrl checkpoint quantised and under compute stress"
-    )
-    deploy.add_argument("--checkpoint", type=Path, required=True, help="arcrl checkpoint")
-    deploy.add_argument("--episodes", type=_positive_int, default=20, help="episodes per variant")
-    deploy.add_argument("--seed", type=int, default=0, help="first evaluation episode index")
-    deploy.add_argument("--workers", type=_positive_int, default=2, help="parallel episodes")
-    deploy.add_argument("--out", type=Path, help="write the report and the rows (JSON) here")
-    deploy.add_argument("--json", action="store_true", help="print the report as JSON")
-    deploy.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _study_parser(top, "deploy-study", "an arcrl checkpoint quantised and under compute "
+                  "stress", "arcrl checkpoint", (20, "episodes per variant"))  # fmt: skip
 
 
 def _deploy(args: argparse.Namespace) -> int:
