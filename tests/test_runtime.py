@@ -534,6 +534,10 @@ def test_a_quantised_controller_leaves_the_agent_it_was_given_untouched():
     weight = ctrl.policy.actor.mean_head.base.weight
     assert not torch.equal(weight, agent.actor.mean_head.base.weight)
     assert ARCRLController(agent=agent, interface=INTERFACE).memory_bytes == (full, full)
+    other = ARCRLController(agent=agent, interface=INTERFACE,
+                            config=RuntimeConfig(detector_threshold=0.5))  # fmt: skip
+    assert other.policy.config.detector_threshold == 0.5
+    assert agent.config.detector_threshold == ARCRLConfig().detector_threshold
 
 
 def test_a_study_worker_that_could_not_start_fails_its_first_task_with_the_reason():

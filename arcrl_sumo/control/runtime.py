@@ -365,8 +365,8 @@ class ARCRLController(Controller):
                 )
         elif interface is None:
             raise ValueError("ARCRLController: an agent needs its action interface")
-        elif config.precision != "fp32":
-            agent = copy.deepcopy(agent)  # the caller's agent keeps its weights
+        elif config.precision != "fp32" or config.detector_threshold is not None:
+            agent = copy.deepcopy(agent)  # the caller's agent keeps its weights and config
         self.memory_bytes = _quantise(agent, config.precision)
         """(bytes of the experts' and estimator's weights in float32, in ``precision``)."""
         self.checkpoint = None if checkpoint is None else str(checkpoint)
