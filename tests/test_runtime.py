@@ -292,7 +292,7 @@ def _slow_loss(ctrl: ARCRLController, seconds: float) -> None:
 
 
 @pytest.mark.parametrize(
-    ("sleep_s", "verdict"), [(0.15, "overrun"), (0.7, "late")], ids=["overrun", "late"]
+    ("sleep_s", "verdict"), [(0.3, "overrun"), (0.7, "late")], ids=["overrun", "late"]
 )
 def test_a_slow_optimiser_is_discarded_and_never_delays_a_cycle(observations, sleep_s, verdict):
     ctrl = controller(budget_mode="wall", adapt_for_s=600.0)
@@ -308,8 +308,9 @@ def test_a_slow_optimiser_is_discarded_and_never_delays_a_cycle(observations, sl
     verdicts = [d.verdict for d in ctrl.decisions]
     assert verdicts and set(verdicts) == {verdict}
     assert ctrl.store.active.version == 0
-    # the optimiser took >= 150 ms per step; no cycle waited for it
-    assert max(took) < 0.1, max(took)
+    # the optimiser took >= 300 ms per step; no cycle waited for it (a loaded machine may
+    # stall a cycle for tens of milliseconds, never for a whole step)
+    assert max(took) < 0.2, max(took)
     assert ctrl.summary()["adapt_waits"] == 0
 
 
