@@ -260,9 +260,16 @@ def _probe(args: argparse.Namespace) -> int:
     traces = probe.collect(tasks, args.workers, progress=not args.no_progress)
     result = {"checkpoint": str(args.checkpoint), "method": method, "seed": args.seed,
               **probes.report(traces)}  # fmt: skip
+    return _study_output(args, result, traces, probes.format_report)
+
+
+def _study_output(args: argparse.Namespace, result: dict, data: list, text) -> int:
+    """A study's ending: ``--out`` gets the report and its data, stdout the report."""
+    from arcrl_sumo.experiment.pool import save
+
     if args.out is not None:
-        probe.save(args.out, result, traces)
-    print(json.dumps(result, indent=2) if args.json else probes.format_report(result))
+        save(args.out, result, data)
+    print(json.dumps(result, indent=2) if args.json else text(result))
     return 0
 
 
@@ -276,17 +283,14 @@ def _recovery_parser(top) -> None:
 def _recovery(args: argparse.Namespace) -> int:
     from arcrl_sumo.analysis import recovery as analysis
     from arcrl_sumo.control.runtime import ARCRLController
-    from arcrl_sumo.experiment import probe, recovery
+    from arcrl_sumo.experiment import recovery
 
     ARCRLController(args.checkpoint, adapt=False).close()  # a clear error before any episode
     tasks = recovery.plan(args.checkpoint, args.episodes, args.seed)
     traces = recovery.collect(tasks, args.workers, progress=not args.no_progress)
     result = {"checkpoint": str(args.checkpoint), "seed": args.seed,
               **analysis.report(traces, recovery.HORIZON_S)}  # fmt: skip
-    if args.out is not None:
-        probe.save(args.out, result, traces)
-    print(json.dumps(result, indent=2) if args.json else analysis.format_report(result))
-    return 0
+    return _study_output(args, result, traces, analysis.format_report)
 
 
 def _deploy_parser(top) -> None:
@@ -298,7 +302,7 @@ def _deploy_parser(top) -> None:
 def _deploy(args: argparse.Namespace) -> int:
     from arcrl_sumo.analysis import deployment as analysis
     from arcrl_sumo.control.runtime import ARCRLController
-    from arcrl_sumo.experiment import deployment, probe
+    from arcrl_sumo.experiment import deployment
 
     ARCRLController(args.checkpoint, adapt=False).close()  # a clear error before any episode
     tasks = deployment.plan(args.checkpoint, args.episodes, args.seed)
@@ -307,10 +311,7 @@ def _deploy(args: argparse.Namespace) -> int:
               "episodes_from": f"{deployment.FAMILY} {deployment.CATEGORY}, "
                                f"{deployment.SHIFT} shift",
               "variants": analysis.report(rows)}  # fmt: skip
-    if args.out is not None:
-        probe.save(args.out, result, rows)
-    print(json.dumps(result, indent=2) if args.json else analysis.format_report(result))
-    return 0
+    return _study_output(args, result, rows, analysis.format_report)
 
 
 def _budgets(args: argparse.Namespace) -> int:

@@ -569,10 +569,14 @@ class ARCRLController(Controller):
         return max(0, stop - decisions), stop
 
     def _held_out(self) -> AdaptationData | None:
-        start, stop = self._window()
-        counts = torch.arange(start, stop)
-        held = counts[counts % self.config.holdout_every == 0]
+        held, _ = self._split(*self._window())
         return self._data(held) if len(held) else None
+
+    def _split(self, start: int, stop: int) -> tuple[torch.Tensor, torch.Tensor]:
+        """Decisions [start, stop) held out for the shadow test, and those to learn from."""
+        counts = torch.arange(start, stop)
+        held = counts % self.config.holdout_every == 0
+        return counts[held], counts[~held]
 
     def _data(self, counts: torch.Tensor) -> AdaptationData:
         rows = counts % self._trip.capacity
@@ -612,9 +616,7 @@ class ARCRLController(Controller):
     def _batch(self, rows: tuple[int, int, int], current: torch.Tensor):
         """The adaptation thread's data: training, matched and held-out decisions, D_t."""
         oldest, start, stop = rows
-        counts = torch.arange(start, stop)
-        held = counts[counts % self.config.holdout_every == 0]
-        train = counts[counts % self.config.holdout_every != 0]
+        held, train = self._split(start, stop)
         matched = None
         earlier = torch.arange(oldest, start)
         if len(earlier) and self.config.adaptation.matched:

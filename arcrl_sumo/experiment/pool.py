@@ -1,4 +1,4 @@
-"""The process pool of the studies (probe, recovery, deployment): one worker, one SUMO.
+"""The studies' process pool (probe, recovery, deployment: one worker, one SUMO) and output.
 
 :func:`run_tasks` starts ``workers`` spawned processes; each builds one worker object by
 calling ``factory()`` (an importable class: it has a ``run(task) -> dict`` method and keeps
@@ -11,7 +11,8 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
 
 _WORKER = None
 _START_ERROR = ""
@@ -49,3 +50,15 @@ def run_tasks(
             bar.update(1)
         bar.close()
     return results
+
+
+def save(path: str | Path, result: Mapping, traces: Sequence[Mapping]) -> Path:
+    """Write a study's report and its traces (or rows) as one JSON file, atomically."""
+    import json
+
+    from arcrl_sumo.results.store import atomic_write
+
+    def write(tmp: Path) -> None:
+        tmp.write_text(json.dumps({"report": result, "traces": list(traces)}), encoding="utf-8")
+
+    return atomic_write(Path(path), write)

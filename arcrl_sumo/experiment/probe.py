@@ -225,15 +225,3 @@ def _numbered(diagnostics: Mapping[str, float], prefix: str) -> Iterator[tuple[i
 def collect(tasks: Sequence[ProbeTask], workers: int = 2, progress: bool = True) -> list[dict]:
     """The traces of ``tasks``, in task order, from ``workers`` processes."""
     return run_tasks(ProbeWorker, tasks, workers, "probe episodes", progress)
-
-
-def save(path: str | Path, result: Mapping, traces: Sequence[Mapping]) -> Path:
-    """Write the report and its traces as one JSON file, atomically (``--out``)."""
-    import json
-
-    from arcrl_sumo.results.store import atomic_write
-
-    def write(tmp: Path) -> None:
-        tmp.write_text(json.dumps({"report": result, "traces": list(traces)}), encoding="utf-8")
-
-    return atomic_write(Path(path), write)
