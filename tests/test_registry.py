@@ -63,20 +63,30 @@ def test_sidecar_sets_the_category_and_is_strict(tmp_path):
     meta = tmp_path / "odd" / "side.meta.yaml"
     meta.write_text("category: towns\n")
     assert find("side", [tmp_path]).category_source == "meta"
+    # A bad sidecar makes its network invalid (named by discovery and by find), not the rest.
     meta.write_text("category: suburbs\n")
+    (entry,) = [e for e in discover([tmp_path]) if e.name == "side"]
+    assert "side.meta.yaml: field 'category' is 'suburbs'" in entry.problem
     with pytest.raises(RegistryError, match=r"side\.meta\.yaml: field 'category' is 'suburbs'"):
-        discover([tmp_path])
+        find("side", [tmp_path])
     meta.write_text("category: [unclosed\n")
     with pytest.raises(RegistryError, match=r"side\.meta\.yaml: not valid YAML"):
-        discover([tmp_path])
+        find("side", [tmp_path])
+    assert find("grid_regular", [tmp_path]).library
     assert net.exists()
 
 
 def test_clashing_names_are_qualified_by_folder(tmp_path):
     copy_net(library_net("intersections", "t3_priority"), tmp_path / "a", "same.net.xml")
     copy_net(library_net("intersections", "t3_priority"), tmp_path / "b", "same.net.xml")
-    names = {e.name for e in discover([tmp_path])}
-    assert {"a/same", "b/same"} <= names
+    entries = {e.name: e for e in discover([tmp_path])}
+    root = tmp_path.name
+    assert {f"{root}/a/same", f"{root}/b/same"} <= set(entries)
+    assert "same" not in entries
+    assert (
+        entries[f"{root}/a/same"].note == f"2 files are called 'same'; this one is '{root}/a/same'"
+    )
+    assert find(f"{root}/b/same", [tmp_path]).path == tmp_path / "b" / "same.net.xml"
 
 
 def test_missing_extra_folder_and_unknown_name_are_clear(tmp_path):

@@ -72,10 +72,11 @@ def test_disconnected_pieces_are_reported(tmp_path):
     )
     verdict = validate(netconvert(tmp_path, nodes, edges))
     assert not verdict.ok
+    # Three separate two-way roads: no core, and no road leads to another.
     assert verdict.problems[0].startswith(
-        "disconnected: the largest strongly connected piece holds only 33%"
+        "disconnected: no strongly connected core (the largest of 3 pieces holds 33%"
     )
-    assert "(3 pieces)" in verdict.problems[0]
+    assert "only 0% lies on a route from one of 0 entry edges" in verdict.problems[0]
 
 
 def test_network_without_internal_links_is_rejected(tmp_path):

@@ -21,6 +21,15 @@ import sumolib
 
 PASSENGER = "passenger"
 
+CORE_SHARE_MIN = 0.5
+"""Smallest share of passenger lane length a strongly connected core must hold to be the
+network's drivable region; below it routes run from entry edges to exit edges."""
+
+MIN_TURN_RADIUS_M = 4.6
+"""Tightest turn the default ego can drive [m]: its kinematic turning radius, wheelbase /
+tan(max steer) = 2.8 m / tan(0.55 rad) = 4.57 m, rounded up (tests check it against
+:class:`~arcrl_sumo.vehicle.params.VehicleParams`). Routes avoid tighter junction turns."""
+
 INTERACTION_KINDS = ("signal", "stop", "allway_stop", "yield", "merge", "lane_drop")
 """Kinds of controlled interaction a route can meet at a junction, in precedence order."""
 
@@ -42,6 +51,8 @@ class Transition:
         is_junction: Whether the node is a real junction (3+ legs), not a shape node.
         interaction: Kind of controlled interaction met (see :data:`INTERACTION_KINDS`), or
             None when the route has right of way and nothing merges.
+        radius_m: Mean radius of the turn through the junction [m]: the internal lanes'
+            length over the heading change (infinite for a near-straight passage).
     """
 
     to_index: int
@@ -50,6 +61,7 @@ class Transition:
     junction_id: str
     is_junction: bool
     interaction: str | None
+    radius_m: float = math.inf
 
 
 class RoadGraph:
@@ -107,6 +119,7 @@ class RoadGraph:
                 junction_id=node.getID(),
                 is_junction=is_junction,
                 interaction=interaction,
+                radius_m=max(_turn_radius(net, c) for c in usable),  # the widest lane's
             )
         return [found[k] for k in sorted(found)]
 
@@ -161,14 +174,81 @@ class RoadGraph:
         components = self.components()
         return components[0] if components else []
 
+    def core_share(self) -> float:
+        """Share of passenger lane length in the core [-]."""
+        total = sum(self.length_m)
+        return sum(self.length_m[k] for k in self.core()) / total if total else 0.0
+
+    def routing(self) -> Routing:
+        """Where routes start and end: within the core, or from entries to exits.
+
+        A network whose strongly connected core holds at least :data:`CORE_SHARE_MIN` of
+        its lane length (a town, a grid, a roundabout with turnarounds) is driven within the
+        core. A source-to-sink network (a single junction, a motorway stretch or ramp whose
+        roads end at the border) has no such core: its routes run from an entry edge (no
+        predecessor but a turnaround) to an exit edge (no successor but a turnaround), over
+        any edge.
+        """
+        core = self.core()
+        if self.core_share() >= CORE_SHARE_MIN:
+            return Routing("core", tuple(core), tuple(core), frozenset(core))
+        through = [[t.to_index for t in ts if t.direction not in _TURNAROUND]
+                   for ts in self.transitions]  # fmt: skip
+        has_predecessor = [False] * len(self.edge_ids)
+        for successors in through:
+            for child in successors:
+                has_predecessor[child] = True
+        # A road on its own (entry and exit at once) is not a route: a route passes a junction.
+        entries = tuple(k for k, out in enumerate(through) if out and not has_predecessor[k])
+        exits = tuple(k for k, out in enumerate(through) if has_predecessor[k] and not out)
+        return Routing("entry-exit", entries, exits, None)
+
+    def drivable_share(self, routing: Routing | None = None) -> float:
+        """Share of passenger lane length on some route of :meth:`routing` [-]."""
+        routing = routing or self.routing()
+        total = sum(self.length_m)
+        if not total:
+            return 0.0
+        if routing.allowed is not None:
+            return sum(self.length_m[k] for k in routing.allowed) / total
+        forward = self._reach(routing.origins, reverse=False)
+        backward = self._reach(routing.destinations, reverse=True)
+        return sum(self.length_m[k] for k in forward & backward) / total
+
+    def _reach(self, start: Iterable[int], reverse: bool) -> set[int]:
+        """Edges reachable from ``start`` (or reaching it, ``reverse``), no turnarounds."""
+        links: list[list[int]] = [[] for _ in self.edge_ids]
+        for here, moves in enumerate(self.transitions):
+            for move in moves:
+                if move.direction in _TURNAROUND:
+                    continue
+                if reverse:
+                    links[move.to_index].append(here)
+                else:
+                    links[here].append(move.to_index)
+        seen = set(start)
+        stack = list(seen)
+        while stack:
+            for nxt in links[stack.pop()]:
+                if nxt not in seen:
+                    seen.add(nxt)
+                    stack.append(nxt)
+        return seen
+
     # -- routing --------------------------------------------------------------------
 
-    def shortest_tree(self, origin: int, allowed: set[int] | None = None) -> ShortestTree:
+    def shortest_tree(
+        self,
+        origin: int,
+        allowed: set[int] | frozenset[int] | None = None,
+        min_radius_m: float = 0.0,
+    ) -> ShortestTree:
         """Fastest-route tree from one edge (free-flow travel time, no U-turns).
 
         Args:
             origin: Index of the start edge.
             allowed: If given, only these edges may be used.
+            min_radius_m: Junction turns tighter than this are not taken [m].
 
         Returns:
             The tree with each reached edge's predecessor, length and interaction count.
@@ -187,7 +267,9 @@ class RoadGraph:
                 continue
             for move in self.transitions[here]:
                 nxt = move.to_index
-                if move.direction in ("t", "T") or (allowed is not None and nxt not in allowed):
+                if move.direction in _TURNAROUND or (allowed is not None and nxt not in allowed):
+                    continue
+                if move.radius_m < min_radius_m:
                     continue
                 step = (move.internal_length_m + self.length_m[nxt]) / self.speed_mps[nxt]
                 if here_cost + step < cost[nxt]:
@@ -197,6 +279,12 @@ class RoadGraph:
                     interactions[nxt] = interactions[here] + (move.interaction is not None)
                     heapq.heappush(heap, (cost[nxt], nxt))
         return ShortestTree(origin, parent, length, interactions, cost)
+
+    def tight_turns(self, min_radius_m: float = MIN_TURN_RADIUS_M) -> list[Transition]:
+        """Junction turns tighter than ``min_radius_m``, tightest first."""
+        tight = [t for ts in self.transitions for t in ts if t.radius_m < min_radius_m]
+        tight = [t for t in tight if t.direction not in _TURNAROUND]
+        return sorted(tight, key=lambda t: (t.radius_m, t.junction_id))
 
     def transition(self, from_index: int, to_index: int) -> Transition:
         """The transition between two consecutive edges.
@@ -232,6 +320,26 @@ class RoadGraph:
 
 
 @dataclass(frozen=True)
+class Routing:
+    """Where a network's routes may start and end.
+
+    Attributes:
+        mode: ``core`` (within the strongly connected core) or ``entry-exit``.
+        origins: Edge indices a route may start on.
+        destinations: Edge indices a route may end on.
+        allowed: Edge indices a route may use (None: any).
+    """
+
+    mode: str
+    origins: tuple[int, ...]
+    destinations: tuple[int, ...]
+    allowed: frozenset[int] | None
+
+
+_TURNAROUND = ("t", "T")
+
+
+@dataclass(frozen=True)
 class ShortestTree:
     """Fastest routes from one origin edge to every reachable edge."""
 
@@ -263,6 +371,23 @@ def _internal_length(net: sumolib.net.Net, connection) -> float:
         via = nxt[0].getViaLaneID() if nxt else ""
         hops += 1
     return total
+
+
+def _turn_radius(net: sumolib.net.Net, connection) -> float:
+    """Mean radius of a connection's turn [m]: internal length over heading change.
+
+    Infinite without internal lanes or for a heading change under about 11 degrees (a
+    straight passage or a lane shift, not a turn).
+    """
+    length = _internal_length(net, connection)
+    before = connection.getFromLane().getShape()
+    after = connection.getToLane().getShape()
+    if length <= 0.0 or len(before) < 2 or len(after) < 2:
+        return math.inf
+    heading_in = math.atan2(before[-1][1] - before[-2][1], before[-1][0] - before[-2][0])
+    heading_out = math.atan2(after[1][1] - after[0][1], after[1][0] - after[0][0])
+    change = abs((heading_out - heading_in + math.pi) % (2.0 * math.pi) - math.pi)
+    return length / change if change > 0.2 else math.inf
 
 
 def _near_straight_feeders(incoming, to_edge) -> int:

@@ -26,7 +26,8 @@ CATEGORIES = ("towns", "intersections", "highways")
 NETWORKS_DIR_ENV = "ARCRL_NETWORKS_DIR"
 """Environment variable with extra network folders (``os.pathsep``-separated)."""
 
-_SUFFIXES = (".net.xml", ".net.xml.gz")
+NETWORK_SUFFIXES = (".net.xml", ".net.xml.gz")
+_SUFFIXES = NETWORK_SUFFIXES
 _SKIP_DIRS = {"sources"}  # plain-XML build sources of the library, not networks
 
 
@@ -56,11 +57,19 @@ class NetworkEntry:
     """One discovered network file.
 
     Attributes:
-        name: Unique name (file stem; qualified by folder when two files share a stem).
-        category: towns, intersections, highways, or an inferred one of these.
+        name: Unique name: the file stem, or the qualified name when the stem is taken (a
+            library network always keeps its stem).
+        category: towns, intersections, highways, an inferred one of these, or
+            ``unknown`` for a file that cannot be read.
         path: The file.
-        category_source: Where the category came from: meta, folder or inferred.
+        category_source: Where the category came from: meta, folder, inferred or path.
         meta: Contents of the sidecar ``.meta.yaml`` (empty without one).
+        qualified: The name qualified by its folder: ``<folder name>/<path below it>``
+            without the suffix, e.g. ``networks/towns/grid_regular``, ``mynets/osm``.
+        problem: Why the file is unusable, found without parsing it all (not a network,
+            empty, truncated, a bad sidecar); empty when none was found.
+        note: Why the entry does not have its bare stem as name (a clash), else empty.
+        library: Whether the file is part of the built-in library.
     """
 
     name: str
@@ -68,6 +77,10 @@ class NetworkEntry:
     path: Path
     category_source: str
     meta: dict[str, object] = field(default_factory=dict)
+    qualified: str = ""
+    problem: str = ""
+    note: str = ""
+    library: bool = False
 
 
 class RegistryError(ValueError):
@@ -109,8 +122,14 @@ def network_roots(extra: Sequence[Path | str] = ()) -> list[Path]:
 def discover(extra: Sequence[Path | str] = ()) -> list[NetworkEntry]:
     """Every network under the library root and the extra folders, sorted by category, name.
 
+    One bad file never breaks discovery: a file that is not a readable network, or has a
+    bad sidecar, is listed with its :attr:`NetworkEntry.problem` (category ``unknown`` when
+    it cannot be told). Names are stable: a library network always keeps its bare stem; a
+    user file whose stem is a library name, or is shared by another user file, is named by
+    its qualified name, with a :attr:`NetworkEntry.note` saying why.
+
     Raises:
-        RegistryError: for a bad sidecar file.
+        RegistryError: if a named networks folder does not exist.
     """
     found: list[tuple[Path, Path]] = []
     for root in network_roots(extra):
@@ -124,38 +143,105 @@ def discover(extra: Sequence[Path | str] = ()) -> list[NetworkEntry]:
             for filename in sorted(filenames):
                 if filename.endswith(_SUFFIXES):
                     found.append((root, Path(dirpath) / filename))
-    stems: dict[str, int] = {}
-    for _, path in found:
-        stems[network_stem(path)] = stems.get(network_stem(path), 0) + 1
-    entries = []
+    library_stems = {network_stem(path) for root, path in found if root == LIBRARY_ROOT}
+    user_stems: dict[str, int] = {}
     for root, path in found:
-        stem = network_stem(path)
-        if stems[stem] > 1:  # qualify clashing names by their folder
-            stem = str(path.relative_to(root).parent / stem)
-        meta = _read_meta(path)
-        category, how = _category(root, path, meta)
-        entries.append(NetworkEntry(stem, category, path, how, meta))
+        if root != LIBRARY_ROOT:
+            user_stems[network_stem(path)] = user_stems.get(network_stem(path), 0) + 1
+    entries = []
+    qualified_seen: set[str] = set()
+    for root, path in found:
+        stem, library = network_stem(path), root == LIBRARY_ROOT
+        qualified = qualified_name(root, path)
+        if qualified in qualified_seen:  # two extra folders of the same name
+            qualified = str(path)
+        qualified_seen.add(qualified)
+        name, note = stem, ""
+        if not library and stem in library_stems:
+            name = qualified
+            note = f"{stem!r} is a library network's name; this file is {qualified!r}"
+        elif not library and user_stems[stem] > 1:
+            name = qualified
+            note = f"{user_stems[stem]} files are called {stem!r}; this one is {qualified!r}"
+        problem = "" if library else sniff(path)
+        try:
+            meta = _read_meta(path)
+        except RegistryError as error:
+            meta, problem = {}, problem or str(error)
+        if not problem:
+            try:
+                category, how = _category(root, path, meta)
+            except (ET.ParseError, ValueError, OSError, EOFError) as error:
+                problem = f"{path}: not readable as a network ({error})"
+        if problem:
+            category, how = _folder_category(root, path) or ("unknown", "unknown")
+        entries.append(
+            NetworkEntry(name, category, path, how, meta, qualified, problem, note, library)
+        )
     order = {c: k for k, c in enumerate(CATEGORIES)}
     entries.sort(key=lambda e: (order.get(e.category, len(order)), e.name))
     return entries
 
 
+def qualified_name(root: Path, path: Path) -> str:
+    """``<root folder name>/<path below root>`` without the network suffix."""
+    relative = path.relative_to(root)
+    return "/".join((root.name, *relative.parent.parts, network_stem(path)))
+
+
+def sniff(path: Path) -> str:
+    """Why ``path`` is not a readable network, from its first and last bytes; "" if none.
+
+    Catches an empty, binary, not-really-gzip or truncated file without parsing it all (a
+    gzip file is decompressed to its end, which a truncated one does not reach).
+    """
+    try:
+        with open_network(path) as stream:
+            head = stream.read(4096)
+            if not head.strip():
+                return f"{path}: empty file"
+            if path.name.endswith(".gz"):
+                while stream.read(1 << 20):
+                    pass
+                tail = head
+            else:
+                stream.seek(0, os.SEEK_END)
+                stream.seek(max(0, stream.tell() - 4096))
+                tail = stream.read()
+    except (OSError, EOFError, gzip.BadGzipFile) as error:
+        return f"{path}: cannot read file ({error})"
+    if b"<net" not in head:
+        return f"{path}: not a SUMO network (no <net> element at the start)"
+    if not path.name.endswith(".gz") and b"</net>" not in tail:
+        return f"{path}: truncated (the file does not end with </net>)"
+    return ""
+
+
 def find(name: str, extra: Sequence[Path | str] = ()) -> NetworkEntry:
-    """The network called ``name`` (or at path ``name``).
+    """The network called ``name``: a name, a qualified name or a path to a network file.
 
     Raises:
         KeyError: with the closest names when there is no such network.
+        RegistryError: when the network's file is unusable (the message says why).
     """
-    as_path = Path(name)
+    as_path = Path(name).expanduser()
     if as_path.name.endswith(_SUFFIXES) and as_path.exists():
+        problem = sniff(as_path)
+        if problem:
+            raise RegistryError(problem)
         meta = _read_meta(as_path)
         category = meta.get("category")
         if category not in CATEGORIES:
             category = infer_category(summarise(as_path))
-        return NetworkEntry(network_stem(as_path), str(category), as_path.resolve(), "path", meta)
+        resolved = as_path.resolve()
+        return NetworkEntry(
+            network_stem(as_path), str(category), resolved, "path", meta, str(resolved)
+        )
     entries = discover(extra)
     for entry in entries:
-        if entry.name == name:
+        if name in (entry.name, entry.qualified):
+            if entry.problem:
+                raise RegistryError(entry.problem)
             return entry
     close = [e.name for e in entries if name.lower() in e.name.lower()][:5]
     hint = f"; did you mean {', '.join(close)}?" if close else "; see `arcrl networks list`"
@@ -183,10 +269,14 @@ def _read_meta(path: Path) -> dict[str, object]:
 def _category(root: Path, path: Path, meta: dict[str, object]) -> tuple[str, str]:
     if meta.get("category") in CATEGORIES:
         return str(meta["category"]), "meta"
+    return _folder_category(root, path) or (infer_category(summarise(path)), "inferred")
+
+
+def _folder_category(root: Path, path: Path) -> tuple[str, str] | None:
     parts = path.relative_to(root).parts
     if len(parts) > 1 and parts[0] in CATEGORIES:
         return parts[0], "folder"
-    return infer_category(summarise(path)), "inferred"
+    return None
 
 
 def infer_category(summary: NetworkSummary) -> str:

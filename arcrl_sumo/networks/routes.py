@@ -11,7 +11,7 @@ import random
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from arcrl_sumo.networks.graph import RoadGraph, load_graph
+from arcrl_sumo.networks.graph import MIN_TURN_RADIUS_M, RoadGraph, load_graph
 
 
 @dataclass(frozen=True)
@@ -114,13 +114,15 @@ def sample_routes(
     length_km: Range,
     interactions: Range,
     max_origins: int = 400,
+    min_turn_radius_m: float = MIN_TURN_RADIUS_M,
 ) -> list[Route]:
     """Sample distinct fastest routes whose length and interaction count lie in range.
 
     For each route a target length is drawn uniformly in ``length_km``, so lengths spread
-    over the whole range; an origin edge is drawn from the network's strongly connected
-    core, and among the fastest routes from it (free-flow travel time, no U-turns) the one
-    closest to the target with an admissible interaction count is taken.
+    over the whole range; an origin edge is drawn from the network's origins (its strongly
+    connected core, or its entry edges when it has no core: :meth:`RoadGraph.routing`), and
+    among the fastest routes from it to a destination (free-flow travel time, no U-turns)
+    the one closest to the target with an admissible interaction count is taken.
 
     Args:
         network: A ``.net.xml`` path or a loaded graph.
@@ -129,6 +131,8 @@ def sample_routes(
         length_km: Admissible route length [km].
         interactions: Admissible number of controlled interactions.
         max_origins: Origins tried in all before giving up.
+        min_turn_radius_m: Junction turns tighter than this are avoided (default: the
+            default ego's turning radius; 0 allows every turn) [m].
 
     Returns:
         ``count`` distinct routes, in sampling order.
@@ -139,26 +143,29 @@ def sample_routes(
     """
     graph = network if isinstance(network, RoadGraph) else load_graph(str(network))
     rng = random.Random(seed)
-    core = graph.core()
-    allowed = set(core)
+    routing = graph.routing()
+    origins, destinations = routing.origins, routing.destinations
     low_m, high_m = length_km.low * 1000.0, length_km.high * 1000.0
     routes: list[Route] = []
     seen: set[tuple[int, int]] = set()
-    longest = 0.0
+    longest, most = 0.0, -1
     tolerance = max(0.05 * (high_m - low_m), 50.0)
     for _ in range(max_origins):
-        if len(routes) >= count or not core:
+        if len(routes) >= count or not origins or not destinations:
             break
         target_m = rng.uniform(low_m, high_m) if high_m < float("inf") else low_m * 1.2
-        origin = core[rng.randrange(len(core))]
-        tree = graph.shortest_tree(origin, allowed)
+        origin = origins[rng.randrange(len(origins))]
+        tree = graph.shortest_tree(origin, routing.allowed, min_turn_radius_m)
         best, best_gap = -1, float("inf")
-        for candidate in core:
+        for candidate in destinations:
             if tree.parent[candidate] < 0 or (origin, candidate) in seen:
                 continue
             length = tree.length_m[candidate]
             longest = max(longest, length)
-            if not low_m <= length <= high_m or tree.interactions[candidate] not in interactions:
+            if not low_m <= length <= high_m:
+                continue
+            most = max(most, tree.interactions[candidate])
+            if tree.interactions[candidate] not in interactions:
                 continue
             gap = abs(length - target_m)
             if gap < best_gap:
@@ -172,6 +179,11 @@ def sample_routes(
         raise NoRouteError(
             f"{graph.path}: found {len(routes)} of {count} routes with length {length_km} km "
             f"and {interactions} interactions (longest fastest route seen: "
-            f"{longest / 1000.0:.2f} km)"
+            f"{longest / 1000.0:.2f} km{_most(most)})"
         )
     return routes
+
+
+def _most(most: int) -> str:
+    """The most interactions seen on a route of the right length, for the error message."""
+    return "" if most < 0 else f"; at most {most} interactions on one of the right length"

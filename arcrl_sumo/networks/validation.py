@@ -1,8 +1,9 @@
 """Validation of network files, with one clear verdict per file and no tracebacks.
 
 A network is usable when it is well-formed SUMO XML, right-hand, built with internal links,
-has passenger-car lanes, a strongly connected drivable core holding most of them, and at
-least one route of the requested length and interaction count.
+has passenger-car lanes, most of whose length can be driven (within a strongly connected
+core, or from entry edges at the border to exit edges), and at least one route of the
+requested length and interaction count.
 """
 
 from __future__ import annotations
@@ -13,9 +14,11 @@ from pathlib import Path
 
 import sumolib
 
-from arcrl_sumo.networks.graph import RoadGraph
+from arcrl_sumo.networks.graph import CORE_SHARE_MIN, MIN_TURN_RADIUS_M, RoadGraph
 from arcrl_sumo.networks.registry import (
+    CATEGORIES,
     JsonCache,
+    NetworkEntry,
     NetworkSummary,
     cache_dir,
     file_digest,
@@ -31,10 +34,10 @@ from arcrl_sumo.networks.routes import (
     sample_routes,
 )
 
-CORE_SHARE_MIN = 0.5
-"""Smallest share of passenger lane length the drivable core must hold."""
+DRIVABLE_SHARE_MIN = CORE_SHARE_MIN
+"""Smallest share of passenger lane length that routes must be able to drive."""
 
-VALIDATOR_VERSION = 1
+VALIDATOR_VERSION = 2
 """Bumped whenever the checks change, so cached verdicts are recomputed."""
 
 
@@ -62,8 +65,7 @@ class Verdict:
             facts = self.facts
             text = (
                 f"PASS {self.path}: {facts.get('category')}, {facts.get('passenger_edges')} "
-                f"passenger edges, core {100 * float(facts.get('core_share', 0)):.0f}% of lanes, "
-                f"route {facts.get('route_km')} km"
+                f"passenger edges, {_region(facts)}, route {facts.get('route_km')} km"
             )
             if self.warnings:
                 text += " (warning: " + "; ".join(self.warnings) + ")"
@@ -100,6 +102,7 @@ def validate(
     if isinstance(opened, Verdict):
         return opened
     net, summary = opened
+    inferred = category is None
     category = category or infer_category(summary)
     graph = RoadGraph(net, path)
     problems: list[str] = []
@@ -114,8 +117,17 @@ def validate(
             "junction would be off-road; rebuild with internal links"
         )
     _check_core(graph, problems, warnings, facts)
+    _check_turns(graph, warnings, facts)
     if not problems:
         _check_route(graph, category, length_km, interactions, problems, facts)
+        if problems and inferred and length_km is None and interactions is None:
+            sidecar = path.name.split(".net.xml")[0] + ".meta.yaml"
+            problems[-1] += (
+                f" (the category {category} was inferred; if the network is another kind, "
+                f"say so in a sidecar {sidecar}: "
+                + " or ".join(f"'category: {c}'" for c in CATEGORIES if c != category)
+                + ")"
+            )
     return Verdict(path, not problems, tuple(problems), tuple(warnings), facts)
 
 
@@ -156,20 +168,63 @@ def _read_network(path: Path) -> tuple[sumolib.net.Net, NetworkSummary] | Verdic
 def _check_core(
     graph: RoadGraph, problems: list[str], warnings: list[str], facts: dict[str, object]
 ) -> None:
-    """Check that the drivable core holds most passenger lane length (records its facts)."""
+    """Check that routes can drive most passenger lane length (records the facts)."""
     components = graph.components()
-    total = sum(graph.length_m)
-    core_share = sum(graph.length_m[k] for k in components[0]) / total if total else 0.0
-    facts["core_share"] = round(core_share, 4)
+    routing = graph.routing()
+    drivable = graph.drivable_share(routing)
+    facts["core_share"] = round(graph.core_share(), 4)
     facts["components"] = len(components)
-    if core_share < CORE_SHARE_MIN:
-        problems.append(
-            f"disconnected: the largest strongly connected piece holds only "
-            f"{100 * core_share:.0f}% of passenger lane length ({len(components)} pieces)"
+    facts["routing"] = routing.mode
+    facts["drivable_share"] = round(drivable, 4)
+    if routing.mode == "entry-exit":
+        facts["entries"], facts["exits"] = len(routing.origins), len(routing.destinations)
+    if drivable < DRIVABLE_SHARE_MIN:
+        if routing.mode == "entry-exit":
+            problems.append(
+                f"disconnected: no strongly connected core (the largest of "
+                f"{len(components)} pieces holds {100 * graph.core_share():.0f}% of passenger "
+                f"lane length) and only "
+                f"{100 * drivable:.0f}% lies on a route from one of {len(routing.origins)} "
+                f"entry edges to one of {len(routing.destinations)} exit edges"
+            )
+        else:  # pragma: no cover - a core mode network drives its core by definition
+            problems.append(f"disconnected: only {100 * drivable:.0f}% of lanes drivable")
+    elif drivable < 0.999:
+        outside = len(graph.edge_ids) - len(components[0]) if routing.mode == "core" else None
+        what = (
+            f"{outside} passenger edges"
+            if outside is not None
+            else (f"{100 * (1 - drivable):.0f}% of passenger lane length")
         )
-    elif len(components) > 1:
-        outside = len(graph.edge_ids) - len(components[0])
-        warnings.append(f"{outside} passenger edges outside the drivable core")
+        warnings.append(f"{what} outside the drivable region")
+
+
+def _check_turns(graph: RoadGraph, warnings: list[str], facts: dict[str, object]) -> None:
+    """Warn of junction turns tighter than the ego can drive (routes avoid them)."""
+    tight = graph.tight_turns(MIN_TURN_RADIUS_M)
+    facts["tight_turns"] = len(tight)
+    if tight:
+        junctions = sorted({t.junction_id for t in tight})
+        named = ", ".join(
+            f"{t.junction_id} ({t.radius_m:.1f} m)"
+            for t in sorted({t.junction_id: t for t in reversed(tight)}.values(),
+                            key=lambda t: t.radius_m)[:3]
+        )  # fmt: skip
+        more = f" and {len(junctions) - 3} more" if len(junctions) > 3 else ""
+        warnings.append(
+            f"{len(tight)} junction turns tighter than the ego's {MIN_TURN_RADIUS_M} m turning "
+            f"radius, at {named}{more}; routes avoid them"
+        )
+
+
+def _region(facts: dict[str, object]) -> str:
+    """The drivable region in words, for a verdict's line."""
+    if facts.get("routing") == "entry-exit":
+        return (
+            f"entry-to-exit routes over {100 * float(facts.get('drivable_share', 0)):.0f}% "
+            f"of lanes ({facts.get('entries')} entries, {facts.get('exits')} exits)"
+        )
+    return f"core {100 * float(facts.get('core_share', 0)):.0f}% of lanes"
 
 
 def _check_route(
@@ -188,6 +243,12 @@ def _check_route(
         facts["route_km"] = round(route.length_m / 1000.0, 3)
     except NoRouteError as error:
         detail = str(error).split(": ", 1)[-1]
+        tight = facts.get("tight_turns", 0)
+        if tight:
+            detail += (
+                f" (routes avoid the {tight} junction turns tighter than the ego's "
+                f"{MIN_TURN_RADIUS_M} m turning radius)"
+            )
         problems.append(f"no route of the requested length: {detail}")
 
 
@@ -214,6 +275,33 @@ def validate_cached(
     if own:
         cache.save()
     return verdict
+
+
+_VERDICTS: dict[tuple[str, str, int, int], Verdict] = {}
+
+
+def entry_verdict(entry: NetworkEntry) -> Verdict | None:
+    """The verdict on a discovered network that must pass before episodes are drawn on it.
+
+    Library networks are trusted (every one is validated by the test suite), so this is
+    None for them unless discovery found a problem; a user's network is validated once per
+    file content (cached on disk, and in this process by modification time and size).
+    """
+    if entry.problem:
+        return Verdict(entry.path, False, (entry.problem,))
+    if entry.library:
+        return None
+    stat = entry.path.stat()
+    key = (str(entry.path), entry.category, stat.st_mtime_ns, stat.st_size)
+    if key not in _VERDICTS:
+        _VERDICTS[key] = validate_cached(entry.path, entry.category)
+    return _VERDICTS[key]
+
+
+def usable(entry: NetworkEntry) -> bool:
+    """Whether episodes may be drawn on a discovered network (see :func:`entry_verdict`)."""
+    verdict = entry_verdict(entry)
+    return verdict is None or verdict.ok
 
 
 def _root_element(path: Path) -> tuple[str, bool]:

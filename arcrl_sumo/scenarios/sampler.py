@@ -11,6 +11,7 @@ for the same index: evaluation routes are paired across methods and across shift
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import random
 from dataclasses import dataclass
 from pathlib import Path
@@ -204,18 +205,27 @@ def load_family(name_or_path: str | Path) -> FamilyConfig:
 
 
 def _candidates(family: FamilyConfig) -> list[NetworkEntry]:
-    """The family's networks, in registry order (category, then name)."""
+    """The family's usable networks, in registry order (category, then name).
+
+    A network that fails validation (:func:`~arcrl_sumo.networks.validation.usable`) is never
+    drawn; naming one in the family's ``networks`` is an error with the validator's reason.
+    """
+    from arcrl_sumo.networks.validation import entry_verdict, usable
+
     entries = discover()
     if not family.networks:
-        found = [e for e in entries if e.category in family.categories]
+        found = [e for e in entries if e.category in family.categories and usable(e)]
         if not found:
-            raise FieldProblem("categories", "no network of these categories is registered")
+            raise FieldProblem("categories", "no usable network of these categories is registered")
         return found
-    by_name = {e.name: e for e in entries}
+    by_name = {e.name: e for e in entries} | {e.qualified: e for e in entries}
     chosen = []
     for k, name in enumerate(family.networks):
         if name not in by_name:
             raise FieldProblem(f"networks[{k}]", f"no network named {name!r}")
+        if not usable(by_name[name]):
+            verdict = entry_verdict(by_name[name])
+            raise FieldProblem(f"networks[{k}]", f"{name} is unusable: {verdict.line()}")
         if by_name[name].category not in family.categories:
             raise FieldProblem(
                 f"networks[{k}]",
@@ -231,9 +241,12 @@ def _network_order(family: FamilyConfig, rng: random.Random) -> list[NetworkEntr
     """Candidate networks, the seeded pick first, then its fallbacks.
 
     The category is drawn first (uniformly among the family's categories that have
-    networks) so 42 intersection layouts do not crowd out 8 towns; then a network of it.
-    Fallbacks: the rest of that category in registry order from the pick, then the
-    other categories.
+    networks) so 42 intersection layouts do not crowd out 8 towns; then a network of it by
+    rendezvous hashing: each network scores a hash of (episode seed, name) and the highest
+    wins. A network added to the category takes only the episodes it wins (about 1 in
+    n + 1) and moves no other episode to another network; a name is stable (the library
+    keeps its names, :func:`~arcrl_sumo.networks.registry.discover`). Fallbacks: the rest of
+    that category by score, then the other categories.
     """
     try:
         candidates = _candidates(family)
@@ -241,9 +254,18 @@ def _network_order(family: FamilyConfig, rng: random.Random) -> list[NetworkEntr
         raise ValueError(f"scenario family {family.family}: {problem}") from None
     categories = [c for c in family.categories if any(e.category == c for e in candidates)]
     category = categories[rng.randrange(len(categories))]
-    same = [e for e in candidates if e.category == category]
-    start = rng.randrange(len(same))
-    return same[start:] + same[:start] + [e for e in candidates if e.category != category]
+    draw = rng.getrandbits(64)
+    same = sorted(
+        (e for e in candidates if e.category == category),
+        key=lambda e: (-_rendezvous(draw, e.name), e.name),
+    )
+    return same + [e for e in candidates if e.category != category]
+
+
+def _rendezvous(draw: int, name: str) -> int:
+    """A network's score for one episode's draw (stable across runs and platforms)."""
+    digest = hashlib.blake2b(f"{draw}:{name}".encode(), digest_size=8).digest()
+    return int.from_bytes(digest, "big")
 
 
 def sample_episode(
@@ -267,10 +289,15 @@ def sample_episode(
     if network is None:
         order = _network_order(family, _stream(seed, "network"))
     else:
+        from arcrl_sumo.networks.validation import entry_verdict
+
         try:
             entry = find(network)
         except KeyError as error:
             raise ValueError(error.args[0]) from None
+        verdict = entry_verdict(entry)
+        if verdict is not None and not verdict.ok:
+            raise ValueError(f"network {entry.name} is unusable: {verdict.line()}")
         if entry.category not in family.categories:
             raise ValueError(
                 f"network {entry.name} is a {entry.category} network; family "
