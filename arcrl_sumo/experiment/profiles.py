@@ -191,7 +191,47 @@ def load_profile(name_or_path: str | Path) -> Profile:
         )
     for method in profile.agent:
         agent_config(profile, method, display_path(path))
+    check_names(profile, display_path(path))
     return profile
+
+
+def check_names(profile: Profile, source: str = "<profile>") -> None:
+    """The profile's families load and its towns exist, each in a category its families draw.
+
+    Checked when the profile is loaded, so that a run naming an unknown family or network
+    stops before it writes anything (not in a rollout worker, after its run folder is made).
+
+    Raises:
+        ScenarioConfigError: naming ``source`` and the ``families.<name>`` or ``towns[k]``
+            at fault (a family file's own error is quoted).
+    """
+    from arcrl_sumo.networks.registry import find
+    from arcrl_sumo.scenarios.sampler import load_family
+
+    categories: set[str] = set()
+    for name, weight in profile.families.items():
+        try:
+            family = load_family(name)
+        except ScenarioConfigError as error:
+            unknown = error.source == name and not error.field
+            problem = error.problem if unknown else str(error)
+            raise ScenarioConfigError(source, f"families.{name}", problem) from None
+        if weight > 0:
+            categories.update(family.categories)
+    for k, town in enumerate(profile.towns):
+        try:
+            entry = find(town)
+        except KeyError as error:
+            raise ScenarioConfigError(source, f"towns[{k}]", str(error.args[0])) from None
+        except ValueError as error:
+            raise ScenarioConfigError(source, f"towns[{k}]", str(error)) from None
+        if entry.category not in categories:
+            raise ScenarioConfigError(
+                source,
+                f"towns[{k}]",
+                f"{town} is a {entry.category} network; the profile's families draw from "
+                f"{', '.join(sorted(categories))}",
+            )
 
 
 def agent_config(profile: Profile, method: str, source: str = "<profile>"):

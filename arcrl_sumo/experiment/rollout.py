@@ -17,6 +17,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import multiprocessing as mp
+import os
 import random
 import time
 import traceback
@@ -28,6 +29,14 @@ import numpy as np
 from arcrl_sumo.agents.replay import CONTEXT_CATEGORIES
 from arcrl_sumo.control.base import Controller
 from arcrl_sumo.control.interface import ActionInterface, ComposedController
+from arcrl_sumo.experiment.pool import (
+    RemoteTraceback,
+    WorkerError,
+    exit_description,
+    portable,
+    ray_error,
+    worker_process_setup,
+)
 
 EPISODES_PER_WORKER = 10**6
 """Episode index stride between workers of one training seed."""
@@ -289,7 +298,10 @@ class _Runner:
             except EpisodeStartError as error:
                 self.skipped.append(str(error))
         else:
-            raise WorkerError(f"{MAX_SKIPPED_RESETS} episodes in a row failed to start")
+            raise WorkerError(
+                f"{MAX_SKIPPED_RESETS} episodes in a row failed to start (the last: "
+                f"{self.skipped[-1]})"
+            )
         self._return = 0.0
         self._costs = dict.fromkeys(self.info.get("costs") or (), 0.0)
         self._step = 0
@@ -367,28 +379,43 @@ class _Runner:
         self.env.close()
 
 
-def _serve(connection, spec: EnvSpec, worker: int, seed: int, next_index: int | None) -> None:
-    """Process entry point of a local worker."""
+def _serve(
+    connection,
+    spec: EnvSpec,
+    worker: int,
+    seed: int,
+    next_index: int | None,
+    parent: int | None = None,
+) -> None:
+    """Process entry point of a local worker.
+
+    ``parent``: the parent's pid; the worker exits soon after it dies
+    (:func:`~arcrl_sumo.experiment.pool.exit_with_parent`). An error goes back as raised
+    when it survives pickling (else as a :class:`WorkerError`), with its traceback.
+    """
+    if parent is not None:
+        worker_process_setup(parent)
     runner = None
     try:
         runner = _Runner(spec, worker, seed, next_index)
         connection.send(("ready", None))
         while True:
-            command, payload = connection.recv()
+            try:
+                command, payload = connection.recv()
+            except EOFError:  # the parent is gone
+                break
             if command == "collect":
                 connection.send(("ok", runner.collect(*payload)))
             elif command == "close":
                 break
-    except Exception:
-        connection.send(("error", traceback.format_exc()))
+    except Exception as error:
+        with contextlib.suppress(OSError):
+            connection.send(("error", (portable(error), traceback.format_exc())))
     finally:
         if runner is not None:
-            runner.close()
+            with contextlib.suppress(Exception):  # no traceback on the way out
+                runner.close()
         connection.close()
-
-
-class WorkerError(RuntimeError):
-    """A rollout worker failed; the message carries its traceback."""
 
 
 class LocalPool:
@@ -409,23 +436,35 @@ class LocalPool:
             parent, child = context.Pipe()
             start = None if next_indices is None else next_indices[worker]
             process = context.Process(
-                target=_serve, args=(child, spec, worker, seed, start), daemon=True
+                target=_serve, args=(child, spec, worker, seed, start, os.getpid()), daemon=True
             )
             process.start()
             child.close()
             self._connections.append(parent)
             self._processes.append(process)
-        for connection in self._connections:
-            self._receive(connection)
-
-    @staticmethod
-    def _receive(connection):
         try:
-            status, payload = connection.recv()
-        except EOFError as error:
-            raise WorkerError("a rollout worker died") from error
+            for k in range(workers):
+                self._receive(k)
+        except BaseException:
+            self.close()
+            raise
+
+    def _receive(self, k: int):
+        """Worker ``k``'s reply; its error is raised here (its traceback as the cause)."""
+        try:
+            status, payload = self._connections[k].recv()
+        except (EOFError, OSError):
+            process = self._processes[k]
+            process.join(timeout=5)
+            raise WorkerError(
+                f"rollout worker {k} died ({exit_description(process.exitcode)})"
+            ) from None
+        except Exception as error:  # a reply that cannot be read back here
+            reason = f"{type(error).__name__}: {error}"
+            raise WorkerError(f"rollout worker {k}: its reply was unreadable ({reason})") from None
         if status == "error":
-            raise WorkerError(f"rollout worker failed:\n{payload}")
+            error, text = payload
+            raise error from RemoteTraceback(text)
         return payload
 
     @property
@@ -450,9 +489,12 @@ class LocalPool:
         they started in (``stage``). ``level`` scales the randomised contexts' intensity
         (:attr:`MixedSource.level`; rows: ``context_level``).
         """
-        for connection in self._connections:
-            connection.send(("collect", (policy, steps, restart, stage, level)))
-        return [self._receive(connection) for connection in self._connections]
+        for k, connection in enumerate(self._connections):
+            try:
+                connection.send(("collect", (policy, steps, restart, stage, level)))
+            except (BrokenPipeError, ConnectionError):
+                self._receive(k)  # the worker is gone: its error, or how it died
+        return [self._receive(k) for k in range(len(self._connections))]
 
     def close(self) -> None:
         """Stop the workers (and their SUMOs)."""
@@ -525,7 +567,7 @@ class RayPool:
                 [a.collect.remote(policy, steps, restart, stage, level) for a in self._actors]
             )
         except ray.exceptions.RayError as error:
-            raise WorkerError(f"rollout worker failed: {error}") from error
+            raise ray_error(error, "a rollout worker") from error
 
     def close(self) -> None:
         """Stop the actors (and the local Ray instance if this pool started it)."""

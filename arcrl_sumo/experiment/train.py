@@ -182,13 +182,16 @@ def train(request: TrainRequest) -> TrainResult:
     if request.method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {request.method!r}")
     check_device(request.device)
-    profile = load_profile(request.profile)
+    profile = load_profile(request.profile)  # its families and towns exist
     workers = request.workers or profile.workers
+    spec = env_spec(request, profile)  # --town exists
+    stages = ()
     if profile.curriculum is not None and request.method != "bc":
-        try:  # every stage must have episodes to draw, before anything is written
-            MixedSource(env_spec(request, profile), profile.curriculum.stages)
-        except ValueError as error:
-            raise ValueError(f"profile {request.profile}: {error}") from None
+        stages = profile.curriculum.stages
+    try:  # episodes to draw (in every stage), before anything is written
+        MixedSource(spec, stages)
+    except ValueError as error:
+        raise ValueError(f"profile {request.profile}: {error}") from None
     run_dir = run_directory(request)
     checkpoint_path = run_dir / CHECKPOINT
     resume = request.resume
@@ -196,6 +199,15 @@ def train(request: TrainRequest) -> TrainResult:
         resume = checkpoint_path.exists()
     if resume and not checkpoint_path.exists():
         raise FileNotFoundError(f"--resume: no checkpoint at {checkpoint_path}")
+    saved = None
+    if resume and request.method != "bc":  # BC records or reloads its demonstrations
+        saved = load_checkpoint(checkpoint_path, hint=FRESH_HINT)
+        _check_checkpoint(saved, request, workers, checkpoint_path, profile)
+        print(
+            f"resuming from step {saved['counters']['env_steps']} ({run_dir})",
+            file=sys.stderr,
+            flush=True,
+        )
     run_dir.mkdir(parents=True, exist_ok=True)
     _write_json(
         run_dir / "config.json",
@@ -210,13 +222,15 @@ def train(request: TrainRequest) -> TrainResult:
     torch.set_num_threads(profile.learner_threads)
     if request.method == "bc":
         return _train_bc(request, profile, workers, run_dir)
-    return _train_sac(request, profile, workers, run_dir, resume)
+    return _train_sac(request, profile, workers, run_dir, saved)
 
 
 # -- SAC family ------------------------------------------------------------------------
 
 
-def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: bool):
+def _train_sac(request, profile: Profile, workers: int, run_dir: Path, saved: dict | None):
+    """Train (``saved``: resume from this checked checkpoint, see :func:`train`)."""
+    resume = saved is not None
 
     agent = make_agent(
         request.method, profile, request.seed, contract.OBSERVATION_SIZE, request.device
@@ -249,11 +263,16 @@ def _train_sac(request, profile: Profile, workers: int, run_dir: Path, resume: b
     checkpoint_path = run_dir / CHECKPOINT
     demonstrations = None
     if resume:
-        saved = torch.load(checkpoint_path, weights_only=True)
-        _check_checkpoint(saved, request, workers, checkpoint_path, profile)
-        agent.load_state_dict(saved["agent"])
-        if replay is not None:
-            replay.load_state_dict(saved["replay"])
+        try:
+            agent.load_state_dict(saved["agent"])
+            if replay is not None:
+                replay.load_state_dict(saved["replay"])
+        except (KeyError, RuntimeError, ValueError, TypeError) as error:
+            first = str(error).strip().splitlines()[0] if str(error).strip() else ""
+            raise ValueError(
+                f"{checkpoint_path}: does not fit this run's agent or replay "
+                f"({type(error).__name__}: {first}); {FRESH_HINT}"
+            ) from None
         state = dict(saved["counters"])
         if agent.config.init == "bc":
             demonstrations = _saved_demonstrations(run_dir, saved, request.seed)
@@ -858,9 +877,16 @@ def _on_cpu(value):
     return value
 
 
+FRESH_HINT = "start over with --fresh (the run folder's checkpoint is then replaced)"
+"""What a run whose checkpoint cannot be resumed can do."""
+
+
 def _check_checkpoint(
     saved: dict, request: TrainRequest, workers: int, path: Path, profile: Profile
 ) -> None:
+    counters = saved.get("counters")
+    if not isinstance(counters, dict) or not isinstance(counters.get("env_steps"), int):
+        raise ValueError(f"{path}: not a training checkpoint (no step counters); {FRESH_HINT}")
     for key, value in (("method", request.method), ("seed", request.seed)):
         if saved.get(key) != value:
             raise ValueError(f"{path}: checkpoint {key} {saved.get(key)!r} != {value!r}")
@@ -878,9 +904,50 @@ def _check_checkpoint(
     saved["counters"].setdefault("next_indices", None)
 
 
-def load_checkpoint(path: Path | str) -> dict:
-    """A run's checkpoint (``weights_only=True``)."""
-    return torch.load(Path(path), weights_only=True)
+def load_checkpoint(path: Path | str, mmap: bool = False, hint: str = "") -> dict:
+    """A run's checkpoint (``weights_only=True``), or a ValueError naming the file and why.
+
+    The file is checked first: not empty, a whole zip archive (``torch.save``'s format)
+    whose members match their checksums, holding a dict with ``method`` and ``agent``; a
+    truncated, zero-byte or damaged file is caught here, before anything runs. ``mmap``
+    maps the tensors instead of reading them (a cheap check of a large checkpoint).
+    ``hint`` is appended to the error (what the user can do).
+
+    Raises:
+        FileNotFoundError: No such file.
+        ValueError: The file is not a readable training checkpoint.
+    """
+    import zipfile
+
+    path = Path(path)
+    suffix = f"; {hint}" if hint else ""
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: no such checkpoint")
+
+    def unreadable(why: str) -> ValueError:
+        return ValueError(f"{path}: not a readable checkpoint ({why}){suffix}")
+
+    try:
+        size = path.stat().st_size
+        if size == 0:
+            raise unreadable("the file is empty")
+        with zipfile.ZipFile(path) as archive:
+            bad = archive.testzip()
+        if bad is not None:
+            raise unreadable(f"{bad} is damaged: its checksum does not match")
+        saved = torch.load(path, weights_only=True, mmap=mmap, map_location="cpu")
+    except (zipfile.BadZipFile, EOFError) as error:
+        raise unreadable(f"truncated or not a torch.save file: {error}") from None
+    except OSError as error:
+        raise unreadable(error.strerror or str(error)) from None
+    except ValueError:
+        raise
+    except Exception as error:  # torch's unpickler: a foreign or corrupt file
+        lines = str(error).strip().splitlines()
+        raise unreadable(f"{type(error).__name__}: {lines[0] if lines else ''}") from None
+    if not isinstance(saved, dict) or "method" not in saved or "agent" not in saved:
+        raise ValueError(f"{path}: not a training checkpoint (no 'method' and 'agent'){suffix}")
+    return saved
 
 
 def _write_json(path: Path, data: dict) -> None:

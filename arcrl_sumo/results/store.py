@@ -79,8 +79,8 @@ class EpisodeKey(NamedTuple):
     intensity: float
 
 
-class StoreError(Exception):
-    """Base class of the results store's errors."""
+class StoreError(RuntimeError):
+    """Base class of the results store's errors (each message names the folder or file)."""
 
 
 class StoreCorruptError(StoreError):
@@ -246,8 +246,28 @@ class _Scan(NamedTuple):
     torn_bytes: int
 
 
+def _check_writable(directory: Path) -> None:
+    """Create and remove a file in ``directory`` (OSError if it cannot be written).
+
+    A writable ``episodes.jsonl`` in a read-only folder would take rows and then fail at the
+    export, after the whole run: this finds out first.
+    """
+    probe = directory / f".{EPISODES_FILE}.probe-{os.getpid()}"
+    fd = os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+    os.close(fd)
+    probe.unlink()
+
+
+def _reason(error: OSError) -> str:
+    """An OS error's reason in words (``permission denied``), without the path."""
+    return (error.strerror or str(error)).lower()
+
+
 def _scan(path: Path, limit: int | None = None) -> _Scan:
-    data = path.read_bytes() if path.exists() else b""
+    try:
+        data = path.read_bytes() if path.exists() else b""
+    except OSError as error:
+        raise StoreError(f"cannot read results from {path}: {_reason(error)}") from error
     if limit is not None:
         data = data[:limit]
     end = data.rfind(b"\n") + 1  # bytes after the last newline are a torn line
@@ -283,6 +303,8 @@ class ResultsStore:
             FileNotFoundError: ``readonly`` and there is no store in ``directory``.
             StoreLockedError: Another writer holds the directory.
             StoreCorruptError: A complete line is not a valid row.
+            StoreError: The directory or its store cannot be written (``cannot write
+                results to DIR: permission denied``) or read.
         """
         self.directory = Path(directory)
         self.path = self.directory / EPISODES_FILE
@@ -293,15 +315,25 @@ class ResultsStore:
                 raise FileNotFoundError(f"no results store at {self.path}")
             scan = _scan(self.path)
         else:
-            self.directory.mkdir(parents=True, exist_ok=True)
-            created = not self.path.exists()
-            self._fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o644)
+            try:
+                self.directory.mkdir(parents=True, exist_ok=True)
+                _check_writable(self.directory)  # the exports' temporary files go there
+                created = not self.path.exists()
+                self._fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o644)
+            except OSError as error:
+                reason = _reason(error)
+                if self.directory.exists() and not self.directory.is_dir():
+                    reason = "it is a file, not a folder"
+                raise StoreError(f"cannot write results to {self.directory}: {reason}") from error
             try:
                 fcntl.flock(self._fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except BlockingIOError as error:
                 os.close(self._fd)
                 self._fd = None
-                raise StoreLockedError(f"{self.path} already has a writer") from error
+                raise StoreLockedError(
+                    f"{self.path} already has a writer (another run is writing these "
+                    "results: let it finish, or write to another folder)"
+                ) from error
             if created:
                 _fsync_directory(self.directory)
             try:
