@@ -32,7 +32,7 @@ from typing import Any, Literal
 import numpy as np
 
 from arcrl_sumo.contract import CONTROL_PERIOD_S, OBSERVATION_LAYOUT, StepContext, action_bounds
-from arcrl_sumo.control.base import Controller
+from arcrl_sumo.control.base import Controller, check_action, describe
 
 INTERFACES = ("raw", "residual")
 
@@ -187,9 +187,11 @@ class ComposedController(Controller):
         """The executed action for the policy's action this cycle."""
         self.decision = self._cycle % self.interface.hold_steps == 0
         self._cycle += 1
-        if self.decision:
-            proposed = np.asarray(self.policy.act(observation, context), dtype=np.float32)
-            self.policy_action = proposed
+        if self.decision:  # two numbers (an ActionError naming the policy otherwise)
+            proposed = check_action(
+                self.policy.act(observation, context), describe(self.policy), finite=False
+            )
+            self.policy_action = proposed.astype(np.float32)
         proposed = self.policy_action
         if self._gain < 1.0:
             self._filtered += self._gain * (proposed.astype(np.float64) - self._filtered)

@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from arcrl_sumo.contract import StepContext
-from arcrl_sumo.control.base import Controller, make, register
+from arcrl_sumo.control.base import Controller, check_action, describe, make, register
 from arcrl_sumo.shield import FrictionEstimator, Shield, ShieldInput, ShieldReport
 from arcrl_sumo.shield.shield import ACCEPTED, STATUSES
 from arcrl_sumo.vehicle import VehicleParams
@@ -55,8 +55,14 @@ class ShieldedController(Controller):
         self.counts = dict.fromkeys((*STATUSES, "overrun"), 0)
 
     def act(self, observation: np.ndarray, context: StepContext) -> np.ndarray:
-        """The inner controller's proposal, filtered by the shield."""
-        return self.filter(self.inner.act(observation, context), context)
+        """The inner controller's proposal, filtered by the shield.
+
+        A proposal that is not two numbers is an
+        :class:`~arcrl_sumo.control.base.ActionError` naming the inner controller; a
+        non-finite one is the shield's to replace.
+        """
+        proposal = check_action(self.inner.act(observation, context), describe(self.inner), False)
+        return self.filter(proposal, context)
 
     def filter(self, proposal: np.ndarray, context: StepContext) -> np.ndarray:
         """The shield's final action for ``proposal`` this cycle (counted, reported)."""

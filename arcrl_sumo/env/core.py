@@ -107,7 +107,9 @@ class DriveEnv(gym.Env):
             self._index = int(seed)
         self.episode = episode = self.source(self.split, self._index)
         self._index += 1
-        self.recorder = MetricsRecorder(episode.network, episode.family, episode.seed)
+        self.recorder = MetricsRecorder(
+            episode.network, episode.family, episode.seed, self.params.mass_kg
+        )
         self.jerk = JerkMeter()
         self._sensors_before, self._sensors_after, self._sensor_shift_step = sensor_plan(episode)
         if self.fusion is not None:

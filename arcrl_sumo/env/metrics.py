@@ -24,10 +24,17 @@ class EpisodeMetrics:
         collisions: Collision events (vehicles newly in contact).
         road_departures: Steps that started a road departure.
         signal_violations: Red lights run.
-        energy_kwh_per_km: Net traction energy per distance [kWh/km].
+        energy_kwh_per_km: Traction energy spent per distance [kWh/km]: the battery's net
+            draw plus the ego's loss of kinetic energy over the episode (the speed it starts
+            with is not free: braking it away regenerates nothing it paid for, so a short or
+            stuck episode does not come out negative; downhill regeneration still can).
         lateral_jerk_p95: 95th percentile of |lateral jerk| [m/s^3].
         longitudinal_jerk_p95: 95th percentile of |longitudinal jerk| [m/s^3].
-        min_ttc_s: Smallest time to collision with the leader [s].
+        min_ttc_s: Smallest time to collision with the leader [s]; inf (``None`` in
+            :meth:`as_dict`) when no closing leader was ever seen. A TTC of 0 (an object
+            overlapping the ego along its path) counts only in contact: without one the
+            object is beside or across the path (its footprint along the path is not its
+            length), not a leader the ego is running into.
         ttc_exposure_s: Time spent with TTC below TTC_EXPOSURE_S [s].
         costs: Each cost channel summed over the episode (the constrained learner's
             undiscounted episode cost J_k; empty before the first step).
@@ -72,16 +79,30 @@ class MetricsRecorder:
         metrics: The episode's metrics (final after :meth:`finish`).
     """
 
-    def __init__(self, network: str, family: str, seed: int) -> None:
-        """Start an episode's record."""
+    def __init__(self, network: str, family: str, seed: int, mass_kg: float | None = None) -> None:
+        """Start an episode's record.
+
+        ``mass_kg`` is the ego's, for its kinetic energy (None: the documented mid-size car's).
+        """
+        if mass_kg is None:
+            from arcrl_sumo.vehicle import VehicleParams
+
+            mass_kg = VehicleParams().mass_kg
         self.metrics = EpisodeMetrics(network=network, family=family, seed=seed)
+        self.mass_kg = float(mass_kg)
         self._contacts: set[str] = set()
         self._departed = False
         self._energy0 = 0.0
+        self._kinetic0 = 0.0
 
     def start(self, world) -> None:
         """The episode's first world: the energy count starts here."""
         self._energy0 = world.ego.energy_j
+        self._kinetic0 = self.kinetic_j(world.ego)
+
+    def kinetic_j(self, ego) -> float:
+        """The ego's kinetic energy (translation) [J]."""
+        return 0.5 * self.mass_kg * (ego.vx_mps * ego.vx_mps + ego.vy_mps * ego.vy_mps)
 
     def step(
         self, world, ttc: float, jerk: tuple[float, float], costs: dict[str, float] | None = None
@@ -98,9 +119,10 @@ class MetricsRecorder:
             m.road_departures += 1
         self._departed = ev.road_departure
         m.signal_violations += int(ev.red_light)
-        m.min_ttc_s = min(m.min_ttc_s, ttc)
-        if ttc < TTC_EXPOSURE_S:
-            m.ttc_exposure_s += CONTROL_PERIOD_S
+        if ttc > 0.0 or ev.collision_with:  # 0 without contact: beside or across, no leader
+            m.min_ttc_s = min(m.min_ttc_s, ttc)
+            if ttc < TTC_EXPOSURE_S:
+                m.ttc_exposure_s += CONTROL_PERIOD_S
         m._lon_jerk.append(abs(jerk[0]))
         m._lat_jerk.append(abs(jerk[1]))
 
@@ -110,7 +132,9 @@ class MetricsRecorder:
         m.distance_km = world.ego.distance_m / 1000.0
         m.travel_time_s = world.time_s
         if m.distance_km > 0.0:
-            m.energy_kwh_per_km = (world.ego.energy_j - self._energy0) / 3.6e6 / m.distance_km
+            drawn = world.ego.energy_j - self._energy0
+            spent = drawn + self._kinetic0 - self.kinetic_j(world.ego)
+            m.energy_kwh_per_km = spent / 3.6e6 / m.distance_km
         if m._lon_jerk:
             m.longitudinal_jerk_p95 = float(np.percentile(m._lon_jerk, 95))
             m.lateral_jerk_p95 = float(np.percentile(m._lat_jerk, 95))

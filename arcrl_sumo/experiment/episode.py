@@ -8,8 +8,12 @@ functions, so an episode starts, steps and ends the same way everywhere:
   the metrics row of the failed start (outcome ``error``, the episode's network, family and
   seed), so every caller reports it the same way and goes on;
 - :func:`step` runs one control cycle: the controller acts on the observation and the
-  typed step context (``info["context"]``), the environment steps;
-- :func:`run_episode` is :func:`start` and :func:`step` until the episode ends.
+  typed step context (``info["context"]``), its action is checked (two finite numbers), the
+  environment steps; a controller that raises or returns no valid action raises
+  :class:`~arcrl_sumo.control.base.ControllerError` naming the controller, the episode and
+  the step;
+- :func:`run_episode` is :func:`start` and :func:`step` until the episode ends; a
+  controller's failure ends that episode with an ``error`` row (the caller goes on).
 
 Controllers and trained policies share one interface
 (:class:`~arcrl_sumo.control.base.Controller`: ``reset``, ``act``, ``diagnostics``);
@@ -23,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from arcrl_sumo.control.base import ActionError, ControllerError, check_action, describe
 from arcrl_sumo.env import EpisodeMetrics
 from arcrl_sumo.sim.session import SumoError
 
@@ -99,6 +104,7 @@ def start(env, controller, index: int) -> tuple[np.ndarray, dict]:
 
     Raises:
         EpisodeStartError: SUMO could not start the episode (the next start works).
+        ControllerError: the controller's ``reset`` raised (SUMO has started the episode).
     """
     try:
         observation, info = env.reset(options={"index": index})
@@ -112,17 +118,61 @@ def start(env, controller, index: int) -> tuple[np.ndarray, dict]:
             seed=episode.seed,
         )
         raise EpisodeStartError(index, metrics) from error
-    controller.reset(info["episode"])
+    try:
+        controller.reset(info["episode"])
+    except Exception as error:
+        detail = " ".join(f"{type(error).__name__}: {error}".split())
+        raise ControllerError(
+            f"episode {index}: controller {describe(controller)!r} failed in reset: {detail}"
+        ) from error
     return observation, info
 
 
-def step(env, controller, observation: np.ndarray, info: dict) -> Step:
+def step(
+    env,
+    controller,
+    observation: np.ndarray,
+    info: dict,
+    index: int | None = None,
+    cycle: int | None = None,
+) -> Step:
     """One control cycle of ``controller`` on ``env`` from ``observation`` and ``info``.
 
-    The environment executes the controller's action as it is; the step records it as
-    float32 (the action space's type).
+    The controller's action is checked (:func:`~arcrl_sumo.control.base.check_action`:
+    shape (2,), finite) and executed as it is; the step records it as float32 (the action
+    space's type).
+
+    Args:
+        env: The environment.
+        controller: The controller acting.
+        observation: The observation it acts on.
+        info: The environment's info with it (``info["context"]`` goes to the controller).
+        index: The episode index, for messages (None: not named).
+        cycle: The episode's control cycle this is (1 for the first), for messages.
+
+    Raises:
+        ControllerError: the controller's ``act`` raised, or returned None, a scalar, an
+            action of another shape, a non-numeric or a non-finite one; the message names the
+            controller, the episode and the step.
     """
-    action = controller.act(observation, info["context"])
+    try:
+        action = check_action(controller.act(observation, info["context"]), describe(controller))
+    except Exception as error:
+        where = ", ".join(
+            part
+            for part in (
+                f"episode {index}" if index is not None else "",
+                f"step {cycle}" if cycle is not None else "",
+            )
+            if part
+        )
+        where = f"{where}: " if where else ""
+        if isinstance(error, ActionError):
+            message = f"{where}{error}"
+        else:
+            detail = " ".join(f"{type(error).__name__}: {error}".split())
+            message = f"{where}controller {describe(controller)!r} failed in act: {detail}"
+        raise ControllerError(message) from error
     next_observation, reward, terminated, truncated, next_info = env.step(action)
     return Step(
         observation,
@@ -154,15 +204,22 @@ def run_episode(
 
     Returns:
         The episode's metrics and step count; an episode SUMO could not start gives its
-        ``error`` row with 0 steps (nothing raised).
+        ``error`` row with 0 steps, one whose controller failed (its ``reset`` or ``act``
+        raised, or an action was not two finite numbers) its ``error`` row with the steps run
+        until then and the failure in ``error`` (nothing raised: the next episode works).
     """
     try:
         observation, info = start(env, controller, index)
     except EpisodeStartError as error:
         return EpisodeResult(error.metrics, 0)
+    except ControllerError as error:
+        return EpisodeResult(_failed(env, error), 0)
     steps = 0
     while True:
-        record = step(env, controller, observation, info)
+        try:
+            record = step(env, controller, observation, info, index, steps + 1)
+        except ControllerError as error:
+            return EpisodeResult(_failed(env, error), steps)
         steps += 1
         if on_step is not None:
             on_step(record)
@@ -173,3 +230,13 @@ def run_episode(
             env.recorder.metrics.outcome = "step_limit"
             return EpisodeResult(env.recorder.metrics, steps)
         observation, info = record.next_observation, record.info
+
+
+def _failed(env, error: ControllerError) -> EpisodeMetrics:
+    """The metrics of an episode its controller failed in: finished there, outcome error."""
+    env.recorder.finish(env.world, critical=False)
+    metrics = env.recorder.metrics
+    metrics.completed = False
+    metrics.outcome = "error"
+    metrics.error = str(error)
+    return metrics
