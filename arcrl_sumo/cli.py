@@ -32,12 +32,15 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="arcrl", description="arcrl_sumo: SUMO co-simulation for risk-constrained RL"
     )
+    parser.add_argument(
+        "--debug", action="store_true", help="show the traceback of an error (for bug reports)"
+    )
     top = parser.add_subparsers(dest="command", required=True)
 
     dirs = _networks_parser(top)
     _simulate_parser(top, dirs)
-    _train_parser(top)
-    _eval_shift_parser(top)
+    _train_parser(top, dirs)
+    _eval_shift_parser(top, dirs)
     _report_parser(top)
     _budgets_parser(top)
     _probe_parser(top)
@@ -65,8 +68,10 @@ def _networks_parser(top) -> argparse.ArgumentParser:
         "--no-validate", action="store_true", help="skip validation (faster; no 'valid' column)"
     )
 
-    check = sub.add_parser("check", help="validate network files (exit 1 if any fails)")
-    check.add_argument("paths", nargs="+", type=Path, metavar="PATH")
+    check = sub.add_parser(
+        "check", parents=[dirs], help="validate network files or names (exit 1 if any fails)"
+    )
+    check.add_argument("paths", nargs="+", metavar="PATH|NAME")
     check.add_argument("--length", type=_range, help="route length that must exist [km]")
     check.add_argument("--interactions", type=_range, help="interaction count that must exist")
     check.add_argument("--json", action="store_true", help="print JSON")
@@ -96,7 +101,13 @@ def _simulate_parser(top, dirs: argparse.ArgumentParser) -> None:
         "--controller",
         default="expert",
         help="constant, random, expert, base, policy or arcrl (with --checkpoint) or a "
-        "plugin's name",
+        "plugin's name (see --list-controllers)",
+    )
+    simulate.add_argument(
+        "--list-controllers",
+        action="store_true",
+        help="list the built-in and plugin controllers (and plugins that cannot be used, and "
+        "why), then exit",
     )
     simulate.add_argument(
         "--checkpoint",
@@ -105,7 +116,11 @@ def _simulate_parser(top, dirs: argparse.ArgumentParser) -> None:
         help="training checkpoint to drive with (--controller policy: any method's; "
         "--controller arcrl: an arcrl run's, through the runtime controller)",
     )
-    simulate.add_argument("--family", default="nominal-urban", help="scenario family")
+    simulate.add_argument(
+        "--family",
+        help="scenario family (default: nominal-urban, or with --network the first family "
+        "that draws the network's category: dense-highway for a highway)",
+    )
     simulate.add_argument("--network", help="network name (default: sampled from the family)")
     simulate.add_argument(
         "--category",
@@ -113,7 +128,7 @@ def _simulate_parser(top, dirs: argparse.ArgumentParser) -> None:
         help="sample only the family's networks of this category",
     )
     simulate.add_argument("--episodes", type=_positive_int, default=5, help="episodes to run")
-    simulate.add_argument("--seed", type=int, default=0, help="first episode index")
+    simulate.add_argument("--seed", type=int, default=0, help="first episode index (>= 0)")
     simulate.add_argument(
         "--max-steps",
         type=_positive_int,
@@ -147,10 +162,10 @@ def _simulate_parser(top, dirs: argparse.ArgumentParser) -> None:
     )
 
 
-def _train_parser(top) -> None:
+def _train_parser(top, dirs: argparse.ArgumentParser) -> None:
     """``arcrl train``."""
     train = top.add_parser(
-        "train", help="train a method (sac, csac, drsac, bc, ppo, arcrl, latent)"
+        "train", parents=[dirs], help="train a method (sac, csac, drsac, bc, ppo, arcrl, latent)"
     )
     train.add_argument(
         "--method",
@@ -174,9 +189,11 @@ def _train_parser(top) -> None:
     )
 
 
-def _eval_shift_parser(top) -> None:
+def _eval_shift_parser(top, dirs: argparse.ArgumentParser) -> None:
     """``arcrl eval-shift``."""
-    evaluate = top.add_parser("eval-shift", help="evaluate checkpoints and references under shift")
+    evaluate = top.add_parser(
+        "eval-shift", parents=[dirs], help="evaluate checkpoints and references under shift"
+    )
     evaluate.add_argument(
         "--shift", default="combined", help="nominal, weather, behaviour, sensor or combined"
     )
@@ -190,6 +207,11 @@ def _eval_shift_parser(top) -> None:
         "observation-only base driver)",
     )
     evaluate.add_argument("--families", help="comma-separated scenario families (default: all 4)")
+    evaluate.add_argument(
+        "--networks",
+        help="comma-separated networks to evaluate on (each family on those of its "
+        "categories; default: the families' own)",
+    )
     evaluate.add_argument("--episodes", type=_positive_int, help="episodes per family")
     evaluate.add_argument("--profile", default="small", help="smoke, small or paper")
     evaluate.add_argument("--workers", type=_positive_int, help="parallel episodes")
@@ -342,35 +364,71 @@ def _number(value: float | None) -> str:
     return "-" if value is None else f"{value:.1f}"
 
 
+COMMANDS = {
+    "networks": lambda args: _networks(args),
+    "simulate": lambda args: _simulate(args),
+    "train": lambda args: _train(args),
+    "eval-shift": lambda args: _eval_shift(args),
+    "budgets": lambda args: _budgets(args),
+    "probe": lambda args: _probe(args),
+    "recovery": lambda args: _recovery(args),
+    "deploy-study": lambda args: _deploy(args),
+    "report": lambda args: _report(args),
+}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; returns the exit status."""
+    """Run the CLI; returns the exit status.
+
+    Bad input never shows a traceback: every error ends in one ``arcrl: error: ...`` line on
+    stderr and exit status 2 (``--debug`` re-raises it, with its traceback).
+    """
     args = build_parser().parse_args(argv)
     try:
-        if args.command == "networks":
-            return _networks(args)
-        if args.command == "simulate":
-            return _simulate(args)
-        if args.command == "train":
-            return _train(args)
-        if args.command == "eval-shift":
-            return _eval_shift(args)
-        if args.command == "budgets":
-            return _budgets(args)
-        if args.command == "probe":
-            return _probe(args)
-        if args.command == "recovery":
-            return _recovery(args)
-        if args.command == "deploy-study":
-            return _deploy(args)
-        if args.command == "report":
-            from arcrl_sumo.analysis.report import report_results
-
-            print(report_results(args.results, args.reference))
-            return 0
-    except (KeyError, ValueError, FileNotFoundError) as error:
-        message = error.args[0] if isinstance(error, KeyError) and error.args else error
-        print(f"arcrl: error: {message}", file=sys.stderr)
+        _use_networks_dirs(getattr(args, "networks_dir", None) or [])
+        return COMMANDS[args.command](args)
+    except KeyboardInterrupt:
+        print("arcrl: interrupted", file=sys.stderr)
+        return 130
+    except Exception as error:
+        if args.debug:
+            raise
+        print(f"arcrl: error: {error_line(error)}", file=sys.stderr)
         return 2
+
+
+def _use_networks_dirs(folders: Sequence[Path | str]) -> None:
+    """Put ``--networks-dir`` folders in the environment, where workers see them too.
+
+    Raises:
+        RegistryError: naming a folder that does not exist.
+    """
+    import os
+
+    from arcrl_sumo.networks.registry import NETWORKS_DIR_ENV, network_roots
+
+    if not folders:
+        return
+    network_roots(folders)  # every folder must exist
+    named = [str(Path(f).expanduser().resolve()) for f in folders]
+    current = [p for p in os.environ.get(NETWORKS_DIR_ENV, "").split(os.pathsep) if p]
+    os.environ[NETWORKS_DIR_ENV] = os.pathsep.join(dict.fromkeys(current + named))
+
+
+def error_line(error: BaseException) -> str:
+    """One line for an error: its message (a KeyError's unquoted), else its type."""
+    message = error.args[0] if isinstance(error, KeyError) and error.args else str(error)
+    message = " ".join(str(message).split())
+    known = (ValueError, OSError, LookupError, RuntimeError)
+    if not message:
+        return type(error).__name__
+    return message if isinstance(error, known) else f"{type(error).__name__}: {message}"
+
+
+def _report(args: argparse.Namespace) -> int:
+    from arcrl_sumo.analysis.report import report_results
+
+    print(report_results(args.results, args.reference))
     return 0
 
 
@@ -391,22 +449,40 @@ def _networks_list(args: argparse.Namespace) -> int:
     cache = registry.JsonCache(registry.cache_dir() / "verdicts.json")
     rows = []
     for entry in tqdm(entries, desc="inspecting", unit="net", file=sys.stderr, leave=False):
-        summary = registry.summarise(entry.path)
-        row = {
+        row: dict[str, object] = {
             "name": entry.name,
+            "qualified": entry.qualified,
             "category": entry.category,
             "category_source": entry.category_source,
             "path": str(entry.path),
-            "lane_km": round(summary.lane_km, 2),
-            "junctions": summary.junctions,
-            "signalised_junctions": summary.signalised,
+            "lane_km": None,
+            "junctions": None,
+            "signalised_junctions": None,
         }
-        if not args.no_validate:
-            verdict = validation.validate_cached(entry.path, entry.category, cache)
-            row["valid"] = verdict.ok
-            row["problems"] = list(verdict.problems)
+        problems = [entry.problem] if entry.problem else []
+        if not problems:
+            try:
+                summary = registry.summarise(entry.path)
+                row["lane_km"] = round(summary.lane_km, 2)
+                row["junctions"] = summary.junctions
+                row["signalised_junctions"] = summary.signalised
+            except Exception as error:  # a file that breaks the parser mid-way
+                problems.append(f"{entry.path}: not readable as a network ({error})")
+        if not args.no_validate or problems:
+            if not problems:
+                verdict = validation.validate_cached(entry.path, entry.category, cache)
+                problems = list(verdict.problems)
+            row["valid"] = not problems
+            row["problems"] = problems
+        if entry.note:
+            row["note"] = entry.note
         rows.append(row)
     cache.save()
+    for row in rows:
+        if row.get("note"):
+            print(f"arcrl: note: name clash: {row['note']}", file=sys.stderr)
+        if row.get("problems"):
+            print(f"arcrl: invalid: {row['name']}: {row['problems'][0]}", file=sys.stderr)
     if args.json:
         print(json.dumps(rows, indent=2))
     else:
@@ -415,11 +491,26 @@ def _networks_list(args: argparse.Namespace) -> int:
 
 
 def _networks_check(args: argparse.Namespace) -> int:
-    from arcrl_sumo.networks import validation
+    from arcrl_sumo.networks import registry, validation
 
+    targets = []  # (path, category) per argument: a path, or a name the registry knows
+    for text in args.paths:
+        path = Path(text)
+        if path.exists() or path.name.endswith(registry.NETWORK_SUFFIXES):
+            targets.append((path, None))
+            continue
+        entry = next(
+            (e for e in registry.discover(args.networks_dir) if text in (e.name, e.qualified)),
+            None,
+        )
+        if entry is None:
+            registry.find(text, args.networks_dir)  # raises with the closest names
+        targets.append((entry.path, entry.category))
     verdicts = [
-        validation.validate(path, None, args.length, args.interactions)
-        for path in tqdm(args.paths, desc="checking", unit="net", file=sys.stderr, leave=False)
+        validation.validate(path, category, args.length, args.interactions)
+        for path, category in tqdm(
+            targets, desc="checking", unit="net", file=sys.stderr, leave=False
+        )
     ]
     if args.json:
         print(json.dumps([v.as_dict() for v in verdicts], indent=2))
@@ -481,21 +572,26 @@ def _networks_build(args: argparse.Namespace) -> int:
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    import os
+    import contextlib
 
-    from arcrl_sumo.control.base import make
     from arcrl_sumo.env import DriveEnv
     from arcrl_sumo.experiment.episode import run_episode
 
-    if args.networks_dir:
-        os.environ["ARCRL_NETWORKS_DIR"] = os.pathsep.join(map(str, args.networks_dir))
+    if args.list_controllers:
+        return _list_controllers(args.json)
+    from arcrl_sumo.env.episode import family_for_network
+
+    args.family = args.family or family_for_network(args.network)
+    _check_episode_range(args.seed, args.episodes)
+    if args.gui:
+        _check_display()
     if (args.controller in CHECKPOINT_CONTROLLERS) != (args.checkpoint is not None):
         raise ValueError("--controller policy or arcrl and --checkpoint PATH go together")
     kwargs = {"checkpoint": args.checkpoint} if args.checkpoint is not None else {}
     runtime = args.controller == "arcrl"
     if runtime:  # the runtime controller runs the shield itself
         kwargs |= {"shield": args.shield, "adapt": args.adapt}
-    controller = make(args.controller, **kwargs)
+    controller = _make_controller(args.controller, kwargs)
     if args.shield == "on" and not runtime:
         from arcrl_sumo.control.shielded import ShieldedController
 
@@ -508,33 +604,122 @@ def _simulate(args: argparse.Namespace) -> int:
         episodes = {"family": args.family, "network": args.network}
     env = DriveEnv(**episodes, split=args.split, gui=args.gui, perception=args.perception)
     log = args.step_log.open("w", encoding="utf-8") if args.step_log else None
-    try:
-        for index in range(args.seed, args.seed + args.episodes):
-            on_step = None
+    # stdout is the rows' alone: anything else printed while episodes run (traci's
+    # connection retries, a plugin's prints) goes to stderr; --json stays one row a line
+    rows_out = sys.stdout
+    with contextlib.redirect_stdout(sys.stderr):
+        try:
+            for index in range(args.seed, args.seed + args.episodes):
+                on_step = None
+                if log is not None:
+                    on_step = _step_logger(log, env, controller, index, args.shield == "on")
+                result = run_episode(env, controller, index, on_step, args.max_steps)
+                if args.gui and index == args.seed:
+                    _check_gui_started(result)
+                row = {
+                    "episode": index,
+                    "controller": args.controller,
+                    "steps": result.steps,
+                    **result.metrics.as_dict(),
+                }
+                if args.shield == "on" and result.started:
+                    row["shield"] = dict(controller.counts)
+                if result.started and controller.summary():
+                    row["policy"] = controller.summary()
+                if result.started and getattr(controller, "decisions", None):
+                    row["adaptation"] = [d.as_dict() for d in controller.decisions]
+                _print_episode(row, args.json, rows_out)
+        finally:
+            env.close()
+            close = getattr(controller, "close", None)
+            if close is not None:
+                close()
             if log is not None:
-                on_step = _step_logger(log, env, controller, index, args.shield == "on")
-            result = run_episode(env, controller, index, on_step, args.max_steps)
-            row = {
-                "episode": index,
-                "controller": args.controller,
-                "steps": result.steps,
-                **result.metrics.as_dict(),
-            }
-            if args.shield == "on" and result.started:
-                row["shield"] = dict(controller.counts)
-            if result.started and controller.summary():
-                row["policy"] = controller.summary()
-            if result.started and getattr(controller, "decisions", None):
-                row["adaptation"] = [d.as_dict() for d in controller.decisions]
-            _print_episode(row, args.json)
-    finally:
-        env.close()
-        close = getattr(controller, "close", None)
-        if close is not None:
-            close()
-        if log is not None:
-            log.close()
+                log.close()
     return 0
+
+
+def _list_controllers(as_json: bool) -> int:
+    """``arcrl simulate --list-controllers``: every controller, plugins with their problems."""
+    from arcrl_sumo.control.base import listing
+
+    rows = _plugin_warnings(listing)
+    if as_json:
+        print(json.dumps([row.as_dict() for row in rows]), flush=True)
+        return 0
+    width = max(len(row.name) for row in rows)
+    for row in rows:
+        line = f"{row.name:<{width}}  {row.source}"
+        if row.target:
+            line += f" {row.target}"
+        if row.problem:
+            line += f": {row.problem}"
+        print(line, flush=True)
+    return 0
+
+
+def _check_episode_range(seed: int, episodes: int) -> None:
+    """``--seed`` and ``--episodes`` name episode indices of a split (0 to 10^8 - 1)."""
+    from arcrl_sumo.env.episode import INDICES_PER_SPLIT
+
+    if seed < 0:
+        raise ValueError(f"--seed {seed}: the first episode index must be 0 or more")
+    if seed + episodes > INDICES_PER_SPLIT:
+        raise ValueError(
+            f"--seed {seed} --episodes {episodes}: episode indices go to "
+            f"{INDICES_PER_SPLIT - 1} at most"
+        )
+
+
+def _check_display() -> None:
+    """``--gui`` needs a display: refuse up front where none is set (X11 or Wayland)."""
+    import os
+
+    if sys.platform in ("win32", "darwin"):
+        return
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise ValueError(
+            "--gui: no display ($DISPLAY and $WAYLAND_DISPLAY are not set); run without "
+            "--gui, or under a virtual display (xvfb-run -a arcrl simulate --gui ...)"
+        )
+
+
+def _check_gui_started(result) -> None:
+    """The first episode under ``--gui``: sumo-gui that did not start ends the run."""
+    import os
+
+    error = result.metrics.error
+    if result.steps == 0 and result.metrics.outcome == "error" and "failed to start" in error:
+        display = os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+        raise ValueError(f"--gui: sumo-gui did not start on display {display!r}: {error}")
+
+
+def _make_controller(name: str, kwargs: dict):
+    """The controller ``name``; the plugins' warnings (see :func:`_plugin_warnings`)."""
+    from arcrl_sumo.control.base import make
+
+    return _plugin_warnings(lambda: make(name, **kwargs))
+
+
+def _plugin_warnings(call):
+    """``call()``, controller plugin warnings (shadowed, unreadable) as one line each."""
+    import warnings
+
+    from arcrl_sumo.control.base import ControllerPluginWarning
+
+    default, shown = warnings.showwarning, set()
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if not issubclass(category, ControllerPluginWarning):
+            default(message, category, filename, lineno, file, line)
+        elif str(message) not in shown:
+            shown.add(str(message))
+            print(f"arcrl: warning: {message}", file=sys.stderr, flush=True)
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", ControllerPluginWarning)
+        warnings.showwarning = show
+        return call()
 
 
 def _category_source(family: str, category: str, split: str):
@@ -581,18 +766,25 @@ _SIMULATE_COLUMNS = (
 )
 
 
-def _print_episode(row: dict, as_json: bool) -> None:
+def _print_episode(row: dict, as_json: bool, out=None) -> None:
+    out = out or sys.stdout
     if as_json:
-        print(json.dumps(row), flush=True)
+        print(json.dumps(row), file=out, flush=True)
         return
-    if row["outcome"] == "error" and not row["steps"]:
-        print(f"episode {row['episode']} {row['network']}: error: {row['error']}", flush=True)
+    if row["outcome"] == "error":
+        after = f" after {row['steps']} steps" if row["steps"] else ""
+        print(
+            f"episode {row['episode']} {row['network']}: error{after}: {row['error']}",
+            file=out,
+            flush=True,
+        )
         return
     cells = ", ".join(
         f"{c} {row[c]:.2f}" if isinstance(row[c], float) else f"{c} {row[c]}"
         for c in _SIMULATE_COLUMNS
     )
-    print(f"episode {row['episode']} {row['network']}: {row['outcome']}; {cells}", flush=True)
+    line = f"episode {row['episode']} {row['network']}: {row['outcome']}; {cells}"
+    print(line, file=out, flush=True)
 
 
 def _train(args: argparse.Namespace) -> int:
@@ -649,6 +841,7 @@ def _eval_shift(args: argparse.Namespace) -> int:
         adapt=args.adapt == "on",
         out_dir=args.out,
         progress=not args.no_progress,
+        networks=names(args.networks) or (),
     )
     from arcrl_sumo.analysis.report import report_results
 
@@ -658,10 +851,10 @@ def _eval_shift(args: argparse.Namespace) -> int:
 
 def _print_table(rows: list[dict[str, object]]) -> None:
     columns = ["name", "category", "lane_km", "junctions", "signalised_junctions"]
-    if rows and "valid" in rows[0]:
+    if any("valid" in row for row in rows):
         columns.append("valid")
     headers = {"lane_km": "lane km", "signalised_junctions": "signals"}
-    cells = [[str(row[c]) for c in columns] for row in rows]
+    cells = [["-" if row.get(c) is None else str(row[c]) for c in columns] for row in rows]
     widths = [
         max(len(headers.get(c, c)), *(len(cell[k]) for cell in cells)) if cells else len(c)
         for k, c in enumerate(columns)

@@ -19,7 +19,13 @@ from arcrl_sumo.scenarios.behaviour import (
     vtype_attributes,
 )
 from arcrl_sumo.scenarios.config import FamilyConfig
-from arcrl_sumo.scenarios.sampler import EpisodeSpec, load_family, sample_episode
+from arcrl_sumo.scenarios.sampler import (  # INDICES_PER_SPLIT, family_for_network: for the CLI
+    INDICES_PER_SPLIT,  # noqa: F401
+    EpisodeSpec,
+    family_for_network,  # noqa: F401
+    load_family,
+    sample_episode,
+)
 from arcrl_sumo.sim.traffic import TrafficPlan, TrafficShift
 from arcrl_sumo.sim.world import EpisodeSetup
 

@@ -204,6 +204,24 @@ def load_family(name_or_path: str | Path) -> FamilyConfig:
     return family
 
 
+def family_for_network(network: str | None, default: str = "nominal-urban") -> str:
+    """The family to run ``network`` with: ``default``, else the first that draws its category.
+
+    Raises:
+        ValueError: for an unknown network, or one no family draws.
+    """
+    if network is None:
+        return default
+    try:
+        category = find(network).category
+    except KeyError as error:
+        raise ValueError(error.args[0]) from None
+    for name in [default, *(n for n in list_families() if n != default)]:
+        if category in load_family(name).categories:
+            return name
+    raise ValueError(f"network {network}: no scenario family draws {category} networks")
+
+
 def _candidates(family: FamilyConfig) -> list[NetworkEntry]:
     """The family's usable networks, in registry order (category, then name).
 
