@@ -148,7 +148,7 @@ def sample_routes(
     low_m, high_m = length_km.low * 1000.0, length_km.high * 1000.0
     routes: list[Route] = []
     seen: set[tuple[int, int]] = set()
-    longest, most = 0.0, -1
+    longest, shortest, most = 0.0, float("inf"), -1
     tolerance = max(0.05 * (high_m - low_m), 50.0)
     for _ in range(max_origins):
         if len(routes) >= count or not origins or not destinations:
@@ -161,7 +161,7 @@ def sample_routes(
             if tree.parent[candidate] < 0 or (origin, candidate) in seen:
                 continue
             length = tree.length_m[candidate]
-            longest = max(longest, length)
+            longest, shortest = max(longest, length), min(shortest, length)
             if not low_m <= length <= high_m:
                 continue
             most = max(most, tree.interactions[candidate])
@@ -179,7 +179,7 @@ def sample_routes(
         raise NoRouteError(
             f"{graph.path}: found {len(routes)} of {count} routes with length {length_km} km "
             f"and {interactions} interactions (longest fastest route seen: "
-            f"{longest / 1000.0:.2f} km{_most(most)})"
+            f"{longest / 1000.0:.2f} km{_shortest(shortest, low_m)}{_most(most)})"
         )
     return routes
 
@@ -187,3 +187,12 @@ def sample_routes(
 def _most(most: int) -> str:
     """The most interactions seen on a route of the right length, for the error message."""
     return "" if most < 0 else f"; at most {most} interactions on one of the right length"
+
+
+def _shortest(shortest: float, low_m: float) -> str:
+    """The shortest route seen, for the error message, when even it is too long."""
+    return (
+        f", shortest {shortest / 1000.0:.2f} km"
+        if shortest > low_m + 1e-9 and shortest < float("inf")
+        else ""
+    )

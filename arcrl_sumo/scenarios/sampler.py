@@ -331,12 +331,20 @@ def sample_episode(
                 entry.path, 1, seed, length.as_range(), interactions.as_range()
             )
             break
-        except NoRouteError:
-            failures.append(f"{entry.name} ({length} km, {interactions} interactions)")
+        except NoRouteError as error:
+            seen = str(error).rsplit(" (", 1)[-1].rstrip(")") if network is not None else ""
+            seen = f"; {seen}" if seen else ""
+            failures.append(f"{entry.name} ({length} km, {interactions} interactions{seen})")
     else:
+        hint = (
+            f" (the family's {split} routes on {entry.category} are {length} km: another "
+            f"--split or family may fit)"
+            if network is not None
+            else ""
+        )
         raise NoRouteError(
             f"scenario family {family.family}: no {split} route for seed {seed} on "
-            f"any of {len(failures)} networks: {'; '.join(failures)}"
+            f"any of {len(failures)} networks: {'; '.join(failures)}{hint}"
         )
     return EpisodeSpec(
         family=family.family,
