@@ -133,7 +133,12 @@ def test_source_to_sink_networks_route_from_entries_to_exits(game, category):
     assert verdict.ok, verdict.line()
     assert verdict.facts["routing"] == "entry-exit"
     category = verdict.facts["category"]
-    routes = sample_routes(graph, 2, 0, DEFAULT_LENGTH_KM[category], DEFAULT_INTERACTIONS[category])
+    routes = [
+        sample_routes(graph, 1, seed, DEFAULT_LENGTH_KM[category], DEFAULT_INTERACTIONS[category])[
+            0
+        ]
+        for seed in range(3)
+    ]
     for route in routes:
         assert graph.index[route.edges[0]] in routing.origins
         assert graph.index[route.edges[-1]] in routing.destinations

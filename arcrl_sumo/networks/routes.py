@@ -55,10 +55,12 @@ class Range:
 
 DEFAULT_LENGTH_KM = {
     "towns": Range(1.8, 7.4),
-    "highways": Range(1.0, 12.0),
-    "intersections": Range(0.35, 1.5),
+    "highways": Range(1.8, 3.2),
+    "intersections": Range(0.35, 0.65),
 }
-"""Default route length range [km] per network category."""
+"""Default route length range [km] per network category: the evaluation ranges of the
+scenario families that draw it (``scenarios/*.yaml``; their training ranges contain them),
+so a network that passes ``networks check`` has episodes to drive."""
 
 DEFAULT_INTERACTIONS = {
     "towns": Range(6, 31),

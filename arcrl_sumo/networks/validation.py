@@ -37,7 +37,7 @@ from arcrl_sumo.networks.routes import (
 DRIVABLE_SHARE_MIN = CORE_SHARE_MIN
 """Smallest share of passenger lane length that routes must be able to drive."""
 
-VALIDATOR_VERSION = 2
+VALIDATOR_VERSION = 3
 """Bumped whenever the checks change, so cached verdicts are recomputed."""
 
 
