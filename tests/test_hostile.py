@@ -294,16 +294,24 @@ def test_adding_a_network_moves_only_the_episodes_it_wins(tmp_path, monkeypatch)
     from arcrl_sumo.scenarios import sampler
 
     family = sampler.load_family("nominal-urban")
-    before = [sampler.sample_episode(family, "eval", k) for k in range(40)]
+    seeds = [sampler.episode_seed("eval", k) for k in range(300)]
+
+    def picks() -> list[str]:
+        return [sampler._network_order(family, sampler._stream(seed, "network"))[0].name
+                for seed in seeds]  # fmt: skip
+
+    before = picks()
+    first = sampler.sample_episode(family, "eval", 0)
     copy_net(library_net("intersections", "x4_priority_1x1"), tmp_path, "newcomer.net.xml")
     monkeypatch.setenv(registry.NETWORKS_DIR_ENV, str(tmp_path))
-    after = [sampler.sample_episode(family, "eval", k) for k in range(40)]
-    moved = [(b, a) for b, a in zip(before, after, strict=True) if b.network != a.network]
-    assert all(a.network == "newcomer" for _, a in moved)
-    assert len(moved) <= 4  # about 1 in 46 intersection episodes; half the draws are towns
-    for b, a in zip(before, after, strict=True):
-        if b.network == a.network:
-            assert b.route_edges == a.route_edges
+    after = picks()
+    moved = [(b, a) for b, a in zip(before, after, strict=True) if b != a]
+    assert moved and all(a == "newcomer" for _, a in moved)
+    # Half the draws are intersections, 1 in 46 of those the newcomer's: about 3 of 300.
+    assert len(moved) <= 10
+    # An episode whose network did not move keeps its route too (same seed, same network).
+    assert before[0] == after[0] == first.network
+    assert sampler.sample_episode(family, "eval", 0).route_edges == first.route_edges
 
 
 # -- 6. turns the ego cannot make -----------------------------------------------------
