@@ -494,18 +494,18 @@ def _networks_check(args: argparse.Namespace) -> int:
     from arcrl_sumo.networks import registry, validation
 
     targets = []  # (path, category) per argument: a path, or a name the registry knows
+    named: dict[str, registry.NetworkEntry] | None = None  # discovered once, on the first name
     for text in args.paths:
         path = Path(text)
         if path.exists() or path.name.endswith(registry.NETWORK_SUFFIXES):
             targets.append((path, None))
             continue
-        entry = next(
-            (e for e in registry.discover(args.networks_dir) if text in (e.name, e.qualified)),
-            None,
-        )
-        if entry is None:
+        if named is None:
+            entries = registry.discover(args.networks_dir)
+            named = {e.qualified: e for e in entries} | {e.name: e for e in entries}
+        if text not in named:
             registry.find(text, args.networks_dir)  # raises with the closest names
-        targets.append((entry.path, entry.category))
+        targets.append((named[text].path, named[text].category))
     verdicts = [
         validation.validate(path, category, args.length, args.interactions)
         for path, category in tqdm(

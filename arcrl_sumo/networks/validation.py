@@ -178,17 +178,14 @@ def _check_core(
     facts["drivable_share"] = round(drivable, 4)
     if routing.mode == "entry-exit":
         facts["entries"], facts["exits"] = len(routing.origins), len(routing.destinations)
-    if drivable < DRIVABLE_SHARE_MIN:
-        if routing.mode == "entry-exit":
-            problems.append(
-                f"disconnected: no strongly connected core (the largest of "
-                f"{len(components)} pieces holds {100 * graph.core_share():.0f}% of passenger "
-                f"lane length) and only "
-                f"{100 * drivable:.0f}% lies on a route from one of {len(routing.origins)} "
-                f"entry edges to one of {len(routing.destinations)} exit edges"
-            )
-        else:  # pragma: no cover - a core mode network drives its core by definition
-            problems.append(f"disconnected: only {100 * drivable:.0f}% of lanes drivable")
+    if drivable < DRIVABLE_SHARE_MIN:  # only without a core: a core mode network drives it
+        problems.append(
+            f"disconnected: no strongly connected core (the largest of "
+            f"{len(components)} pieces holds {100 * graph.core_share():.0f}% of passenger "
+            f"lane length) and only "
+            f"{100 * drivable:.0f}% lies on a route from one of {len(routing.origins)} "
+            f"entry edges to one of {len(routing.destinations)} exit edges"
+        )
     elif drivable < 0.999:
         outside = len(graph.edge_ids) - len(components[0]) if routing.mode == "core" else None
         what = (
